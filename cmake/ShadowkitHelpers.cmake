@@ -1,0 +1,28 @@
+# Warnings every shadowkit target gets (pbrt_warnings in spirit).
+add_library(shadowkit_warnings INTERFACE)
+target_compile_options(shadowkit_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+if(SHADOWKIT_WERROR)
+  target_compile_options(shadowkit_warnings INTERFACE -Werror)
+endif()
+
+# The sanitizer configuration (ASan + UBSan), applied to every target when enabled.
+if(SHADOWKIT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+
+# shadowkit_add_test(NAME SOURCES a.cpp b.cpp [LIBS ...] [LABELS ...])
+# One GoogleTest executable whose cases ctest lists one by one.
+function(shadowkit_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main shadowkit_warnings)
+  target_compile_definitions(${name} PRIVATE
+    SHADOWKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SHADOWKIT_CLI="$<TARGET_FILE:shadowkit>")
+  include(GoogleTest)
+  gtest_discover_tests(${name}
+    PROPERTIES LABELS "${ARG_LABELS}"
+    DISCOVERY_TIMEOUT 60)
+endfunction()

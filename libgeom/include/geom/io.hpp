@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Reading and writing mesh and scene files.
+#pragma once
+
+#include <filesystem>
+
+#include "geom/error.hpp"
+#include "geom/mesh.hpp"
+#include "geom/scene.hpp"
+
+namespace geom {
+
+// Loads .gltf/.glb (tinygltf), .obj, .ply (ascii, binary little and big endian, faces as
+// index lists or triangle strips), .off and .stl (ascii and binary), chosen by extension
+// (case-insensitive). The mesh readers return the raw soup: every face of the file, with
+// vertices as stored (no welding); polygons are fan-triangulated (counted in warnings) and
+// nothing is dropped. glTF meshes keep object space, one Mesh per glTF mesh with all of
+// its triangle primitives; nodes become instances; KHR_lights_punctual lights and
+// perspective cameras are read. OBJ/PLY/OFF/STL give one mesh and one identity instance.
+// Errors: missing or unreadable file, unknown extension, syntax errors, truncated data,
+// indices out of range, a file with no faces; the Error names the file and where.
+Result<Scene> load(const std::filesystem::path& path);
+
+// Writes one mesh, format by extension: .obj, .ply (binary little endian), .off, .stl
+// (binary), .glb. Written to a temporary beside `path`, then renamed: a failed write
+// never leaves a partial file.
+Status save_mesh(const Mesh& mesh, const std::filesystem::path& path);
+
+// Lower-case extension with the dot (".obj"), the key every reader and writer uses.
+std::string extension_of(const std::filesystem::path& path);
+
+}  // namespace geom

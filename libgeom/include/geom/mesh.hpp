@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The triangle mesh every stage passes along: plain arrays, nothing cached.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+namespace geom {
+
+// A triangle mesh (or triangle soup: nothing here promises connectivity).
+// Triangle t is (indices[3t], indices[3t+1], indices[3t+2]), counter-clockwise seen from
+// outside for a well-oriented blocker. Positions are double so that validation sees the
+// coordinates a file stores (OBJ/PLY may hold more than float precision); the renderer
+// converts to float at upload. Indices are 32-bit; meshes of millions of faces are normal.
+// Readers never drop or fix faces: an index out of range is a read error, a repeated index
+// stays (validation reports it as a degenerate face).
+struct Mesh {
+  std::string name;
+  std::vector<glm::dvec3> positions;
+  std::vector<uint32_t> indices;
+
+  size_t vertex_count() const { return positions.size(); }
+  size_t face_count() const { return indices.size() / 3; }
+};
+
+// Axis-aligned bounds; empty (min > max) for a mesh without vertices.
+struct Bounds {
+  glm::dvec3 min{1e300};
+  glm::dvec3 max{-1e300};
+
+  bool empty() const { return min.x > max.x; }
+  void extend(const glm::dvec3& p);
+  glm::dvec3 center() const { return (min + max) * 0.5; }
+  double diagonal() const;
+};
+
+Bounds compute_bounds(const Mesh& mesh);
+
+}  // namespace geom

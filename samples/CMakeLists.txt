@@ -1,0 +1,1 @@
+# Procedural sample scenes (issue 4).
