@@ -17,8 +17,11 @@ namespace geom {
 // nothing is dropped. glTF meshes keep object space, one Mesh per glTF mesh with all of
 // its triangle primitives; nodes become instances; KHR_lights_punctual lights and
 // perspective cameras are read. OBJ/PLY/OFF/STL give one mesh and one identity instance.
+// Strips (PLY "tristrips", glTF TRIANGLE_STRIP) keep their alternating winding; a strip
+// triangle that repeats a vertex only joins strips and is skipped (counted in warnings).
 // Errors: missing or unreadable file, unknown extension, syntax errors, truncated data,
-// indices out of range, a file with no faces; the Error names the file and where.
+// indices out of range, faces with fewer than 3 vertices, non-finite coordinates, a file
+// with no faces; the Error names the file and where ("line N", "byte N (face K)", ...).
 Result<Scene> load(const std::filesystem::path& path);
 
 // Writes one mesh, format by extension: .obj, .ply (binary little endian), .off, .stl

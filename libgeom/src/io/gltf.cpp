@@ -1,0 +1,461 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// glTF 2.0 through tinygltf: meshes in object space, node instances with world matrices,
+// KHR_lights_punctual lights and perspective cameras; and the one-mesh .glb writer.
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <tiny_gltf.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <glm/mat3x3.hpp>
+
+#include "geom/io.hpp"
+#include "io/io_internal.hpp"
+
+namespace geom::io {
+namespace {
+
+// Images play no part in geometry; skipping their decoding keeps loads fast and keeps a
+// broken or missing texture from failing a scene.
+bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int,
+                const unsigned char*, int, void*) {
+  return true;
+}
+
+std::string one_line(std::string text) {
+  while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+  for (size_t i = 0; (i = text.find('\n', i)) != std::string::npos;) text.replace(i, 1, "; ");
+  return text;
+}
+
+// A checked window onto an accessor's elements.
+struct View {
+  const unsigned char* data = nullptr;
+  size_t stride = 0;
+  size_t count = 0;
+  int component_type = 0;
+};
+
+struct Context {
+  const tinygltf::Model& model;
+  const std::string& file;
+  Error error(ErrorCode code, std::string location, std::string message) const {
+    return make_error(code, file, std::move(location), std::move(message));
+  }
+};
+
+Result<View> view_accessor(const Context& ctx, int index, int want_type, const std::string& where) {
+  const auto& model = ctx.model;
+  if (index < 0 || static_cast<size_t>(index) >= model.accessors.size()) {
+    return ctx.error(ErrorCode::kRange, where,
+                     "accessor " + std::to_string(index) + " does not exist");
+  }
+  const tinygltf::Accessor& a = model.accessors[index];
+  const std::string loc = where + ", accessor " + std::to_string(index);
+  if (a.sparse.isSparse)
+    return ctx.error(ErrorCode::kUnsupported, loc, "sparse accessors are not supported");
+  if (a.type != want_type) return ctx.error(ErrorCode::kFormat, loc, "unexpected accessor type");
+  View v;
+  v.count = a.count;
+  v.component_type = a.componentType;
+  if (a.count == 0) return v;
+  if (a.bufferView < 0 || static_cast<size_t>(a.bufferView) >= model.bufferViews.size()) {
+    return ctx.error(ErrorCode::kRange, loc, "accessor without a valid bufferView");
+  }
+  const tinygltf::BufferView& bv = model.bufferViews[a.bufferView];
+  if (bv.buffer < 0 || static_cast<size_t>(bv.buffer) >= model.buffers.size()) {
+    return ctx.error(ErrorCode::kRange, loc, "bufferView without a valid buffer");
+  }
+  const auto& buffer = model.buffers[bv.buffer].data;
+  const int comp = tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(a.componentType));
+  const int n = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type));
+  if (comp <= 0 || n <= 0) return ctx.error(ErrorCode::kFormat, loc, "invalid component type");
+  const size_t element = static_cast<size_t>(comp) * static_cast<size_t>(n);
+  v.stride = bv.byteStride ? bv.byteStride : element;
+  if (v.stride < element)
+    return ctx.error(ErrorCode::kFormat, loc, "byteStride smaller than the element");
+  // Overflow-safe form of byteOffset + stride * (count - 1) + element <= byteLength.
+  if (bv.byteOffset > buffer.size() || bv.byteLength > buffer.size() - bv.byteOffset ||
+      a.byteOffset > bv.byteLength || element > bv.byteLength - a.byteOffset ||
+      (a.count - 1) > (bv.byteLength - a.byteOffset - element) / v.stride) {
+    return ctx.error(ErrorCode::kRange, loc, "accessor runs past the end of its buffer");
+  }
+  v.data = buffer.data() + bv.byteOffset + a.byteOffset;
+  return v;
+}
+
+uint32_t index_at(const View& v, size_t i) {
+  const unsigned char* p = v.data + i * v.stride;
+  switch (v.component_type) {
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return p[0];
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+      uint16_t x;
+      std::memcpy(&x, p, 2);
+      return x;
+    }
+    default: {
+      uint32_t x;
+      std::memcpy(&x, p, 4);
+      return x;
+    }
+  }
+}
+
+// Appends every triangle primitive of glTF mesh `mi` to `out` (one geom::Mesh).
+Status read_mesh(const Context& ctx, size_t mi, Mesh& out, std::vector<std::string>& warnings) {
+  const tinygltf::Mesh& gm = ctx.model.meshes[mi];
+  out.name = gm.name.empty() ? "mesh" + std::to_string(mi) : gm.name;
+  size_t skipped_degenerate = 0;
+  size_t strips = 0, fans = 0;
+  std::map<int, size_t> base_of;  // POSITION accessor -> first vertex in `out`
+  for (size_t pi = 0; pi < gm.primitives.size(); ++pi) {
+    const tinygltf::Primitive& prim = gm.primitives[pi];
+    const std::string where =
+        "mesh " + std::to_string(mi) + " '" + out.name + "' primitive " + std::to_string(pi);
+    const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+    if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+        mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+      static const char* kModeNames[] = {"POINTS", "LINES", "LINE_LOOP", "LINE_STRIP"};
+      warnings.push_back(
+          where + ": mode " + std::to_string(mode) +
+          (mode >= 0 && mode < 4 ? std::string(" (") + kModeNames[mode] + ")" : std::string()) +
+          " is not triangles, skipped");
+      continue;
+    }
+    auto pos_it = prim.attributes.find("POSITION");
+    if (pos_it == prim.attributes.end())
+      return ctx.error(ErrorCode::kFormat, where, "primitive without POSITION");
+    auto pos = view_accessor(ctx, pos_it->second, TINYGLTF_TYPE_VEC3, where);
+    if (!pos) return pos.error();
+    if (pos->component_type != TINYGLTF_COMPONENT_TYPE_FLOAT) {
+      return ctx.error(ErrorCode::kUnsupported, where,
+                       "quantized (non-float) positions are not supported");
+    }
+    // Primitives that share a POSITION accessor share its vertices, as the file intends.
+    auto cached = base_of.find(pos_it->second);
+    const bool fresh = cached == base_of.end();
+    const size_t base = fresh ? out.positions.size() : cached->second;
+    if (fresh) {
+      if (base + pos->count > std::numeric_limits<uint32_t>::max()) {
+        return ctx.error(ErrorCode::kRange, where, "too many vertices for 32-bit indices");
+      }
+      base_of[pos_it->second] = base;
+      for (size_t i = 0; i < pos->count; ++i) {
+        float f[3];
+        std::memcpy(f, pos->data + i * pos->stride, sizeof f);
+        if (!std::isfinite(f[0]) || !std::isfinite(f[1]) || !std::isfinite(f[2])) {
+          return ctx.error(ErrorCode::kFormat, where + ", vertex " + std::to_string(i),
+                           "non-finite vertex coordinate");
+        }
+        out.positions.push_back({f[0], f[1], f[2]});
+      }
+    }
+    // The primitive's vertex sequence: its indices, or 0..count-1 when it has none.
+    std::vector<uint32_t> seq;
+    if (prim.indices >= 0) {
+      auto idx = view_accessor(ctx, prim.indices, TINYGLTF_TYPE_SCALAR, where);
+      if (!idx) return idx.error();
+      const int ct = idx->component_type;
+      if (ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+          ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+          ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
+        return ctx.error(ErrorCode::kFormat, where,
+                         "index accessor must be an unsigned integer type");
+      }
+      seq.resize(idx->count);
+      for (size_t i = 0; i < idx->count; ++i) {
+        const uint32_t v = index_at(*idx, i);
+        if (v >= pos->count) {
+          return ctx.error(ErrorCode::kRange, where + ", index " + std::to_string(i),
+                           "vertex index " + std::to_string(v) + " out of range (" +
+                               std::to_string(pos->count) + " vertices)");
+        }
+        seq[i] = v;
+      }
+    } else {
+      seq.resize(pos->count);
+      for (size_t i = 0; i < seq.size(); ++i) seq[i] = static_cast<uint32_t>(i);
+    }
+    const auto b = static_cast<uint32_t>(base);
+    if (mode == TINYGLTF_MODE_TRIANGLES) {
+      if (seq.size() % 3 != 0) {
+        return ctx.error(
+            ErrorCode::kFormat, where,
+            std::to_string(seq.size()) + " vertices for TRIANGLES is not a multiple of 3");
+      }
+      for (uint32_t v : seq) out.indices.push_back(b + v);
+    } else {
+      if (!seq.empty() && seq.size() < 3) {
+        return ctx.error(ErrorCode::kFormat, where, "strip or fan with fewer than 3 vertices");
+      }
+      for (size_t i = 0; i + 2 < seq.size(); ++i) {
+        uint32_t t[3];
+        if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+          // glTF 2.0 spec 3.7.2.1: p_i = {v_i, v_{i+(1+i%2)}, v_{i+(2-i%2)}}.
+          t[0] = seq[i];
+          t[1] = seq[i + 1 + i % 2];
+          t[2] = seq[i + 2 - i % 2];
+          // Repeated vertices only join strips; they are not faces of the surface.
+          if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
+            ++skipped_degenerate;
+            continue;
+          }
+        } else {
+          t[0] = seq[i + 1];
+          t[1] = seq[i + 2];
+          t[2] = seq[0];
+        }
+        out.indices.insert(out.indices.end(), {b + t[0], b + t[1], b + t[2]});
+      }
+      ++(mode == TINYGLTF_MODE_TRIANGLE_STRIP ? strips : fans);
+    }
+  }
+  if (strips || fans) {
+    std::string w = "mesh " + std::to_string(mi) + " '" + out.name + "': ";
+    if (strips) w += std::to_string(strips) + " TRIANGLE_STRIP";
+    if (strips && fans) w += " and ";
+    if (fans) w += std::to_string(fans) + " TRIANGLE_FAN";
+    w += " primitives converted to triangles";
+    if (skipped_degenerate)
+      w += " (" + std::to_string(skipped_degenerate) + " degenerate strip joins skipped)";
+    warnings.push_back(w);
+  }
+  if (out.indices.empty()) warnings.push_back("mesh '" + out.name + "' has no triangles");
+  return {};
+}
+
+glm::dmat4 local_transform(const tinygltf::Node& node) {
+  if (node.matrix.size() == 16) return glm::make_mat4(node.matrix.data());  // column-major, as glTF
+  glm::dmat4 m(1.0);
+  if (node.translation.size() == 3) {
+    m = glm::translate(m,
+                       glm::dvec3(node.translation[0], node.translation[1], node.translation[2]));
+  }
+  if (node.rotation.size() == 4) {
+    // glTF stores (x, y, z, w); glm's constructor takes w first.
+    const glm::dquat q(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]);
+    m = m * glm::mat4_cast(glm::normalize(q));
+  }
+  if (node.scale.size() == 3)
+    m = glm::scale(m, glm::dvec3(node.scale[0], node.scale[1], node.scale[2]));
+  return m;
+}
+
+int light_of(const tinygltf::Node& node) {
+  auto it = node.extensions.find("KHR_lights_punctual");
+  if (it == node.extensions.end() || !it->second.IsObject() || !it->second.Has("light")) return -1;
+  const tinygltf::Value& v = it->second.Get("light");
+  return v.IsNumber() ? v.GetNumberAsInt() : -1;
+}
+
+}  // namespace
+
+Result<Scene> read_gltf(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(skip_image, nullptr);
+  tinygltf::Model model;
+  std::string err, warn;
+  const bool binary = extension_of(path) == ".glb";
+  const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, file)
+                         : loader.LoadASCIIFromFile(&model, &err, &warn, file);
+  if (!ok) {
+    return make_error(ErrorCode::kFormat, file, "",
+                      err.empty() ? "tinygltf could not parse the file" : one_line(err));
+  }
+  const Context ctx{model, file};
+  Scene scene;
+  scene.meshes.resize(model.meshes.size());
+  for (size_t mi = 0; mi < model.meshes.size(); ++mi) {
+    Status status = read_mesh(ctx, mi, scene.meshes[mi], scene.warnings);
+    if (!status) return status.error();
+  }
+
+  // Roots: the default scene, else scene 0, else every node that is nobody's child.
+  std::vector<int> roots;
+  const int scene_index =
+      model.defaultScene >= 0 ? model.defaultScene : (model.scenes.empty() ? -1 : 0);
+  if (scene_index >= 0) {
+    if (static_cast<size_t>(scene_index) >= model.scenes.size()) {
+      return make_error(ErrorCode::kRange, file, "scene",
+                        "default scene " + std::to_string(scene_index) + " does not exist");
+    }
+    roots = model.scenes[scene_index].nodes;
+  } else {
+    std::vector<bool> is_child(model.nodes.size(), false);
+    for (const auto& n : model.nodes) {
+      for (int c : n.children) {
+        if (c >= 0 && static_cast<size_t>(c) < is_child.size()) is_child[c] = true;
+      }
+    }
+    for (size_t i = 0; i < model.nodes.size(); ++i) {
+      if (!is_child[i]) roots.push_back(static_cast<int>(i));
+    }
+  }
+
+  // Depth-first with an explicit stack; a node reached twice means a cycle or a node with
+  // two parents, both invalid glTF that would otherwise loop forever.
+  std::vector<bool> seen(model.nodes.size(), false);
+  std::vector<std::pair<int, glm::dmat4>> stack;
+  for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.push_back({*it, glm::dmat4(1.0)});
+  while (!stack.empty()) {
+    auto [ni, parent] = stack.back();
+    stack.pop_back();
+    if (ni < 0 || static_cast<size_t>(ni) >= model.nodes.size()) {
+      return make_error(ErrorCode::kRange, file, "node " + std::to_string(ni),
+                        "node does not exist");
+    }
+    if (seen[ni]) {
+      return make_error(ErrorCode::kFormat, file, "node " + std::to_string(ni),
+                        "node reached twice (cycle or several parents)");
+    }
+    seen[ni] = true;
+    const tinygltf::Node& node = model.nodes[ni];
+    const glm::dmat4 world = parent * local_transform(node);
+    const std::string name = node.name.empty() ? "node" + std::to_string(ni) : node.name;
+    if (node.mesh >= 0) {
+      if (static_cast<size_t>(node.mesh) >= model.meshes.size()) {
+        return make_error(ErrorCode::kRange, file, "node " + std::to_string(ni),
+                          "mesh " + std::to_string(node.mesh) + " does not exist");
+      }
+      scene.instances.push_back({name, static_cast<uint32_t>(node.mesh), world});
+    }
+    if (node.camera >= 0) {
+      if (static_cast<size_t>(node.camera) >= model.cameras.size()) {
+        return make_error(ErrorCode::kRange, file, "node " + std::to_string(ni),
+                          "camera " + std::to_string(node.camera) + " does not exist");
+      }
+      const tinygltf::Camera& gc = model.cameras[node.camera];
+      if (gc.type == "perspective") {
+        Camera c;
+        c.name = gc.name.empty() ? name : gc.name;
+        c.world_from_camera = world;
+        c.yfov = gc.perspective.yfov;
+        c.znear = gc.perspective.znear;
+        c.zfar = gc.perspective.zfar;
+        if (gc.perspective.aspectRatio > 0) c.aspect = gc.perspective.aspectRatio;
+        scene.cameras.push_back(std::move(c));
+      } else {
+        scene.warnings.push_back("camera " + std::to_string(node.camera) + " is " + gc.type +
+                                 ", skipped (perspective only)");
+      }
+    }
+    if (const int li = light_of(node); li >= 0) {
+      if (static_cast<size_t>(li) >= model.lights.size()) {
+        return make_error(ErrorCode::kRange, file, "node " + std::to_string(ni),
+                          "light " + std::to_string(li) + " does not exist");
+      }
+      const tinygltf::Light& gl = model.lights[li];
+      Light l;
+      l.name = gl.name.empty() ? name : gl.name;
+      if (gl.type == "directional")
+        l.kind = LightKind::kDirectional;
+      else if (gl.type == "spot")
+        l.kind = LightKind::kSpot;
+      else if (gl.type == "point")
+        l.kind = LightKind::kPoint;
+      else
+        return make_error(ErrorCode::kFormat, file, "light " + std::to_string(li),
+                          "unknown light type '" + gl.type + "'");
+      l.position = glm::dvec3(world * glm::dvec4(0, 0, 0, 1));
+      const glm::dvec3 d = glm::dmat3(world) * glm::dvec3(0, 0, -1);
+      l.direction = glm::length(d) > 0 ? glm::normalize(d) : glm::dvec3(0, 0, -1);
+      if (gl.color.size() == 3) l.color = {gl.color[0], gl.color[1], gl.color[2]};
+      l.intensity = gl.intensity;
+      l.range = gl.range;
+      if (l.kind == LightKind::kSpot) {
+        l.inner_cone = gl.spot.innerConeAngle;
+        l.outer_cone = gl.spot.outerConeAngle;
+      }
+      scene.lights.push_back(std::move(l));
+    }
+    for (auto it = node.children.rbegin(); it != node.children.rend(); ++it)
+      stack.push_back({*it, world});
+  }
+
+  size_t triangles = 0;
+  for (const auto& inst : scene.instances) triangles += scene.meshes[inst.mesh].face_count();
+  if (triangles == 0) {
+    return make_error(
+        ErrorCode::kEmpty, file, "",
+        scene.instances.empty() ? "no mesh instances in the scene" : "no triangles in the scene");
+  }
+  return scene;
+}
+
+Status write_glb(const Mesh& mesh, const std::filesystem::path& tmp, const std::string& file) {
+  // glTF positions are float by specification; the text formats keep full precision.
+  tinygltf::Model model;
+  model.asset.version = "2.0";
+  model.asset.generator = "shadowkit";
+  tinygltf::Buffer buffer;
+  const size_t pos_bytes = mesh.positions.size() * 12;
+  buffer.data.resize(pos_bytes + mesh.indices.size() * 4);
+  glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    const glm::vec3 p(mesh.positions[i]);
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+    std::memcpy(buffer.data.data() + i * 12, &p[0], 12);
+  }
+  std::memcpy(buffer.data.data() + pos_bytes, mesh.indices.data(), mesh.indices.size() * 4);
+  model.buffers.push_back(std::move(buffer));
+
+  tinygltf::BufferView pv;
+  pv.buffer = 0;
+  pv.byteOffset = 0;
+  pv.byteLength = pos_bytes;
+  pv.target = TINYGLTF_TARGET_ARRAY_BUFFER;
+  tinygltf::BufferView iv;
+  iv.buffer = 0;
+  iv.byteOffset = pos_bytes;
+  iv.byteLength = mesh.indices.size() * 4;
+  iv.target = TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER;
+  model.bufferViews = {pv, iv};
+
+  tinygltf::Accessor pa;
+  pa.bufferView = 0;
+  pa.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  pa.count = mesh.positions.size();
+  pa.type = TINYGLTF_TYPE_VEC3;
+  pa.minValues = {lo.x, lo.y, lo.z};  // required for POSITION by the spec
+  pa.maxValues = {hi.x, hi.y, hi.z};
+  tinygltf::Accessor ia;
+  ia.bufferView = 1;
+  ia.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+  ia.count = mesh.indices.size();
+  ia.type = TINYGLTF_TYPE_SCALAR;
+  model.accessors = {pa, ia};
+
+  tinygltf::Primitive prim;
+  prim.attributes["POSITION"] = 0;
+  prim.indices = 1;
+  prim.mode = TINYGLTF_MODE_TRIANGLES;
+  tinygltf::Mesh gm;
+  gm.name = mesh.name;
+  gm.primitives.push_back(prim);
+  model.meshes.push_back(gm);
+  tinygltf::Node node;
+  node.mesh = 0;
+  node.name = mesh.name;
+  model.nodes.push_back(node);
+  tinygltf::Scene sc;
+  sc.nodes = {0};
+  model.scenes.push_back(sc);
+  model.defaultScene = 0;
+
+  tinygltf::TinyGLTF writer;
+  if (!writer.WriteGltfSceneToFile(&model, tmp.string(), true, true, false, true)) {
+    return make_error(ErrorCode::kIo, file, "", "cannot write glb");
+  }
+  return {};
+}
+
+}  // namespace geom::io

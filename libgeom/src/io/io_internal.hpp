@@ -1,0 +1,60 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Internal to libgeom/src/io: one reader and one writer per format, shared by io.cpp.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "geom/error.hpp"
+#include "geom/mesh.hpp"
+#include "geom/scene.hpp"
+
+namespace geom::io {
+
+// The whole file in memory. Text readers rely on the trailing '\0' that std::string keeps
+// past size(), so a scan can stop on it without a bounds check per character.
+Result<std::string> read_file(const std::filesystem::path& path);
+
+// Readers take the bytes of the file and its path (for messages); they return the raw soup.
+Result<Scene> read_obj(std::string_view data, const std::string& file);
+Result<Scene> read_ply(std::string_view data, const std::string& file);
+Result<Scene> read_off(std::string_view data, const std::string& file);
+Result<Scene> read_stl(std::string_view data, const std::string& file);
+Result<Scene> read_gltf(const std::filesystem::path& path);
+
+// Writers produce the file's bytes (text or binary), except glTF which tinygltf writes to `tmp`.
+std::string write_obj(const Mesh& mesh);
+std::string write_ply(const Mesh& mesh);
+std::string write_off(const Mesh& mesh);
+std::string write_stl(const Mesh& mesh);
+Status write_glb(const Mesh& mesh, const std::filesystem::path& tmp, const std::string& file);
+
+// Wraps a finished single mesh as the one-mesh, one-identity-instance scene of OBJ/PLY/OFF/STL.
+Scene single_mesh_scene(Mesh mesh, const std::string& file);
+
+inline Error make_error(ErrorCode code, const std::string& file, std::string location,
+                        std::string message) {
+  return Error{code, std::move(message), file, std::move(location)};
+}
+
+// "line N" for the byte at `offset`: lines are counted only when an error is reported, so
+// the hot loops never track them.
+inline std::string line_of(std::string_view data, size_t offset) {
+  size_t line = 1;
+  const size_t end = offset < data.size() ? offset : data.size();
+  for (size_t i = 0; i < end; ++i) line += data[i] == '\n';
+  return "line " + std::to_string(line);
+}
+
+// Fan-triangulation notice for Scene::warnings; empty when nothing was split.
+inline std::string polygon_warning(size_t polygon_count, size_t triangle_count) {
+  if (polygon_count == 0) return {};
+  return std::to_string(polygon_count) +
+         " polygons with more than 3 vertices fan-triangulated into " +
+         std::to_string(triangle_count) + " triangles";
+}
+
+}  // namespace geom::io
