@@ -1,9 +1,532 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// STUB: replaced by validation (helper B).
+// Blocker validation in a few linear passes over flat arrays (no maps, no per-face
+// allocation): one pass classifies faces and sums the volume, a counting sort buckets the
+// half-edges by their smaller vertex, one pass over the buckets finds every edge's uses
+// (boundary, manifold pairs, non-manifold fans, duplicates, orientation, components), and a
+// walk around each vertex over the manifold pairs counts its fans. Self-intersections are
+// the only super-linear part and live in cgal/self_intersections.cpp.
 #include "geom/validate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <span>
+
+#include <glm/common.hpp>
+
+#include "cgal/self_intersections.hpp"
+#include "geom/error.hpp"
+#include "geom/weld.hpp"
+
 namespace geom {
-const char* problem_name(Problem) { return "?"; }
-ValidationReport validate(const Mesh& mesh, const ValidateOptions&) { ValidationReport r; r.name = mesh.name; return r; }
-bool is_closed_manifold(const Mesh&) { return false; }
-std::string shadow_meaning(const ValidationReport&) { return ""; }
+namespace {
+
+constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
+
+uint32_t next_corner(uint32_t c) {
+  return c % 3 == 2 ? c - 2 : c + 1;
 }
+uint32_t prev_corner(uint32_t c) {
+  return c % 3 == 0 ? c + 2 : c - 1;
+}
+
+// Shewchuk's error bound for a 2x2 orientation determinant evaluated in double
+// ("Adaptive Precision Floating-Point Arithmetic", 1997, ccwerrboundA): if |det| exceeds it,
+// the sign of the computed det is the sign of the exact one.
+constexpr double kHalfEps = std::numeric_limits<double>::epsilon() / 2;
+constexpr double kOrientBound = (3.0 + 16.0 * kHalfEps) * kHalfEps;
+// Below this magnitude products may have underflowed and the bound no longer holds.
+constexpr double kUnderflowGuard = 1e-280;
+
+bool surely_nonzero(double p1, double p2) {
+  const double magnitude = std::abs(p1) + std::abs(p2);
+  return std::abs(p1 - p2) > kOrientBound * magnitude && magnitude > kUnderflowGuard;
+}
+
+// Three points are collinear iff their three axis-plane projections are. One projection
+// that is certainly not degenerate settles it without exact arithmetic; inf and NaN fail
+// every comparison, so non-finite corners always reach the slow path.
+bool surely_not_collinear(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
+  const glm::dvec3 u = b - a, v = c - a;
+  return surely_nonzero(u.x * v.y, u.y * v.x) || surely_nonzero(u.y * v.z, u.z * v.y) ||
+         surely_nonzero(u.z * v.x, u.x * v.z);
+}
+
+bool is_finite(const glm::dvec3& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
+
+// Union-find with path halving; roots are the smaller index, which keeps find() cheap on
+// the spatially coherent face orders real meshes have.
+uint32_t find_root(std::vector<uint32_t>& parent, uint32_t x) {
+  while (parent[x] != x) {
+    parent[x] = parent[parent[x]];
+    x = parent[x];
+  }
+  return x;
+}
+void unite(std::vector<uint32_t>& parent, uint32_t a, uint32_t b) {
+  a = find_root(parent, a);
+  b = find_root(parent, b);
+  if (a == b) return;
+  if (a < b) {
+    parent[b] = a;
+  } else {
+    parent[a] = b;
+  }
+}
+
+// Neumaier's compensated sum: the volume of a large mesh is a sum of millions of terms of
+// both signs, and its sign decides "outward".
+struct CompensatedSum {
+  double sum = 0.0;
+  double compensation = 0.0;
+  void add(double term) {
+    const double t = sum + term;
+    if (std::abs(sum) >= std::abs(term)) {
+      compensation += (sum - t) + term;
+    } else {
+      compensation += (term - t) + sum;
+    }
+    sum = t;
+  }
+  double value() const { return sum + compensation; }
+};
+
+// Maps coordinates into [-1, 1]^3 around the bounds centre with a power-of-two scale: the
+// tetrahedron volumes against the centre then neither overflow (coordinates of 1e200) nor
+// cancel catastrophically (a small mesh far from the origin).
+struct VolumeFrame {
+  glm::dvec3 centre{0.0};
+  double inverse_scale = 1.0;
+  int exponent = 0;  // scale = 2^exponent
+
+  glm::dvec3 map(const glm::dvec3& p) const { return (p - centre) * inverse_scale; }
+};
+
+VolumeFrame volume_frame(const std::vector<glm::dvec3>& positions) {
+  glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+  for (const glm::dvec3& p : positions) {
+    if (!is_finite(p)) continue;
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  VolumeFrame frame;
+  if (lo.x > hi.x) return frame;
+  double half = 0.0;
+  for (int d = 0; d < 3; ++d) {
+    frame.centre[d] = lo[d] / 2 + hi[d] / 2;  // halves first: no overflow
+    half = std::max(half, hi[d] / 2 - lo[d] / 2);
+  }
+  if (half > 0.0) {
+    std::frexp(half, &frame.exponent);
+    frame.inverse_scale = std::ldexp(1.0, -frame.exponent);
+  }
+  return frame;
+}
+
+// A problem found while scanning, as mesh corners (half-edge h runs from corner h to
+// next_corner(h)); turned into positions at the end, from the caller's own mesh.
+struct Finding {
+  std::vector<uint32_t> corners;
+  void note(uint32_t corner, size_t max_samples) {
+    if (corners.size() < max_samples) corners.push_back(corner);
+  }
+};
+
+glm::dvec3 face_position(const Mesh& mesh, uint32_t face) {
+  glm::dvec3 sum(0.0);
+  int n = 0;
+  for (int k = 0; k < 3; ++k) {
+    const uint32_t v = mesh.indices[3 * size_t{face} + k];
+    if (v < mesh.positions.size()) {
+      sum += mesh.positions[v];
+      ++n;
+    }
+  }
+  return n > 0 ? sum / static_cast<double>(n) : sum;
+}
+
+Sample face_sample(const Mesh& mesh, uint32_t face) {
+  return Sample{face, face_position(mesh, face), {}};
+}
+
+Sample edge_sample(const Mesh& mesh, uint32_t half_edge) {
+  const uint32_t from = mesh.indices[half_edge], to = mesh.indices[next_corner(half_edge)];
+  return Sample{from, mesh.positions[from], mesh.positions[to]};
+}
+
+Sample vertex_sample(const Mesh& mesh, uint32_t corner) {
+  const uint32_t v = mesh.indices[corner];
+  return Sample{v, mesh.positions[v], {}};
+}
+
+}  // namespace
+
+const char* problem_name(Problem problem) {
+  switch (problem) {
+    case Problem::kDegenerateFaces:
+      return "degenerate_faces";
+    case Problem::kDuplicateFaces:
+      return "duplicate_faces";
+    case Problem::kBoundaryEdges:
+      return "boundary_edges";
+    case Problem::kNonmanifoldEdges:
+      return "nonmanifold_edges";
+    case Problem::kNonmanifoldVertices:
+      return "nonmanifold_vertices";
+    case Problem::kInconsistentOrientation:
+      return "inconsistent_orientation";
+    case Problem::kInwardOrientation:
+      return "inward_orientation";
+    case Problem::kSelfIntersections:
+      return "self_intersections";
+    case Problem::kEmpty:
+      return "empty";
+  }
+  return "unknown";
+}
+
+ValidationReport validate(const Mesh& mesh, const ValidateOptions& options) {
+  ValidationReport report;
+  report.name = mesh.name;
+  report.vertex_count = mesh.vertex_count();
+  report.face_count = mesh.face_count();
+  const size_t face_count = report.face_count;
+  const size_t max_samples = options.max_samples;
+  // Half-edge ids are 32-bit (3 per face).
+  SHADOWKIT_ASSERT(face_count < kNone / 3);
+
+  // Connectivity by position. Out-of-range indices (the readers reject them, but validate
+  // takes any soup) become kNone so that those faces classify as degenerate below.
+  const bool in_range = std::all_of(mesh.indices.begin(), mesh.indices.begin() + 3 * face_count,
+                                    [&](uint32_t v) { return v < mesh.positions.size(); });
+  WeldResult welded;
+  const Mesh* work = &mesh;
+  if (options.weld) {
+    if (in_range) {
+      welded = weld(mesh);
+    } else {
+      Mesh positions_only{mesh.name, mesh.positions, {}};
+      welded = weld(positions_only);
+      welded.mesh.indices.resize(3 * face_count);
+      for (size_t i = 0; i < 3 * face_count; ++i) {
+        const uint32_t v = mesh.indices[i];
+        welded.mesh.indices[i] = v < mesh.positions.size() ? welded.remap[v] : kNone;
+      }
+    }
+    report.merged_vertex_count = welded.merged_vertex_count;
+    work = &welded.mesh;
+  }
+  const std::vector<glm::dvec3>& positions = work->positions;
+  const uint32_t* idx = work->indices.data();
+  const size_t vertex_count = positions.size();
+
+  // Pass 1: classify faces, sum the volume, count corners per vertex and half-edges per
+  // bucket (the bucket of edge {a, b} is min(a, b)).
+  std::vector<uint8_t> degenerate(face_count, 0);
+  std::vector<uint32_t> corner_count(vertex_count, 0);
+  std::vector<uint32_t> first_corner(vertex_count, kNone);
+  std::vector<uint32_t> bucket_offset(vertex_count + 1, 0);
+  Finding degenerate_found;
+  const VolumeFrame frame = volume_frame(positions);
+  CompensatedSum volume;
+  size_t nondegenerate_count = 0;
+  for (uint32_t f = 0; f < face_count; ++f) {
+    uint32_t v[3] = {idx[3 * f], idx[3 * f + 1], idx[3 * f + 2]};
+    bool bad = v[0] >= vertex_count || v[1] >= vertex_count || v[2] >= vertex_count ||
+               v[0] == v[1] || v[1] == v[2] || v[0] == v[2];
+    if (!bad) {
+      const glm::dvec3 &a = positions[v[0]], &b = positions[v[1]], &c = positions[v[2]];
+      if (!surely_not_collinear(a, b, c)) {
+        // Rare: exact arithmetic settles it. A non-finite corner has no area to speak of.
+        bad = !is_finite(a) || !is_finite(b) || !is_finite(c) || detail::exact_collinear(a, b, c);
+      }
+    }
+    if (bad) {
+      degenerate[f] = 1;
+      ++report.degenerate_face_count;
+      degenerate_found.note(3 * f, max_samples);
+      continue;
+    }
+    ++nondegenerate_count;
+    // Rotate so the smallest index comes first: a face and its reversed twin then give
+    // exactly opposite terms (a . (b x c) = -a . (c x b) in floating point as well).
+    const int first = v[0] < v[1] ? (v[0] < v[2] ? 0 : 2) : (v[1] < v[2] ? 1 : 2);
+    const glm::dvec3 a = frame.map(positions[v[first]]);
+    const glm::dvec3 b = frame.map(positions[v[(first + 1) % 3]]);
+    const glm::dvec3 c = frame.map(positions[v[(first + 2) % 3]]);
+    volume.add(a.x * (b.y * c.z - b.z * c.y) + a.y * (b.z * c.x - b.x * c.z) +
+               a.z * (b.x * c.y - b.y * c.x));
+    for (int k = 0; k < 3; ++k) {
+      ++corner_count[v[k]];
+      if (first_corner[v[k]] == kNone) first_corner[v[k]] = 3 * f + k;
+      ++bucket_offset[std::min(v[k], v[(k + 1) % 3])];
+    }
+  }
+  // The sign is read before scaling back: 1e-160 coordinates give a volume that underflows.
+  const double normalized_volume = volume.value();
+  report.signed_volume = std::ldexp(normalized_volume / 6.0, 3 * frame.exponent);
+
+  // Counting sort of the half-edges into buckets; entry = (other vertex << 32) | half-edge,
+  // so sorting a bucket groups the uses of one edge.
+  // Inclusive prefix sums make bucket_offset[v] the end of bucket v; the fill decrements
+  // it down to the start, so bucket v ends as [bucket_offset[v], bucket_offset[v + 1]).
+  for (size_t v = 1; v < vertex_count; ++v) bucket_offset[v] += bucket_offset[v - 1];
+  if (vertex_count > 0) bucket_offset[vertex_count] = bucket_offset[vertex_count - 1];
+  std::vector<uint64_t> entries(bucket_offset[vertex_count]);
+  for (uint32_t f = 0; f < face_count; ++f) {
+    if (degenerate[f]) continue;
+    for (uint32_t k = 0; k < 3; ++k) {
+      const uint32_t a = idx[3 * f + k], b = idx[3 * f + (k + 1) % 3];
+      entries[--bucket_offset[std::min(a, b)]] = (uint64_t{std::max(a, b)} << 32) | (3 * f + k);
+    }
+  }
+
+  // Pass 2: every edge's uses.
+  std::vector<uint32_t> opposite(3 * face_count, kNone);  // partner over a manifold edge
+  std::vector<uint32_t> face_parent(face_count);
+  for (uint32_t f = 0; f < face_count; ++f) face_parent[f] = f;
+  std::vector<uint32_t> boundary_parent;  // vertex union-find, only when there are holes
+  std::vector<uint64_t> scratch;          // (third vertex << 32 | face) of a fan's uses
+  std::vector<uint32_t> duplicates;
+  Finding boundary_found, nonmanifold_found, inconsistent_found;
+  size_t inconsistent_count = 0;
+  auto third_vertex = [&](uint32_t h) { return idx[prev_corner(h)]; };
+  for (uint32_t lo = 0; lo < vertex_count; ++lo) {
+    uint64_t* begin = entries.data() + bucket_offset[lo];
+    uint64_t* end = entries.data() + bucket_offset[lo + 1];
+    if (end - begin > 16) {
+      std::sort(begin, end);
+    } else {
+      for (uint64_t* i = begin + 1; i < end; ++i) {  // insertion sort: buckets hold ~3
+        const uint64_t key = *i;
+        uint64_t* j = i;
+        for (; j > begin && *(j - 1) > key; --j) *j = *(j - 1);
+        *j = key;
+      }
+    }
+    for (uint64_t* run = begin; run < end;) {
+      const uint32_t hi = static_cast<uint32_t>(*run >> 32);
+      uint64_t* run_end = run + 1;
+      while (run_end < end && static_cast<uint32_t>(*run_end >> 32) == hi) ++run_end;
+      const size_t uses = static_cast<size_t>(run_end - run);
+      const uint32_t h0 = static_cast<uint32_t>(*run);
+      if (uses == 1) {
+        ++report.boundary_edge_count;
+        boundary_found.note(h0, max_samples);
+        if (boundary_parent.empty()) boundary_parent.assign(vertex_count, kNone);
+        for (uint32_t v : {lo, hi}) {
+          if (boundary_parent[v] == kNone) boundary_parent[v] = v;
+        }
+        unite(boundary_parent, lo, hi);
+      } else if (uses == 2) {
+        const uint32_t h1 = static_cast<uint32_t>(run[1]);
+        opposite[h0] = h1;
+        opposite[h1] = h0;
+        if ((idx[h0] == lo) == (idx[h1] == lo)) {
+          ++inconsistent_count;
+          inconsistent_found.note(h0, max_samples);
+        }
+        unite(face_parent, h0 / 3, h1 / 3);
+        // A face is examined for duplication at its one edge that avoids its largest vertex.
+        const uint32_t t0 = third_vertex(h0);
+        if (t0 > hi && t0 == third_vertex(h1)) duplicates.push_back(std::max(h0, h1) / 3);
+      } else {
+        ++report.nonmanifold_edge_count;
+        nonmanifold_found.note(h0, max_samples);
+        scratch.clear();
+        for (uint64_t* e = run; e < run_end; ++e) {
+          const uint32_t h = static_cast<uint32_t>(*e);
+          unite(face_parent, h0 / 3, h / 3);
+          const uint32_t t = third_vertex(h);
+          if (t > hi) scratch.push_back((uint64_t{t} << 32) | (h / 3));
+        }
+        std::sort(scratch.begin(), scratch.end());
+        for (size_t i = 1; i < scratch.size(); ++i) {
+          // Same third vertex as the previous entry: a copy of an earlier (smaller) face.
+          if ((scratch[i] >> 32) == (scratch[i - 1] >> 32)) {
+            duplicates.push_back(static_cast<uint32_t>(scratch[i]));
+          }
+        }
+      }
+      run = run_end;
+    }
+  }
+  report.duplicate_face_count = duplicates.size();
+  report.orientation_consistent = inconsistent_count == 0;
+
+  for (uint32_t f = 0; f < face_count; ++f) {
+    if (!degenerate[f] && find_root(face_parent, f) == f) ++report.component_count;
+  }
+  for (uint32_t v = 0; v < boundary_parent.size(); ++v) {
+    if (boundary_parent[v] != kNone && find_root(boundary_parent, v) == v) {
+      ++report.boundary_loop_count;
+    }
+  }
+
+  // Pass 3: fans. The corners at a vertex, linked through manifold edges, form paths and
+  // cycles (each corner has two edges at the vertex, each manifold edge links two corners);
+  // one walk from any corner must reach them all.
+  Finding nonmanifold_vertex_found;
+  for (uint32_t v = 0; v < vertex_count; ++v) {
+    if (corner_count[v] == 0) continue;
+    const uint32_t start = first_corner[v];
+    uint32_t visited = 1;
+    // Crossing half-edge x (an edge at v of the current corner's face) lands on the
+    // neighbour's corner at v; the walk leaves that corner through its other edge at v.
+    auto walk = [&](uint32_t exit) {
+      while (visited <= corner_count[v]) {
+        const uint32_t o = opposite[exit];
+        if (o == kNone) return false;
+        const bool leaves_v = idx[o] == v;
+        const uint32_t corner = leaves_v ? o : next_corner(o);
+        if (corner == start) return true;
+        ++visited;
+        exit = leaves_v ? prev_corner(corner) : corner;
+      }
+      return true;
+    };
+    if (!walk(start)) walk(prev_corner(start));
+    if (visited != corner_count[v]) {
+      ++report.nonmanifold_vertex_count;
+      nonmanifold_vertex_found.note(start, max_samples);
+    }
+  }
+
+  // Volume is meaningful only for a closed, consistently oriented, edge-manifold surface
+  // (a non-manifold vertex, like two cones touching at their apex, does not change it).
+  const bool closed = report.boundary_edge_count == 0 && nondegenerate_count > 0;
+  if (closed && report.orientation_consistent && report.nonmanifold_edge_count == 0) {
+    report.outward = normalized_volume > 0.0;
+  }
+
+  detail::SelfIntersections intersections;
+  if (options.self_intersections) {
+    intersections = detail::count_self_intersections(positions, work->indices, degenerate,
+                                                     max_samples, options.parallel);
+    report.self_intersecting_pair_count = intersections.pair_count;
+  }
+
+  // Problems, in enum order, with samples located in the caller's mesh (same faces; a
+  // corner's original vertex sits at the welded position).
+  auto add = [&](Problem kind, size_t count, std::vector<Sample> samples) {
+    if (count > 0) report.problems.push_back({kind, count, std::move(samples)});
+  };
+  auto corner_samples = [&](const Finding& found, Sample (*make)(const Mesh&, uint32_t)) {
+    std::vector<Sample> samples;
+    for (uint32_t c : found.corners) samples.push_back(make(mesh, c));
+    return samples;
+  };
+  {
+    std::vector<Sample> samples;
+    for (uint32_t c : degenerate_found.corners) samples.push_back(face_sample(mesh, c / 3));
+    add(Problem::kDegenerateFaces, report.degenerate_face_count, std::move(samples));
+  }
+  {
+    std::sort(duplicates.begin(), duplicates.end());
+    std::vector<Sample> samples;
+    for (size_t i = 0; i < duplicates.size() && i < max_samples; ++i) {
+      samples.push_back(face_sample(mesh, duplicates[i]));
+    }
+    add(Problem::kDuplicateFaces, report.duplicate_face_count, std::move(samples));
+  }
+  add(Problem::kBoundaryEdges, report.boundary_edge_count,
+      corner_samples(boundary_found, edge_sample));
+  add(Problem::kNonmanifoldEdges, report.nonmanifold_edge_count,
+      corner_samples(nonmanifold_found, edge_sample));
+  add(Problem::kNonmanifoldVertices, report.nonmanifold_vertex_count,
+      corner_samples(nonmanifold_vertex_found, vertex_sample));
+  add(Problem::kInconsistentOrientation, inconsistent_count,
+      corner_samples(inconsistent_found, edge_sample));
+  if (report.outward == false) {
+    std::vector<Sample> samples;
+    const auto first = std::find(degenerate.begin(), degenerate.end(), 0);
+    if (max_samples > 0) {
+      samples.push_back(face_sample(mesh, static_cast<uint32_t>(first - degenerate.begin())));
+    }
+    add(Problem::kInwardOrientation, 1, std::move(samples));
+  }
+  if (report.self_intersecting_pair_count) {
+    std::vector<Sample> samples;
+    for (const auto& [f, g] : intersections.samples) {
+      samples.push_back(Sample{f, face_position(mesh, f), face_position(mesh, g)});
+    }
+    add(Problem::kSelfIntersections, intersections.pair_count, std::move(samples));
+  }
+  if (face_count == 0) add(Problem::kEmpty, 1, {});
+
+  report.valid_blocker = report.closed() && report.nonmanifold_edge_count == 0 &&
+                         report.nonmanifold_vertex_count == 0 && report.orientation_consistent &&
+                         report.outward == true && report.degenerate_face_count == 0 &&
+                         report.duplicate_face_count == 0 &&
+                         report.self_intersecting_pair_count.value_or(0) == 0;
+  return report;
+}
+
+bool is_closed_manifold(const Mesh& mesh) {
+  const ValidationReport report =
+      validate(mesh, {.weld = true, .self_intersections = false, .max_samples = 0});
+  return report.valid_blocker;
+}
+
+std::string shadow_meaning(const ValidationReport& report) {
+  if (report.valid_blocker) {
+    return report.self_intersecting_pair_count
+               ? "valid blocker: safe for z-fail shadow volumes"
+               : "valid blocker (self-intersections not checked): safe for z-fail shadow "
+                 "volumes if it does not intersect itself";
+  }
+  auto plural = [](size_t n, const char* one, const char* many) {
+    return std::to_string(n) + " " + (n == 1 ? one : many);
+  };
+  std::vector<std::string> reasons;
+  std::string consequence;
+  // The first reason found names the consequence: the worst failure comes first.
+  auto reason = [&](std::string text, const char* why) {
+    reasons.push_back(std::move(text));
+    if (consequence.empty()) consequence = why;
+  };
+  if (report.face_count == 0) reason("no faces", "it casts no shadow");
+  if (report.boundary_edge_count > 0) {
+    reason(plural(report.boundary_loop_count, "boundary loop", "boundary loops"),
+           "its shadow volume would leak through the holes");
+  }
+  if (report.nonmanifold_edge_count > 0) {
+    reason(plural(report.nonmanifold_edge_count, "non-manifold edge", "non-manifold edges"),
+           "silhouette edges there are ambiguous, so stencil counts break");
+  }
+  if (report.nonmanifold_vertex_count > 0) {
+    reason(plural(report.nonmanifold_vertex_count, "non-manifold vertex", "non-manifold vertices"),
+           "the volume pinches at a vertex, so silhouette extraction is ambiguous there");
+  }
+  if (!report.orientation_consistent) {
+    reason("inconsistent orientation", "mixed front and back faces make stencil counts wrong");
+  }
+  if (report.outward == false) {
+    reason("oriented inward", "its volume is inside out, so its shadow would be inverted");
+  }
+  if (report.self_intersecting_pair_count.value_or(0) > 0) {
+    reason(plural(*report.self_intersecting_pair_count, "self-intersecting face pair",
+                  "self-intersecting face pairs"),
+           "overlapping parts count twice in the stencil");
+  }
+  if (report.degenerate_face_count > 0) {
+    reason(plural(report.degenerate_face_count, "degenerate face", "degenerate faces"),
+           "zero-area faces give undefined silhouettes and cracks");
+  }
+  if (report.duplicate_face_count > 0) {
+    reason(plural(report.duplicate_face_count, "duplicate face", "duplicate faces"),
+           "doubled faces count twice in the stencil");
+  }
+  if (reasons.empty()) {
+    // Closed and consistent but of zero volume (no degenerate or duplicate face to blame).
+    reason("encloses no volume", "it has no inside to shadow from");
+  }
+  std::string joined;
+  for (size_t i = 0; i < reasons.size(); ++i) joined += (i ? ", " : "") + reasons[i];
+  return "not a blocker (" + joined + "): " + consequence +
+         "; use it only as a receiver until repaired";
+}
+
+}  // namespace geom

@@ -21,7 +21,7 @@ enum class Problem {
   kNonmanifoldEdges,      // "nonmanifold_edges": edge of three or more faces
   kNonmanifoldVertices,   // "nonmanifold_vertices": faces around it form several fans
   kInconsistentOrientation,  // "inconsistent_orientation": edge used twice in one direction
-  kInwardOrientation,     // "inward_orientation": closed, consistent, negative volume
+  kInwardOrientation,     // "inward_orientation": closed, consistent, volume <= 0 (count 1)
   kSelfIntersections,     // "self_intersections": pairs of faces that intersect improperly
   kEmpty,                 // "empty": no faces
 };
@@ -67,15 +67,40 @@ struct ValidateOptions {
   bool weld = true;                // judge connectivity by bit-identical position
   bool self_intersections = true;  // the CGAL test, the only super-linear part
   size_t max_samples = 5;
+  // Run the self-intersection test on TBB tasks: faster on an idle many-core machine, but
+  // about twice the total CPU (CGAL's parallel box split), so off by default (`check`
+  // already validates files in parallel). The count is the same either way.
+  bool parallel = false;
 };
 
 // Full report. Topology is linear in the face count; the self-intersection test uses
 // CGAL's box-intersection (exact predicates) on the non-degenerate faces.
 // Never fails: any soup yields a report (an empty mesh reports Problem::kEmpty).
+// Semantics, after the weld (options.weld; vertex indices in samples are the caller's):
+// - degenerate: an index out of range or repeated, a non-finite corner, or exactly collinear
+//   corners (a floating-point filter with Shewchuk's bound, CGAL Epick when unsure). Degenerate
+//   faces take part in nothing below.
+// - duplicate: same vertex set as an earlier face, either orientation. Duplicates still count
+//   as edge uses (a copy makes its three edges non-manifold) and as self-intersecting pairs.
+// - edges are undirected: boundary = 1 use, non-manifold = 3 or more. boundary_loop_count is
+//   the number of connected components of the boundary-edge graph (two holes meeting at a
+//   vertex are one loop).
+// - non-manifold vertex: its faces form more than one fan when linked only through edges of
+//   exactly two uses; the two ends of a non-manifold edge are therefore usually counted too.
+// - orientation_consistent: every edge of exactly two uses is used once in each direction
+//   (non-manifold edges are not judged here; they are their own problem).
+// - signed_volume: sum of tetrahedra against the bounds centre (the enclosed volume when
+//   closed and consistent). outward is set when closed, consistent and without non-manifold
+//   edges (a non-manifold vertex does not change a volume): volume > 0. A zero volume (a face
+//   and its reversed twin) is not outward and reports kInwardOrientation.
+// - components: faces joined through shared edges (any number of uses), degenerate excluded.
+// - self-intersections: CGAL PMP::self_intersections() semantics on vertex indices (touching
+//   in a shared vertex or edge is fine), counted exactly.
 ValidationReport validate(const Mesh& mesh, const ValidateOptions& options = {});
 
 // Topology only, no samples: closed, edge- and vertex-manifold, consistently and outwardly
-// oriented, no degenerate faces. Does not test self-intersections.
+// oriented, no degenerate or duplicate faces (after the exact weld). Does not test
+// self-intersections: it is validate(...).valid_blocker without them.
 bool is_closed_manifold(const Mesh& mesh);
 
 // One sentence on what the report means for shadows (valid: safe for z-fail volumes;
