@@ -1,6 +1,331 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// STUB
+// shadowkit repair IN -o OUT: turn a broken mesh into a valid blocker, or say why not.
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
 #include "command.hpp"
+#include "geom/io.hpp"
+#include "geom/repair.hpp"
+#include "geom/scene.hpp"
+#include "geom/scene_writer.hpp"
+#include "geom/validate.hpp"
+#include "report.hpp"
+
 namespace tools {
-std::function<int()> setup_repair(CLI::App&) { return [] { return 2; }; }
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RepairCliOptions {
+  std::string input;
+  std::string output;
+  double weld_tolerance = 0.0;
+  size_t max_hole_edges = 1000;
+  bool fair = false;
+  bool no_self_intersections = false;
+  double self_intersection_budget = 5.0;
+  double self_intersection_envelope = 0.0;
+  bool keep_largest = false;
+  bool json = false;
+};
+
+struct MeshOutcome {
+  std::string name;
+  geom::ValidationReport before;
+  geom::RepairResult result;
+};
+
+// Same file, even through another spelling or a link: repair never overwrites its input.
+bool same_file(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  if (fs::exists(b, ec) && fs::equivalent(a, b, ec)) return true;
+  const fs::path ca = fs::weakly_canonical(a, ec);
+  if (ec) return false;
+  const fs::path cb = fs::weakly_canonical(b, ec);
+  return !ec && ca == cb;
 }
+
+bool is_scene_format(const std::string& ext) {
+  return ext == ".glb" || ext == ".gltf";
+}
+
+bool is_writable_format(const std::string& ext) {
+  return is_scene_format(ext) || ext == ".obj" || ext == ".ply" || ext == ".off" || ext == ".stl";
+}
+
+// Every instance of every repaired mesh in world space, as one mesh (for formats that
+// hold a single mesh). Mirroring instances keep outward winding (world_mesh flips them).
+geom::Mesh merge_world(const geom::Scene& scene) {
+  geom::Mesh merged;
+  for (const geom::Instance& instance : scene.instances) {
+    const geom::Mesh part = geom::world_mesh(scene, instance);
+    const uint32_t base = static_cast<uint32_t>(merged.positions.size());
+    merged.positions.insert(merged.positions.end(), part.positions.begin(), part.positions.end());
+    for (uint32_t i : part.indices) merged.indices.push_back(base + i);
+  }
+  merged.name = scene.meshes.size() == 1 ? scene.meshes[0].name : "merged";
+  return merged;
+}
+
+bool is_identity(const glm::dmat4& m) {
+  return m == glm::dmat4(1.0);
+}
+
+// Step counts summed over meshes, in first-seen order (the pipeline's order).
+std::vector<geom::RepairStep> total_steps(const std::vector<MeshOutcome>& outcomes) {
+  std::vector<geom::RepairStep> total;
+  std::map<std::string, size_t> slot;
+  for (const MeshOutcome& o : outcomes) {
+    for (const geom::RepairStep& s : o.result.steps) {
+      auto [it, inserted] = slot.emplace(s.step, total.size());
+      if (inserted) total.push_back({s.step, 0});
+      total[it->second].count += s.count;
+    }
+  }
+  return total;
+}
+
+nlohmann::json steps_json(const std::vector<geom::RepairStep>& steps) {
+  nlohmann::json array = nlohmann::json::array();
+  for (const geom::RepairStep& s : steps) array.push_back({{"step", s.step}, {"count", s.count}});
+  return array;
+}
+
+// What each step key means, for the table (the JSON keeps the bare keys).
+const char* step_label(const std::string& step) {
+  static const std::map<std::string, const char*> kLabels = {
+      {"weld", "vertices welded (bit-identical positions)"},
+      {"weld_tolerance", "vertices welded (within --weld-tolerance)"},
+      {"remove_degenerate", "faces removed: repeated corner (zero area)"},
+      {"remove_duplicate", "faces removed: duplicate of an earlier face"},
+      {"remove_internal_faces", "faces removed: both sides of a wall between two volumes"},
+      {"drop_components", "components dropped (--keep-largest)"},
+      {"drop_component_faces", "faces dropped with them"},
+      {"remove_unreferenced_vertices", "unreferenced vertices removed"},
+      {"orient", "faces re-oriented to agree with their neighbours"},
+      {"split_nonmanifold", "vertices duplicated to split non-manifold spots"},
+      {"collapse_degenerate", "zero-area faces collapsed (needles, caps)"},
+      {"stitch", "border edge pairs stitched"},
+      {"split_nonmanifold_vertices", "non-manifold vertices split after stitching"},
+      {"fill_holes", "holes filled"},
+      {"fill_hole_faces", "faces added by hole patches"},
+      {"fill_holes_fan", "of those holes: closed by a refined centroid fan (CGAL failed)"},
+      {"open_sheets", "open sheets left open (cannot bound a volume)"},
+      {"union_crossing_shells", "crossing closed shells replaced by their union"},
+      {"remove_self_intersections", "self-intersecting face pairs removed"},
+      {"remove_self_intersections_stopped", "removal stopped: time budget spent (1 = yes)"},
+      {"orient_outward", "faces flipped to face outward"},
+      {"separate_split_vertices", "split vertex copies pulled apart"},
+  };
+  auto it = kLabels.find(step);
+  return it == kLabels.end() ? "" : it->second;
+}
+
+void print_outcome(const MeshOutcome& o) {
+  std::printf("mesh \"%s\"\n", o.name.c_str());
+  std::printf("  before: %s (%zu vertices, %zu faces)\n", verdict_text(o.before).c_str(),
+              o.before.vertex_count, o.before.face_count);
+  std::printf("  %-33s %7s  %s\n", "step", "count", "what");
+  for (const geom::RepairStep& s : o.result.steps) {
+    std::printf("  %-33s %7zu  %s\n", s.step.c_str(), s.count, step_label(s.step));
+  }
+  std::printf("  after:  %s (%zu vertices, %zu faces), bounds moved %.3f%% of the diagonal\n",
+              verdict_text(o.result.report).c_str(), o.result.mesh.vertex_count(),
+              o.result.mesh.face_count(), 100.0 * o.result.bounds_change);
+  if (!o.result.valid_blocker) std::printf("  reason: %s\n", o.result.reason.c_str());
+}
+
+int run_repair(const RepairCliOptions& opts) {
+  const fs::path in = opts.input, out = opts.output;
+  if (same_file(in, out)) {
+    std::fprintf(stderr,
+                 "shadowkit repair: %s: refusing to write the output over the input (choose "
+                 "another -o)\n",
+                 opts.input.c_str());
+    return kExitBadInput;
+  }
+  const std::string out_ext = geom::extension_of(out);
+  if (!is_writable_format(out_ext)) {
+    std::fprintf(stderr,
+                 "shadowkit repair: %s: unknown output format '%s' (use .obj .ply .off .stl "
+                 ".glb .gltf)\n",
+                 opts.output.c_str(), out_ext.c_str());
+    return kExitBadInput;
+  }
+  geom::Result<geom::Scene> loaded = geom::load(in);
+  if (!loaded) {
+    std::fprintf(stderr, "shadowkit repair: %s\n", loaded.error().to_string().c_str());
+    return kExitBadInput;
+  }
+  geom::Scene scene = std::move(loaded.value());
+  if (scene.meshes.empty()) {
+    std::fprintf(stderr, "shadowkit repair: %s: no triangle meshes to repair\n",
+                 opts.input.c_str());
+    return kExitBadInput;
+  }
+
+  const geom::RepairOptions options{.weld_tolerance = opts.weld_tolerance,
+                                    .max_hole_edges = opts.max_hole_edges,
+                                    .fair_patches = opts.fair,
+                                    .remove_self_intersections = !opts.no_self_intersections,
+                                    .self_intersection_budget_s = opts.self_intersection_budget,
+                                    .self_intersection_envelope = opts.self_intersection_envelope,
+                                    .keep_largest = opts.keep_largest};
+  const bool progress = progress_enabled();
+  std::vector<MeshOutcome> outcomes;
+  for (size_t i = 0; i < scene.meshes.size(); ++i) {
+    if (progress) {
+      std::fprintf(stderr, "\rrepairing mesh %zu/%zu (%zu faces)...", i + 1, scene.meshes.size(),
+                   scene.meshes[i].face_count());
+    }
+    MeshOutcome o;
+    o.name = scene.meshes[i].name;
+    o.before = geom::validate(scene.meshes[i]);
+    o.result = geom::repair(scene.meshes[i], options);
+    outcomes.push_back(std::move(o));
+  }
+  if (progress) std::fprintf(stderr, "\r\033[K");
+
+  // Write: scenes keep their meshes apart; single-mesh formats get one merged mesh.
+  std::string note;
+  for (size_t i = 0; i < outcomes.size(); ++i) {
+    scene.meshes[i].positions = outcomes[i].result.mesh.positions;
+    scene.meshes[i].indices = outcomes[i].result.mesh.indices;
+  }
+  geom::Status written;
+  if (is_scene_format(out_ext)) {
+    written = geom::save_scene(scene, out);
+  } else if (scene.meshes.size() == 1 && scene.instances.size() == 1 &&
+             is_identity(scene.instances[0].world_from_object)) {
+    written = geom::save_mesh(scene.meshes[0], out);
+  } else {
+    note = "merged " + std::to_string(scene.meshes.size()) + " mesh(es), " +
+           std::to_string(scene.instances.size()) + " instance(s), into one world-space mesh (" +
+           out_ext + " holds one mesh)";
+    written = geom::save_mesh(merge_world(scene), out);
+  }
+  if (!written) {
+    std::fprintf(stderr, "shadowkit repair: %s\n", written.error().to_string().c_str());
+    return kExitBadInput;
+  }
+
+  bool all_valid = true;
+  std::string reason;
+  for (const MeshOutcome& o : outcomes) {
+    all_valid = all_valid && o.result.valid_blocker;
+    if (o.result.valid_blocker) continue;
+    if (!reason.empty()) reason += "; ";
+    reason += outcomes.size() == 1 ? o.result.reason : o.name + ": " + o.result.reason;
+  }
+  if (opts.json) {
+    nlohmann::json meshes = nlohmann::json::array();
+    for (const MeshOutcome& o : outcomes) {
+      meshes.push_back({{"name", o.name},
+                        {"steps", steps_json(o.result.steps)},
+                        {"valid_blocker", o.result.valid_blocker},
+                        {"reason", o.result.reason},
+                        {"bounds_change", o.result.bounds_change},
+                        {"before", report_json(o.before)},
+                        {"after", report_json(o.result.report)}});
+    }
+    nlohmann::json doc = {{"input", opts.input},
+                          {"output", opts.output},
+                          {"steps", steps_json(total_steps(outcomes))},
+                          {"valid_blocker", all_valid},
+                          {"reason", reason},
+                          {"meshes", meshes},
+                          {"warnings", scene.warnings}};
+    if (!note.empty()) doc["note"] = note;
+    std::printf("%s\n", doc.dump(2).c_str());
+  } else {
+    std::printf("repair %s -> %s\n", opts.input.c_str(), opts.output.c_str());
+    for (const std::string& w : scene.warnings) std::printf("  warning: %s\n", w.c_str());
+    for (const MeshOutcome& o : outcomes) print_outcome(o);
+    if (!note.empty()) std::printf("note: %s\n", note.c_str());
+    if (all_valid) {
+      std::printf("result: valid blocker, written to %s\n", opts.output.c_str());
+    } else {
+      std::printf("result: NOT a valid blocker (%s); written to %s anyway\n", reason.c_str(),
+                  opts.output.c_str());
+    }
+  }
+  return all_valid ? kExitOk : kExitInvalid;
+}
+
+}  // namespace
+
+std::function<int()> setup_repair(CLI::App& app) {
+  auto opts = std::make_shared<RepairCliOptions>();
+  app.description(
+      "Repair a mesh into a valid shadow-volume blocker, or say why that is not possible.\n"
+      "The input is never modified; OUT is written atomically, its format by extension\n"
+      "(.obj .ply .off .stl .glb .gltf). Every step reports how many elements it touched:\n"
+      "  weld                 merge vertices with bit-identical positions, then (with\n"
+      "                       --weld-tolerance T) vertices closer than T\n"
+      "  remove_degenerate    drop faces with a repeated corner; remove_duplicate: drop faces\n"
+      "                       with the same three corners as an earlier face\n"
+      "  remove_internal_faces  drop both copies of a face stored with both windings\n"
+      "                       between two volumes (two solids glued on a face)\n"
+      "  orient               orient the polygon soup consistently (CGAL); vertices at\n"
+      "                       non-manifold spots are duplicated (split_nonmanifold)\n"
+      "  collapse_degenerate  collapse zero-area needles and caps on the half-edge mesh\n"
+      "  stitch               join border edges whose ends coincide\n"
+      "  fill_holes           triangulate and refine each hole, smallest first; holes over\n"
+      "                       --max-hole-edges stay open; --fair also fairs the patches\n"
+      "                       (smoother, but they can bulge); a loop CGAL cannot fill gets a\n"
+      "                       refined centroid fan (fill_holes_fan). A part that still bounds no\n"
+      "                       volume (a flat sheet) is left open: \"open sheet\"\n"
+      "  union_crossing_shells  closed shells that cross each other become their union\n"
+      "                       (exact corefinement; the outer shape is kept)\n"
+      "  remove_self_intersections  cut out and refill intersecting regions (CGAL); stops\n"
+      "                       after --self-intersection-budget seconds (reported)\n"
+      "  orient_outward       flip shells that enclose negative volume (nested shells by\n"
+      "                       nesting)\n"
+      "  separate_split_vertices  pull split vertex copies ~1e-7 of the size apart, so a\n"
+      "                       position-based check sees the split\n"
+      "Then the result is validated as `shadowkit check` would, and the bounding box must\n"
+      "not move by more than 1% of its diagonal. --keep-largest drops every component but\n"
+      "the largest (counted); nothing else is deleted without being counted. A glTF with\n"
+      "several meshes: each is repaired; .glb/.gltf keep them apart, single-mesh formats\n"
+      "get them merged in world space (the report says so).\n\n"
+      "Exit codes: 0 the result is a valid blocker, 1 it is not (OUT is still written and\n"
+      "the reason printed), 2 unreadable input, OUT == IN, or bad usage.\n\n"
+      "Examples:\n"
+      "  shadowkit repair bunny.obj -o bunny_fixed.ply\n"
+      "  shadowkit repair --json --weld-tolerance 1e-5 part.stl -o part_fixed.stl");
+  app.add_option("input", opts->input, "Mesh or scene file to repair")->required();
+  app.add_option("-o,--output", opts->output, "Output file (format by extension)")->required();
+  app.add_option("--weld-tolerance", opts->weld_tolerance,
+                 "Also merge vertices closer than this (model units; 0: exact only)")
+      ->default_val(0.0)
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--max-hole-edges", opts->max_hole_edges,
+                 "Leave holes with more boundary edges than this open")
+      ->default_val(1000)
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--fair", opts->fair, "Fair hole patches (smooth; may bulge past the hole)");
+  app.add_flag("--no-self-intersections", opts->no_self_intersections,
+               "Skip self-intersection removal");
+  app.add_option("--self-intersection-budget", opts->self_intersection_budget,
+                 "Seconds self-intersection removal may run before it stops (reported)")
+      ->default_val(5.0)
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--self-intersection-envelope", opts->self_intersection_envelope,
+                 "Keep a remeshed region only within this fraction of the diagonal (0: off)")
+      ->default_val(0.0)
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--keep-largest", opts->keep_largest,
+               "Keep only the largest connected component (drops are counted)");
+  app.add_flag("--json", opts->json,
+               "Print {input, output, steps, valid_blocker, reason, meshes} as JSON");
+  return [opts] { return run_repair(*opts); };
+}
+
+}  // namespace tools

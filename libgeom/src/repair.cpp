@@ -1,6 +1,348 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// STUB: replaced by repair (helper C).
+// The repair pipeline. The soup steps (weld, drop degenerate and duplicate faces, keep the
+// largest part) and the final checks are plain C++ here; orienting the soup and every
+// half-edge step are CGAL calls in cgal/repair_cgal.cpp.
 #include "geom/repair.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <unordered_map>
+
+#include <glm/geometric.hpp>
+
+#include "cgal/repair_cgal.hpp"
+#include "geom/validate.hpp"
+#include "geom/weld.hpp"
+
 namespace geom {
-RepairResult repair(const Mesh& mesh, const RepairOptions&) { RepairResult r; r.mesh = mesh; r.reason = "not implemented"; return r; }
+namespace {
+
+// How far (as a fraction of the bounding-box diagonal) repair may move the bounds.
+constexpr double kMaxBoundsChange = 0.01;
+// Split copies of a vertex are pulled apart by this fraction of the diagonal (capped by a
+// fraction of their shortest edge) so that a position-based check sees them as distinct.
+constexpr double kSeparation = 1e-7;
+
+std::string format_count(size_t count, const char* what) {
+  return std::to_string(count) + " " + what;
 }
+
+// Keeps only referenced vertices, in first-use order; returns how many were dropped.
+size_t compact_vertices(Mesh& mesh) {
+  std::vector<uint32_t> new_index(mesh.positions.size(), UINT32_MAX);
+  std::vector<glm::dvec3> positions;
+  for (uint32_t& i : mesh.indices) {
+    if (new_index[i] == UINT32_MAX) {
+      new_index[i] = static_cast<uint32_t>(positions.size());
+      positions.push_back(mesh.positions[i]);
+    }
+    i = new_index[i];
+  }
+  const size_t dropped = mesh.positions.size() - positions.size();
+  mesh.positions = std::move(positions);
+  return dropped;
+}
+
+uint64_t edge_key(uint32_t a, uint32_t b) {
+  if (a > b) std::swap(a, b);
+  return (uint64_t{a} << 32) | b;
+}
+
+struct FaceDrops {
+  size_t degenerate = 0;  // a repeated corner
+  size_t duplicate = 0;   // same corners as a kept face
+  size_t internal = 0;    // both copies of a wall between two volumes
+};
+
+// Drops faces with a repeated corner (zero area by construction) and faces with the same
+// three corners as an earlier face. A face stored twice with opposite windings whose every
+// edge has four or more faces is a wall between two volumes (two tetrahedra glued on a
+// face): both copies go, which leaves the union's surface. Collinear faces with three
+// distinct corners stay: CGAL collapses them on the half-edge mesh without opening a hole.
+FaceDrops drop_degenerate_and_duplicates(Mesh& mesh) {
+  struct KeyHash {
+    size_t operator()(const std::array<uint32_t, 3>& k) const {
+      uint64_t h = k[0];
+      h = h * 0x9e3779b97f4a7c15ull ^ k[1];
+      h = h * 0x9e3779b97f4a7c15ull ^ k[2];
+      return static_cast<size_t>(h ^ (h >> 29));
+    }
+  };
+  FaceDrops drops;
+  const size_t n = mesh.face_count();
+  std::vector<uint8_t> keep(n, 1);
+  std::unordered_map<uint64_t, uint32_t> edge_uses;
+  edge_uses.reserve(3 * n);
+  std::unordered_map<std::array<uint32_t, 3>, uint32_t, KeyHash> first;  // corners -> face
+  first.reserve(n);
+  std::vector<uint32_t> first_of(n, UINT32_MAX);  // duplicate -> the face it repeats
+  for (uint32_t f = 0; f < n; ++f) {
+    const uint32_t* t = &mesh.indices[3 * f];
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
+      keep[f] = 0;
+      ++drops.degenerate;
+      continue;
+    }
+    for (int k = 0; k < 3; ++k) ++edge_uses[edge_key(t[k], t[(k + 1) % 3])];
+    std::array<uint32_t, 3> key = {t[0], t[1], t[2]};
+    std::sort(key.begin(), key.end());
+    auto [it, inserted] = first.emplace(key, f);
+    if (!inserted) first_of[f] = it->second;
+  }
+  // The winding of a face relative to the one it repeats: same cyclic order or not.
+  auto same_winding = [&](uint32_t f, uint32_t g) {
+    const uint32_t* a = &mesh.indices[3 * f];
+    const uint32_t* b = &mesh.indices[3 * g];
+    for (int k = 0; k < 3; ++k) {
+      if (b[k] == a[0]) return b[(k + 1) % 3] == a[1];
+    }
+    return false;
+  };
+  std::vector<uint8_t> internal(n, 0);  // indexed by the first face of a group
+  for (uint32_t f = 0; f < n; ++f) {
+    if (first_of[f] == UINT32_MAX) continue;
+    const uint32_t g = first_of[f];
+    if (same_winding(f, g)) continue;
+    const uint32_t* t = &mesh.indices[3 * g];
+    bool wall = true;
+    for (int k = 0; k < 3; ++k) wall = wall && edge_uses[edge_key(t[k], t[(k + 1) % 3])] >= 4;
+    if (wall) internal[g] = 1;
+  }
+  for (uint32_t f = 0; f < n; ++f) {
+    if (!keep[f]) continue;
+    const uint32_t g = first_of[f] == UINT32_MAX ? f : first_of[f];
+    if (internal[g]) {
+      keep[f] = 0;
+      ++drops.internal;
+    } else if (g != f) {
+      keep[f] = 0;
+      ++drops.duplicate;
+    }
+  }
+  std::vector<uint32_t> kept;
+  kept.reserve(mesh.indices.size());
+  for (uint32_t f = 0; f < n; ++f) {
+    if (keep[f]) kept.insert(kept.end(), &mesh.indices[3 * f], &mesh.indices[3 * f + 3]);
+  }
+  mesh.indices = std::move(kept);
+  return drops;
+}
+
+// Edge-connected components of faces (union-find over shared undirected edges).
+std::vector<uint32_t> face_components(const Mesh& mesh, size_t& count) {
+  const size_t n = mesh.face_count();
+  std::vector<uint32_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0u);
+  auto find = [&](uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  std::unordered_map<uint64_t, uint32_t> edge_face;
+  edge_face.reserve(3 * n);
+  for (uint32_t f = 0; f < n; ++f) {
+    for (int k = 0; k < 3; ++k) {
+      uint32_t a = mesh.indices[3 * f + k], b = mesh.indices[3 * f + (k + 1) % 3];
+      if (a > b) std::swap(a, b);
+      auto [it, inserted] = edge_face.emplace((uint64_t{a} << 32) | b, f);
+      if (!inserted) parent[find(f)] = find(it->second);
+    }
+  }
+  std::vector<uint32_t> label(n), id(n, UINT32_MAX);
+  count = 0;
+  for (uint32_t f = 0; f < n; ++f) {
+    const uint32_t r = find(f);
+    if (id[r] == UINT32_MAX) id[r] = static_cast<uint32_t>(count++);
+    label[f] = id[r];
+  }
+  return label;
+}
+
+// Keeps the component with the most faces; returns (components dropped, faces dropped).
+std::pair<size_t, size_t> keep_largest_component(Mesh& mesh) {
+  size_t count = 0;
+  const std::vector<uint32_t> label = face_components(mesh, count);
+  if (count <= 1) return {0, 0};
+  std::vector<size_t> size(count, 0);
+  for (uint32_t l : label) ++size[l];
+  const uint32_t largest =
+      static_cast<uint32_t>(std::max_element(size.begin(), size.end()) - size.begin());
+  std::vector<uint32_t> kept;
+  for (size_t f = 0; f < label.size(); ++f) {
+    if (label[f] == largest)
+      kept.insert(kept.end(), &mesh.indices[3 * f], &mesh.indices[3 * f + 3]);
+  }
+  const size_t dropped_faces = mesh.face_count() - kept.size() / 3;
+  mesh.indices = std::move(kept);
+  return {count - 1, dropped_faces};
+}
+
+// orient_polygon_soup splits non-manifold vertices into copies at one position; a check that
+// judges connectivity by position would join them again. Each copy moves a hair towards the
+// centre of its own fan, which separates fans that only touched. Returns vertices moved.
+size_t separate_coincident_vertices(Mesh& mesh) {
+  const WeldResult groups = weld(mesh, 0.0);
+  if (groups.merged_vertex_count == 0) return 0;
+  std::vector<uint32_t> group_size(groups.mesh.positions.size(), 0);
+  for (uint32_t g : groups.remap) ++group_size[g];
+  const double diagonal = compute_bounds(mesh).diagonal();
+  std::vector<glm::dvec3> neighbour_sum(mesh.positions.size(), glm::dvec3(0.0));
+  std::vector<uint32_t> neighbour_count(mesh.positions.size(), 0);
+  std::vector<double> shortest(mesh.positions.size(), 1e300);
+  for (size_t f = 0; f < mesh.face_count(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = mesh.indices[3 * f + k];
+      if (group_size[groups.remap[v]] < 2) continue;
+      for (int j = 1; j < 3; ++j) {
+        const uint32_t w = mesh.indices[3 * f + (k + j) % 3];
+        neighbour_sum[v] += mesh.positions[w];
+        ++neighbour_count[v];
+        shortest[v] = std::min(shortest[v], glm::length(mesh.positions[w] - mesh.positions[v]));
+      }
+    }
+  }
+  size_t moved = 0;
+  for (size_t v = 0; v < mesh.positions.size(); ++v) {
+    if (group_size[groups.remap[v]] < 2 || neighbour_count[v] == 0) continue;
+    const glm::dvec3 p = mesh.positions[v];
+    const glm::dvec3 towards = neighbour_sum[v] / double(neighbour_count[v]) - p;
+    const double length = glm::length(towards);
+    if (!(length > 0.0)) continue;
+    const double step = std::min(kSeparation * diagonal, 0.01 * shortest[v]);
+    glm::dvec3 q = p + towards * (step / length);
+    if (q == p) {  // below one ulp: move by the smallest representable amount instead
+      for (int c = 0; c < 3; ++c) {
+        if (towards[c] != 0.0) q[c] = std::nextafter(p[c], towards[c] > 0 ? 1e300 : -1e300);
+      }
+    }
+    mesh.positions[v] = q;
+    ++moved;
+  }
+  return moved;
+}
+
+// Largest move of a bounds corner, as a fraction of the reference diagonal.
+double bounds_change(const Bounds& reference, const Bounds& repaired) {
+  if (reference.empty() || repaired.empty()) return 0.0;
+  const double diagonal = reference.diagonal();
+  const double moved = std::max(glm::length(repaired.min - reference.min),
+                                glm::length(repaired.max - reference.max));
+  return diagonal > 0.0 ? moved / diagonal : (moved > 0.0 ? 1.0 : 0.0);
+}
+
+void append(std::string& reason, const std::string& part) {
+  if (!reason.empty()) reason += "; ";
+  reason += part;
+}
+
+}  // namespace
+
+RepairResult repair(const Mesh& input, const RepairOptions& options) {
+  RepairResult result;
+  result.mesh = input;
+  if (input.face_count() == 0) {
+    result.reason = "empty: the mesh has no faces";
+    result.report = validate(input);
+    return result;
+  }
+  for (uint32_t i : input.indices) {
+    if (i >= input.positions.size()) {
+      result.reason = "index " + std::to_string(i) + " out of range (" +
+                      std::to_string(input.positions.size()) + " vertices)";
+      return result;
+    }
+    const glm::dvec3& p = input.positions[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+      result.reason = "vertex " + std::to_string(i) + " has a non-finite coordinate";
+      return result;
+    }
+  }
+
+  // Soup steps: connectivity by position, then faces that cannot be part of a blocker.
+  WeldResult welded = weld(input, 0.0);
+  result.steps.push_back({"weld", welded.merged_vertex_count});
+  Mesh soup = std::move(welded.mesh);
+  if (options.weld_tolerance > 0.0) {
+    WeldResult near = weld(soup, options.weld_tolerance);
+    result.steps.push_back({"weld_tolerance", near.merged_vertex_count});
+    soup = std::move(near.mesh);
+  }
+  const FaceDrops drops = drop_degenerate_and_duplicates(soup);
+  result.steps.push_back({"remove_degenerate", drops.degenerate});
+  result.steps.push_back({"remove_duplicate", drops.duplicate});
+  result.steps.push_back({"remove_internal_faces", drops.internal});
+  if (options.keep_largest) {
+    const auto [components, faces] = keep_largest_component(soup);
+    result.steps.push_back({"drop_components", components});
+    result.steps.push_back({"drop_component_faces", faces});
+  }
+  result.steps.push_back({"remove_unreferenced_vertices", compact_vertices(soup)});
+  if (soup.face_count() == 0) {
+    result.mesh = soup;
+    result.reason = "empty: every face is degenerate";
+    result.report = validate(soup);
+    return result;
+  }
+  const Bounds reference = compute_bounds(soup);
+
+  // CGAL: orient the soup, then the half-edge steps.
+  cgal::OrientedSoup oriented = cgal::orient_soup(soup);
+  result.steps.push_back({"orient", oriented.reversed_face_count});
+  result.steps.push_back({"split_nonmanifold", oriented.duplicated_vertex_count});
+  cgal::HalfEdgeRepair half_edge = cgal::repair_half_edge(oriented.mesh, options);
+  result.steps.insert(result.steps.end(), half_edge.steps.begin(), half_edge.steps.end());
+  result.mesh = std::move(half_edge.mesh);
+  result.steps.push_back({"separate_split_vertices", separate_coincident_vertices(result.mesh)});
+
+  // Validate again, the way `shadowkit check` will see the written file.
+  result.report = validate(result.mesh);
+  const ValidationReport& report = result.report;
+  result.valid_blocker = report.valid_blocker;
+  result.bounds_change = bounds_change(reference, compute_bounds(result.mesh));
+
+  std::string reason;
+  if (half_edge.open_sheet_count > 0) {
+    append(reason, "open sheet: cannot bound a volume (" +
+                       format_count(half_edge.open_sheet_count, "component(s) left open") + ")");
+  }
+  if (half_edge.holes_too_large > 0) {
+    append(reason, format_count(half_edge.holes_too_large, "hole(s)") +
+                       " longer than max_hole_edges (" + std::to_string(options.max_hole_edges) +
+                       ") left open");
+  }
+  if (half_edge.holes_failed > 0) {
+    append(reason, format_count(half_edge.holes_failed, "hole(s) CGAL could not triangulate"));
+  }
+  if (!options.fill_holes && !half_edge.closed) append(reason, "hole filling is off");
+  if (half_edge.self_intersection_budget_spent) {
+    char text[120];
+    std::snprintf(text, sizeof text, "self-intersection removal stopped after its %.1f s budget",
+                  options.self_intersection_budget_s);
+    append(reason, text);
+  }
+  // Self-intersections are reported from the final validation: CGAL's count before the
+  // split copies are pulled apart also counts faces that merely touch at those copies.
+  if (!report.valid_blocker) {
+    std::string problems;
+    for (const ProblemReport& problem : report.problems) {
+      if (!problems.empty()) problems += ", ";
+      problems += std::string(problem_name(problem.kind)) + " " + std::to_string(problem.count);
+    }
+    append(reason, problems.empty() ? "validation fails" : "validation: " + problems);
+  }
+  if (result.bounds_change > kMaxBoundsChange) {
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "shape changed: the bounding box moved by %.2f%% of its diagonal (limit %.0f%%)",
+                  100.0 * result.bounds_change, 100.0 * kMaxBoundsChange);
+    append(reason, text);
+    result.valid_blocker = false;
+  }
+  if (result.valid_blocker) reason.clear();
+  result.reason = reason;
+  return result;
+}
+
+}  // namespace geom

@@ -6,16 +6,24 @@
 #include <vector>
 
 #include "geom/mesh.hpp"
+#include "geom/validate.hpp"
 
 namespace geom {
 
 struct RepairOptions {
-  double weld_tolerance = 0.0;    // 0: weld bit-identical positions only
+  double weld_tolerance = 0.0;  // 0: weld bit-identical positions only
   bool fill_holes = true;
-  size_t max_hole_edges = 1000;   // larger holes are left open (and reported)
-  bool fair_patches = false;      // faired patches can bulge: off by default
+  size_t max_hole_edges = 1000;  // larger holes are left open (and reported)
+  bool fair_patches = false;     // faired patches can bulge: off by default
   bool remove_self_intersections = true;
-  bool keep_largest = false;      // drop every component but the largest (counted)
+  // Wall-clock budget of self-intersection removal (all rounds together): once spent, CGAL
+  // is stopped before its next region and what is left is reported, never run unbounded.
+  double self_intersection_budget_s = 5.0;
+  // When > 0, self-intersection removal keeps a remeshed region only if it lies within this
+  // fraction of the bounding-box diagonal of the surface it replaces (CGAL's polyhedral
+  // envelope): the shape cannot move, but removal is slower and fixes fewer crossings.
+  double self_intersection_envelope = 0.0;
+  bool keep_largest = false;  // drop every component but the largest (counted)
 };
 
 // One thing repair did, with how many elements it touched. `step` is a stable key
@@ -31,13 +39,20 @@ struct RepairResult {
   std::vector<RepairStep> steps;
   bool valid_blocker = false;
   std::string reason;  // empty when valid; else why the result is not a valid blocker
+  // Largest move of a bounding-box corner, as a fraction of the input's diagonal (of the
+  // kept part with keep_largest). Above 0.01 the result is not called valid.
+  double bounds_change = 0.0;
+  ValidationReport report;  // geom::validate of `mesh`, the final check
 };
 
 // Runs the repair pipeline (weld, drop degenerate and duplicate faces, orient the soup,
 // build a half-edge mesh, stitch borders, fill holes, remove self-intersections, orient
-// outward) and validates the result. An open sheet that cannot bound a volume is left
-// as it is and reported, never closed into something meaningless. Patches stay near
-// their holes. Never modifies the input.
+// outward) and validates the result with geom::validate. An open sheet that cannot bound
+// a volume is left open and reported ("open sheet: cannot bound a volume"), never closed
+// into something meaningless. Patches stay near their holes: a bounds change over 1% of
+// the diagonal makes the result invalid. Vertices split at non-manifold spots are pulled
+// apart by ~1e-7 of the diagonal so a position-based check sees them apart. Never fails:
+// empty or non-finite input gives valid_blocker false and a reason.
 RepairResult repair(const Mesh& mesh, const RepairOptions& options = {});
 
 }  // namespace geom

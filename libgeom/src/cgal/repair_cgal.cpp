@@ -1,0 +1,525 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Every CGAL call of geom::repair() lives in this one translation unit: CGAL's templates are
+// slow to compile, and the GPL boundary stays visible. The mesh is CGAL::Surface_mesh on the
+// Epick kernel (exact predicates, double coordinates: the coordinates a file stores).
+#include "cgal/repair_cgal.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <iterator>
+#include <utility>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/border.h>
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
+#include <CGAL/Polygon_mesh_processing/manifoldness.h>
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/refine.h>
+#include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
+#include <CGAL/Polygon_mesh_processing/repair_self_intersections.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Polygon_mesh_processing/shape_predicates.h>
+#include <CGAL/Polygon_mesh_processing/stitch_borders.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/boost/graph/Euler_operations.h>
+#include <CGAL/boost/graph/copy_face_graph.h>
+#include <CGAL/boost/graph/helpers.h>
+
+namespace geom::cgal {
+namespace {
+
+namespace PMP = CGAL::Polygon_mesh_processing;
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = Kernel::Point_3;
+using SurfaceMesh = CGAL::Surface_mesh<Point>;
+using VertexIndex = SurfaceMesh::Vertex_index;
+using FaceIndex = SurfaceMesh::Face_index;
+using HalfedgeIndex = SurfaceMesh::Halfedge_index;
+using Triangle = std::array<size_t, 3>;
+
+// Below this, V / A^1.5 says "no volume": a sphere has 0.094, a cube 0.068, a 1000:1 plate
+// about 3.5e-4, a flat sheet closed by a patch lying on itself 0 up to rounding.
+constexpr double kSheetVolumeRatio = 1e-5;
+// The cubic fallback of triangulate_hole is O(n^3): beyond this many edges only the
+// Delaunay search spaces are tried, so a huge hole fails quickly instead of hanging.
+constexpr size_t kCubicHoleLimit = 200;
+
+// remove_self_intersections grows a region around each crossing and smooths or refills it;
+// on a mesh with thousands of crossings that runs for minutes. CGAL asks its visitor
+// whether to stop before each region: this one says yes once the budget is spent, so the
+// step ends with a counted "stopped" instead of running unbounded.
+struct BudgetVisitor {
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point deadline;
+  bool* stopped = nullptr;
+  bool stop() const {
+    if (Clock::now() < deadline) return false;
+    *stopped = true;
+    return true;
+  }
+  template <class FaceContainer>
+  void status_update(const FaceContainer&) {}
+  void start_main_loop() {}
+  void end_main_loop() {}
+  void start_iteration() {}
+  void end_iteration() {}
+  void start_component_handling() {}
+  void end_component_handling() {}
+  void parameters_used(bool, bool, int, double, double, double) {}
+};
+
+Point to_point(const glm::dvec3& p) {
+  return Point(p.x, p.y, p.z);
+}
+
+// A winding reversed by orient_polygon_soup keeps its first corner: (a, b, c) -> (a, c, b).
+bool is_reversed(const Triangle& before, const Triangle& after) {
+  for (int k = 0; k < 3; ++k) {
+    if (after[0] == before[k]) return after[1] != before[(k + 1) % 3];
+  }
+  return false;
+}
+
+SurfaceMesh to_surface_mesh(const Mesh& mesh) {
+  std::vector<Point> points;
+  points.reserve(mesh.positions.size());
+  for (const glm::dvec3& p : mesh.positions) points.push_back(to_point(p));
+  std::vector<Triangle> triangles(mesh.face_count());
+  for (size_t f = 0; f < triangles.size(); ++f) {
+    triangles[f] = {mesh.indices[3 * f], mesh.indices[3 * f + 1], mesh.indices[3 * f + 2]};
+  }
+  SurfaceMesh surface;
+  PMP::polygon_soup_to_polygon_mesh(points, triangles, surface);
+  return surface;
+}
+
+Mesh to_mesh(const SurfaceMesh& surface, const std::string& name) {
+  Mesh mesh;
+  mesh.name = name;
+  std::vector<uint32_t> index_of(
+      surface.number_of_vertices() + surface.number_of_removed_vertices(), UINT32_MAX);
+  for (VertexIndex v : surface.vertices()) {
+    const Point& p = surface.point(v);
+    index_of[v.idx()] = static_cast<uint32_t>(mesh.positions.size());
+    mesh.positions.emplace_back(p.x(), p.y(), p.z());
+  }
+  for (FaceIndex f : surface.faces()) {
+    for (VertexIndex v : CGAL::vertices_around_face(surface.halfedge(f), surface)) {
+      mesh.indices.push_back(index_of[v.idx()]);
+    }
+  }
+  return mesh;
+}
+
+size_t count_degenerate_faces(const SurfaceMesh& surface) {
+  std::vector<FaceIndex> faces;
+  PMP::degenerate_faces(surface, std::back_inserter(faces));
+  return faces.size();
+}
+
+size_t count_self_intersections(const SurfaceMesh& surface) {
+  std::vector<std::pair<FaceIndex, FaceIndex>> pairs;
+  PMP::self_intersections(surface, std::back_inserter(pairs));
+  return pairs.size();
+}
+
+struct VolumeArea {
+  double volume = 0.0;
+  double area = 0.0;
+};
+
+// Signed volume and area of every edge-connected component (closed ones give true volumes;
+// each component is measured about its own first vertex, so far-off origins cost no digits).
+std::vector<VolumeArea> component_measures(const SurfaceMesh& surface,
+                                           const SurfaceMesh::Property_map<FaceIndex, size_t>& cc,
+                                           size_t component_count) {
+  std::vector<VolumeArea> measures(component_count);
+  std::vector<bool> has_origin(component_count, false);
+  std::vector<Point> origins(component_count);
+  for (FaceIndex f : surface.faces()) {
+    const size_t c = cc[f];
+    const HalfedgeIndex h = surface.halfedge(f);
+    const Point& a = surface.point(surface.source(h));
+    const Point& b = surface.point(surface.target(h));
+    const Point& d = surface.point(surface.target(surface.next(h)));
+    if (!has_origin[c]) {
+      origins[c] = a;
+      has_origin[c] = true;
+    }
+    const Kernel::Vector_3 u = a - origins[c], v = b - origins[c], w = d - origins[c];
+    measures[c].volume += CGAL::scalar_product(u, CGAL::cross_product(v, w)) / 6.0;
+    measures[c].area += std::sqrt(CGAL::cross_product(b - a, d - a).squared_length()) / 2.0;
+  }
+  return measures;
+}
+
+bool bounds_no_volume(const VolumeArea& m) {
+  return m.area <= 0.0 || std::abs(m.volume) <= kSheetVolumeRatio * std::pow(m.area, 1.5);
+}
+
+// Closes the hole of border half-edge `h` with a fan about the centroid of its loop, then
+// refines the fan: the fallback for a long loop that CGAL's Delaunay search spaces cannot
+// triangulate (and the cubic search would take minutes on). The patch stays within the
+// loop's bounding box; geom::validate judges it like any other. Returns the new faces.
+std::vector<FaceIndex> fan_fill(SurfaceMesh& surface, HalfedgeIndex h) {
+  double x = 0.0, y = 0.0, z = 0.0;
+  size_t n = 0;
+  for (HalfedgeIndex g : CGAL::halfedges_around_face(h, surface)) {
+    const Point& p = surface.point(surface.target(g));
+    x += p.x();
+    y += p.y();
+    z += p.z();
+    ++n;
+  }
+  CGAL::Euler::fill_hole(h, surface);
+  const HalfedgeIndex spoke = CGAL::Euler::add_center_vertex(h, surface);
+  surface.point(surface.target(spoke)) = Point(x / n, y / n, z / n);
+  std::vector<FaceIndex> fan;
+  for (FaceIndex f : CGAL::faces_around_target(spoke, surface)) fan.push_back(f);
+  std::vector<FaceIndex> refined;
+  std::vector<VertexIndex> added;
+  PMP::refine(surface, fan, std::back_inserter(refined), std::back_inserter(added));
+  fan.insert(fan.end(), refined.begin(), refined.end());
+  return fan;
+}
+
+struct FillOutcome {
+  size_t filled = 0;
+  size_t patch_faces = 0;
+  size_t too_large = 0;
+  size_t failed = 0;
+  size_t fan_filled = 0;  // of `filled`: closed by the centroid fan fallback
+};
+
+// Fills holes from the smallest up: a small hole's patch is the most certain, and filling
+// it first never makes a larger one harder. Patch faces are marked in `is_patch`.
+FillOutcome fill_holes(SurfaceMesh& surface, const RepairOptions& options,
+                       SurfaceMesh::Property_map<FaceIndex, bool>& is_patch) {
+  FillOutcome outcome;
+  std::vector<HalfedgeIndex> cycles;
+  PMP::extract_boundary_cycles(surface, std::back_inserter(cycles));
+  std::vector<std::pair<size_t, HalfedgeIndex>> holes;
+  for (HalfedgeIndex h : cycles) {
+    size_t length = 0;
+    for (HalfedgeIndex g : CGAL::halfedges_around_face(h, surface)) {
+      (void)g;
+      ++length;
+    }
+    holes.emplace_back(length, h);
+  }
+  std::sort(holes.begin(), holes.end());
+  for (const auto& [length, h] : holes) {
+    if (!surface.is_border(h)) continue;  // already closed by an earlier patch
+    if (length > options.max_hole_edges) {
+      ++outcome.too_large;
+      continue;
+    }
+    std::vector<FaceIndex> faces;
+    std::vector<VertexIndex> vertices;
+    const bool no_cubic = length > kCubicHoleLimit;
+    if (options.fair_patches) {
+      PMP::triangulate_refine_and_fair_hole(surface, h, std::back_inserter(faces),
+                                            std::back_inserter(vertices),
+                                            CGAL::parameters::do_not_use_cubic_algorithm(no_cubic));
+    } else {
+      PMP::triangulate_and_refine_hole(surface, h, std::back_inserter(faces),
+                                       std::back_inserter(vertices),
+                                       CGAL::parameters::do_not_use_cubic_algorithm(no_cubic));
+    }
+    if (faces.empty() && surface.is_border(h)) {
+      faces = fan_fill(surface, h);
+      outcome.fan_filled += faces.empty() ? 0 : 1;
+    }
+    if (faces.empty()) {
+      ++outcome.failed;
+      continue;
+    }
+    for (FaceIndex f : faces) is_patch[f] = true;
+    ++outcome.filled;
+    outcome.patch_faces += faces.size();
+  }
+  return outcome;
+}
+
+// Removes the patches of components that bound no volume after filling (a flat sheet
+// closed by a copy of itself): such a sheet is reported open, never "repaired".
+// Returns the number of such components.
+size_t undo_sheet_patches(SurfaceMesh& surface,
+                          const SurfaceMesh::Property_map<FaceIndex, bool>& is_patch) {
+  auto cc = surface.add_property_map<FaceIndex, size_t>("f:sheet_cc", 0).first;
+  const size_t count = PMP::connected_components(surface, cc);
+  const std::vector<VolumeArea> measures = component_measures(surface, cc, count);
+  std::vector<bool> patched(count, false);
+  for (FaceIndex f : surface.faces()) {
+    if (is_patch[f]) patched[cc[f]] = true;
+  }
+  std::vector<bool> sheet(count, false);
+  size_t sheets = 0;
+  for (size_t c = 0; c < count; ++c) {
+    sheet[c] = patched[c] && bounds_no_volume(measures[c]);
+    if (sheet[c]) ++sheets;
+  }
+  if (sheets > 0) {
+    std::vector<FaceIndex> to_remove;
+    for (FaceIndex f : surface.faces()) {
+      if (is_patch[f] && sheet[cc[f]]) to_remove.push_back(f);
+    }
+    for (FaceIndex f : to_remove) CGAL::Euler::remove_face(surface.halfedge(f), surface);
+  }
+  surface.remove_property_map(cc);
+  return sheets;
+}
+
+// The faces of the components whose `chosen` flag equals `want`, as a mesh of their own.
+SurfaceMesh extract_components(const SurfaceMesh& surface,
+                               const SurfaceMesh::Property_map<FaceIndex, size_t>& cc,
+                               const std::vector<bool>& chosen, bool want) {
+  std::vector<Point> points;
+  std::vector<Triangle> triangles;
+  std::vector<size_t> index_of(surface.number_of_vertices() + surface.number_of_removed_vertices(),
+                               SIZE_MAX);
+  for (FaceIndex f : surface.faces()) {
+    if (chosen[cc[f]] != want) continue;
+    Triangle t{};
+    int k = 0;
+    for (VertexIndex v : CGAL::vertices_around_face(surface.halfedge(f), surface)) {
+      if (index_of[v.idx()] == SIZE_MAX) {
+        index_of[v.idx()] = points.size();
+        points.push_back(surface.point(v));
+      }
+      t[k++] = index_of[v.idx()];
+    }
+    triangles.push_back(t);
+  }
+  SurfaceMesh part;
+  PMP::polygon_soup_to_polygon_mesh(points, triangles, part);
+  return part;
+}
+
+// Closed shells that are each free of self-intersections but cross one another (a handle
+// pushed into a body, a part modelled as overlapping boxes) are replaced by their union
+// (corefinement, exact): the surface a blocker needs, with the same outer shape. Shells
+// that cross nothing stay as they are, so nested cavities survive. Returns the number of
+// shells merged; 0 leaves `surface` unchanged.
+size_t union_crossing_shells(SurfaceMesh& surface) {
+  if (!CGAL::is_closed(surface)) return 0;
+  auto cc = surface.add_property_map<FaceIndex, size_t>("f:union_cc", 0).first;
+  const size_t count = PMP::connected_components(surface, cc);
+  std::vector<std::pair<FaceIndex, FaceIndex>> pairs;
+  PMP::self_intersections(surface, std::back_inserter(pairs));
+  std::vector<bool> crossing(count, false);
+  bool only_between_shells = !pairs.empty() && count > 1;
+  for (const auto& [a, b] : pairs) {
+    if (cc[a] == cc[b]) only_between_shells = false;
+    crossing[cc[a]] = crossing[cc[b]] = true;
+  }
+  size_t merged = 0;
+  if (only_between_shells) {
+    SurfaceMesh rest = extract_components(surface, cc, crossing, false);
+    std::vector<SurfaceMesh> shells;
+    for (size_t c = 0; c < count; ++c) {
+      if (!crossing[c]) continue;
+      std::vector<bool> one(count, false);
+      one[c] = true;
+      shells.push_back(extract_components(surface, cc, one, true));
+      // Each shell outward on its own: inside the union a shell within another is no cavity.
+      PMP::orient(shells.back());
+    }
+    SurfaceMesh result = shells[0];
+    bool ok = true;
+    for (size_t i = 1; i < shells.size() && ok; ++i) {
+      SurfaceMesh out;
+      ok = PMP::corefine_and_compute_union(result, shells[i], out);
+      if (ok) result = std::move(out);
+    }
+    if (ok) {
+      CGAL::copy_face_graph(rest, result);
+      surface.remove_property_map(cc);
+      surface = std::move(result);
+      return shells.size();
+    }
+    merged = 0;
+  }
+  surface.remove_property_map(cc);
+  return merged;
+}
+
+// Flips, per shell, every face of shells that enclose negative volume (nested shells are
+// judged by nesting: orient_to_bound_a_volume). Returns the number of faces reversed.
+size_t orient_outward(SurfaceMesh& surface) {
+  std::vector<std::array<VertexIndex, 3>> before;
+  before.reserve(surface.number_of_faces());
+  for (FaceIndex f : surface.faces()) {
+    const HalfedgeIndex h = surface.halfedge(f);
+    before.push_back({surface.source(h), surface.target(h), surface.target(surface.next(h))});
+  }
+  PMP::orient_to_bound_a_volume(surface);
+  size_t reversed = 0;
+  size_t i = 0;
+  for (FaceIndex f : surface.faces()) {
+    // After a reversal the corners read (a, c, b) from some start: find a's successor.
+    const std::array<VertexIndex, 3>& b = before[i++];
+    HalfedgeIndex h = surface.halfedge(f);
+    for (int k = 0; k < 3; ++k, h = surface.next(h)) {
+      if (surface.source(h) == b[0]) {
+        if (surface.target(h) != b[1]) ++reversed;
+        break;
+      }
+    }
+  }
+  return reversed;
+}
+
+bool every_shell_outward(const SurfaceMesh& surface) {
+  SurfaceMesh copy = surface;
+  auto cc = copy.add_property_map<FaceIndex, size_t>("f:outward_cc", 0).first;
+  const size_t count = PMP::connected_components(copy, cc);
+  for (const VolumeArea& m : component_measures(copy, cc, count)) {
+    if (!(m.volume > 0.0)) return false;
+  }
+  return count > 0;
+}
+
+}  // namespace
+
+OrientedSoup orient_soup(const Mesh& soup) {
+  std::vector<Point> points;
+  points.reserve(soup.positions.size());
+  for (const glm::dvec3& p : soup.positions) points.push_back(to_point(p));
+  std::vector<Triangle> triangles(soup.face_count());
+  for (size_t f = 0; f < triangles.size(); ++f) {
+    triangles[f] = {soup.indices[3 * f], soup.indices[3 * f + 1], soup.indices[3 * f + 2]};
+  }
+  const std::vector<Triangle> original = triangles;
+  PMP::orient_polygon_soup(points, triangles);
+
+  OrientedSoup result;
+  result.duplicated_vertex_count = points.size() - soup.positions.size();
+  result.mesh.name = soup.name;
+  result.mesh.positions.reserve(points.size());
+  for (const Point& p : points) result.mesh.positions.emplace_back(p.x(), p.y(), p.z());
+  result.mesh.indices.reserve(3 * triangles.size());
+  for (size_t f = 0; f < triangles.size(); ++f) {
+    // Duplicated corners get new indices: compare windings through the original positions.
+    Triangle seen = triangles[f];
+    for (size_t& v : seen) {
+      if (v >= soup.positions.size()) {
+        for (size_t k = 0; k < 3; ++k) {
+          if (soup.positions[original[f][k]] == result.mesh.positions[v]) v = original[f][k];
+        }
+      }
+    }
+    if (is_reversed(original[f], seen)) ++result.reversed_face_count;
+    for (size_t v : triangles[f]) result.mesh.indices.push_back(static_cast<uint32_t>(v));
+  }
+  return result;
+}
+
+HalfEdgeRepair repair_half_edge(const Mesh& oriented, const RepairOptions& options) {
+  HalfEdgeRepair result;
+  std::vector<Triangle> triangles(oriented.face_count());
+  for (size_t f = 0; f < triangles.size(); ++f) {
+    triangles[f] = {oriented.indices[3 * f], oriented.indices[3 * f + 1],
+                    oriented.indices[3 * f + 2]};
+  }
+  if (!PMP::is_polygon_soup_a_polygon_mesh(triangles)) {
+    // orient_soup guarantees a polygon mesh; anything else is our bug, reported not crashed.
+    result.mesh = oriented;
+    result.steps.push_back({"build_half_edge_failed", oriented.face_count()});
+    return result;
+  }
+  SurfaceMesh surface = to_surface_mesh(oriented);
+
+  // Zero-area faces with distinct corners (needles, caps): removing them from the soup
+  // would leave a zero-area hole, so CGAL collapses or flips them on the half-edge mesh.
+  const size_t degenerate_before = count_degenerate_faces(surface);
+  if (degenerate_before > 0) {
+    PMP::remove_degenerate_faces(surface);
+    surface.collect_garbage();
+  }
+  result.steps.push_back(
+      {"collapse_degenerate",
+       degenerate_before - std::min(degenerate_before, count_degenerate_faces(surface))});
+
+  result.steps.push_back({"stitch", PMP::stitch_borders(surface)});
+  result.steps.push_back(
+      {"split_nonmanifold_vertices", PMP::duplicate_non_manifold_vertices(surface)});
+
+  auto is_patch = surface.add_property_map<FaceIndex, bool>("f:patch", false).first;
+  const CGAL::Bbox_3 box = PMP::bbox(surface);
+  const double diagonal =
+      std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
+                CGAL::square(box.zmax() - box.zmin()));
+  size_t holes_filled = 0, patch_faces = 0, holes_fan_filled = 0;
+  size_t self_intersections_fixed = 0;
+  size_t shells_merged = 0;
+  size_t sheets = 0;
+  // Self-intersection removal cuts faces out and refills the cut: a second round of hole
+  // filling and removal settles most of what the first leaves.
+  const auto deadline =
+      BudgetVisitor::Clock::now() +
+      std::chrono::duration_cast<BudgetVisitor::Clock::duration>(
+          std::chrono::duration<double>(std::max(0.0, options.self_intersection_budget_s)));
+  bool budget_spent = false;
+  for (int round = 0; round < 3; ++round) {
+    if (options.fill_holes) {
+      const FillOutcome fill = fill_holes(surface, options, is_patch);
+      holes_filled += fill.filled;
+      patch_faces += fill.patch_faces;
+      holes_fan_filled += fill.fan_filled;
+      result.holes_too_large = fill.too_large;
+      result.holes_failed = fill.failed;
+      if (fill.filled > 0) {
+        sheets = undo_sheet_patches(surface, is_patch);
+        if (sheets > 0) surface.collect_garbage();
+      }
+    }
+    if (!options.remove_self_intersections || budget_spent) break;
+    if (count_self_intersections(surface) == 0) break;
+    shells_merged += union_crossing_shells(surface);
+    const size_t before = count_self_intersections(surface);
+    if (before == 0) break;
+    PMP::experimental::remove_self_intersections(
+        surface, CGAL::parameters::preserve_genus(round == 0)
+                     .apply_per_connected_component(true)
+                     .polyhedral_envelope_epsilon(options.self_intersection_envelope * diagonal)
+                     .visitor(BudgetVisitor{deadline, &budget_spent}));
+    surface.collect_garbage();
+    const size_t after = count_self_intersections(surface);
+    self_intersections_fixed += before - std::min(before, after);
+    if (after == 0 && CGAL::is_closed(surface)) break;
+  }
+  result.steps.push_back({"fill_holes", holes_filled});
+  result.steps.push_back({"fill_hole_faces", patch_faces});
+  result.steps.push_back({"fill_holes_fan", holes_fan_filled});
+  result.steps.push_back({"open_sheets", sheets});
+  if (options.remove_self_intersections) {
+    result.steps.push_back({"union_crossing_shells", shells_merged});
+    result.steps.push_back({"remove_self_intersections", self_intersections_fixed});
+    // 1 when the time budget ended removal early (the pairs left are reported as usual).
+    result.steps.push_back({"remove_self_intersections_stopped", budget_spent ? 1u : 0u});
+  }
+  result.self_intersection_budget_spent = budget_spent;
+  result.open_sheet_count = sheets;
+  result.self_intersecting_pairs = count_self_intersections(surface);
+  result.degenerate_faces_left = count_degenerate_faces(surface);
+  result.closed = surface.number_of_faces() > 0 && CGAL::is_closed(surface);
+
+  size_t reversed = 0;
+  if (result.closed && result.self_intersecting_pairs == 0) {
+    reversed = orient_outward(surface);
+  }
+  result.steps.push_back({"orient_outward", reversed});
+  result.outward = result.closed && every_shell_outward(surface);
+  surface.remove_property_map(is_patch);
+  result.mesh = to_mesh(surface, oriented.name);
+  return result;
+}
+
+}  // namespace geom::cgal

@@ -1,0 +1,143 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The `shadowkit repair` command as a user and a script see it: exit codes 0/1/2, the JSON
+// interface, refusing OUT == IN, and the input left byte for byte as it was.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "support/cli_runner.hpp"
+#include "support/obj_texts.hpp"
+#include "support/temp_dir.hpp"
+
+namespace {
+
+using testing_support::CliResult;
+using testing_support::run_cli;
+namespace fs = std::filesystem;
+
+// A unit cube with one triangle missing (z = 1 side): a one-triangle hole.
+const char* kOpenCube = testing_support::kOpenCubeObj;
+
+// A flat 2 x 2 grid of quads: an open sheet.
+const char* kGrid =
+    "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nv 1 1 0\nv 2 1 0\nv 0 2 0\nv 1 2 0\nv 2 2 0\n"
+    "f 1 2 5\nf 1 5 4\nf 2 3 6\nf 2 6 5\nf 4 5 8\nf 4 8 7\nf 5 6 9\nf 5 9 8\n";
+
+// Each test gets its own empty directory dir_, with path() and write().
+using RepairCli = testing_support::TempDirTest;
+
+TEST_F(RepairCli, RepairableMeshExitsZeroAndTheOutputChecksValid) {
+  const std::string in = write("open.obj", kOpenCube);
+  const std::string out = path("fixed.ply");
+  CliResult r = run_cli({"repair", in, "-o", out});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("fill_holes"), std::string::npos) << r.out;
+  ASSERT_TRUE(fs::exists(out));
+  CliResult check = run_cli({"check", out});
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+}
+
+TEST_F(RepairCli, InputBytesAreUnchanged) {
+  const std::string in = write("open.obj", kOpenCube);
+  const std::string before = testing_support::read_file(in);
+  CliResult r = run_cli({"repair", in, "-o", path("fixed.obj")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(testing_support::read_file(in), before);
+}
+
+TEST_F(RepairCli, JsonHasTheDocumentedKeysAndTypes) {
+  const std::string in = write("open.obj", kOpenCube);
+  const std::string out = path("fixed.stl");
+  CliResult r = run_cli({"repair", "--json", in, "-o", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc.at("input"), in);
+  EXPECT_EQ(doc.at("output"), out);
+  ASSERT_TRUE(doc.at("steps").is_array());
+  ASSERT_FALSE(doc["steps"].empty());
+  bool filled = false;
+  for (const nlohmann::json& step : doc["steps"]) {
+    ASSERT_TRUE(step.at("step").is_string());
+    ASSERT_TRUE(step.at("count").is_number_unsigned());
+    if (step["step"] == "fill_holes") filled = step["count"] == 1;
+  }
+  EXPECT_TRUE(filled);
+  EXPECT_TRUE(doc.at("valid_blocker").is_boolean());
+  EXPECT_TRUE(doc["valid_blocker"].get<bool>());
+  EXPECT_TRUE(doc.at("reason").is_string());
+  ASSERT_EQ(doc.at("meshes").size(), 1u);
+  EXPECT_FALSE(doc["meshes"][0].at("before").at("valid_blocker").get<bool>());
+  EXPECT_TRUE(doc["meshes"][0].at("after").at("valid_blocker").get<bool>());
+}
+
+TEST_F(RepairCli, OpenSheetExitsOneWithAReasonAndStillWrites) {
+  const std::string in = write("grid.obj", kGrid);
+  const std::string out = path("grid_out.obj");
+  CliResult r = run_cli({"repair", "--json", in, "-o", out});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  const nlohmann::json doc = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(doc.at("valid_blocker").get<bool>());
+  EXPECT_NE(doc.at("reason").get<std::string>().find("open sheet"), std::string::npos)
+      << doc["reason"];
+  EXPECT_TRUE(fs::exists(out));
+  CliResult text = run_cli({"repair", in, "-o", out});
+  EXPECT_EQ(text.exit_code, 1);
+  EXPECT_NE(text.out.find("open sheet"), std::string::npos) << text.out;
+}
+
+TEST_F(RepairCli, OutputOverInputIsRefused) {
+  const std::string in = write("open.obj", kOpenCube);
+  const std::string before = testing_support::read_file(in);
+  CliResult same = run_cli({"repair", in, "-o", in});
+  EXPECT_EQ(same.exit_code, 2);
+  EXPECT_NE(same.err.find("open.obj"), std::string::npos) << same.err;
+  // Another spelling of the same path, and a hard link to it.
+  CliResult spelled = run_cli({"repair", in, "-o", (dir_ / "." / "open.obj").string()});
+  EXPECT_EQ(spelled.exit_code, 2);
+  fs::create_hard_link(in, dir_ / "link.obj");
+  CliResult linked = run_cli({"repair", in, "-o", path("link.obj")});
+  EXPECT_EQ(linked.exit_code, 2);
+  EXPECT_EQ(testing_support::read_file(in), before);
+}
+
+TEST_F(RepairCli, UnreadableInputIsOneLineNamingTheFile) {
+  const std::string missing = path("missing.obj");
+  CliResult r = run_cli({"repair", missing, "-o", path("out.obj")});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(testing_support::lines_of(r.err).size(), 1u) << r.err;
+  EXPECT_NE(r.err.find("missing.obj"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("out.obj")));
+
+  const std::string broken = write("broken.obj", "v 0 0 0\nf 1 2 3\n");
+  CliResult bad = run_cli({"repair", broken, "-o", path("out.obj")});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("broken.obj"), std::string::npos) << bad.err;
+}
+
+TEST_F(RepairCli, BadUsageExitsTwo) {
+  const std::string in = write("open.obj", kOpenCube);
+  EXPECT_EQ(run_cli({"repair", in}).exit_code, 2);  // no -o
+  EXPECT_EQ(run_cli({"repair", in, "-o", path("out.xyz")}).exit_code, 2);
+  EXPECT_EQ(run_cli({"repair", in, "-o", path("out.obj"), "--max-hole-edges", "-3"}).exit_code, 2);
+}
+
+TEST_F(RepairCli, OptionsReachThePipeline) {
+  const std::string in = write("open.obj", kOpenCube);
+  CliResult r = run_cli({"repair", "--json", "--max-hole-edges", "2", in, "-o", path("o.obj")});
+  EXPECT_EQ(r.exit_code, 1);
+  const nlohmann::json doc = nlohmann::json::parse(r.out);
+  EXPECT_NE(doc.at("reason").get<std::string>().find("max_hole_edges"), std::string::npos)
+      << doc["reason"];
+}
+
+TEST_F(RepairCli, HelpTeachesStepsAndExitCodes) {
+  CliResult r = run_cli({"repair", "--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* word : {"weld", "fill_holes", "open sheet", "Exit codes", "--keep-largest"}) {
+    EXPECT_NE(r.out.find(word), std::string::npos) << word;
+  }
+}
+
+}  // namespace

@@ -1,0 +1,329 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// geom::repair on hand-built meshes whose right answer is known.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+
+#include <glm/geometric.hpp>
+
+#include "geom/repair.hpp"
+#include "geom/validate.hpp"
+
+namespace {
+
+using geom::Mesh;
+using geom::RepairResult;
+
+// Unit cube [0,1]^3, 8 vertices, 12 triangles, counter-clockwise seen from outside.
+Mesh make_cube(glm::dvec3 offset = glm::dvec3(0.0), double size = 1.0) {
+  Mesh mesh;
+  mesh.name = "cube";
+  for (int i = 0; i < 8; ++i) {
+    mesh.positions.push_back(offset + size * glm::dvec3(i & 1, (i >> 1) & 1, (i >> 2) & 1));
+  }
+  mesh.indices = {0, 2, 1, 1, 2, 3,   // z = 0, normal -z
+                  4, 5, 6, 5, 7, 6,   // z = 1
+                  0, 1, 4, 1, 5, 4,   // y = 0
+                  2, 6, 3, 3, 6, 7,   // y = 1
+                  0, 4, 2, 2, 4, 6,   // x = 0
+                  1, 3, 5, 3, 7, 5};  // x = 1
+  return mesh;
+}
+
+Mesh append(Mesh a, const Mesh& b) {
+  const uint32_t base = static_cast<uint32_t>(a.positions.size());
+  a.positions.insert(a.positions.end(), b.positions.begin(), b.positions.end());
+  for (uint32_t i : b.indices) a.indices.push_back(base + i);
+  return a;
+}
+
+void flip_face(Mesh& mesh, size_t face) {
+  std::swap(mesh.indices[3 * face + 1], mesh.indices[3 * face + 2]);
+}
+
+void erase_face(Mesh& mesh, size_t face) {
+  mesh.indices.erase(mesh.indices.begin() + 3 * face, mesh.indices.begin() + 3 * face + 3);
+}
+
+// Count of the step named `step`, or -1 when repair did not report it.
+long step_count(const RepairResult& r, const std::string& step) {
+  for (const geom::RepairStep& s : r.steps) {
+    if (s.step == step) return static_cast<long>(s.count);
+  }
+  return -1;
+}
+
+// A flat n x n grid of quads in z = 0: an open sheet.
+Mesh make_grid(int n) {
+  Mesh mesh;
+  for (int y = 0; y <= n; ++y) {
+    for (int x = 0; x <= n; ++x) mesh.positions.emplace_back(x, y, 0.0);
+  }
+  auto at = [n](int x, int y) { return static_cast<uint32_t>(y * (n + 1) + x); };
+  for (int y = 0; y < n; ++y) {
+    for (int x = 0; x < n; ++x) {
+      mesh.indices.insert(mesh.indices.end(), {at(x, y), at(x + 1, y), at(x + 1, y + 1)});
+      mesh.indices.insert(mesh.indices.end(), {at(x, y), at(x + 1, y + 1), at(x, y + 1)});
+    }
+  }
+  return mesh;
+}
+
+void expect_valid(const RepairResult& r) {
+  EXPECT_TRUE(r.valid_blocker) << r.reason;
+  EXPECT_TRUE(r.reason.empty()) << r.reason;
+  EXPECT_TRUE(r.report.valid_blocker);
+  // An independent look at the result, not the report repair carried along.
+  EXPECT_TRUE(geom::validate(r.mesh).valid_blocker);
+  EXPECT_LE(r.bounds_change, 0.01);
+}
+
+TEST(Repair, ClosedCubeNeedsNothing) {
+  const RepairResult r = geom::repair(make_cube());
+  expect_valid(r);
+  EXPECT_EQ(r.mesh.face_count(), 12u);
+  for (const char* step : {"weld", "remove_degenerate", "remove_duplicate", "orient", "stitch",
+                           "fill_holes", "orient_outward"}) {
+    EXPECT_EQ(step_count(r, step), 0) << step;
+  }
+}
+
+TEST(Repair, CubeWithMissingFaceIsFilled) {
+  Mesh mesh = make_cube();
+  erase_face(mesh, 3);  // one triangle of z = 1
+  const RepairResult r = geom::repair(mesh);
+  expect_valid(r);
+  EXPECT_EQ(step_count(r, "fill_holes"), 1);
+  EXPECT_GE(step_count(r, "fill_hole_faces"), 1);
+  EXPECT_EQ(r.bounds_change, 0.0);
+}
+
+TEST(Repair, CubeWithMissingSideIsFilledFlat) {
+  Mesh mesh = make_cube();
+  erase_face(mesh, 3);
+  erase_face(mesh, 2);  // the whole z = 1 side: a four-edge hole
+  const RepairResult r = geom::repair(mesh);
+  expect_valid(r);
+  EXPECT_EQ(step_count(r, "fill_holes"), 1);
+  for (const glm::dvec3& p : r.mesh.positions) {  // the patch lies in the hole's plane
+    EXPECT_LE(p.z, 1.0);
+  }
+}
+
+TEST(Repair, HoleLongerThanTheLimitStaysOpenAndIsReported) {
+  Mesh mesh = make_cube();
+  erase_face(mesh, 3);
+  erase_face(mesh, 2);
+  const RepairResult r = geom::repair(mesh, {.max_hole_edges = 3});
+  EXPECT_FALSE(r.valid_blocker);
+  EXPECT_EQ(step_count(r, "fill_holes"), 0);
+  EXPECT_NE(r.reason.find("max_hole_edges"), std::string::npos) << r.reason;
+}
+
+TEST(Repair, FlippedFaceIsReoriented) {
+  Mesh mesh = make_cube();
+  flip_face(mesh, 5);
+  ASSERT_FALSE(geom::validate(mesh).valid_blocker);
+  const RepairResult r = geom::repair(mesh);
+  expect_valid(r);
+  EXPECT_GE(step_count(r, "orient") + step_count(r, "orient_outward"), 1);
+}
+
+TEST(Repair, InsideOutCubeBecomesOutward) {
+  Mesh mesh = make_cube();
+  for (size_t f = 0; f < mesh.face_count(); ++f) flip_face(mesh, f);
+  ASSERT_FALSE(geom::validate(mesh).valid_blocker);
+  const RepairResult r = geom::repair(mesh);
+  expect_valid(r);
+  ASSERT_TRUE(r.report.outward.has_value());
+  EXPECT_TRUE(*r.report.outward);
+  EXPECT_NEAR(r.report.signed_volume, 1.0, 1e-12);
+  // Whichever step turned it, every face was flipped once, and the count says so.
+  EXPECT_EQ(step_count(r, "orient") + step_count(r, "orient_outward"), 12);
+}
+
+TEST(Repair, DuplicatedVerticesAreWelded) {
+  const Mesh cube = make_cube();
+  Mesh soup;  // every triangle on its own three vertices, as STL stores it
+  for (uint32_t i : cube.indices) {
+    soup.indices.push_back(static_cast<uint32_t>(soup.positions.size()));
+    soup.positions.push_back(cube.positions[i]);
+  }
+  const RepairResult r = geom::repair(soup);
+  expect_valid(r);
+  EXPECT_EQ(step_count(r, "weld"), 36 - 8);
+  EXPECT_EQ(r.mesh.vertex_count(), 8u);
+}
+
+TEST(Repair, NearbyVerticesWeldOnlyWithinTolerance) {
+  Mesh mesh = make_cube();
+  erase_face(mesh, 3);
+  // Face 3 again, on a copy of vertex 7 displaced by 1e-6: a crack without tolerance.
+  mesh.positions.push_back(mesh.positions[7] + glm::dvec3(1e-6, 0.0, 0.0));
+  mesh.indices.insert(mesh.indices.end(), {5, 8, 6});
+  const RepairResult r = geom::repair(mesh, {.weld_tolerance = 1e-5});
+  expect_valid(r);
+  EXPECT_EQ(step_count(r, "weld_tolerance"), 1);
+  EXPECT_EQ(step_count(r, "fill_holes"), 0);
+}
+
+TEST(Repair, ZeroAreaFaceIsRemovedAndCounted) {
+  Mesh mesh = make_cube();
+  mesh.indices.insert(mesh.indices.end(), {0, 0, 7});
+  const RepairResult r = geom::repair(mesh);
+  expect_valid(r);
+  EXPECT_EQ(step_count(r, "remove_degenerate"), 1);
+  EXPECT_EQ(r.mesh.face_count(), 12u);
+}
+
+TEST(Repair, DuplicateFaceIsRemovedAndCounted) {
+  Mesh mesh = make_cube();
+  mesh.indices.insert(mesh.indices.end(), {0, 2, 1});
+  mesh.indices.insert(mesh.indices.end(), {5, 6, 7});  // face 4 with the other winding
+  const RepairResult r = geom::repair(mesh);
+  expect_valid(r);
+  EXPECT_EQ(step_count(r, "remove_duplicate"), 2);
+  EXPECT_EQ(r.mesh.face_count(), 12u);
+}
+
+TEST(Repair, FlatGridIsAnOpenSheetNotAVolume) {
+  const Mesh grid = make_grid(4);
+  const RepairResult r = geom::repair(grid);
+  EXPECT_FALSE(r.valid_blocker);
+  EXPECT_NE(r.reason.find("open sheet"), std::string::npos) << r.reason;
+  EXPECT_EQ(step_count(r, "open_sheets"), 1);
+  // Left as it was: no patch faces remain.
+  EXPECT_EQ(r.mesh.face_count(), grid.face_count());
+}
+
+TEST(Repair, TwoCubesSharingAnEdgeAreSplitIntoTwoValidShells) {
+  // The second cube touches the first only along the edge x = 1, y = 1.
+  const Mesh mesh = append(make_cube(), make_cube(glm::dvec3(1.0, 1.0, 0.0)));
+  ASSERT_FALSE(geom::validate(mesh).valid_blocker);
+  const RepairResult r = geom::repair(mesh);
+  expect_valid(r);
+  EXPECT_GE(step_count(r, "split_nonmanifold"), 2);
+  EXPECT_GE(step_count(r, "separate_split_vertices"), 2);
+  EXPECT_EQ(r.report.component_count, 2u);
+}
+
+TEST(Repair, TwoCubesSharingAVertexAreSplit) {
+  const Mesh mesh = append(make_cube(), make_cube(glm::dvec3(1.0, 1.0, 1.0)));
+  const RepairResult r = geom::repair(mesh);
+  expect_valid(r);
+  EXPECT_GE(step_count(r, "split_nonmanifold"), 1);
+}
+
+TEST(Repair, KeepLargestDropsTheRestAndCountsIt) {
+  const Mesh mesh = append(make_cube(glm::dvec3(0.0), 2.0), make_cube(glm::dvec3(5.0)));
+  const RepairResult r = geom::repair(mesh, {.keep_largest = true});
+  expect_valid(r);
+  EXPECT_EQ(step_count(r, "drop_components"), 1);
+  EXPECT_EQ(step_count(r, "drop_component_faces"), 12);
+  EXPECT_EQ(r.mesh.face_count(), 12u);
+  // Without the option both stay.
+  const RepairResult both = geom::repair(mesh);
+  expect_valid(both);
+  EXPECT_EQ(both.mesh.face_count(), 24u);
+}
+
+TEST(Repair, NestedShellsAreOrientedByNesting) {
+  // A hollow box: the inner cube must face inwards (towards the cavity).
+  Mesh inner = make_cube(glm::dvec3(1.0), 1.0);
+  const Mesh mesh = append(make_cube(glm::dvec3(0.0), 3.0), inner);
+  const RepairResult r = geom::repair(mesh);
+  expect_valid(r);
+  EXPECT_NEAR(r.report.signed_volume, 27.0 - 1.0, 1e-9);
+}
+
+TEST(Repair, IntersectingCubesAreReportedWhenRemovalIsOff) {
+  const Mesh mesh = append(make_cube(), make_cube(glm::dvec3(0.5, 0.5, 0.5)));
+  const RepairResult r = geom::repair(mesh, {.remove_self_intersections = false});
+  EXPECT_FALSE(r.valid_blocker);
+  EXPECT_NE(r.reason.find("self_intersections"), std::string::npos) << r.reason;
+}
+
+TEST(Repair, IntersectingCubesBecomeTheirUnion) {
+  const Mesh mesh = append(make_cube(), make_cube(glm::dvec3(0.5, 0.5, 0.5)));
+  ASSERT_FALSE(geom::validate(mesh).valid_blocker);
+  const RepairResult r = geom::repair(mesh);
+  expect_valid(r);
+  EXPECT_EQ(step_count(r, "union_crossing_shells"), 2);
+  EXPECT_NEAR(r.report.signed_volume, 2.0 - 0.125, 1e-9);  // two cubes less their overlap
+  EXPECT_EQ(r.report.component_count, 1u);
+}
+
+TEST(Repair, WallBetweenTwoGluedTetrahedraIsRemoved) {
+  // Two tetrahedra on the triangle 0-1-2, each storing that face with its own winding.
+  Mesh mesh;
+  mesh.positions = {{1, 0, 0}, {-0.5, 0.8660254, 0}, {-0.5, -0.8660254, 0}, {0, 0, 1}, {0, 0, -1}};
+  mesh.indices = {3, 0, 1, 3, 1, 2, 3, 2, 0, 2, 1, 0,   // top, base facing -z
+                  4, 1, 0, 4, 2, 1, 4, 0, 2, 0, 1, 2};  // bottom, base facing +z
+  const RepairResult r = geom::repair(mesh);
+  expect_valid(r);
+  EXPECT_EQ(step_count(r, "remove_internal_faces"), 2);
+  EXPECT_EQ(r.mesh.face_count(), 6u);
+}
+
+TEST(Repair, InputIsNotModified) {
+  Mesh mesh = make_cube();
+  erase_face(mesh, 0);
+  flip_face(mesh, 4);
+  const Mesh copy = mesh;
+  const RepairResult r = geom::repair(mesh);
+  EXPECT_EQ(mesh.positions, copy.positions);
+  EXPECT_EQ(mesh.indices, copy.indices);
+  expect_valid(r);
+}
+
+TEST(Repair, EmptyAndNonFiniteInputGiveAReasonNotACrash) {
+  const RepairResult empty = geom::repair(Mesh{});
+  EXPECT_FALSE(empty.valid_blocker);
+  EXPECT_NE(empty.reason.find("empty"), std::string::npos);
+
+  Mesh all_degenerate;
+  all_degenerate.positions = {{0, 0, 0}, {1, 0, 0}};
+  all_degenerate.indices = {0, 0, 1};
+  const RepairResult degenerate = geom::repair(all_degenerate);
+  EXPECT_FALSE(degenerate.valid_blocker);
+  EXPECT_EQ(step_count(degenerate, "remove_degenerate"), 1);
+
+  Mesh nan = make_cube();
+  nan.positions[3].x = std::nan("");
+  const RepairResult r = geom::repair(nan);
+  EXPECT_FALSE(r.valid_blocker);
+  EXPECT_NE(r.reason.find("non-finite"), std::string::npos) << r.reason;
+}
+
+}  // namespace
+
+// One shell with a corner pushed through its opposite face: it crosses itself, so only
+// remove_self_intersections could help. A spent budget stops it before its first region.
+Mesh make_dented_cube() {
+  Mesh mesh = make_cube();
+  mesh.positions[7] = glm::dvec3(0.3, 0.3, -0.5);
+  return mesh;
+}
+
+TEST(Repair, SpentSelfIntersectionBudgetStopsRemovalAndSaysSo) {
+  const Mesh mesh = make_dented_cube();
+  ASSERT_GT(geom::validate(mesh).self_intersecting_pair_count.value_or(0), 0u);
+  const RepairResult r = geom::repair(mesh, {.self_intersection_budget_s = 0.0});
+  EXPECT_FALSE(r.valid_blocker);
+  EXPECT_EQ(step_count(r, "remove_self_intersections_stopped"), 1);
+  EXPECT_EQ(step_count(r, "remove_self_intersections"), 0);
+  EXPECT_NE(r.reason.find("budget"), std::string::npos) << r.reason;
+}
+
+TEST(Repair, SelfIntersectionBudgetIsNotSpentOnASmallMesh) {
+  const RepairResult r = geom::repair(make_dented_cube());
+  EXPECT_EQ(step_count(r, "remove_self_intersections_stopped"), 0);
+  EXPECT_EQ(r.reason.find("budget"), std::string::npos) << r.reason;
+}
+
+TEST(Repair, EnvelopeKeepsSelfIntersectionRemovalOnTheSurface) {
+  const RepairResult r = geom::repair(make_dented_cube(), {.self_intersection_envelope = 0.002});
+  EXPECT_GE(step_count(r, "remove_self_intersections"), 0);
+  EXPECT_LE(r.bounds_change, 0.002 + 1e-9);
+}
