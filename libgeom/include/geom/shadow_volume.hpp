@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Shadow-volume geometry on the CPU, ready for upload: infinite (Everitt-Kilgard z-fail
+// form) and clamped to a light-space depth interval (CC shadow volumes, Lloyd et al. 2004
+// §3.2.1 and §3.3).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "geom/adjacency.hpp"
+#include "geom/mesh.hpp"
+#include "geom/silhouette.hpp"
+
+namespace geom {
+
+// Homogeneous object-space positions (float, as uploaded: w = 1 finite, w = 0 a point at
+// infinity) and three triangle lists into them. Every triangle is counter-clockwise seen
+// from outside the volume, and sides + front cap + back cap together form a closed,
+// consistently oriented surface (every directed edge matched by its reverse, by index).
+// Draw with the object's clip_from_object matrix and an infinite far plane (or depth clamp).
+struct VolumeGeometry {
+  std::vector<glm::vec4> positions;
+  std::vector<uint32_t> side_indices;       // silhouette extrusions, as triangles
+  std::vector<uint32_t> front_cap_indices;  // near end (light-facing faces)
+  std::vector<uint32_t> back_cap_indices;   // far end
+
+  size_t triangle_count() const {
+    return (side_indices.size() + front_cap_indices.size() + back_cap_indices.size()) / 3;
+  }
+};
+
+// The shadow volume of a caster extruded to infinity from the light (object space, as in
+// silhouette.hpp; `silhouette` from find_silhouette with the same light).
+// Point/spot light: positions = [vertices (w=1) | vertices - light (w=0)], side quads
+// (v0, v1, v1', v0') as two triangles, front cap = light-facing faces as they are, back cap =
+// the other faces projected to infinity (indices + vertex_count). For an open caster
+// (silhouette.open) the back cap is the light-facing faces reversed at infinity instead.
+// Directional light: every extruded vertex is the same point at infinity, so positions =
+// [vertices | one point (-l.xyz, 0)], sides are triangles (v0, v1, apex) and the back cap is
+// empty (it would have zero area). Only faces in silhouette.faces (or all) contribute.
+VolumeGeometry build_shadow_volume(const Mesh& mesh, const EdgeAdjacency& adjacency,
+                                   const SilhouetteEdges& silhouette, glm::dvec4 light_object);
+
+// Light-space depth in object space: z(p) = dot(axis, p) + offset. The CC paper's intervals
+// are depths along the light's view direction (planar projection, its §3.2: light-space
+// AABBs and "depth interval (zmin, zmax) in light-space"), not distances from the light,
+// so clamping planes are planes z = const. For a world-space depth z_w(p) = dot(a, p) + o and
+// p_world = M p_object, use axis = transpose(mat3(M)) a and offset = dot(a, M's translation) + o.
+struct LightDepth {
+  glm::dvec3 axis{0.0, 0.0, -1.0};
+  double offset = 0.0;
+
+  double z(const glm::dvec3& p) const {
+    return axis.x * p.x + axis.y * p.y + axis.z * p.z + offset;
+  }
+};
+
+// Depth from the light along `view_axis` (object space, need not be unit; it must point
+// from the light into the scene): point/spot light: z(p) = dot(view_axis, p - light);
+// directional light: z(p) = dot(view_axis, p) (origin at the object's origin); pass a
+// zero view_axis to use -l.xyz (the direction the light shines).
+LightDepth light_depth(glm::dvec4 light_object, glm::dvec3 view_axis);
+
+// The shadow volume restricted to the depth slab z0 <= z <= z1 (a CC "clamped volume" for
+// one occupied interval). Every caster vertex v is moved along its light ray to depth
+// max(z(v), z0) for the near end and max(z(v), z1) for the far end; near cap = the
+// light-facing faces there, far cap (back_cap_indices) = the same faces reversed at the far
+// end, sides = silhouette quads between the two ends, positions = [near | far], all w = 1.
+// Closed and outward by construction. Exact (the volume intersected with the slab) for the
+// CC paper's intervals: z0 <= the caster's minimum depth (the interval holding the caster
+// itself, so the near cap is the caster's light-facing surface) or z0 >= its maximum depth
+// (an interval beyond it). A z0 inside the caster's depth range is approximated per vertex.
+// Precondition: every caster vertex lies in front of the light (dot(view_axis, v - light)
+// > 0 for point lights; dot(view_axis, -l.xyz) > 0 for directional ones) and z0 <= z1.
+VolumeGeometry build_clamped_shadow_volume(const Mesh& mesh, const EdgeAdjacency& adjacency,
+                                           const SilhouetteEdges& silhouette,
+                                           glm::dvec4 light_object, const LightDepth& depth,
+                                           double z0, double z1);
+
+}  // namespace geom

@@ -1,0 +1,183 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Shadow-volume geometry: Everitt & Kilgard's robust z-fail volume (front cap = light-facing
+// faces, sides = silhouette edges extruded to w = 0, back cap = the other faces at infinity),
+// and the CC clamped volume of Lloyd et al. 2004 §3.3 (sides spanning one occupied depth
+// interval, caps at both of its ends).
+//
+// Orientation: a light-facing face is counter-clockwise seen from the light, and the volume
+// lies behind it, so the front cap keeps the mesh winding. A silhouette edge (v0, v1) runs as
+// in the non-lit face's winding, i.e. against the lit face, so the side quad
+// (v0, v1, v1', v0') traverses the edge opposite to the front cap and its extruded edge
+// opposite to the back cap: every directed edge of the result is matched by its reverse.
+#include "geom/shadow_volume.hpp"
+
+#include <algorithm>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <glm/geometric.hpp>
+
+namespace geom {
+namespace {
+
+void push_triangle(std::vector<uint32_t>& out, uint32_t a, uint32_t b, uint32_t c) {
+  out.push_back(a);
+  out.push_back(b);
+  out.push_back(c);
+}
+
+enum class BackCap { kNone, kUnlitFaces, kLitFacesReversed };
+
+// Front cap = the caster's lit faces; back cap per `back`, shifted by `shift` (the far copy
+// of the vertices). Parallel over fixed chunks with a prefix over their counts, so the output
+// order is the face order whatever the thread count.
+void build_caps(const Mesh& mesh, const SilhouetteEdges& silhouette, uint32_t shift, BackCap back,
+                VolumeGeometry& out) {
+  const bool subset = !silhouette.faces.empty();
+  const size_t count = subset ? silhouette.faces.size() : mesh.face_count();
+  const uint8_t* lit = silhouette.light_facing.data();
+  const uint32_t* faces = silhouette.faces.data();
+  const uint32_t* idx = mesh.indices.data();
+  constexpr size_t kChunk = 32768;
+  const size_t chunk_count = (count + kChunk - 1) / kChunk;
+  std::vector<size_t> lit_before(chunk_count + 1, 0);
+  tbb::parallel_for(size_t(0), chunk_count, [&](size_t c) {
+    size_t k = 0;
+    for (size_t i = c * kChunk, end = std::min(count, (c + 1) * kChunk); i < end; ++i)
+      k += lit[i] != 0;
+    lit_before[c + 1] = k;
+  });
+  for (size_t c = 0; c < chunk_count; ++c) lit_before[c + 1] += lit_before[c];
+  const size_t lit_total = lit_before[chunk_count];
+  out.front_cap_indices.resize(3 * lit_total);
+  const size_t back_total =
+      back == BackCap::kNone ? 0 : (back == BackCap::kUnlitFaces ? count - lit_total : lit_total);
+  out.back_cap_indices.resize(3 * back_total);
+  uint32_t* front = out.front_cap_indices.data();
+  uint32_t* backs = out.back_cap_indices.data();
+  tbb::parallel_for(size_t(0), chunk_count, [&](size_t c) {
+    size_t fi = 3 * lit_before[c];
+    size_t bi = back == BackCap::kUnlitFaces ? 3 * (c * kChunk - lit_before[c]) : 3 * lit_before[c];
+    for (size_t i = c * kChunk, end = std::min(count, (c + 1) * kChunk); i < end; ++i) {
+      const size_t f = subset ? faces[i] : i;
+      const uint32_t a = idx[3 * f], b = idx[3 * f + 1], d = idx[3 * f + 2];
+      if (lit[i]) {
+        front[fi++] = a;
+        front[fi++] = b;
+        front[fi++] = d;
+        if (back == BackCap::kLitFacesReversed) {
+          backs[bi++] = a + shift;
+          backs[bi++] = d + shift;
+          backs[bi++] = b + shift;
+        }
+      } else if (back == BackCap::kUnlitFaces) {
+        backs[bi++] = a + shift;
+        backs[bi++] = b + shift;
+        backs[bi++] = d + shift;
+      }
+    }
+  });
+}
+
+}  // namespace
+
+VolumeGeometry build_shadow_volume(const Mesh& mesh, const EdgeAdjacency& adjacency,
+                                   const SilhouetteEdges& silhouette, glm::dvec4 light_object) {
+  (void)adjacency;  // the silhouette already carries the oriented edges
+  VolumeGeometry out;
+  const uint32_t n = uint32_t(mesh.positions.size());
+  const bool directional = light_object.w == 0.0;
+  const glm::dvec3 light(light_object);
+  out.positions.resize(directional ? n + 1 : 2 * size_t(n));
+  const glm::dvec3* p = mesh.positions.data();
+  glm::vec4* q = out.positions.data();
+  tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n, 16384),
+                    [&](const tbb::blocked_range<uint32_t>& r) {
+                      for (uint32_t v = r.begin(); v != r.end(); ++v) {
+                        q[v] = glm::vec4(glm::vec3(p[v]), 1.0f);
+                        // Extrusion direction computed in double, then rounded once.
+                        if (!directional) q[n + v] = glm::vec4(glm::vec3(p[v] - light), 0.0f);
+                      }
+                    });
+  if (directional) q[n] = glm::vec4(glm::vec3(-light), 0.0f);
+
+  out.side_indices.reserve(silhouette.edges.size() * (directional ? 3 : 6));
+  for (const SilhouetteEdge& s : silhouette.edges) {
+    if (directional) {
+      push_triangle(out.side_indices, s.v0, s.v1, n);
+    } else {
+      push_triangle(out.side_indices, s.v0, s.v1, s.v1 + n);
+      push_triangle(out.side_indices, s.v0, s.v1 + n, s.v0 + n);
+    }
+  }
+
+  // An open caster has no back-facing faces covering its shadow: close the volume with the
+  // lit faces themselves, reversed, at infinity. A directional back cap would have zero area.
+  build_caps(mesh, silhouette, n,
+             directional ? BackCap::kNone
+                         : (silhouette.open ? BackCap::kLitFacesReversed : BackCap::kUnlitFaces),
+             out);
+  return out;
+}
+
+LightDepth light_depth(glm::dvec4 light_object, glm::dvec3 view_axis) {
+  const glm::dvec3 l(light_object);
+  LightDepth depth;
+  if (light_object.w == 0.0) {
+    depth.axis = view_axis == glm::dvec3(0.0) ? -l : view_axis;
+    depth.offset = 0.0;
+  } else {
+    depth.axis = view_axis;
+    depth.offset = -glm::dot(view_axis, l / light_object.w);
+  }
+  return depth;
+}
+
+VolumeGeometry build_clamped_shadow_volume(const Mesh& mesh, const EdgeAdjacency& adjacency,
+                                           const SilhouetteEdges& silhouette,
+                                           glm::dvec4 light_object, const LightDepth& depth,
+                                           double z0, double z1) {
+  (void)adjacency;
+  VolumeGeometry out;
+  const uint32_t n = uint32_t(mesh.positions.size());
+  const bool directional = light_object.w == 0.0;
+  out.positions.resize(2 * size_t(n));
+  if (directional) {
+    // Parallel rays p + s * d with d = -l.xyz: depth grows by dot(axis, d) per unit of s.
+    const glm::dvec3 d = -glm::dvec3(light_object);
+    const double rate = glm::dot(depth.axis, d);
+    for (uint32_t v = 0; v < n; ++v) {
+      const glm::dvec3& p = mesh.positions[v];
+      const double z = depth.z(p);
+      const glm::dvec3 near = (rate > 0.0 && z < z0) ? p + d * ((z0 - z) / rate) : p;
+      const glm::dvec3 far = (rate > 0.0 && z < z1) ? p + d * ((z1 - z) / rate) : p;
+      out.positions[v] = glm::vec4(glm::vec3(near), 1.0f);
+      out.positions[n + v] = glm::vec4(glm::vec3(far), 1.0f);
+    }
+  } else {
+    // Rays light + t (p - light): depth is z(light) + t dz, dz = z(p) - z(light) > 0.
+    const glm::dvec3 light = glm::dvec3(light_object) / light_object.w;
+    const double zl = depth.z(light);
+    for (uint32_t v = 0; v < n; ++v) {
+      const glm::dvec3& p = mesh.positions[v];
+      const double z = depth.z(p);
+      const double dz = z - zl;
+      const glm::dvec3 ray = p - light;
+      const glm::dvec3 near = (dz > 0.0 && z < z0) ? light + ray * ((z0 - zl) / dz) : p;
+      const glm::dvec3 far = (dz > 0.0 && z < z1) ? light + ray * ((z1 - zl) / dz) : p;
+      out.positions[v] = glm::vec4(glm::vec3(near), 1.0f);
+      out.positions[n + v] = glm::vec4(glm::vec3(far), 1.0f);
+    }
+  }
+
+  out.side_indices.reserve(silhouette.edges.size() * 6);
+  for (const SilhouetteEdge& s : silhouette.edges) {
+    push_triangle(out.side_indices, s.v0, s.v1, s.v1 + n);
+    push_triangle(out.side_indices, s.v0, s.v1 + n, s.v0 + n);
+  }
+  build_caps(mesh, silhouette, n, BackCap::kLitFacesReversed, out);
+  return out;
+}
+
+}  // namespace geom
