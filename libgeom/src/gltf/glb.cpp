@@ -1,0 +1,407 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The glTF 2.0 writer shared by save_scene and the prepared-scene writer, written with
+// nlohmann::json rather than tinygltf so that the binary layout (bufferView alignment, the
+// vendor extension's arrays) and the temporary-then-rename write stay under our control.
+#include "gltf/glb.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <string>
+#include <system_error>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include "geom/io.hpp"
+
+namespace geom::gltf {
+namespace {
+
+constexpr uint32_t kGlbMagic = 0x46546C67;  // "glTF"
+constexpr uint32_t kChunkJson = 0x4E4F534A;
+constexpr uint32_t kChunkBin = 0x004E4942;
+
+Error error(ErrorCode code, const std::string& file, const std::string& location,
+            const std::string& message) {
+  return Error{code, message, file, location};
+}
+
+std::string base64(std::span<const uint8_t> data) {
+  static constexpr char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((data.size() + 2) / 3 * 4);
+  size_t i = 0;
+  for (; i + 2 < data.size(); i += 3) {
+    const uint32_t v = (uint32_t{data[i]} << 16) | (uint32_t{data[i + 1]} << 8) | data[i + 2];
+    out += kAlphabet[v >> 18];
+    out += kAlphabet[(v >> 12) & 63];
+    out += kAlphabet[(v >> 6) & 63];
+    out += kAlphabet[v & 63];
+  }
+  if (i < data.size()) {
+    uint32_t v = uint32_t{data[i]} << 16;
+    if (i + 1 < data.size()) v |= uint32_t{data[i + 1]} << 8;
+    out += kAlphabet[v >> 18];
+    out += kAlphabet[(v >> 12) & 63];
+    out += i + 1 < data.size() ? kAlphabet[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+nlohmann::json matrix_json(const glm::dmat4& m) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int c = 0; c < 4; ++c) {
+    for (int r = 0; r < 4; ++r) a.push_back(m[c][r]);
+  }
+  return a;
+}
+
+bool is_identity(const glm::dmat4& m) {
+  return m == glm::dmat4(1.0);
+}
+
+// The unit quaternion turning the node's -Z onto `direction` (shortest arc; a half turn
+// about X when the direction is +Z).
+glm::dquat rotation_to(const glm::dvec3& direction) {
+  const glm::dvec3 from(0.0, 0.0, -1.0);
+  const glm::dvec3 to = glm::normalize(direction);
+  const double d = glm::dot(from, to);
+  if (d < -1.0 + 1e-12) return glm::dquat(0.0, 1.0, 0.0, 0.0);  // (w, x, y, z)
+  const glm::dvec3 c = glm::cross(from, to);
+  return glm::normalize(glm::dquat(1.0 + d, c.x, c.y, c.z));
+}
+
+bool finite(const glm::dvec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+bool write_all(const std::filesystem::path& path, std::span<const std::span<const uint8_t>> parts) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) return false;
+  for (std::span<const uint8_t> part : parts) {
+    out.write(reinterpret_cast<const char*>(part.data()),
+              static_cast<std::streamsize>(part.size()));
+  }
+  out.flush();
+  return static_cast<bool>(out);
+}
+
+template <class T>
+std::span<const uint8_t> bytes_of(const std::vector<T>& v) {
+  return {reinterpret_cast<const uint8_t*>(v.data()), v.size() * sizeof(T)};
+}
+
+}  // namespace
+
+bool is_trs(const glm::dmat4& m) {
+  if (m[0][3] != 0.0 || m[1][3] != 0.0 || m[2][3] != 0.0 || m[3][3] != 1.0) return false;
+  for (int c = 0; c < 4; ++c) {
+    for (int r = 0; r < 4; ++r) {
+      if (!std::isfinite(m[c][r])) return false;
+    }
+  }
+  const glm::dvec3 x(m[0]), y(m[1]), z(m[2]);
+  const double lx = glm::length(x), ly = glm::length(y), lz = glm::length(z);
+  if (lx == 0.0 || ly == 0.0 || lz == 0.0) return false;
+  // Orthogonal columns (rotation times a diagonal scale), within float-ish tolerance.
+  constexpr double kTol = 1e-5;
+  return std::abs(glm::dot(x, y)) <= kTol * lx * ly && std::abs(glm::dot(y, z)) <= kTol * ly * lz &&
+         std::abs(glm::dot(x, z)) <= kTol * lx * lz;
+}
+
+int add_buffer_view(Document& doc, std::span<const uint8_t> bytes, size_t align, int target) {
+  while (doc.bin.size() % align != 0) doc.bin.push_back(0);
+  nlohmann::json view = {
+      {"buffer", 0}, {"byteOffset", doc.bin.size()}, {"byteLength", bytes.size()}};
+  if (target != 0) view["target"] = target;
+  doc.bin.insert(doc.bin.end(), bytes.begin(), bytes.end());
+  nlohmann::json& views = doc.json["bufferViews"];
+  if (views.is_null()) views = nlohmann::json::array();
+  views.push_back(std::move(view));
+  return static_cast<int>(views.size() - 1);
+}
+
+Result<Document> build_scene_document(const Scene& scene, const std::string& file) {
+  Document doc;
+  doc.json["asset"] = {{"version", "2.0"}, {"generator", "shadowkit"}};
+  doc.json["buffers"] = nlohmann::json::array({nlohmann::json::object()});
+  nlohmann::json meshes = nlohmann::json::array();
+  nlohmann::json accessors = nlohmann::json::array();
+  for (size_t m = 0; m < scene.meshes.size(); ++m) {
+    const Mesh& mesh = scene.meshes[m];
+    const std::string where = "mesh " + std::to_string(m) + " '" + mesh.name + "'";
+    if (mesh.face_count() == 0 || mesh.indices.size() % 3 != 0) {
+      return error(ErrorCode::kEmpty, file, where,
+                   "no triangles (glTF cannot store an empty mesh)");
+    }
+    std::vector<float> positions;
+    positions.reserve(mesh.positions.size() * 3);
+    float lo[3] = {std::numeric_limits<float>::max(), std::numeric_limits<float>::max(),
+                   std::numeric_limits<float>::max()};
+    float hi[3] = {-lo[0], -lo[1], -lo[2]};
+    for (size_t v = 0; v < mesh.positions.size(); ++v) {
+      if (!finite(mesh.positions[v])) {
+        return error(ErrorCode::kRange, file, where + ", vertex " + std::to_string(v),
+                     "non-finite coordinate");
+      }
+      for (int k = 0; k < 3; ++k) {
+        const float f = static_cast<float>(mesh.positions[v][k]);
+        if (!std::isfinite(f)) {
+          return error(ErrorCode::kRange, file, where + ", vertex " + std::to_string(v),
+                       "coordinate outside the float range");
+        }
+        positions.push_back(f);
+        lo[k] = std::min(lo[k], f);
+        hi[k] = std::max(hi[k], f);
+      }
+    }
+    uint32_t max_index = 0;
+    for (size_t i = 0; i < mesh.indices.size(); ++i) {
+      if (mesh.indices[i] >= mesh.positions.size()) {
+        return error(ErrorCode::kRange, file, where + ", face " + std::to_string(i / 3),
+                     "vertex index " + std::to_string(mesh.indices[i]) + " out of range (" +
+                         std::to_string(mesh.positions.size()) + " vertices)");
+      }
+      max_index = std::max(max_index, mesh.indices[i]);
+    }
+    const int pos_view = add_buffer_view(doc, bytes_of(positions), 4, kArrayBuffer);
+    const int idx_view = add_buffer_view(doc, bytes_of(mesh.indices), 4, kElementArrayBuffer);
+    accessors.push_back({{"bufferView", pos_view},
+                         {"componentType", kFloat},
+                         {"count", mesh.positions.size()},
+                         {"type", "VEC3"},
+                         {"min", {lo[0], lo[1], lo[2]}},
+                         {"max", {hi[0], hi[1], hi[2]}}});
+    accessors.push_back({{"bufferView", idx_view},
+                         {"componentType", kUnsignedInt},
+                         {"count", mesh.indices.size()},
+                         {"type", "SCALAR"}});
+    nlohmann::json primitive = {{"attributes", {{"POSITION", accessors.size() - 2}}},
+                                {"indices", accessors.size() - 1},
+                                {"mode", 4}};
+    nlohmann::json jm = {{"primitives", nlohmann::json::array({primitive})}};
+    if (!mesh.name.empty()) jm["name"] = mesh.name;
+    meshes.push_back(std::move(jm));
+  }
+
+  nlohmann::json nodes = nlohmann::json::array();
+  for (size_t i = 0; i < scene.instances.size(); ++i) {
+    const Instance& instance = scene.instances[i];
+    const std::string where = "instance " + std::to_string(i) + " '" + instance.name + "'";
+    if (instance.mesh >= scene.meshes.size()) {
+      return error(ErrorCode::kRange, file, where,
+                   "mesh index " + std::to_string(instance.mesh) + " out of range");
+    }
+    if (!is_trs(instance.world_from_object)) {
+      return error(ErrorCode::kUnsupported, file, where,
+                   "transform is not translation*rotation*scale (glTF node matrices must be)");
+    }
+    nlohmann::json node = {{"mesh", instance.mesh}};
+    if (!instance.name.empty()) node["name"] = instance.name;
+    if (!is_identity(instance.world_from_object)) {
+      node["matrix"] = matrix_json(instance.world_from_object);
+    }
+    nodes.push_back(std::move(node));
+  }
+
+  nlohmann::json lights = nlohmann::json::array();
+  for (size_t i = 0; i < scene.lights.size(); ++i) {
+    const Light& light = scene.lights[i];
+    const std::string where = "light " + std::to_string(i) + " '" + light.name + "'";
+    if (!finite(light.position) || !finite(light.direction) || !finite(light.color) ||
+        !std::isfinite(light.intensity) || light.intensity < 0.0 || light.range < 0.0) {
+      return error(ErrorCode::kRange, file, where, "non-finite or negative light parameter");
+    }
+    nlohmann::json jl = {{"color", {light.color.x, light.color.y, light.color.z}},
+                         {"intensity", light.intensity}};
+    if (!light.name.empty()) jl["name"] = light.name;
+    if (light.range > 0.0 && light.kind != LightKind::kDirectional) jl["range"] = light.range;
+    nlohmann::json node = {{"extensions", {{"KHR_lights_punctual", {{"light", i}}}}}};
+    if (!light.name.empty()) node["name"] = light.name;
+    switch (light.kind) {
+      case LightKind::kPoint:
+        jl["type"] = "point";
+        break;
+      case LightKind::kDirectional:
+        jl["type"] = "directional";
+        break;
+      case LightKind::kSpot:
+        if (!(light.inner_cone >= 0.0 && light.inner_cone < light.outer_cone &&
+              light.outer_cone <= 1.5707963267948966)) {
+          return error(ErrorCode::kRange, file, where,
+                       "spot cone angles need 0 <= inner < outer <= pi/2");
+        }
+        jl["type"] = "spot";
+        jl["spot"] = {{"innerConeAngle", light.inner_cone}, {"outerConeAngle", light.outer_cone}};
+        break;
+    }
+    if (light.kind != LightKind::kDirectional && light.position != glm::dvec3(0.0)) {
+      node["translation"] = {light.position.x, light.position.y, light.position.z};
+    }
+    if (light.kind != LightKind::kPoint) {
+      if (glm::length(light.direction) == 0.0) {
+        return error(ErrorCode::kRange, file, where, "zero direction");
+      }
+      const glm::dquat q = rotation_to(light.direction);
+      if (q != glm::dquat(1.0, 0.0, 0.0, 0.0)) node["rotation"] = {q.x, q.y, q.z, q.w};
+    }
+    lights.push_back(std::move(jl));
+    nodes.push_back(std::move(node));
+  }
+
+  nlohmann::json cameras = nlohmann::json::array();
+  for (size_t i = 0; i < scene.cameras.size(); ++i) {
+    const Camera& camera = scene.cameras[i];
+    const std::string where = "camera " + std::to_string(i) + " '" + camera.name + "'";
+    if (!(camera.znear > 0.0) || (camera.zfar != 0.0 && !(camera.zfar > camera.znear)) ||
+        !(camera.yfov > 0.0 && camera.yfov < 3.141592653589793) ||
+        (camera.aspect && !(*camera.aspect > 0.0))) {
+      return error(ErrorCode::kRange, file, where,
+                   "needs 0 < znear < zfar (or zfar 0), 0 < yfov < pi, aspect > 0");
+    }
+    if (!is_trs(camera.world_from_camera)) {
+      return error(ErrorCode::kUnsupported, file, where,
+                   "transform is not translation*rotation*scale");
+    }
+    nlohmann::json perspective = {{"yfov", camera.yfov}, {"znear", camera.znear}};
+    if (camera.zfar > 0.0) perspective["zfar"] = camera.zfar;
+    if (camera.aspect) perspective["aspectRatio"] = *camera.aspect;
+    nlohmann::json jc = {{"type", "perspective"}, {"perspective", perspective}};
+    if (!camera.name.empty()) jc["name"] = camera.name;
+    cameras.push_back(std::move(jc));
+    nlohmann::json node = {{"camera", i}};
+    if (!camera.name.empty()) node["name"] = camera.name;
+    if (!is_identity(camera.world_from_camera)) {
+      node["matrix"] = matrix_json(camera.world_from_camera);
+    }
+    nodes.push_back(std::move(node));
+  }
+
+  if (!meshes.empty()) {
+    doc.json["meshes"] = std::move(meshes);
+    doc.json["accessors"] = std::move(accessors);
+  }
+  nlohmann::json root_scene = nlohmann::json::object();
+  if (!nodes.empty()) {
+    nlohmann::json roots = nlohmann::json::array();
+    for (size_t n = 0; n < nodes.size(); ++n) roots.push_back(n);
+    root_scene["nodes"] = std::move(roots);
+    doc.json["nodes"] = std::move(nodes);
+  }
+  doc.json["scenes"] = nlohmann::json::array({root_scene});
+  doc.json["scene"] = 0;
+  if (!cameras.empty()) doc.json["cameras"] = std::move(cameras);
+  if (!lights.empty()) {
+    doc.json["extensions"]["KHR_lights_punctual"] = {{"lights", std::move(lights)}};
+    doc.json["extensionsUsed"].push_back("KHR_lights_punctual");
+  }
+  return doc;
+}
+
+Status write_document(Document doc, const std::filesystem::path& path) {
+  const std::string ext = extension_of(path);
+  const std::string file = path.string();
+  if (ext != ".glb" && ext != ".gltf") {
+    return error(ErrorCode::kUnsupported, file, "",
+                 "unknown scene extension '" + ext + "' (expected .glb or .gltf)");
+  }
+  while (doc.bin.size() % 4 != 0) doc.bin.push_back(0);
+  if (doc.bin.empty()) {
+    doc.json.erase("buffers");  // a buffer must have byteLength >= 1
+  } else {
+    doc.json["buffers"][0]["byteLength"] = doc.bin.size();
+    if (ext == ".gltf") {
+      doc.json["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(doc.bin);
+    }
+  }
+  // A temporary in the same directory, so that rename is atomic and never crosses devices.
+  std::filesystem::path tmp = path;
+  tmp += ".tmp" + std::to_string(::getpid());
+  bool ok = false;
+  if (ext == ".gltf") {
+    const std::string text = doc.json.dump(1);
+    ok = write_all(tmp, std::array<std::span<const uint8_t>, 1>{std::span<const uint8_t>(
+                            reinterpret_cast<const uint8_t*>(text.data()), text.size())});
+  } else {
+    std::string text = doc.json.dump();
+    while (text.size() % 4 != 0) text += ' ';
+    const uint32_t total = 12 + 8 + static_cast<uint32_t>(text.size()) +
+                           (doc.bin.empty() ? 0 : 8 + static_cast<uint32_t>(doc.bin.size()));
+    const uint32_t header[5] = {kGlbMagic, 2, total, static_cast<uint32_t>(text.size()),
+                                kChunkJson};
+    const uint32_t bin_header[2] = {static_cast<uint32_t>(doc.bin.size()), kChunkBin};
+    std::vector<std::span<const uint8_t>> parts = {
+        {reinterpret_cast<const uint8_t*>(header), sizeof(header)},
+        {reinterpret_cast<const uint8_t*>(text.data()), text.size()}};
+    if (!doc.bin.empty()) {
+      parts.push_back({reinterpret_cast<const uint8_t*>(bin_header), sizeof(bin_header)});
+      parts.push_back(doc.bin);
+    }
+    ok = write_all(tmp, parts);
+  }
+  std::error_code ec;
+  if (!ok) {
+    std::filesystem::remove(tmp, ec);
+    return error(ErrorCode::kIo, file, "", "cannot write file");
+  }
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    return error(ErrorCode::kIo, file, "", "cannot rename the temporary into place");
+  }
+  return {};
+}
+
+Result<Document> read_glb(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return error(ErrorCode::kIo, file, "", "cannot open file");
+  std::vector<uint8_t> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto u32 = [&](size_t offset) {
+    uint32_t v;
+    std::memcpy(&v, data.data() + offset, 4);
+    return v;
+  };
+  if (data.size() < 20 || u32(0) != kGlbMagic) {
+    return error(ErrorCode::kFormat, file, "", "not a binary glTF (.glb) file");
+  }
+  if (u32(4) != 2) return error(ErrorCode::kUnsupported, file, "", "GLB version is not 2");
+  if (u32(8) > data.size()) {
+    return error(ErrorCode::kFormat, file, "byte " + std::to_string(data.size()),
+                 "truncated (header says " + std::to_string(u32(8)) + " bytes)");
+  }
+  Document doc;
+  bool have_json = false;
+  size_t offset = 12;
+  const size_t end = u32(8);
+  while (offset + 8 <= end) {
+    const size_t length = u32(offset);
+    const uint32_t type = u32(offset + 4);
+    if (length > end - offset - 8) {
+      return error(ErrorCode::kFormat, file, "byte " + std::to_string(offset),
+                   "chunk runs past the end of the file");
+    }
+    const uint8_t* chunk = data.data() + offset + 8;
+    if (type == kChunkJson && !have_json) {
+      doc.json = nlohmann::json::parse(chunk, chunk + length, nullptr, false);
+      if (doc.json.is_discarded() || !doc.json.is_object()) {
+        return error(ErrorCode::kFormat, file, "JSON chunk", "invalid JSON");
+      }
+      have_json = true;
+    } else if (type == kChunkBin && doc.bin.empty()) {
+      doc.bin.assign(chunk, chunk + length);
+    }
+    offset += 8 + ((length + 3) & ~size_t{3});
+  }
+  if (!have_json) return error(ErrorCode::kFormat, file, "", "no JSON chunk");
+  return doc;
+}
+
+}  // namespace geom::gltf

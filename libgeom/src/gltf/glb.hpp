@@ -1,0 +1,48 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Internal: a glTF document under construction (JSON + one binary buffer), the scene part
+// every writer shares, and the GLB container read/write. Not a public header.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "geom/error.hpp"
+#include "geom/scene.hpp"
+
+namespace geom::gltf {
+
+inline constexpr int kArrayBuffer = 34962;
+inline constexpr int kElementArrayBuffer = 34963;
+inline constexpr int kFloat = 5126;
+inline constexpr int kUnsignedInt = 5125;
+
+struct Document {
+  nlohmann::json json = nlohmann::json::object();
+  std::vector<uint8_t> bin;  // buffer 0
+};
+
+// Appends `bytes` to the buffer, aligned to `align` bytes, and adds a bufferView
+// (with `target` when non-zero). Returns the bufferView index.
+int add_buffer_view(Document& doc, std::span<const uint8_t> bytes, size_t align, int target);
+
+// The JSON and binary data of `scene` (asset, meshes, accessors, nodes, lights, cameras,
+// scene 0). The float positions and uint32 indices written are what a reader gets back.
+Result<Document> build_scene_document(const Scene& scene, const std::string& file);
+
+// Writes .glb or .gltf (buffer as a data URI) by extension, through a temporary + rename.
+// Sets buffers[0].byteLength.
+Status write_document(Document doc, const std::filesystem::path& path);
+
+// Reads a .glb container: the JSON chunk parsed, the BIN chunk as bytes. Only for the
+// files we write ourselves (prepared scenes); general glTF reading is geom::load.
+Result<Document> read_glb(const std::filesystem::path& path);
+
+// Whether the upper 3x4 of m is translation * rotation * scale (orthogonal columns) with
+// a last row (0,0,0,1), which glTF requires of node matrices.
+bool is_trs(const glm::dmat4& m);
+
+}  // namespace geom::gltf

@@ -1,0 +1,445 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The SHADOWKIT_prepared glTF extension: writing and reading a prepared scene.
+//
+// Layout (version 1). The extension object at the root:
+//   { "version": 1, "checksum": "fnv1a64:<16 hex digits>",
+//     "meshBounds": A(f64 x 6 per mesh: min xyz, max xyz),
+//     "meshes": [ { "blocker": bool, "repaired": bool, "reason": string,
+//                   blockers only: "edges": A(u32 v0 v1 face0 face1), "faceEdges": A(u32),
+//                   "openEdges": A(u32), "subObjects": A(u32 first_triangle triangle_count
+//                   first_edge edge_count first_shared shared_count, f64 x 6 bounds),
+//                   "kdNodes": A(u32 axis left right 0, f64 position, f64 x 6 bounds),
+//                   "triangleOrder": A(u32), "triangleSubObject": A(u32),
+//                   "subObjectEdges": A(u32), "sharedEdges": A(u32 edge other) } ],
+//     "hierarchy": { "items": A(u32 instance sub_object, f64 x 6), "nodes": A(f64 x 6, u32
+//                    first count), "itemOrder": A(u32) } }
+// where A(...) is {"bufferView": i, "count": n, "stride": bytes}: n little-endian records
+// in bufferView i of buffer 0, no padding (an empty array has no bufferView: glTF forbids
+// empty ones). The checksum is FNV-1a 64 over the whole JSON
+// document with the checksum member removed (nlohmann's canonical dump: sorted keys) and
+// then the binary buffer, so editing either after prep is detected.
+#include <cstring>
+#include <fstream>
+#include <string>
+
+#include "geom/io.hpp"
+#include "geom/prepared.hpp"
+#include "gltf/glb.hpp"
+
+namespace geom {
+namespace {
+
+using nlohmann::json;
+
+constexpr uint64_t kFnvOffset = 0xcbf29ce484222325ull;
+constexpr uint64_t kFnvPrime = 0x100000001b3ull;
+
+uint64_t fnv1a(uint64_t h, const uint8_t* data, size_t size) {
+  for (size_t i = 0; i < size; ++i) h = (h ^ data[i]) * kFnvPrime;
+  return h;
+}
+
+uint64_t document_checksum(const json& doc, const std::vector<uint8_t>& bin) {
+  json copy = doc;
+  copy["extensions"][kPreparedExtension].erase("checksum");
+  const std::string text = copy.dump();
+  uint64_t h = fnv1a(kFnvOffset, reinterpret_cast<const uint8_t*>(text.data()), text.size());
+  return fnv1a(h, bin.data(), bin.size());
+}
+
+std::string hex64(uint64_t v) {
+  static constexpr char kDigits[] = "0123456789abcdef";
+  std::string s(16, '0');
+  for (int i = 15; i >= 0; --i, v >>= 4) s[static_cast<size_t>(i)] = kDigits[v & 15];
+  return s;
+}
+
+struct Bytes {
+  std::vector<uint8_t> data;
+  void u32(uint32_t v) { put(&v, 4); }
+  void f64(double v) { put(&v, 8); }
+  void bounds(const Bounds& b) {
+    for (int k = 0; k < 3; ++k) f64(b.min[k]);
+    for (int k = 0; k < 3; ++k) f64(b.max[k]);
+  }
+  void put(const void* p, size_t n) {
+    const auto* b = static_cast<const uint8_t*>(p);
+    data.insert(data.end(), b, b + n);
+  }
+};
+
+json add_array(gltf::Document& doc, const Bytes& bytes, size_t count, size_t stride) {
+  SHADOWKIT_ASSERT(bytes.data.size() == count * stride);
+  // glTF forbids empty bufferViews: an empty array has none.
+  if (count == 0) return {{"count", 0}, {"stride", stride}};
+  const int view = gltf::add_buffer_view(doc, bytes.data, 8, 0);
+  return {{"bufferView", view}, {"count", count}, {"stride", stride}};
+}
+
+json u32_array(gltf::Document& doc, const std::vector<uint32_t>& v) {
+  Bytes b;
+  b.put(v.data(), v.size() * 4);
+  return add_array(doc, b, v.size(), 4);
+}
+
+// Reading: a cursor over one array's bytes.
+struct Cursor {
+  const uint8_t* p = nullptr;
+  uint32_t u32() {
+    uint32_t v;
+    std::memcpy(&v, p, 4);
+    p += 4;
+    return v;
+  }
+  double f64() {
+    double v;
+    std::memcpy(&v, p, 8);
+    p += 8;
+    return v;
+  }
+  Bounds bounds() {
+    Bounds b;
+    for (int k = 0; k < 3; ++k) b.min[k] = f64();
+    for (int k = 0; k < 3; ++k) b.max[k] = f64();
+    return b;
+  }
+};
+
+class Reader {
+ public:
+  Reader(const gltf::Document& doc, std::string file) : doc_(doc), file_(std::move(file)) {}
+
+  // The records of array `key` of `owner`, checked against the buffer. count is returned.
+  bool array(const json& owner, const char* key, size_t stride, Cursor& cursor, size_t& count,
+             const std::string& where) {
+    const auto it = owner.find(key);
+    if (it == owner.end() || !it->is_object())
+      return fail(where, std::string("missing array ") + key);
+    const json& a = *it;
+    if (!a.contains("count") || !a["count"].is_number_unsigned() || !a.contains("stride") ||
+        a["stride"] != stride) {
+      return fail(where, std::string("malformed array ") + key);
+    }
+    if (a["count"] == 0 && !a.contains("bufferView")) {
+      count = 0;
+      cursor.p = nullptr;
+      return true;
+    }
+    if (!a.contains("bufferView") || !a["bufferView"].is_number_unsigned()) {
+      return fail(where, std::string("malformed array ") + key);
+    }
+    const size_t view = a["bufferView"].get<size_t>();
+    count = a["count"].get<size_t>();
+    const json& views = doc_.json["bufferViews"];
+    if (!views.is_array() || view >= views.size())
+      return fail(where, std::string(key) + ": no such bufferView");
+    const json& v = views[view];
+    const size_t offset = v.value("byteOffset", size_t{0});
+    const size_t length = v.value("byteLength", size_t{0});
+    if (length != count * stride || offset > doc_.bin.size() || length > doc_.bin.size() - offset) {
+      return fail(where, std::string(key) + ": does not fit the buffer");
+    }
+    cursor.p = doc_.bin.data() + offset;
+    return true;
+  }
+
+  bool u32_array(const json& owner, const char* key, std::vector<uint32_t>& out,
+                 const std::string& where) {
+    Cursor c;
+    size_t n = 0;
+    if (!array(owner, key, 4, c, n, where)) return false;
+    out.resize(n);
+    if (n > 0) std::memcpy(out.data(), c.p, n * 4);
+    return true;
+  }
+
+  bool fail(const std::string& where, const std::string& message) {
+    if (!error_) error_ = Error{ErrorCode::kFormat, message, file_, where};
+    return false;
+  }
+  bool check(bool ok, const std::string& where, const std::string& message) {
+    return ok || fail(where, message);
+  }
+  const Error& error() const { return *error_; }
+
+ private:
+  const gltf::Document& doc_;
+  std::string file_;
+  std::optional<Error> error_;
+};
+
+bool all_below(const std::vector<uint32_t>& v, size_t limit) {
+  for (uint32_t x : v) {
+    if (x >= limit) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+Status write_prepared(const PreparedScene& prepared, const std::filesystem::path& path) {
+  const std::string file = path.string();
+  if (extension_of(path) != ".glb") {
+    return Error{ErrorCode::kUnsupported, "a prepared scene is a .glb file", file, ""};
+  }
+  if (prepared.meshes.size() != prepared.scene.meshes.size()) {
+    return Error{ErrorCode::kRange, "prepared meshes do not match the scene's", file, ""};
+  }
+  Result<gltf::Document> built = gltf::build_scene_document(prepared.scene, file);
+  if (!built) return built.error();
+  gltf::Document doc = std::move(built).value();
+
+  json ext = {{"version", kPreparedVersion}};
+  Bytes bounds;
+  for (const PreparedMesh& pm : prepared.meshes) bounds.bounds(pm.bounds);
+  ext["meshBounds"] = add_array(doc, bounds, prepared.meshes.size(), 48);
+  json meshes = json::array();
+  for (const PreparedMesh& pm : prepared.meshes) {
+    json jm = {{"blocker", pm.verdict.blocker},
+               {"repaired", pm.verdict.repaired},
+               {"reason", pm.verdict.reason}};
+    if (pm.verdict.blocker) {
+      Bytes edges;
+      for (const Edge& e : pm.adjacency.edges) {
+        edges.u32(e.v0);
+        edges.u32(e.v1);
+        edges.u32(e.face0);
+        edges.u32(e.face1);
+      }
+      jm["edges"] = add_array(doc, edges, pm.adjacency.edges.size(), 16);
+      jm["faceEdges"] = u32_array(doc, pm.adjacency.face_edges);
+      jm["openEdges"] = u32_array(doc, pm.adjacency.open_edges);
+      const KdSplit& split = pm.split;
+      Bytes subs;
+      for (const SubObject& s : split.sub_objects) {
+        for (uint32_t v : {s.first_triangle, s.triangle_count, s.first_edge, s.edge_count,
+                           s.first_shared, s.shared_count}) {
+          subs.u32(v);
+        }
+        subs.bounds(s.bounds);
+      }
+      jm["subObjects"] = add_array(doc, subs, split.sub_objects.size(), 72);
+      Bytes nodes;
+      for (const KdNode& n : split.nodes) {
+        nodes.u32(n.axis);
+        nodes.u32(n.left);
+        nodes.u32(n.right);
+        nodes.u32(0);
+        nodes.f64(n.position);
+        nodes.bounds(n.bounds);
+      }
+      jm["kdNodes"] = add_array(doc, nodes, split.nodes.size(), 72);
+      jm["triangleOrder"] = u32_array(doc, split.triangle_order);
+      jm["triangleSubObject"] = u32_array(doc, split.triangle_sub_object);
+      jm["subObjectEdges"] = u32_array(doc, split.edges);
+      Bytes shared;
+      for (const SharedEdge& s : split.shared_edges) {
+        shared.u32(s.edge);
+        shared.u32(s.other);
+      }
+      jm["sharedEdges"] = add_array(doc, shared, split.shared_edges.size(), 8);
+    }
+    meshes.push_back(std::move(jm));
+  }
+  ext["meshes"] = std::move(meshes);
+  const Hierarchy& h = prepared.hierarchy;
+  Bytes items, nodes;
+  for (const HierarchyItem& it : h.items) {
+    items.u32(it.instance);
+    items.u32(it.sub_object);
+    items.bounds(it.bounds);
+  }
+  for (const BvhNode& n : h.nodes) {
+    nodes.bounds(n.bounds);
+    nodes.u32(n.first);
+    nodes.u32(n.count);
+  }
+  ext["hierarchy"] = {{"items", add_array(doc, items, h.items.size(), 56)},
+                      {"nodes", add_array(doc, nodes, h.nodes.size(), 56)},
+                      {"itemOrder", u32_array(doc, h.item_order)}};
+
+  doc.json["extensions"][kPreparedExtension] = std::move(ext);
+  doc.json["extensionsUsed"].push_back(kPreparedExtension);
+  // Fix the buffer's final size before the checksum covers it (write_document would set it).
+  while (doc.bin.size() % 4 != 0) doc.bin.push_back(0);
+  doc.json["buffers"][0]["byteLength"] = doc.bin.size();
+  doc.json["extensions"][kPreparedExtension]["checksum"] =
+      "fnv1a64:" + hex64(document_checksum(doc.json, doc.bin));
+  return gltf::write_document(std::move(doc), path);
+}
+
+Result<PreparedScene> read_prepared(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  Result<gltf::Document> read = gltf::read_glb(path);
+  if (!read) return read.error();
+  const gltf::Document& doc = read.value();
+  const json* ext = nullptr;
+  if (doc.json.contains("extensions") && doc.json["extensions"].is_object() &&
+      doc.json["extensions"].contains(kPreparedExtension)) {
+    ext = &doc.json["extensions"][kPreparedExtension];
+  }
+  if (ext == nullptr || !ext->is_object()) {
+    return Error{ErrorCode::kFormat,
+                 "not a prepared scene (no SHADOWKIT_prepared extension; run shadowkit prep)", file,
+                 ""};
+  }
+  const json& e = *ext;
+  if (!e.contains("version") || !e["version"].is_number_unsigned()) {
+    return Error{ErrorCode::kFormat, "SHADOWKIT_prepared has no version", file, ""};
+  }
+  const uint32_t version = e["version"].get<uint32_t>();
+  if (version != kPreparedVersion) {
+    return Error{ErrorCode::kUnsupported,
+                 "prepared with format version " + std::to_string(version) +
+                     ", this shadowkit reads version " + std::to_string(kPreparedVersion) +
+                     " (run shadowkit prep again)",
+                 file, ""};
+  }
+  const std::string expected = "fnv1a64:" + hex64(document_checksum(doc.json, doc.bin));
+  if (!e.contains("checksum") || !e["checksum"].is_string() || e["checksum"] != expected) {
+    return Error{
+        ErrorCode::kFormat,
+        "checksum mismatch: the file was changed after shadowkit prep (expected " + expected + ")",
+        file, "SHADOWKIT_prepared"};
+  }
+
+  Result<Scene> scene = load(path);
+  if (!scene) return scene.error();
+  PreparedScene out;
+  out.scene = std::move(scene).value();
+  out.version = version;
+  out.checksum = std::stoull(expected.substr(8), nullptr, 16);
+
+  Reader r(doc, file);
+  const json& meshes = e.contains("meshes") ? e["meshes"] : json();
+  if (!r.check(meshes.is_array() && meshes.size() == out.scene.meshes.size(), "SHADOWKIT_prepared",
+               "mesh list does not match the scene's " + std::to_string(out.scene.meshes.size()) +
+                   " meshes")) {
+    return r.error();
+  }
+  out.meshes.resize(meshes.size());
+  Cursor c;
+  size_t n = 0;
+  if (!r.array(e, "meshBounds", 48, c, n, "SHADOWKIT_prepared") ||
+      !r.check(n == meshes.size(), "meshBounds", "wrong count")) {
+    return r.error();
+  }
+  for (PreparedMesh& pm : out.meshes) pm.bounds = c.bounds();
+  for (size_t m = 0; m < meshes.size(); ++m) {
+    const std::string where = "SHADOWKIT_prepared mesh " + std::to_string(m);
+    const json& jm = meshes[m];
+    PreparedMesh& pm = out.meshes[m];
+    const Mesh& mesh = out.scene.meshes[m];
+    if (!r.check(jm.is_object() && jm.value("blocker", json()).is_boolean() &&
+                     jm.value("repaired", json()).is_boolean() &&
+                     jm.value("reason", json()).is_string(),
+                 where, "malformed verdict")) {
+      return r.error();
+    }
+    pm.verdict = {jm["blocker"].get<bool>(), jm["repaired"].get<bool>(),
+                  jm["reason"].get<std::string>()};
+    if (!pm.verdict.blocker) continue;
+    const size_t faces = mesh.face_count();
+    if (!r.array(jm, "edges", 16, c, n, where)) return r.error();
+    pm.adjacency.edges.resize(n);
+    for (Edge& edge : pm.adjacency.edges) {
+      edge = {c.u32(), c.u32(), c.u32(), c.u32()};
+      if (!r.check(edge.v0 < mesh.vertex_count() && edge.v1 < mesh.vertex_count() &&
+                       edge.face0 < faces && (edge.face1 < faces || edge.face1 == kNoFace),
+                   where, "edge refers to a missing vertex or face")) {
+        return r.error();
+      }
+    }
+    const size_t edges = pm.adjacency.edges.size();
+    KdSplit& split = pm.split;
+    if (!r.u32_array(jm, "faceEdges", pm.adjacency.face_edges, where) ||
+        !r.u32_array(jm, "openEdges", pm.adjacency.open_edges, where) ||
+        !r.u32_array(jm, "triangleOrder", split.triangle_order, where) ||
+        !r.u32_array(jm, "triangleSubObject", split.triangle_sub_object, where) ||
+        !r.u32_array(jm, "subObjectEdges", split.edges, where)) {
+      return r.error();
+    }
+    if (!r.array(jm, "subObjects", 72, c, n, where)) return r.error();
+    split.sub_objects.resize(n);
+    for (SubObject& s : split.sub_objects) {
+      s.first_triangle = c.u32();
+      s.triangle_count = c.u32();
+      s.first_edge = c.u32();
+      s.edge_count = c.u32();
+      s.first_shared = c.u32();
+      s.shared_count = c.u32();
+      s.bounds = c.bounds();
+    }
+    if (!r.array(jm, "kdNodes", 72, c, n, where)) return r.error();
+    split.nodes.resize(n);
+    for (KdNode& node : split.nodes) {
+      node.axis = static_cast<uint8_t>(c.u32());
+      node.left = c.u32();
+      node.right = c.u32();
+      c.u32();
+      node.position = c.f64();
+      node.bounds = c.bounds();
+    }
+    if (!r.array(jm, "sharedEdges", 8, c, n, where)) return r.error();
+    split.shared_edges.resize(n);
+    for (SharedEdge& s : split.shared_edges) s = {c.u32(), c.u32()};
+    // Ranges, so that a consumer can index without checking.
+    const size_t subs = split.sub_objects.size();
+    bool ok = pm.adjacency.face_edges.size() == 3 * faces &&
+              all_below(pm.adjacency.face_edges, edges) &&
+              all_below(pm.adjacency.open_edges, edges) && split.triangle_order.size() == faces &&
+              all_below(split.triangle_order, faces) && split.triangle_sub_object.size() == faces &&
+              all_below(split.triangle_sub_object, subs) && all_below(split.edges, edges);
+    for (const SubObject& s : split.sub_objects) {
+      ok = ok && size_t{s.first_triangle} + s.triangle_count <= faces &&
+           size_t{s.first_edge} + s.edge_count <= split.edges.size() &&
+           size_t{s.first_shared} + s.shared_count <= split.shared_edges.size();
+    }
+    for (const SharedEdge& s : split.shared_edges) ok = ok && s.edge < edges && s.other < subs;
+    for (const KdNode& node : split.nodes) {
+      ok = ok && node.axis <= 3 &&
+           (node.leaf() ? node.left < subs
+                        : node.left < split.nodes.size() && node.right < split.nodes.size());
+    }
+    if (!r.check(ok, where, "arrays out of range")) return r.error();
+  }
+
+  const json& jh = e.contains("hierarchy") ? e["hierarchy"] : json();
+  if (!r.check(jh.is_object(), "SHADOWKIT_prepared", "missing hierarchy")) return r.error();
+  Hierarchy& h = out.hierarchy;
+  if (!r.array(jh, "items", 56, c, n, "hierarchy")) return r.error();
+  h.items.resize(n);
+  for (HierarchyItem& it : h.items) {
+    it.instance = c.u32();
+    it.sub_object = c.u32();
+    it.bounds = c.bounds();
+    if (!r.check(it.instance < out.scene.instances.size(), "hierarchy",
+                 "item names a missing instance")) {
+      return r.error();
+    }
+  }
+  if (!r.array(jh, "nodes", 56, c, n, "hierarchy")) return r.error();
+  h.nodes.resize(n);
+  for (BvhNode& node : h.nodes) {
+    node.bounds = c.bounds();
+    node.first = c.u32();
+    node.count = c.u32();
+  }
+  if (!r.u32_array(jh, "itemOrder", h.item_order, "hierarchy")) return r.error();
+  bool ok = all_below(h.item_order, h.items.size());
+  for (const BvhNode& node : h.nodes) {
+    ok = ok && (node.leaf() ? size_t{node.first} + node.count <= h.item_order.size()
+                            : size_t{node.first} + 1 < h.nodes.size());
+  }
+  if (!r.check(ok, "hierarchy", "arrays out of range")) return r.error();
+  return out;
+}
+
+bool is_prepared_file(const std::filesystem::path& path) {
+  if (extension_of(path) != ".glb") return false;
+  Result<gltf::Document> doc = gltf::read_glb(path);
+  return doc && doc->json.contains("extensions") && doc->json["extensions"].is_object() &&
+         doc->json["extensions"].contains(kPreparedExtension);
+}
+
+}  // namespace geom
