@@ -1,0 +1,177 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "shadow/image.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <random>
+#include <string>
+#include <system_error>
+#include <utility>
+
+// stb's implementations live in this file only.
+#define STB_IMAGE_IMPLEMENTATION
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#define STBI_ONLY_PNG
+#define STBI_NO_STDIO  // we read files ourselves, so errors name the file
+#define STBI_WRITE_NO_STDIO
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+#pragma GCC diagnostic ignored "-Wunused-function"
+#pragma GCC diagnostic ignored "-Wsign-compare"
+#include <stb/stb_image.h>
+#include <stb/stb_image_write.h>
+#pragma GCC diagnostic pop
+
+namespace shadow {
+namespace {
+
+geom::Error error(geom::ErrorCode code, std::string message, const std::filesystem::path& path) {
+  return geom::Error{.code = code, .message = std::move(message), .file = path.string()};
+}
+
+bool well_formed(const Image& image) {
+  return image.width > 0 && image.height > 0 && image.channels >= 1 && image.channels <= 4 &&
+         image.pixels.size() ==
+             static_cast<size_t>(image.width) * static_cast<size_t>(image.height) * image.channels;
+}
+
+void append_bytes(void* context, void* data, int size) {
+  auto* out = static_cast<std::vector<uint8_t>*>(context);
+  const auto* bytes = static_cast<const uint8_t*>(data);
+  out->insert(out->end(), bytes, bytes + size);
+}
+
+// RGBA of pixel i, whatever the channel count.
+void rgba(const Image& image, size_t i, int out[4]) {
+  const uint8_t* p = &image.pixels[i * image.channels];
+  switch (image.channels) {
+    case 1:
+      out[0] = out[1] = out[2] = p[0], out[3] = 255;
+      break;
+    case 2:
+      out[0] = out[1] = out[2] = p[0], out[3] = p[1];
+      break;
+    case 3:
+      out[0] = p[0], out[1] = p[1], out[2] = p[2], out[3] = 255;
+      break;
+    default:
+      out[0] = p[0], out[1] = p[1], out[2] = p[2], out[3] = p[3];
+      break;
+  }
+}
+
+}  // namespace
+
+Image to_image(const Mask& mask) {
+  return Image{.width = mask.width, .height = mask.height, .channels = 1, .pixels = mask.pixels};
+}
+
+geom::Result<Image> read_png(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return error(geom::ErrorCode::kIo, "cannot open the file", path);
+  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                                   std::istreambuf_iterator<char>());
+  if (in.bad()) return error(geom::ErrorCode::kIo, "cannot read the file", path);
+  if (bytes.empty()) return error(geom::ErrorCode::kFormat, "empty file, not a PNG", path);
+  int width = 0, height = 0, channels = 0;
+  stbi_uc* data = stbi_load_from_memory(bytes.data(), static_cast<int>(bytes.size()), &width,
+                                        &height, &channels, 0);
+  if (!data) {
+    return error(geom::ErrorCode::kFormat,
+                 std::string("not a readable PNG: ") + stbi_failure_reason(), path);
+  }
+  Image image{.width = width, .height = height, .channels = channels};
+  image.pixels.assign(data, data + static_cast<size_t>(width) * height * channels);
+  stbi_image_free(data);
+  return image;
+}
+
+geom::Status write_png(const Image& image, const std::filesystem::path& path) {
+  if (!well_formed(image)) {
+    return error(geom::ErrorCode::kUsage,
+                 "image of " + std::to_string(image.width) + "x" + std::to_string(image.height) +
+                     "x" + std::to_string(image.channels) + " with " +
+                     std::to_string(image.pixels.size()) + " bytes cannot be written",
+                 path);
+  }
+  std::vector<uint8_t> encoded;
+  if (!stbi_write_png_to_func(append_bytes, &encoded, image.width, image.height, image.channels,
+                              image.pixels.data(), image.width * image.channels)) {
+    return error(geom::ErrorCode::kIo, "PNG encoding failed", path);
+  }
+  // The temporary sits beside the target so that the rename stays on one file system.
+  std::filesystem::path temporary = path;
+  temporary += ".tmp" + std::to_string(std::random_device{}());
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) return error(geom::ErrorCode::kIo, "cannot create the file", path);
+    out.write(reinterpret_cast<const char*>(encoded.data()),
+              static_cast<std::streamsize>(encoded.size()));
+    out.close();
+    if (!out) {
+      std::error_code ignored;
+      std::filesystem::remove(temporary, ignored);
+      return error(geom::ErrorCode::kIo, "cannot write the file", path);
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(temporary, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    return error(geom::ErrorCode::kIo, "cannot rename the written file into place: " + ec.message(),
+                 path);
+  }
+  return {};
+}
+
+geom::Status write_png(const Mask& mask, const std::filesystem::path& path) {
+  return write_png(to_image(mask), path);
+}
+
+geom::Result<Comparison> compare(const Image& a, const Image& b, const CompareOptions& options) {
+  if (!well_formed(a) || !well_formed(b)) {
+    return geom::Error{.code = geom::ErrorCode::kUsage, .message = "malformed image"};
+  }
+  if (a.width != b.width || a.height != b.height) {
+    return geom::Error{.code = geom::ErrorCode::kRange,
+                       .message = "image sizes differ: " + std::to_string(a.width) + "x" +
+                                  std::to_string(a.height) + " and " + std::to_string(b.width) +
+                                  "x" + std::to_string(b.height)};
+  }
+  Comparison result;
+  result.pixel_count = static_cast<size_t>(a.width) * a.height;
+  result.diff = Image{.width = a.width, .height = a.height, .channels = 3};
+  result.diff.pixels.resize(result.pixel_count * 3);
+  for (size_t i = 0; i < result.pixel_count; ++i) {
+    int pa[4], pb[4];
+    rgba(a, i, pa);
+    rgba(b, i, pb);
+    int largest = 0;
+    for (int c = 0; c < 4; ++c) largest = std::max(largest, std::abs(pa[c] - pb[c]));
+    result.max_difference = std::max(result.max_difference, largest);
+    uint8_t* out = &result.diff.pixels[3 * i];
+    if (largest <= options.tolerance) {
+      // Dimmed so that the red and blue of differences stand out.
+      const uint8_t grey = static_cast<uint8_t>(32 + (pa[0] + pa[1] + pa[2]) / 6);
+      out[0] = out[1] = out[2] = grey;
+      continue;
+    }
+    ++result.differing_count;
+    const int brightness_a = pa[0] + pa[1] + pa[2], brightness_b = pb[0] + pb[1] + pb[2];
+    if (brightness_a > brightness_b) {
+      ++result.a_brighter_count;
+      out[0] = 255, out[1] = 0, out[2] = 0;
+    } else if (brightness_b > brightness_a) {
+      ++result.b_brighter_count;
+      out[0] = 0, out[1] = 64, out[2] = 255;
+    } else {
+      out[0] = 255, out[1] = 0, out[2] = 255;
+    }
+  }
+  return result;
+}
+
+}  // namespace shadow
