@@ -1,1 +1,39 @@
-# libshadow: the renderer (OpenGL 4.5 through EGL or GLFW, Embree reference). Filled by issue 4.
+# libshadow: the renderer (OpenGL 4.5 through EGL, Embree reference). One source file per line.
+find_library(EGL_LIBRARY EGL REQUIRED)
+
+# GLSL sources, embedded as string literals into a generated .cpp in the build dir.
+set(SHADOW_SHADERS
+  shaders/common.glsl
+  shaders/scene.vert
+  shaders/gbuffer.frag
+  shaders/fullscreen.vert
+  shaders/resolve.frag
+  shaders/shadow_map.vert
+  shaders/shadow_map.frag
+  shaders/stencil_volume.frag
+  shaders/volume_overlay.frag
+)
+include(cmake/embed_shaders.cmake)
+shadow_embed_shaders(${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp ${SHADOW_SHADERS})
+
+add_library(shadow STATIC
+  ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp
+  src/gl/context.cpp
+  src/gl/gl.cpp
+  src/gl/program.cpp
+  src/frame.cpp
+  src/stats.cpp
+  src/gpu_scene.cpp
+  src/renderer.cpp
+  src/methods/registry.cpp
+  src/methods/volume_geometry.cpp
+  src/methods/shadow_map.cpp
+  src/methods/stencil_volume.cpp
+  src/methods/reference.cpp
+  src/methods/ray_traced.cpp
+  src/image.cpp
+)
+target_include_directories(shadow PUBLIC include PRIVATE src)
+target_link_libraries(shadow
+  PUBLIC geom glm::glm
+  PRIVATE shadowkit_warnings PkgConfig::EPOXY ${EGL_LIBRARY} glfw embree TBB::tbb nlohmann_json::nlohmann_json)

@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// One view to render: image size, camera and light, and the matrices every pass shares.
+#pragma once
+
+#include <string>
+
+#include <glm/mat4x4.hpp>
+
+#include "geom/error.hpp"
+#include "geom/scene.hpp"
+
+namespace shadow {
+
+struct Frame {
+  int width = 1024;
+  int height = 768;
+  geom::Camera camera;
+  geom::Light light;
+};
+
+struct FrameOptions {
+  int width = 1024;
+  int height = 768;
+  std::string camera;  // a camera's name or index ("0"); empty: the scene's first camera
+  std::string light;   // a light's name or index; empty: the scene's first light
+};
+
+// Picks camera and light from the scene by name (or decimal index). A scene without cameras
+// gets geom::frame_camera of its bounds, one without lights geom::frame_light. Errors
+// (kUsage): a size below 1x1 or above 16384, an unknown camera or light name (the message
+// lists the valid names), a name asked for in a scene that has none.
+geom::Result<Frame> make_frame(const geom::Scene& scene, const FrameOptions& options);
+
+// camera_from_world: the inverse of the camera's world_from_camera (looks down -Z, +Y up).
+glm::dmat4 camera_from_world(const Frame& frame);
+
+// clip_from_camera: perspective with the camera's yfov and znear, aspect = width / height
+// (or the camera's own), and an INFINITE far plane with the Everitt-Kilgard epsilon, so
+// that w = 0 shadow-volume vertices are never clipped (the camera's zfar is ignored).
+glm::dmat4 clip_from_camera(const Frame& frame);
+
+// clip_from_camera * camera_from_world.
+glm::dmat4 clip_from_world(const Frame& frame);
+
+// The light as a homogeneous world-space point: (position, 1) for point and spot lights,
+// (-direction, 0) for directional lights (toward the light, as geom/silhouette.hpp wants).
+glm::dvec4 light_homogeneous(const geom::Light& light);
+
+}  // namespace shadow

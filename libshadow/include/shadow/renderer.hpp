@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The renderer: a scene uploaded once, then frames rendered with any registered method.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "geom/error.hpp"
+#include "geom/scene.hpp"
+#include "shadow/context.hpp"
+#include "shadow/frame.hpp"
+#include "shadow/image.hpp"
+#include "shadow/mask.hpp"
+#include "shadow/method.hpp"
+#include "shadow/stats.hpp"
+
+namespace shadow {
+
+struct RenderOptions {
+  std::string method = "sv-zfail";  // a name from methods()
+  MethodOptions method_options;
+  bool keep_surface = false;  // also return the G-buffer as a SurfaceBuffer
+};
+
+struct RenderResult {
+  Image image;  // RGBA (channels 4), row 0 at the top: Blinn-Phong, ambient + the one shadowed
+                // light (or the --viz picture)
+  Mask mask;    // 0 background, 64 facing away / outside the cone, 128 shadowed, 255 lit
+  Stats stats;
+  std::optional<SurfaceBuffer> surface;  // when RenderOptions::keep_surface
+};
+
+// Owns the uploaded scene and the methods prepared on it. Needs a current Context that
+// outlives it. Move-only.
+class Renderer {
+ public:
+  // Uploads every instance (world space, float) and decides which meshes are blockers:
+  // a mesh is a blocker when geom::validate calls it a valid blocker (checked once per
+  // mesh, self-intersections included) and its welded edge adjacency builds. Others are
+  // receivers only: they take shadows in every method but cast none, and warnings() says
+  // which and why. Errors: a scene without triangles.
+  static geom::Result<Renderer> create(const Context& context, const geom::Scene& scene);
+
+  Renderer(Renderer&&) noexcept;
+  Renderer& operator=(Renderer&&) noexcept;
+  ~Renderer();
+
+  // One frame with options.method. The method is prepared on first use and kept.
+  // Errors: an unknown method name (kUsage, listing the valid ones), a method's failure.
+  geom::Result<RenderResult> render(const Frame& frame, const RenderOptions& options);
+
+  // The scene's blockers (instance names) and the receiver-only warnings.
+  const std::vector<std::string>& warnings() const;
+  size_t blocker_count() const;
+
+  struct State;
+
+ private:
+  explicit Renderer(std::unique_ptr<State> state);
+  std::unique_ptr<State> state_;
+};
+
+// Counts of each mask class.
+MaskCounts count_mask(const Mask& mask);
+
+}  // namespace shadow

@@ -1,0 +1,20 @@
+#version 450 core
+// Every camera-space draw (G-buffer and shadow volumes) uses this shader, so that shadow-volume
+// caps land on exactly the depths the G-buffer stored (invariant + identical arithmetic).
+layout(location = 0) in vec4 a_position;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec3 a_albedo;
+
+uniform mat4 u_clip_from_world;
+
+invariant gl_Position;
+out vec3 v_world;
+flat out vec3 v_normal;
+flat out vec3 v_albedo;
+
+void main() {
+  gl_Position = u_clip_from_world * a_position;
+  v_world = a_position.xyz;
+  v_normal = a_normal;
+  v_albedo = a_albedo;
+}

@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// What a method sees of one frame: the G-buffer, the matrices, the pass timer, the shader
+// cache, and resolve(), the shared shading pass that turns visibility into image and mask.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+
+#include "geom/error.hpp"
+#include "gl/gl.hpp"
+#include "gl/program.hpp"
+#include "gpu_scene.hpp"
+#include "shadow/frame.hpp"
+#include "shadow/mask.hpp"
+#include "shadow/method.hpp"
+
+namespace shadow {
+
+// Per-pass GPU time: GL_TIME_ELAPSED queries (they cannot nest), read after the frame. On a
+// software rasterizer (llvmpipe) the queries were measured to book one pass's work to a later
+// one (a 14M-fragment volume pass read 0.03 ms, the following full-screen pass 87 ms), since
+// it bins and rasterizes lazily; there each pass is bracketed by glFinish and timed by the
+// wall clock, which on a CPU rasterizer is the device time.
+class PassTimer {
+ public:
+  PassTimer();  // needs a current context
+  void begin(const std::string& name);
+  void end();
+  // Blocks until every query has a result; returns (pass, ms) in begin order, summing
+  // passes that share a name.
+  std::vector<std::pair<std::string, double>> collect();
+
+ private:
+  std::vector<std::pair<std::string, gl::Query>> queries_;
+  bool primed_ = false;
+  bool software_ = false;
+  std::vector<std::pair<std::string, std::chrono::steady_clock::time_point>> wall_;
+  std::vector<std::pair<std::string, double>> wall_ms_;
+};
+
+// Compiled programs by (stages, defines), kept for the renderer's lifetime.
+class ProgramCache {
+ public:
+  geom::Result<const gl::Program*> get(std::initializer_list<gl::Stage> stages,
+                                       const std::vector<std::string>& defines = {});
+
+ private:
+  std::map<std::string, gl::Program> programs_;
+};
+
+// Where resolve() takes each pixel's visibility from.
+enum class Visibility {
+  kAllLit,       // no shadows
+  kStencil,      // stencil != 0 means shadowed (two draws: EQUAL 0 lit, NOTEQUAL 0 shadowed)
+  kShadowMap2D,  // sampler2DShadow `texture`, `shadow_from_world` to [0,1]^3 coordinates
+  kShadowCube,   // samplerCubeShadow `texture` around the light, depths of a 90-degree
+                 // perspective with cube_near / cube_far
+  kTexture,      // R8 `texture`, 1 lit, 0 shadowed, in window coordinates (GL rows)
+};
+
+struct ResolveInputs {
+  Visibility visibility = Visibility::kAllLit;
+  GLuint texture = 0;
+  glm::mat4 shadow_from_world{1.0f};
+  float cube_near = 0.1f;
+  float cube_far = 100.0f;
+  float depth_bias = 0.0f;  // subtracted from the compared depth
+  bool pcf = false;
+};
+
+// The framebuffers of one image size: the G-buffer and the output, sharing depth-stencil.
+struct FrameTargets {
+  int width = 0;
+  int height = 0;
+  gl::Texture position;            // RGBA32F world position, w = 1 where covered
+  gl::Texture normal;              // RGBA32F unit geometric normal facing the eye
+  gl::Texture albedo;              // RGBA8
+  gl::Renderbuffer depth_stencil;  // DEPTH24_STENCIL8
+  gl::Framebuffer gbuffer;         // position, normal, albedo + depth_stencil
+  gl::Texture color;               // RGBA8 shaded image
+  gl::Texture mask;                // R8 mask value / 255
+  gl::Framebuffer output;          // color, mask + depth_stencil
+  gl::Texture counts;              // R32UI per-pixel counters for counting passes (lazy)
+  gl::VertexArray empty;           // full-screen passes draw without attributes (core needs a VAO)
+
+  static geom::Result<FrameTargets> create(int width, int height);
+};
+
+class FrameContext {
+ public:
+  FrameContext(const GpuScene& scene, const Frame& frame, const MethodOptions& options,
+               FrameTargets& targets, PassTimer& timer, ProgramCache& programs);
+
+  const GpuScene& scene;
+  const Frame& frame;
+  const MethodOptions& options;
+  FrameTargets& targets;
+  PassTimer& timer;
+  ProgramCache& programs;
+
+  glm::mat4 clip_from_world{1.0f};  // the camera's, infinite far plane
+  glm::dvec4 light_world{0.0};      // homogeneous light (frame.hpp light_homogeneous)
+  glm::vec3 eye{0.0f};
+
+  int width() const { return targets.width; }
+  int height() const { return targets.height; }
+  double pixels() const { return static_cast<double>(targets.width) * targets.height; }
+
+  // Binds the G-buffer framebuffer (its colour writes off) with the frame's viewport, so a
+  // method can rasterize against the scene depth and write the stencil.
+  void bind_gbuffer_for_stencil() const;
+
+  // The shared shading pass (timed as "shade"): Blinn-Phong with ambient and the light, the
+  // mask classes from the G-buffer's geometric normal and the spot cone, shadowed where
+  // `inputs` says. Call exactly once per frame.
+  geom::Status resolve(const ResolveInputs& inputs);
+
+  // The G-buffer read back as world positions and normals (row 0 at the top); cached.
+  const SurfaceBuffer& surface();
+
+  // A cleared R32UI counter image of the frame size, bound to image unit 0.
+  void clear_and_bind_counts();
+  // The counter image read back, row 0 at the TOP.
+  std::vector<uint32_t> read_counts() const;
+
+  // Set by a method whose mask is computed elsewhere (rt): replaces the resolve's mask.
+  std::optional<Mask> mask_override;
+  // Set by methods with volumes: per-pixel volume fragments (row 0 at the top) for
+  // --viz overdraw.
+  std::vector<uint32_t> overdraw_counts;
+  // Set by methods with volumes for --viz volumes: draws the volumes (positions only) with
+  // whatever program and state are bound.
+  std::function<void()> draw_volumes;
+
+  bool resolved() const { return resolved_; }
+
+ private:
+  std::optional<SurfaceBuffer> surface_;
+  bool resolved_ = false;
+};
+
+}  // namespace shadow

@@ -1,0 +1,85 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "gl/gl.hpp"
+
+namespace shadow::gl {
+
+GLuint BufferKind::create() {
+  GLuint id = 0;
+  glCreateBuffers(1, &id);
+  return id;
+}
+void BufferKind::destroy(GLuint id) {
+  glDeleteBuffers(1, &id);
+}
+
+GLuint VertexArrayKind::create() {
+  GLuint id = 0;
+  glCreateVertexArrays(1, &id);
+  return id;
+}
+void VertexArrayKind::destroy(GLuint id) {
+  glDeleteVertexArrays(1, &id);
+}
+
+GLuint TextureKind::create(GLenum target) {
+  GLuint id = 0;
+  glCreateTextures(target, 1, &id);
+  return id;
+}
+void TextureKind::destroy(GLuint id) {
+  glDeleteTextures(1, &id);
+}
+
+GLuint RenderbufferKind::create() {
+  GLuint id = 0;
+  glCreateRenderbuffers(1, &id);
+  return id;
+}
+void RenderbufferKind::destroy(GLuint id) {
+  glDeleteRenderbuffers(1, &id);
+}
+
+GLuint FramebufferKind::create() {
+  GLuint id = 0;
+  glCreateFramebuffers(1, &id);
+  return id;
+}
+void FramebufferKind::destroy(GLuint id) {
+  glDeleteFramebuffers(1, &id);
+}
+
+GLuint QueryKind::create(GLenum target) {
+  GLuint id = 0;
+  glCreateQueries(target, 1, &id);
+  return id;
+}
+void QueryKind::destroy(GLuint id) {
+  glDeleteQueries(1, &id);
+}
+
+GLuint ProgramKind::create() {
+  return glCreateProgram();
+}
+void ProgramKind::destroy(GLuint id) {
+  glDeleteProgram(id);
+}
+
+Buffer make_buffer(const void* data, size_t bytes) {
+  Buffer buffer = Buffer::create();
+  // Zero-sized storage is an error in GL; keep one byte so empty geometry stays valid.
+  glNamedBufferStorage(buffer.id(), bytes == 0 ? 1 : static_cast<GLsizeiptr>(bytes),
+                       bytes == 0 ? nullptr : data, GL_DYNAMIC_STORAGE_BIT);
+  return buffer;
+}
+
+Texture make_texture_2d(GLenum internal_format, int width, int height) {
+  Texture texture = Texture::create(GL_TEXTURE_2D);
+  glTextureStorage2D(texture.id(), 1, internal_format, width, height);
+  glTextureParameteri(texture.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTextureParameteri(texture.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTextureParameteri(texture.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(texture.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  return texture;
+}
+
+}  // namespace shadow::gl

@@ -1,0 +1,128 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "gpu_scene.hpp"
+
+#include <cmath>
+#include <cstddef>
+#include <optional>
+#include <string>
+
+#include <glm/geometric.hpp>
+
+#include "geom/validate.hpp"
+#include "geom/weld.hpp"
+
+namespace shadow {
+namespace {
+
+// A soft palette so that neighbouring instances are told apart in the image.
+glm::vec3 albedo_for(size_t index) {
+  static const glm::vec3 kPalette[] = {{0.80f, 0.78f, 0.74f}, {0.85f, 0.45f, 0.35f},
+                                       {0.40f, 0.65f, 0.85f}, {0.55f, 0.80f, 0.45f},
+                                       {0.90f, 0.75f, 0.35f}, {0.70f, 0.55f, 0.85f}};
+  return kPalette[index % (sizeof(kPalette) / sizeof(kPalette[0]))];
+}
+
+}  // namespace
+
+gl::VertexArray make_position_vao(const gl::Buffer& buffer, const gl::Buffer* indices) {
+  gl::VertexArray vao = gl::VertexArray::create();
+  glVertexArrayVertexBuffer(vao.id(), 0, buffer.id(), 0, sizeof(float) * 4);
+  glEnableVertexArrayAttrib(vao.id(), kAttribPosition);
+  glVertexArrayAttribFormat(vao.id(), kAttribPosition, 4, GL_FLOAT, GL_FALSE, 0);
+  glVertexArrayAttribBinding(vao.id(), kAttribPosition, 0);
+  if (indices != nullptr) glVertexArrayElementBuffer(vao.id(), indices->id());
+  return vao;
+}
+
+geom::Result<GpuScene> GpuScene::create(const geom::Scene& scene) {
+  GpuScene out;
+  std::vector<SceneVertex> vertices;
+  std::vector<glm::vec4> blocker_positions;
+  std::vector<std::optional<std::string>> verdicts(scene.meshes.size());  // "" = valid blocker
+  for (size_t i = 0; i < scene.instances.size(); ++i) {
+    const geom::Instance& instance = scene.instances[i];
+    if (instance.mesh >= scene.meshes.size()) continue;
+    geom::Mesh world = geom::world_mesh(scene, instance);
+    if (world.face_count() == 0) continue;
+    const glm::vec3 albedo = albedo_for(i);
+    for (size_t t = 0; t < world.face_count(); ++t) {
+      const glm::dvec3& a = world.positions[world.indices[3 * t]];
+      const glm::dvec3& b = world.positions[world.indices[3 * t + 1]];
+      const glm::dvec3& c = world.positions[world.indices[3 * t + 2]];
+      glm::dvec3 n = glm::cross(b - a, c - a);
+      const double length = glm::length(n);
+      n = length > 0.0 ? n / length : glm::dvec3(0.0);
+      for (const glm::dvec3* p : {&a, &b, &c}) {
+        out.bounds.extend(*p);
+        vertices.push_back(
+            {{static_cast<float>(p->x), static_cast<float>(p->y), static_cast<float>(p->z), 1.0f},
+             {static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z)},
+             {albedo.r, albedo.g, albedo.b}});
+      }
+    }
+    // Blocker test: geom::validate of the mesh, once per mesh (an affine placement keeps
+    // every property it checks; world_mesh corrects the winding of mirrored instances).
+    if (!verdicts[instance.mesh]) {
+      const geom::ValidationReport report = geom::validate(scene.meshes[instance.mesh]);
+      verdicts[instance.mesh] = report.valid_blocker ? std::string() : geom::shadow_meaning(report);
+    }
+    std::string why = *verdicts[instance.mesh];
+    geom::WeldResult welded = geom::weld(world);
+    geom::Result<geom::EdgeAdjacency> adjacency = geom::EdgeAdjacency{};
+    if (why.empty()) {
+      adjacency = geom::build_edge_adjacency(welded.mesh);
+      if (!adjacency) why = adjacency.error().to_string();
+    }
+    if (!why.empty()) {
+      out.warnings.push_back("'" + world.name + "' is not a valid blocker, so it is drawn as a " +
+                             "receiver only (casts no shadow): " + why);
+      continue;
+    }
+    for (size_t t = 0; t < world.indices.size(); ++t) {
+      const glm::dvec3& p = world.positions[world.indices[t]];
+      out.blocker_bounds.extend(p);
+      blocker_positions.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y),
+                                     static_cast<float>(p.z), 1.0f);
+    }
+    out.blocker_scene.meshes.push_back(welded.mesh);
+    out.blocker_scene.instances.push_back(
+        {world.name, static_cast<uint32_t>(out.blocker_scene.meshes.size() - 1), glm::dmat4(1.0)});
+    out.blockers.push_back({world.name, std::move(welded.mesh), std::move(adjacency.value())});
+  }
+  if (vertices.empty()) {
+    return geom::Error{.code = geom::ErrorCode::kEmpty, .message = "the scene has no triangles"};
+  }
+  out.triangle_count = vertices.size() / 3;
+  out.vertices_ = gl::make_buffer(vertices.data(), vertices.size() * sizeof(SceneVertex));
+  out.vertex_count_ = static_cast<GLsizei>(vertices.size());
+  out.vao_ = gl::VertexArray::create();
+  const GLuint vao = out.vao_.id();
+  glVertexArrayVertexBuffer(vao, 0, out.vertices_.id(), 0, sizeof(SceneVertex));
+  const GLuint attribs[] = {kAttribPosition, kAttribNormal, kAttribAlbedo};
+  const GLint sizes[] = {4, 3, 3};
+  const GLuint offsets[] = {offsetof(SceneVertex, position), offsetof(SceneVertex, normal),
+                            offsetof(SceneVertex, albedo)};
+  for (int k = 0; k < 3; ++k) {
+    glEnableVertexArrayAttrib(vao, attribs[k]);
+    glVertexArrayAttribFormat(vao, attribs[k], sizes[k], GL_FLOAT, GL_FALSE, offsets[k]);
+    glVertexArrayAttribBinding(vao, attribs[k], 0);
+  }
+  out.blocker_vertices_ =
+      gl::make_buffer(blocker_positions.data(), blocker_positions.size() * sizeof(glm::vec4));
+  out.blocker_vertex_count_ = static_cast<GLsizei>(blocker_positions.size());
+  out.blocker_vao_ = make_position_vao(out.blocker_vertices_, nullptr);
+  return out;
+}
+
+void GpuScene::draw_all() const {
+  glBindVertexArray(vao_.id());
+  glDrawArrays(GL_TRIANGLES, 0, vertex_count_);
+}
+
+void GpuScene::draw_blockers() const {
+  if (blocker_vertex_count_ == 0) return;
+  glBindVertexArray(blocker_vao_.id());
+  glDrawArrays(GL_TRIANGLES, 0, blocker_vertex_count_);
+}
+
+}  // namespace shadow

@@ -1,0 +1,63 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The scene as the renderer holds it: world-space triangles on the GPU, and the blockers
+// (welded world meshes with edge adjacency) that shadow volumes and shadow maps use.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "geom/adjacency.hpp"
+#include "geom/error.hpp"
+#include "geom/mesh.hpp"
+#include "geom/scene.hpp"
+#include "gl/gl.hpp"
+
+namespace shadow {
+
+// One vertex of the G-buffer geometry: per triangle corner, flat normal and colour.
+struct SceneVertex {
+  float position[4];  // world space, w = 1 (vec4 so volumes share the same vertex shader)
+  float normal[3];    // geometric normal of the triangle, counter-clockwise side
+  float albedo[3];
+};
+
+// Attribute locations of scene.vert.
+inline constexpr GLuint kAttribPosition = 0;
+inline constexpr GLuint kAttribNormal = 1;
+inline constexpr GLuint kAttribAlbedo = 2;
+
+class GpuScene {
+ public:
+  struct Blocker {
+    std::string name;
+    geom::Mesh mesh;  // world space, welded by bit-identical position (same floats as drawn)
+    geom::EdgeAdjacency adjacency;
+  };
+
+  // Uploads `scene`; see Renderer::create for the blocker rule. Errors: no triangles.
+  static geom::Result<GpuScene> create(const geom::Scene& scene);
+
+  // Draws every triangle (attributes 0-2) or only the blockers' triangles (attribute 0).
+  void draw_all() const;
+  void draw_blockers() const;
+
+  std::vector<Blocker> blockers;
+  geom::Scene blocker_scene;  // the blockers as a scene of world-space meshes (for rt)
+  geom::Bounds bounds;        // of everything
+  geom::Bounds blocker_bounds;
+  std::vector<std::string> warnings;
+  size_t triangle_count = 0;
+
+ private:
+  gl::Buffer vertices_;
+  gl::VertexArray vao_;
+  GLsizei vertex_count_ = 0;
+  gl::Buffer blocker_vertices_;
+  gl::VertexArray blocker_vao_;
+  GLsizei blocker_vertex_count_ = 0;
+};
+
+// A VAO reading vec4 positions at location 0 from `buffer` (tightly packed).
+gl::VertexArray make_position_vao(const gl::Buffer& buffer, const gl::Buffer* indices);
+
+}  // namespace shadow

@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `rt`: the ray-traced reference as a method. The G-buffer the rasterized methods use is read
+// back as a SurfaceBuffer, so the reference has exactly their primary visibility; Embree
+// (methods/ray_traced.cpp, the only file that includes it) casts one shadow ray per covered
+// pixel against the blockers. Its mask replaces the resolve's; the image is shaded from it.
+#include <chrono>
+#include <memory>
+
+#include "frame_context.hpp"
+#include "shadow/method.hpp"
+
+#include "methods/ray_traced.hpp"
+
+namespace shadow {
+namespace {
+
+// Ray origins move along the normal by this fraction of the scene diagonal. Smaller than
+// ray_traced.hpp's default on purpose: a normal offset shifts shadow boundaries by
+// offset / tan(light elevation), which at 1e-4 moved grazing-light boundaries by a pixel
+// in the sample scenes' close views. The G-buffer's float positions are off the surface by
+// ~1e-7 of the coordinates, so 1e-6 of the diagonal still clears self-intersection.
+constexpr double kOffsetScale = 1e-6;
+
+class RayTracedReference final : public Method {
+ public:
+  geom::Status prepare(const GpuScene&) override { return {}; }
+
+  geom::Status render(FrameContext& ctx, Stats& stats) override {
+    const SurfaceBuffer& surface = ctx.surface();
+    auto start = std::chrono::steady_clock::now();
+    // The ray offset scales with the whole scene, not just the blockers' part of it.
+    RayTraceOptions options{.offset_scale = kOffsetScale};
+    const double blocker_diagonal = ctx.scene.blocker_bounds.diagonal();
+    if (blocker_diagonal > 0.0) {
+      options.offset_scale *= ctx.scene.bounds.diagonal() / blocker_diagonal;
+    }
+    Mask mask = trace_shadow_mask(ctx.scene.blocker_scene, ctx.frame.light, surface, options);
+    stats.cpu_ms.emplace_back("ray_trace", std::chrono::duration<double, std::milli>(
+                                               std::chrono::steady_clock::now() - start)
+                                               .count());
+    // Visibility texture in GL row order (row 0 at the bottom) for the shading pass.
+    const int w = mask.width, h = mask.height;
+    std::vector<uint8_t> visibility(static_cast<size_t>(w) * h);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        visibility[static_cast<size_t>(h - 1 - y) * w + x] =
+            mask.pixels[static_cast<size_t>(y) * w + x] == kMaskShadowed ? 0 : 255;
+      }
+    }
+    if (!texture_ || texture_width_ != w || texture_height_ != h) {
+      texture_ = gl::make_texture_2d(GL_R8, w, h);
+      texture_width_ = w;
+      texture_height_ = h;
+    }
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTextureSubImage2D(texture_.id(), 0, 0, 0, w, h, GL_RED, GL_UNSIGNED_BYTE, visibility.data());
+    ctx.mask_override = std::move(mask);
+    return ctx.resolve({.visibility = Visibility::kTexture, .texture = texture_.id()});
+  }
+
+ private:
+  gl::Texture texture_;
+  int texture_width_ = 0;
+  int texture_height_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Method> make_ray_traced_reference(const MethodOptions&) {
+  return std::make_unique<RayTracedReference>();
+}
+
+}  // namespace shadow

@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The one table of shadow methods. A new method is one file in this folder defining a
+// factory, plus one row here (and its source line in libshadow/CMakeLists.txt).
+#include <string>
+
+#include "shadow/method.hpp"
+
+namespace shadow {
+
+std::unique_ptr<Method> make_shadow_map(const MethodOptions& options);
+std::unique_ptr<Method> make_stencil_volume_zpass(const MethodOptions& options);
+std::unique_ptr<Method> make_stencil_volume_zfail(const MethodOptions& options);
+std::unique_ptr<Method> make_ray_traced_reference(const MethodOptions& options);
+
+std::span<const MethodEntry> methods() {
+  static const MethodEntry kMethods[] = {
+      {"sm", "shadow map (2D for spot/directional, cube for point lights), slope-scaled bias, PCF",
+       make_shadow_map},
+      {"sv-zpass", "stencil shadow volumes, z-pass (wrong when the eye is inside a volume)",
+       make_stencil_volume_zpass},
+      {"sv-zfail", "stencil shadow volumes, robust z-fail with caps and an infinite far plane",
+       make_stencil_volume_zfail},
+      {"rt", "ray-traced reference (Embree shadow rays from the G-buffer's surface points)",
+       make_ray_traced_reference},
+  };
+  return kMethods;
+}
+
+const MethodEntry* find_method(std::string_view name) {
+  for (const MethodEntry& entry : methods()) {
+    if (name == entry.name) return &entry;
+  }
+  return nullptr;
+}
+
+std::string method_names() {
+  std::string out;
+  for (const MethodEntry& entry : methods()) {
+    if (!out.empty()) out += ", ";
+    out += entry.name;
+  }
+  return out;
+}
+
+}  // namespace shadow

@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "methods/volume_geometry.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <glm/matrix.hpp>
+
+#include "geom/shadow_volume.hpp"
+#include "geom/silhouette.hpp"
+
+namespace shadow {
+
+VolumeBuffers build_volume_buffers(const GpuScene& scene, glm::dvec4 light_world) {
+  const size_t n = scene.blockers.size();
+  std::vector<geom::VolumeGeometry> parts(n);
+  // Blockers are world-space meshes, so the light needs no per-object transform.
+  tbb::parallel_for(size_t{0}, n, [&](size_t i) {
+    const GpuScene::Blocker& b = scene.blockers[i];
+    geom::SilhouetteEdges silhouette = geom::find_silhouette(b.mesh, b.adjacency, light_world);
+    parts[i] = geom::build_shadow_volume(b.mesh, b.adjacency, silhouette, light_world);
+  });
+  std::vector<glm::vec4> positions;
+  std::vector<uint32_t> sides, caps;
+  for (const geom::VolumeGeometry& part : parts) {
+    const uint32_t base = static_cast<uint32_t>(positions.size());
+    positions.insert(positions.end(), part.positions.begin(), part.positions.end());
+    for (uint32_t i : part.side_indices) sides.push_back(base + i);
+    for (uint32_t i : part.front_cap_indices) caps.push_back(base + i);
+    for (uint32_t i : part.back_cap_indices) caps.push_back(base + i);
+  }
+  VolumeBuffers out;
+  out.side_index_count = static_cast<GLsizei>(sides.size());
+  out.cap_index_count = static_cast<GLsizei>(caps.size());
+  sides.insert(sides.end(), caps.begin(), caps.end());
+  out.positions = gl::make_buffer(positions.data(), positions.size() * sizeof(glm::vec4));
+  out.indices = gl::make_buffer(sides.data(), sides.size() * sizeof(uint32_t));
+  out.vao = make_position_vao(out.positions, &out.indices);
+  return out;
+}
+
+void draw_volume_buffers(const VolumeBuffers& volumes, bool caps) {
+  const GLsizei count = volumes.side_index_count + (caps ? volumes.cap_index_count : 0);
+  if (count == 0) return;
+  glBindVertexArray(volumes.vao.id());
+  glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT, nullptr);
+}
+
+geom::Result<VolumeCounts> count_volume_fragments(FrameContext& ctx, const VolumeBuffers& volumes,
+                                                  bool caps) {
+  VolumeCounts counts;
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<std::string> defines = {"COUNT"};
+    if (pass == 1) defines.push_back("COUNT_EARLY_DEPTH");
+    auto program = ctx.programs.get(
+        {{GL_VERTEX_SHADER, "scene.vert"}, {GL_FRAGMENT_SHADER, "stencil_volume.frag"}}, defines);
+    if (!program) return program.error();
+    ctx.bind_gbuffer_for_stencil();
+    ctx.clear_and_bind_counts();
+    glDisable(GL_STENCIL_TEST);
+    glDisable(GL_CULL_FACE);
+    glDepthMask(GL_FALSE);
+    if (pass == 0) {
+      glDisable(GL_DEPTH_TEST);
+    } else {
+      glEnable(GL_DEPTH_TEST);
+      glDepthFunc(GL_LESS);
+    }
+    glUseProgram((*program)->id());
+    gl::set_uniform(**program, "u_clip_from_world", ctx.clip_from_world);
+    draw_volume_buffers(volumes, caps);
+    std::vector<uint32_t> per_pixel = ctx.read_counts();
+    uint64_t sum = 0, covered = 0;
+    for (uint32_t c : per_pixel) {
+      sum += c;
+      covered += c != 0 ? 1 : 0;
+    }
+    if (pass == 0) {
+      counts.fragments = sum;
+      counts.pixels = covered;
+      counts.per_pixel = std::move(per_pixel);
+    } else {
+      counts.depth_pass = sum;
+    }
+  }
+  glEnable(GL_DEPTH_TEST);
+  return counts;
+}
+
+}  // namespace shadow

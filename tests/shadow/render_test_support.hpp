@@ -1,0 +1,145 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Shared by the renderer tests: a headless context (or a skip), tiny hand-built scenes, and
+// mask comparison.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "shadow/image.hpp"
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/matrix.hpp>
+
+#include "geom/scene.hpp"
+#include "shadow/context.hpp"
+#include "shadow/mask.hpp"
+#include "shadow/renderer.hpp"
+
+namespace shadow::testing {
+
+// The frame size of the renderer tests: small enough to be quick, large enough that a wrong
+// shadow shows in many pixels.
+constexpr int kWidth = 160;
+constexpr int kHeight = 120;
+
+// "point", "spot" or "directional": for parameterised test names and failure messages.
+inline const char* kind_name(geom::LightKind kind) {
+  switch (kind) {
+    case geom::LightKind::kPoint:
+      return "point";
+    case geom::LightKind::kSpot:
+      return "spot";
+    case geom::LightKind::kDirectional:
+      return "directional";
+  }
+  return "?";
+}
+
+// One context for the whole test program; nullptr (with the reason) when none can be made.
+inline Context* shared_context(std::string* why = nullptr) {
+  static std::optional<geom::Result<Context>> context;
+  if (!context) context.emplace(Context::create());
+  if (!context->ok()) {
+    if (why) *why = context->error().to_string();
+    return nullptr;
+  }
+  return &context->value();
+}
+
+#define SHADOWKIT_REQUIRE_GL()                                      \
+  do {                                                              \
+    std::string why_no_gl;                                          \
+    if (::shadow::testing::shared_context(&why_no_gl) == nullptr) { \
+      GTEST_SKIP() << "no headless GL context: " << why_no_gl;      \
+    }                                                               \
+  } while (0)
+
+// An axis-aligned box, outward, as its own mesh (8 shared vertices, 12 triangles).
+inline geom::Mesh box_mesh(const std::string& name, glm::dvec3 lo, glm::dvec3 hi) {
+  geom::Mesh m;
+  m.name = name;
+  for (int i = 0; i < 8; ++i) {
+    m.positions.emplace_back(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z);
+  }
+  // Counter-clockwise seen from outside.
+  m.indices = {0, 2, 3, 0, 3, 1,   // -z
+               4, 5, 7, 4, 7, 6,   // +z
+               0, 1, 5, 0, 5, 4,   // -y
+               2, 6, 7, 2, 7, 3,   // +y
+               0, 4, 6, 0, 6, 2,   // -x
+               1, 3, 7, 1, 7, 5};  // +x
+  return m;
+}
+
+inline void add_mesh(geom::Scene& scene, geom::Mesh mesh, glm::dmat4 world = glm::dmat4(1.0)) {
+  scene.instances.push_back({mesh.name, static_cast<uint32_t>(scene.meshes.size()), world});
+  scene.meshes.push_back(std::move(mesh));
+}
+
+inline geom::Camera look_at(const std::string& name, glm::dvec3 eye, glm::dvec3 target,
+                            double znear = 0.05) {
+  geom::Camera camera;
+  camera.name = name;
+  camera.world_from_camera = glm::inverse(glm::lookAt(eye, target, glm::dvec3(0, 1, 0)));
+  camera.yfov = 0.9;
+  camera.znear = znear;
+  return camera;
+}
+
+// A unit cube floating over a closed floor slab (top face y = 0), a second, rotated box,
+// and one light of the given kind above them.
+inline geom::Scene cube_over_floor(geom::LightKind kind) {
+  geom::Scene scene;
+  add_mesh(scene, box_mesh("floor", {-6, -0.2, -6}, {6, 0, 6}));
+  add_mesh(scene, box_mesh("cube", {-0.5, 1.0, -0.5}, {0.5, 2.0, 0.5}));
+  add_mesh(scene, box_mesh("post", {-0.2, 0.0, -0.2}, {0.2, 1.2, 0.2}),
+           glm::translate(glm::dmat4(1.0), glm::dvec3(1.8, 0.0, 0.9)) *
+               glm::rotate(glm::dmat4(1.0), 0.6, glm::dvec3(0, 1, 0)));
+  geom::Light light;
+  light.name = "key";
+  light.kind = kind;
+  light.position = {0.7, 5.0, 0.9};
+  light.direction = glm::normalize(glm::dvec3(-0.25, -1.0, -0.2));
+  light.outer_cone = 0.9;
+  light.inner_cone = 0.7;
+  scene.lights.push_back(light);
+  scene.cameras.push_back(look_at("overview", {4.5, 4.0, 6.0}, {0.0, 0.5, 0.0}));
+  // Under the cube, looking down at the floor in its shadow: the eye is inside the volume.
+  scene.cameras.push_back(look_at("inside_shadow", {0.05, 0.6, 0.1}, {-0.5, 0.0, -0.4}, 0.02));
+  return scene;
+}
+
+// Pixels whose mask values differ.
+inline size_t differing_pixels(const Mask& a, const Mask& b) {
+  EXPECT_EQ(a.width, b.width);
+  EXPECT_EQ(a.height, b.height);
+  size_t n = 0;
+  for (size_t i = 0; i < a.pixels.size() && i < b.pixels.size(); ++i)
+    n += a.pixels[i] != b.pixels[i];
+  return n;
+}
+
+// With SHADOWKIT_TEST_OUTPUT set, writes both masks and their diff there (for a failing case).
+inline void dump_masks(const std::string& name, const Mask& a, const Mask& b) {
+  const char* dir = std::getenv("SHADOWKIT_TEST_OUTPUT");
+  if (dir == nullptr) return;
+  const std::string base = std::string(dir) + "/" + name;
+  (void)write_png(a, base + "_a.png");
+  (void)write_png(b, base + "_b.png");
+  auto diff = compare(to_image(a), to_image(b));
+  if (diff.ok()) (void)write_png(diff->diff, base + "_diff.png");
+}
+
+inline size_t count_value(const Mask& m, uint8_t value) {
+  size_t n = 0;
+  for (uint8_t v : m.pixels) n += v == value;
+  return n;
+}
+
+}  // namespace shadow::testing

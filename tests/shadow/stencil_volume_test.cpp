@@ -1,0 +1,182 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Stencil shadow volumes against the Embree reference: hand-built scenes, every light kind,
+// the eye inside a shadow volume, and every sample scene.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include <glm/geometric.hpp>
+
+#include "render_test_support.hpp"
+#include "samples/scenes.hpp"
+#include "shadow/frame.hpp"
+#include "shadow/ray_traced.hpp"
+#include "shadow/renderer.hpp"
+
+namespace shadow {
+namespace {
+
+// shadow::testing (render_test_support.hpp): the frame size, scenes, mask comparison.
+using namespace testing;
+constexpr double kBudget = 0.001;  // at most 0.1% of pixels may differ from rt
+
+RenderResult render_or_die(Renderer& renderer, const Frame& frame, const std::string& method) {
+  geom::Result<RenderResult> result = renderer.render(frame, {.method = method});
+  EXPECT_TRUE(result.ok()) << method << ": " << (result.ok() ? "" : result.error().to_string());
+  if (!result.ok()) return {};
+  return std::move(result.value());
+}
+
+// Whether the eye or a corner of the near-plane rectangle is in shadow (rt rays from there):
+// z-pass is only expected to be right when none is.
+bool near_plane_in_shadow(const geom::Scene& scene, const Frame& frame) {
+  const glm::dmat4& m = frame.camera.world_from_camera;
+  const double zn = frame.camera.znear;
+  const double ty = std::tan(frame.camera.yfov * 0.5) * zn;
+  const double tx = ty * frame.width / frame.height;
+  SurfaceBuffer points;
+  points.width = 5;
+  points.height = 1;
+  for (glm::dvec3 c : {glm::dvec3(0, 0, 0), glm::dvec3(-tx, -ty, -zn), glm::dvec3(tx, -ty, -zn),
+                       glm::dvec3(-tx, ty, -zn), glm::dvec3(tx, ty, -zn)}) {
+    const glm::dvec3 p(m * glm::dvec4(c, 1.0));
+    const glm::dvec4 l = light_homogeneous(frame.light);
+    points.covered.push_back(1);
+    points.position.emplace_back(p);
+    points.normal.emplace_back(glm::normalize(glm::dvec3(l) - l.w * p));
+  }
+  const Mask mask = trace_shadow_mask(scene, frame.light, points);
+  return count_value(mask, kMaskShadowed) > 0;
+}
+
+class StencilVolumeLights : public ::testing::TestWithParam<geom::LightKind> {};
+
+TEST_P(StencilVolumeLights, MatchesRayTracedReference) {
+  SHADOWKIT_REQUIRE_GL();
+  const geom::Scene scene = cube_over_floor(GetParam());
+  auto renderer = Renderer::create(*shared_context(), scene);
+  ASSERT_TRUE(renderer.ok()) << renderer.error().to_string();
+  EXPECT_EQ(renderer->blocker_count(), 3u);
+  EXPECT_TRUE(renderer->warnings().empty());
+  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
+  ASSERT_TRUE(frame.ok());
+  const RenderResult rt = render_or_die(*renderer, *frame, "rt");
+  // The test can fail: the reference must show a real shadow and real light.
+  ASSERT_GT(count_value(rt.mask, kMaskShadowed), 100u);
+  ASSERT_GT(count_value(rt.mask, kMaskLit), 200u);
+  for (const char* method : {"sv-zfail", "sv-zpass"}) {
+    SCOPED_TRACE(method);
+    const RenderResult sv = render_or_die(*renderer, *frame, method);
+    const size_t differing = differing_pixels(sv.mask, rt.mask);
+    EXPECT_LE(differing, static_cast<size_t>(kBudget * kWidth * kHeight))
+        << kind_name(GetParam()) << ": " << differing << " pixels differ from rt";
+    EXPECT_GT(sv.stats.sv_fragments, 0u);
+    EXPECT_GE(sv.stats.sv_fragments, sv.stats.fill_pixels);
+    EXPECT_GT(sv.stats.stencil_updates, 0u);
+    EXPECT_EQ(sv.stats.counts.shadowed, count_value(sv.mask, kMaskShadowed));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllKinds, StencilVolumeLights,
+                         ::testing::Values(geom::LightKind::kPoint, geom::LightKind::kSpot,
+                                           geom::LightKind::kDirectional),
+                         [](const auto& info) { return std::string(kind_name(info.param)); });
+
+// Everitt-Kilgard's point: z-fail counts behind the surface, so a near plane inside a
+// volume does not matter. z-pass misses the entry face there; this documents that it does.
+TEST(StencilVolume, ZFailCorrectWithEyeInsideShadowZPassIsNot) {
+  SHADOWKIT_REQUIRE_GL();
+  const geom::Scene scene = cube_over_floor(geom::LightKind::kPoint);
+  auto renderer = Renderer::create(*shared_context(), scene);
+  ASSERT_TRUE(renderer.ok());
+  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight, .camera = "inside_shadow"});
+  ASSERT_TRUE(frame.ok());
+  const RenderResult rt = render_or_die(*renderer, *frame, "rt");
+  ASSERT_GT(count_value(rt.mask, kMaskShadowed), 500u);
+  const RenderResult zfail = render_or_die(*renderer, *frame, "sv-zfail");
+  const RenderResult zpass = render_or_die(*renderer, *frame, "sv-zpass");
+  EXPECT_LE(differing_pixels(zfail.mask, rt.mask), static_cast<size_t>(kBudget * kWidth * kHeight));
+  EXPECT_GT(differing_pixels(zpass.mask, rt.mask), static_cast<size_t>(0.05 * kWidth * kHeight))
+      << "z-pass was expected to fail with the eye inside a shadow volume";
+}
+
+// A mesh that is not a closed manifold casts no shadow (with a warning) but receives one.
+TEST(StencilVolume, OpenMeshIsReceiverOnlyWithWarning) {
+  SHADOWKIT_REQUIRE_GL();
+  geom::Scene scene = cube_over_floor(geom::LightKind::kPoint);
+  geom::Mesh open = testing::box_mesh("open_box", {-0.4, 2.4, -0.4}, {0.4, 2.8, 0.4});
+  open.indices.resize(open.indices.size() - 6);  // drop the +x side: two boundary loops
+  testing::add_mesh(scene, open);
+  auto renderer = Renderer::create(*shared_context(), scene);
+  ASSERT_TRUE(renderer.ok());
+  EXPECT_EQ(renderer->blocker_count(), 3u);
+  ASSERT_EQ(renderer->warnings().size(), 1u);
+  EXPECT_NE(renderer->warnings()[0].find("open_box"), std::string::npos);
+  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
+  ASSERT_TRUE(frame.ok());
+  const RenderResult rt = render_or_die(*renderer, *frame, "rt");
+  const RenderResult zfail = render_or_die(*renderer, *frame, "sv-zfail");
+  EXPECT_LE(differing_pixels(zfail.mask, rt.mask), static_cast<size_t>(kBudget * kWidth * kHeight));
+}
+
+TEST(StencilVolume, StatsJsonHasTheContractKeys) {
+  SHADOWKIT_REQUIRE_GL();
+  const geom::Scene scene = cube_over_floor(geom::LightKind::kSpot);
+  auto renderer = Renderer::create(*shared_context(), scene);
+  ASSERT_TRUE(renderer.ok());
+  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
+  ASSERT_TRUE(frame.ok());
+  const RenderResult zfail = render_or_die(*renderer, *frame, "sv-zfail");
+  const std::string json = to_json(zfail.stats);
+  for (const char* key :
+       {"\"method\"", "\"width\"", "\"height\"", "\"gpu_ms\"", "\"total\"", "\"stencil_volumes\"",
+        "\"sv_fragments\"", "\"overdraw\"", "\"fill_pixels\"", "\"stencil_updates\"", "\"counts\"",
+        "\"background\"", "\"facing_away\"", "\"shadowed\"", "\"lit\""}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key << " missing in " << json;
+  }
+  EXPECT_DOUBLE_EQ(zfail.stats.overdraw(),
+                   static_cast<double>(zfail.stats.sv_fragments) / (kWidth * kHeight));
+  const MaskCounts& c = zfail.stats.counts;
+  EXPECT_EQ(c.background + c.facing_away + c.shadowed + c.lit,
+            static_cast<uint64_t>(kWidth * kHeight));
+}
+
+TEST(StencilVolume, EverySampleSceneMatchesRayTracedReference) {
+  SHADOWKIT_REQUIRE_GL();
+  for (const samples::SceneEntry& entry : samples::scenes()) {
+    SCOPED_TRACE(entry.name);
+    const geom::Scene scene = entry.make(geom::LightKind::kPoint);
+    auto renderer = Renderer::create(*shared_context(), scene);
+    ASSERT_TRUE(renderer.ok()) << renderer.error().to_string();
+    EXPECT_TRUE(renderer->warnings().empty()) << renderer->warnings().front();
+    for (const geom::Camera& camera : scene.cameras) {
+      SCOPED_TRACE(camera.name);
+      auto frame = make_frame(scene, {.width = kWidth, .height = kHeight, .camera = camera.name});
+      ASSERT_TRUE(frame.ok());
+      const RenderResult rt = render_or_die(*renderer, *frame, "rt");
+      const RenderResult zfail = render_or_die(*renderer, *frame, "sv-zfail");
+      EXPECT_LE(differing_pixels(zfail.mask, rt.mask),
+                static_cast<size_t>(kBudget * kWidth * kHeight));
+      testing::dump_masks(std::string(entry.name) + "_" + camera.name + "_zfail", zfail.mask,
+                          rt.mask);
+      const RenderResult zpass = render_or_die(*renderer, *frame, "sv-zpass");
+      const size_t zpass_differing = differing_pixels(zpass.mask, rt.mask);
+      RecordProperty(std::string(entry.name) + "_" + camera.name + "_zpass_differing",
+                     std::to_string(zpass_differing));
+      if (near_plane_in_shadow(scene, *frame)) {
+        // The documented z-pass failure; z-fail above had to be right anyway.
+        std::printf("  %s/%s: near plane in shadow, z-pass differs at %zu pixels\n", entry.name,
+                    camera.name.c_str(), zpass_differing);
+      } else {
+        EXPECT_LE(zpass_differing, static_cast<size_t>(kBudget * kWidth * kHeight));
+        testing::dump_masks(std::string(entry.name) + "_" + camera.name + "_zpass", zpass.mask,
+                            rt.mask);
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace shadow

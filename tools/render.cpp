@@ -1,0 +1,187 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// shadowkit render: one frame of a scene with one shadow method, headless. Writes the shaded
+// image, the mask and the stats JSON, and prints a readable summary (or JSON with --json).
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <system_error>
+
+#include "command.hpp"
+#include "geom/io.hpp"
+#include "shadow/context.hpp"
+#include "shadow/frame.hpp"
+#include "shadow/image.hpp"
+#include "shadow/method.hpp"
+#include "shadow/renderer.hpp"
+#include "shadow/stats.hpp"
+
+namespace tools {
+namespace {
+
+struct RenderArgs {
+  std::string scene;
+  std::string method = "sv-zfail";
+  std::string image;
+  std::string mask;
+  std::string stats;
+  std::string size = "1024x768";
+  std::string camera;
+  std::string light;
+  std::string viz;
+  int shadow_map = 2048;
+  bool pcf = false;
+  bool json = false;
+  bool no_warmup = false;
+};
+
+bool parse_size(const std::string& text, int& width, int& height) {
+  char x = 0;
+  char extra = 0;
+  return std::sscanf(text.c_str(), "%d%c%d%c", &width, &x, &height, &extra) == 3 &&
+         (x == 'x' || x == 'X');
+}
+
+// Temporary beside the target, then rename: never a partial stats file.
+bool write_text(const std::string& path, const std::string& text, std::string& why) {
+  const std::filesystem::path target(path);
+  std::filesystem::path temp = target;
+  temp += ".tmp";
+  {
+    std::ofstream out(temp, std::ios::binary);
+    if (!(out << text) || !out.flush()) {
+      why = "cannot write";
+      std::error_code ignored;
+      std::filesystem::remove(temp, ignored);
+      return false;
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(temp, target, ec);
+  if (ec) {
+    why = ec.message();
+    std::filesystem::remove(temp, ec);
+    return false;
+  }
+  return true;
+}
+
+int fail(const std::string& message) {
+  std::fprintf(stderr, "shadowkit render: %s\n", message.c_str());
+  return kExitBadInput;
+}
+
+int run_render(const RenderArgs& args) {
+  int width = 0, height = 0;
+  if (!parse_size(args.size, width, height)) {
+    return fail("--size: expected WxH (e.g. 1024x768), got '" + args.size + "'");
+  }
+  if (shadow::find_method(args.method) == nullptr) {
+    return fail("unknown method '" + args.method + "' (methods: " + shadow::method_names() + ")");
+  }
+  if (args.shadow_map < 16 || args.shadow_map > 16384) {
+    return fail("--shadow-map: expected 16 to 16384 texels, got " +
+                std::to_string(args.shadow_map));
+  }
+  geom::Result<geom::Scene> scene = geom::load(args.scene);
+  if (!scene) return fail(scene.error().to_string());
+  for (const std::string& warning : scene->warnings) {
+    std::fprintf(stderr, "shadowkit render: %s: warning: %s\n", args.scene.c_str(),
+                 warning.c_str());
+  }
+  geom::Result<shadow::Frame> frame = shadow::make_frame(
+      *scene, {.width = width, .height = height, .camera = args.camera, .light = args.light});
+  if (!frame) return fail(args.scene + ": " + frame.error().message);
+
+  geom::Result<shadow::Context> context = shadow::Context::create();
+  if (!context) return fail(context.error().to_string());
+  geom::Result<shadow::Renderer> renderer = shadow::Renderer::create(*context, *scene);
+  if (!renderer) return fail(args.scene + ": " + renderer.error().message);
+  for (const std::string& warning : renderer->warnings()) {
+    std::fprintf(stderr, "shadowkit render: %s: warning: %s\n", args.scene.c_str(),
+                 warning.c_str());
+  }
+  shadow::RenderOptions options;
+  options.method = args.method;
+  options.method_options.shadow_map_size = args.shadow_map;
+  options.method_options.pcf = args.pcf;
+  if (args.viz == "overdraw") options.method_options.viz = shadow::Viz::kOverdraw;
+  if (args.viz == "volumes") options.method_options.viz = shadow::Viz::kVolumes;
+  // llvmpipe compiles shaders at their first draw, inside the timed passes: one untimed
+  // warm-up frame first, so the reported times are the steady state.
+  if (!args.no_warmup) {
+    shadow::RenderOptions warmup = options;
+    warmup.method_options.count_fragments = false;
+    warmup.method_options.viz = shadow::Viz::kNone;
+    (void)renderer->render(*frame, warmup);
+  }
+  geom::Result<shadow::RenderResult> result = renderer->render(*frame, options);
+  for (const std::string& line : context->take_log()) {
+    std::fprintf(stderr, "shadowkit render: %s\n", line.c_str());
+  }
+  if (!result) return fail(result.error().to_string());
+  if (!args.viz.empty() && args.method.rfind("sv-", 0) != 0 && args.method != "hybrid" &&
+      args.method.rfind("cc", 0) != 0) {
+    std::fprintf(stderr,
+                 "shadowkit render: warning: --viz %s shows shadow volumes; '%s' has none\n",
+                 args.viz.c_str(), args.method.c_str());
+  }
+
+  if (!args.image.empty()) {
+    geom::Status written = shadow::write_png(result->image, args.image);
+    if (!written) return fail(written.error().to_string());
+  }
+  if (!args.mask.empty()) {
+    geom::Status written = shadow::write_png(result->mask, args.mask);
+    if (!written) return fail(written.error().to_string());
+  }
+  const std::string json = shadow::to_json(result->stats);
+  if (!args.stats.empty()) {
+    std::string why;
+    if (!write_text(args.stats, json + "\n", why)) return fail(args.stats + ": " + why);
+  }
+  if (args.json) {
+    std::printf("%s\n", json.c_str());
+  } else {
+    std::printf("%s (%s, %s)\n%s", args.scene.c_str(), context->info().renderer.c_str(),
+                context->info().platform.c_str(), shadow::summary(result->stats).c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+std::function<int()> setup_render(CLI::App& app) {
+  auto args = std::make_shared<RenderArgs>();
+  app.footer("Methods: " + shadow::method_names() +
+             "\nThe first camera and the first light are the defaults; a scene without them "
+             "gets a camera and a point light that frame its bounds.\nExample:\n"
+             "  shadowkit render cage.gltf --method sv-zfail -o cage.png --mask cage_mask.png "
+             "--stats cage.json");
+  app.add_option("scene", args->scene,
+                 "Scene or mesh file (.gltf/.glb, prepared .glb too, "
+                 ".obj/.ply/.off/.stl)")
+      ->required();
+  app.add_option("--method,-m", args->method, "Shadow method: " + shadow::method_names())
+      ->capture_default_str();
+  app.add_option("-o,--output", args->image, "Write the shaded image (PNG)");
+  app.add_option("--mask", args->mask, "Write the shadow mask (8-bit PNG: 0/64/128/255)");
+  app.add_option("--stats", args->stats, "Write the stats JSON");
+  app.add_option("--size", args->size, "Image size WxH")->capture_default_str();
+  app.add_option("--camera", args->camera, "Camera name or index (default: the first)");
+  app.add_option("--light", args->light, "Light name or index (default: the first)");
+  app.add_option("--viz", args->viz,
+                 "Picture instead of the shaded image: overdraw (heat map "
+                 "of shadow-volume fragments) or volumes (translucent)")
+      ->check(CLI::IsMember({"overdraw", "volumes"}));
+  app.add_option("--shadow-map", args->shadow_map, "Shadow-map resolution (texels per side)")
+      ->capture_default_str();
+  app.add_flag("--pcf", args->pcf, "Percentage-closer filtering for sm (3x3)");
+  app.add_flag("--no-warmup", args->no_warmup,
+               "Skip the untimed warm-up frame (times then include shader compilation)");
+  app.add_flag("--json", args->json, "Print the stats as JSON instead of the summary");
+  return [args] { return run_render(*args); };
+}
+
+}  // namespace tools
