@@ -1,6 +1,10 @@
 # Warnings every shadowkit target gets (pbrt_warnings in spirit).
 add_library(shadowkit_warnings INTERFACE)
-target_compile_options(shadowkit_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+target_compile_options(shadowkit_warnings INTERFACE -Wall -Wextra -Wpedantic
+  # Designated initializers that leave fields at their defaults are the point of option structs.
+  -Wno-missing-field-initializers
+  # GCC 12 reports std::string concatenation inlined at -O2 as overlapping memcpy (GCC PR 105329).
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 if(SHADOWKIT_WERROR)
   target_compile_options(shadowkit_warnings INTERFACE -Werror)
 endif()
@@ -22,6 +26,11 @@ function(shadowkit_add_test name)
     SHADOWKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SHADOWKIT_CLI="$<TARGET_FILE:shadowkit>")
   include(GoogleTest)
+  # One label per test: gtest_discover_tests splits a list value into separate arguments.
+  list(LENGTH ARG_LABELS label_count)
+  if(label_count GREATER 1)
+    message(FATAL_ERROR "shadowkit_add_test(${name}): give at most one label")
+  endif()
   gtest_discover_tests(${name}
     PROPERTIES LABELS "${ARG_LABELS}"
     DISCOVERY_TIMEOUT 60)

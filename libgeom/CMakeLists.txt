@@ -2,12 +2,37 @@
 add_library(geom STATIC
   src/mesh.cpp
   src/scene.cpp
+  src/framing.cpp
   src/weld.cpp
   src/io/io.cpp
+  src/io/obj.cpp
+  src/io/ply.cpp
+  src/io/off.cpp
+  src/io/stl.cpp
+  src/io/gltf.cpp
+  src/io/writers.cpp
   src/validate.cpp
+  src/cgal/self_intersections.cpp
   src/repair.cpp
+  src/cgal/repair_cgal.cpp
+  src/gltf/glb.cpp
+  src/gltf/scene_writer.cpp
+  src/sweep_prune.cpp
+  src/light_space.cpp
+  src/occupied_intervals.cpp
+  src/prepared.cpp
+  src/gltf/prepared_io.cpp
+  src/adjacency.cpp
+  src/silhouette.cpp
+  src/shadow_volume.cpp
+  src/kd_split.cpp
+  src/hierarchy.cpp
 )
 target_include_directories(geom PUBLIC include PRIVATE src)
 target_link_libraries(geom
   PUBLIC glm::glm
   PRIVATE shadowkit_warnings CGAL::CGAL OpenMeshCore OpenMeshTools TinyGLTF::TinyGLTF TBB::tbb nlohmann_json::nlohmann_json)
+# Eigen: CGAL's hole fairing (repair --fair) solves a sparse system with it.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+target_link_libraries(geom PRIVATE Eigen3::Eigen)
+set_source_files_properties(src/cgal/repair_cgal.cpp PROPERTIES COMPILE_DEFINITIONS CGAL_EIGEN3_ENABLED)

@@ -8,7 +8,7 @@ packages=(
   g++ cmake ninja-build pkg-config git ca-certificates
   # geometry
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev libopenmesh-dev libglm-dev libtinygltf-dev
-  libtbb-dev
+  libtbb-dev libeigen3-dev
   # command line, formats, tests
   libcli11-dev nlohmann-json3-dev libstb-dev libgtest-dev libgmock-dev libbenchmark-dev
   # renderer: GL loading, headless EGL on Mesa (llvmpipe), window, ray-traced reference
@@ -16,6 +16,11 @@ packages=(
   # benchmark peers
   libbullet-dev
 )
+# The Khronos glTF-Validator runs on Node.js (scripts/install-gltf-validator.sh installs the
+# npm package); a machine that already has node and npm keeps its own.
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  packages+=(nodejs npm)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -1,2 +1,101 @@
 # Tests mirror the sources: tests/geom for libgeom, tests/shadow for libshadow, tests/cli for
-# the command line. Labels: "parse" marks the input-parsing tests the sanitizer build runs.
+# the command line. Label "parse" (the only one) marks the input-parsing tests that the
+# sanitizer build runs: readers, validation and repair on the corpus, the CLI on bad input.
+shadowkit_add_test(scene_writer_test SOURCES geom/scene_writer_test.cpp LIBS geom test_support
+  LABELS parse)
+
+# Readers and writers: exact tiny cases, the corpus sweep, and the benchmark against CGAL's
+# polygon-soup reader.
+shadowkit_add_test(io_test SOURCES geom/io_test.cpp LIBS geom LABELS parse)
+shadowkit_add_test(io_corpus_test SOURCES geom/io_corpus_test.cpp LIBS geom test_support
+  LABELS parse)
+if(SHADOWKIT_BUILD_BENCHMARKS)
+  add_executable(bench_io bench/io_bench.cpp)
+  target_link_libraries(bench_io PRIVATE geom CGAL::CGAL benchmark::benchmark shadowkit_warnings)
+  target_compile_definitions(bench_io PRIVATE SHADOWKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
+
+add_library(test_support STATIC support/cli_runner.cpp)
+target_include_directories(test_support PUBLIC .)
+target_compile_definitions(test_support PRIVATE
+  SHADOWKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SHADOWKIT_CLI="$<TARGET_FILE:shadowkit>")
+target_link_libraries(test_support PRIVATE shadowkit_warnings)
+add_dependencies(test_support shadowkit)
+
+shadowkit_add_test(check_cli_test SOURCES cli/check_cli_test.cpp
+  LIBS test_support nlohmann_json::nlohmann_json LABELS parse)
+
+shadowkit_add_test(repair_test SOURCES geom/repair_test.cpp LIBS geom)
+shadowkit_add_test(repair_corpus_test SOURCES geom/repair_corpus_test.cpp
+  LIBS geom test_support LABELS parse)
+shadowkit_add_test(repair_budget_test SOURCES geom/repair_budget_test.cpp
+  LIBS geom test_support)
+shadowkit_add_test(repair_cli_test SOURCES cli/repair_cli_test.cpp
+  LIBS test_support nlohmann_json::nlohmann_json LABELS parse)
+
+# Validation: hand-built meshes (test_meshes, reusable by other tests), the corpus sweep,
+# and the benchmark against CGAL's own self-intersection test.
+add_library(test_meshes STATIC geom/test_meshes.cpp)
+target_include_directories(test_meshes PUBLIC geom)
+target_link_libraries(test_meshes PUBLIC geom PRIVATE shadowkit_warnings)
+shadowkit_add_test(validate_test SOURCES geom/validate_test.cpp LIBS geom test_meshes)
+target_include_directories(validate_test PRIVATE ${PROJECT_SOURCE_DIR}/libgeom/src)
+shadowkit_add_test(validate_corpus_test SOURCES geom/validate_corpus_test.cpp LIBS geom test_support
+  LABELS parse)
+if(SHADOWKIT_BUILD_BENCHMARKS)
+  add_executable(bench_validate bench/validate_bench.cpp)
+  target_link_libraries(bench_validate PRIVATE geom test_meshes CGAL::CGAL TBB::tbb
+    benchmark::benchmark shadowkit_warnings)
+  target_compile_definitions(bench_validate PRIVATE SHADOWKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_include_directories(bench_validate PRIVATE ${PROJECT_SOURCE_DIR}/libgeom/src)
+endif()
+shadowkit_add_test(sweep_prune_test SOURCES geom/sweep_prune_test.cpp LIBS geom)
+shadowkit_add_test(light_space_test SOURCES geom/light_space_test.cpp LIBS geom)
+shadowkit_add_test(occupied_intervals_test SOURCES geom/occupied_intervals_test.cpp LIBS geom)
+shadowkit_add_test(prepared_test SOURCES geom/prepared_test.cpp
+  LIBS geom test_support nlohmann_json::nlohmann_json LABELS parse)
+target_include_directories(prepared_test PRIVATE ${PROJECT_SOURCE_DIR}/libgeom/src)
+
+# Sample scenes (issue 4).
+shadowkit_add_test(scenes_test SOURCES geom/scenes_test.cpp LIBS samples geom)
+if(SHADOWKIT_BUILD_BENCHMARKS)
+  # Bullet is a benchmark peer only: linked into bench_sap and nothing else.
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(BULLET IMPORTED_TARGET bullet)
+  if(BULLET_FOUND)
+    add_executable(bench_sap bench/sap_bench.cpp)
+    target_link_libraries(bench_sap PRIVATE geom PkgConfig::BULLET benchmark::benchmark
+      shadowkit_warnings)
+  endif()
+endif()
+
+# Edge adjacency, silhouettes, shadow volumes, k-d sub-objects, scene hierarchy (issue 3).
+shadowkit_add_test(adjacency_test SOURCES geom/adjacency_test.cpp LIBS geom)
+shadowkit_add_test(silhouette_test SOURCES geom/silhouette_test.cpp LIBS geom)
+shadowkit_add_test(shadow_volume_test SOURCES geom/shadow_volume_test.cpp LIBS geom)
+shadowkit_add_test(kd_split_test SOURCES geom/kd_split_test.cpp LIBS geom)
+shadowkit_add_test(hierarchy_test SOURCES geom/hierarchy_test.cpp LIBS geom)
+shadowkit_add_test(prep_corpus_test SOURCES geom/prep_corpus_test.cpp LIBS geom test_support
+  LABELS parse)
+if(SHADOWKIT_BUILD_BENCHMARKS AND SHADOWKIT_BUILD_RENDERER)
+  # Embree is linked here only, as the baseline of the k-d split benchmark.
+  add_executable(bench_prep bench/prep_bench.cpp)
+  target_link_libraries(bench_prep PRIVATE geom embree benchmark::benchmark shadowkit_warnings)
+endif()
+if(SHADOWKIT_BUILD_RENDERER)
+  shadowkit_add_test(image_test SOURCES shadow/image_test.cpp LIBS shadow LABELS parse)
+  shadowkit_add_test(ray_traced_test SOURCES shadow/ray_traced_test.cpp LIBS shadow samples geom)
+  shadowkit_add_test(scene_compare_cli_test SOURCES cli/scene_compare_cli_test.cpp
+    LIBS shadow geom test_support nlohmann_json::nlohmann_json LABELS parse)
+  # Renderer core (issue 4): headless context, shadow maps, stencil volumes vs rt.
+  shadowkit_add_test(context_test SOURCES shadow/context_test.cpp LIBS shadow geom)
+  shadowkit_add_test(stencil_volume_test SOURCES shadow/stencil_volume_test.cpp LIBS shadow samples geom)
+  shadowkit_add_test(shadow_map_test SOURCES shadow/shadow_map_test.cpp LIBS shadow samples geom)
+endif()
+if(SHADOWKIT_BUILD_BENCHMARKS AND SHADOWKIT_BUILD_RENDERER)
+  add_executable(bench_ray_traced bench/ray_traced_bench.cpp)
+  target_link_libraries(bench_ray_traced PRIVATE shadow samples geom benchmark::benchmark shadowkit_warnings)
+endif()
+shadowkit_add_test(prep_cli_test SOURCES cli/prep_cli_test.cpp
+  LIBS test_support nlohmann_json::nlohmann_json LABELS parse)

@@ -3,8 +3,22 @@ add_executable(shadowkit
   main.cpp
   commands.cpp
   check.cpp
+  input_files.cpp
+  report.cpp
   repair.cpp
   demo.cpp
+  scene.cpp
+  prep.cpp
+  info.cpp
 )
 target_include_directories(shadowkit PRIVATE . ${STB_INCLUDE_DIR})
 target_link_libraries(shadowkit PRIVATE geom shadowkit_warnings CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
+target_link_libraries(shadowkit PRIVATE samples)
+# Commands that need libshadow (PNG I/O, the renderer) exist only when it is built.
+if(SHADOWKIT_BUILD_RENDERER)
+  target_sources(shadowkit PRIVATE compare.cpp)
+  target_sources(shadowkit PRIVATE render.cpp)
+  target_sources(shadowkit PRIVATE demo_render.cpp)
+  target_link_libraries(shadowkit PRIVATE shadow)
+  target_compile_definitions(shadowkit PRIVATE SHADOWKIT_HAVE_RENDERER=1)
+endif()

@@ -21,6 +21,13 @@ int main(int argc, char** argv) {
   for (const tools::Command& command : tools::commands()) {
     CLI::App* sub = app.add_subcommand(command.name, command.summary);
     runs.push_back(command.setup(*sub));
+    // A subcommand's long description would flood the top-level list: keep the one-line
+    // summary there and show the details below the subcommand's own options.
+    const std::string details = sub->get_description();
+    if (details != command.summary) {
+      sub->description(command.summary);
+      sub->footer("\n" + details);
+    }
     subs.push_back(sub);
   }
   try {

@@ -1,0 +1,25 @@
+# Shared by demo.sh and test.sh: configure and build shadowkit with the Debian packages.
+# Usage: source scripts/common.sh; configure_and_build BUILD_DIR [cmake args...] -- [targets...]
+set -euo pipefail
+
+SHADOWKIT_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+JOBS=${JOBS:-$(nproc)}
+
+configure_and_build() {
+  local build_dir=$1
+  shift
+  local cmake_args=()
+  while (($# > 0)) && [[ $1 != "--" ]]; do
+    cmake_args+=("$1")
+    shift
+  done
+  (($# > 0)) && shift
+  cmake -S "$SHADOWKIT_ROOT" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release "${cmake_args[@]}"
+  if (($# > 0)); then
+    local targets=()
+    for t in "$@"; do targets+=(--target "$t"); done
+    cmake --build "$build_dir" -j "$JOBS" "${targets[@]}"
+  else
+    cmake --build "$build_dir" -j "$JOBS"
+  fi
+}

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Fresh Debian 12 machine -> installed dependencies, a warning-free build, every test, and the
+# input-parsing tests again under AddressSanitizer + UndefinedBehaviorSanitizer.
+source "$(dirname "$0")/common.sh"
+bash "$SHADOWKIT_ROOT/scripts/install-deps.sh"
+bash "$SHADOWKIT_ROOT/scripts/install-gltf-validator.sh"
+
+echo "== release build and all tests"
+configure_and_build "$SHADOWKIT_ROOT/build" -DSHADOWKIT_WERROR=ON --
+ctest --test-dir "$SHADOWKIT_ROOT/build" --output-on-failure -j "$JOBS" --timeout 600
+
+echo "== sanitizer build (ASan + UBSan) and the input-parsing tests"
+configure_and_build "$SHADOWKIT_ROOT/build-sanitize" -DSHADOWKIT_SANITIZE=ON \
+  -DSHADOWKIT_BUILD_RENDERER=OFF -DSHADOWKIT_BUILD_BENCHMARKS=OFF --
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --test-dir "$SHADOWKIT_ROOT/build-sanitize" --output-on-failure -j "$JOBS" -L parse --timeout 900
