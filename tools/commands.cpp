@@ -21,11 +21,14 @@ std::span<const Command> commands() {
       {"repair", "Repair a mesh into a valid blocker", setup_repair},
       {"demo", "Run the built-in demonstration", setup_demo},
       {"scene", "Write a procedural test scene (glTF)", setup_scene},
-      {"prep", "Prepare a scene: verdicts, adjacency, k-d sub-objects, hierarchy (.glb)", setup_prep},
+      {"prep", "Prepare a scene: verdicts, adjacency, k-d sub-objects, hierarchy (.glb)",
+       setup_prep},
       {"info", "Summarise a prepared scene", setup_info},
 #ifdef SHADOWKIT_HAVE_RENDERER
-      {"compare", "Compare two PNG images (masks): differing pixels and a diff image", setup_compare},
-      {"render", "Render a scene headless with one shadow method: image, mask, stats", setup_render},
+      {"compare", "Compare two PNG images (masks): differing pixels and a diff image",
+       setup_compare},
+      {"render", "Render a scene headless with one shadow method: image, mask, stats",
+       setup_render},
 #endif
   };
   return kCommands;

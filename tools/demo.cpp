@@ -31,15 +31,15 @@ geom::Mesh make_icosphere(int levels) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
   geom::Mesh m;
   m.name = "broken_sphere";
-  for (glm::dvec3 p : {glm::dvec3(-1, t, 0), glm::dvec3(1, t, 0), glm::dvec3(-1, -t, 0),
-                       glm::dvec3(1, -t, 0), glm::dvec3(0, -1, t), glm::dvec3(0, 1, t),
-                       glm::dvec3(0, -1, -t), glm::dvec3(0, 1, -t), glm::dvec3(t, 0, -1),
-                       glm::dvec3(t, 0, 1), glm::dvec3(-t, 0, -1), glm::dvec3(-t, 0, 1)}) {
+  for (glm::dvec3 p :
+       {glm::dvec3(-1, t, 0), glm::dvec3(1, t, 0), glm::dvec3(-1, -t, 0), glm::dvec3(1, -t, 0),
+        glm::dvec3(0, -1, t), glm::dvec3(0, 1, t), glm::dvec3(0, -1, -t), glm::dvec3(0, 1, -t),
+        glm::dvec3(t, 0, -1), glm::dvec3(t, 0, 1), glm::dvec3(-t, 0, -1), glm::dvec3(-t, 0, 1)}) {
     m.positions.push_back(glm::normalize(p));
   }
-  m.indices = {0, 11, 5, 0, 5,  1,  0, 1, 7, 0, 7,  10, 0, 10, 11, 1, 5, 9, 5, 11,
-               4, 11, 10, 2, 10, 7, 6, 7, 1, 8, 3, 9,  4, 3,  4,  2, 3, 2, 6, 3,
-               6, 8,  3,  8, 9,  4, 9, 5, 2, 4, 11, 6, 2,  10, 8,  6, 7, 9, 8, 1};
+  m.indices = {0, 11, 5,  0, 5,  1, 0, 1, 7, 0, 7,  10, 0, 10, 11, 1, 5, 9, 5, 11,
+               4, 11, 10, 2, 10, 7, 6, 7, 1, 8, 3,  9,  4, 3,  4,  2, 3, 2, 6, 3,
+               6, 8,  3,  8, 9,  4, 9, 5, 2, 4, 11, 6,  2, 10, 8,  6, 7, 9, 8, 1};
   for (int level = 0; level < levels; ++level) {
     std::vector<uint32_t> next;
     for (size_t f = 0; f < m.indices.size(); f += 3) {
@@ -90,7 +90,8 @@ void print_before_after(const geom::ValidationReport& before, const geom::Valida
       {"duplicate faces", {num(before.duplicate_face_count), num(after.duplicate_face_count)}},
       {"boundary edges", {num(before.boundary_edge_count), num(after.boundary_edge_count)}},
       {"boundary loops", {num(before.boundary_loop_count), num(after.boundary_loop_count)}},
-      {"non-manifold edges", {num(before.nonmanifold_edge_count), num(after.nonmanifold_edge_count)}},
+      {"non-manifold edges",
+       {num(before.nonmanifold_edge_count), num(after.nonmanifold_edge_count)}},
       {"non-manifold vertices",
        {num(before.nonmanifold_vertex_count), num(after.nonmanifold_vertex_count)}},
       {"orientation consistent",
@@ -120,9 +121,10 @@ int run_demo(const DemoOptions& opts) {
   const fs::path broken_path = fs::path(opts.out_dir) / "broken_sphere.obj";
   const fs::path repaired_path = fs::path(opts.out_dir) / "repaired_sphere.obj";
 
-  std::printf("1. making a broken mesh (an icosphere with a hole, flipped, degenerate and\n"
-              "   duplicated faces, split vertices) -> %s\n",
-              broken_path.c_str());
+  std::printf(
+      "1. making a broken mesh (an icosphere with a hole, flipped, degenerate and\n"
+      "   duplicated faces, split vertices) -> %s\n",
+      broken_path.c_str());
   if (geom::Status s = geom::save_mesh(make_broken_mesh(), broken_path); !s) {
     std::fprintf(stderr, "shadowkit demo: %s\n", s.error().to_string().c_str());
     return kExitBadInput;
@@ -158,9 +160,10 @@ int run_demo(const DemoOptions& opts) {
   print_report(stdout, after, 3);
 
   print_before_after(before, after);
-  std::printf("\n%s\n", after.valid_blocker
-                            ? "The repaired mesh is a valid blocker: safe for z-fail shadow volumes."
-                            : ("Repair did not produce a valid blocker: " + repaired.reason).c_str());
+  std::printf("\n%s\n",
+              after.valid_blocker
+                  ? "The repaired mesh is a valid blocker: safe for z-fail shadow volumes."
+                  : ("Repair did not produce a valid blocker: " + repaired.reason).c_str());
   if (!after.valid_blocker) return kExitInvalid;
 #ifdef SHADOWKIT_HAVE_RENDERER
   if (!opts.no_render) {

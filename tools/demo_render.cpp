@@ -38,7 +38,8 @@ int run_render_demo(const RenderDemoOptions& options) {
   const fs::path prepared_path = options.out_dir / "cage.prepared.glb";
 
   std::printf("\n5. shadowkit scene cage -o %s\n", scene_path.c_str());
-  if (geom::Status s = geom::save_scene(samples::make_cage(), scene_path); !s) return fail(s.error());
+  if (geom::Status s = geom::save_scene(samples::make_cage(), scene_path); !s)
+    return fail(s.error());
 
   std::printf("6. shadowkit prep %s -o %s\n", scene_path.c_str(), prepared_path.c_str());
   geom::Result<geom::Scene> scene = geom::load(scene_path);

@@ -8,7 +8,9 @@
 namespace tools {
 namespace {
 
-nlohmann::json position_json(const glm::dvec3& p) { return {p.x, p.y, p.z}; }
+nlohmann::json position_json(const glm::dvec3& p) {
+  return {p.x, p.y, p.z};
+}
 
 nlohmann::json sample_json(const geom::Sample& sample) {
   nlohmann::json j = {{"element", sample.element}, {"position", position_json(sample.position)}};
@@ -35,15 +37,24 @@ std::string format_sample(const geom::Sample& sample) {
 std::string problem_phrase(const geom::ProblemReport& problem) {
   const std::string n = std::to_string(problem.count);
   switch (problem.kind) {
-    case geom::Problem::kDegenerateFaces: return n + " degenerate faces";
-    case geom::Problem::kDuplicateFaces: return n + " duplicate faces";
-    case geom::Problem::kBoundaryEdges: return n + " boundary edges";
-    case geom::Problem::kNonmanifoldEdges: return n + " non-manifold edges";
-    case geom::Problem::kNonmanifoldVertices: return n + " non-manifold vertices";
-    case geom::Problem::kInconsistentOrientation: return "inconsistent orientation";
-    case geom::Problem::kInwardOrientation: return "oriented inward";
-    case geom::Problem::kSelfIntersections: return n + " self-intersecting face pairs";
-    case geom::Problem::kEmpty: return "no faces";
+    case geom::Problem::kDegenerateFaces:
+      return n + " degenerate faces";
+    case geom::Problem::kDuplicateFaces:
+      return n + " duplicate faces";
+    case geom::Problem::kBoundaryEdges:
+      return n + " boundary edges";
+    case geom::Problem::kNonmanifoldEdges:
+      return n + " non-manifold edges";
+    case geom::Problem::kNonmanifoldVertices:
+      return n + " non-manifold vertices";
+    case geom::Problem::kInconsistentOrientation:
+      return "inconsistent orientation";
+    case geom::Problem::kInwardOrientation:
+      return "oriented inward";
+    case geom::Problem::kSelfIntersections:
+      return n + " self-intersecting face pairs";
+    case geom::Problem::kEmpty:
+      return "no faces";
   }
   return geom::problem_name(problem.kind);
 }
@@ -55,7 +66,8 @@ nlohmann::json report_json(const geom::ValidationReport& r) {
   for (const geom::ProblemReport& p : r.problems) {
     nlohmann::json samples = nlohmann::json::array();
     for (const geom::Sample& s : p.samples) samples.push_back(sample_json(s));
-    problems.push_back({{"kind", geom::problem_name(p.kind)}, {"count", p.count}, {"samples", samples}});
+    problems.push_back(
+        {{"kind", geom::problem_name(p.kind)}, {"count", p.count}, {"samples", samples}});
   }
   nlohmann::json j = {
       {"name", r.name},
@@ -138,6 +150,8 @@ void print_report(std::FILE* out, const geom::ValidationReport& r, int indent) {
   row("for shadows", geom::shadow_meaning(r));
 }
 
-bool progress_enabled() { return isatty(STDERR_FILENO) == 1; }
+bool progress_enabled() {
+  return isatty(STDERR_FILENO) == 1;
+}
 
 }  // namespace tools

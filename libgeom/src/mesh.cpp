@@ -11,7 +11,9 @@ void Bounds::extend(const glm::dvec3& p) {
   max = glm::max(max, p);
 }
 
-double Bounds::diagonal() const { return empty() ? 0.0 : glm::length(max - min); }
+double Bounds::diagonal() const {
+  return empty() ? 0.0 : glm::length(max - min);
+}
 
 Bounds compute_bounds(const Mesh& mesh) {
   Bounds bounds;

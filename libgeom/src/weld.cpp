@@ -12,7 +12,9 @@ namespace geom {
 namespace {
 
 // Bit pattern of a coordinate with -0.0 folded onto +0.0 (they are the same point).
-uint64_t coordinate_bits(double v) { return v == 0.0 ? 0u : std::bit_cast<uint64_t>(v); }
+uint64_t coordinate_bits(double v) {
+  return v == 0.0 ? 0u : std::bit_cast<uint64_t>(v);
+}
 
 uint64_t mix(uint64_t h) {
   h ^= h >> 33;
@@ -64,8 +66,8 @@ struct CellKey {
 };
 struct CellHash {
   size_t operator()(const CellKey& k) const {
-    return mix(static_cast<uint64_t>(k.x) ^ mix(static_cast<uint64_t>(k.y) ^
-                                                 mix(static_cast<uint64_t>(k.z))));
+    return mix(static_cast<uint64_t>(k.x) ^
+               mix(static_cast<uint64_t>(k.y) ^ mix(static_cast<uint64_t>(k.z))));
   }
 };
 

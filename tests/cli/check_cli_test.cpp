@@ -158,8 +158,8 @@ TEST(CheckCorpus, EveryFileGivesAReportOrOneLineError) {
     }
   }
   EXPECT_EQ(lines.size(), errors) << r.err;
-  for (const char* name : {"empty.obj", "empty.ply", "empty.stl", "points_ascii.ply",
-                           "points_bin.ply"}) {
+  for (const char* name :
+       {"empty.obj", "empty.ply", "empty.stl", "points_ascii.ply", "points_bin.ply"}) {
     EXPECT_TRUE(erroring.count(name)) << name << " should be an error";
   }
   EXPECT_FALSE(erroring.count("spot.obj"));

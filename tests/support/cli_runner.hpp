@@ -10,10 +10,10 @@
 namespace testing_support {
 
 struct CliResult {
-  int exit_code = -1;     // -1 when the process did not exit normally (crash, signal)
-  int signal = 0;         // the signal that ended it, when it crashed
-  std::string out;        // stdout
-  std::string err;        // stderr
+  int exit_code = -1;  // -1 when the process did not exit normally (crash, signal)
+  int signal = 0;      // the signal that ended it, when it crashed
+  std::string out;     // stdout
+  std::string err;     // stderr
 };
 
 // Runs SHADOWKIT_CLI with `args` (no shell: arguments are passed as they are), stdin closed.

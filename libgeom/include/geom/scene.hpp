@@ -41,7 +41,7 @@ struct Light {
 struct Camera {
   std::string name;
   glm::dmat4 world_from_camera{1.0};
-  double yfov = 0.8;             // radians
+  double yfov = 0.8;  // radians
   double znear = 0.01;
   double zfar = 0.0;             // 0: infinite
   std::optional<double> aspect;  // width / height; the output size decides when absent

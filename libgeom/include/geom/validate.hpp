@@ -15,15 +15,15 @@ namespace geom {
 
 // What can be wrong with a blocker. The names are the "kind" strings of the JSON report.
 enum class Problem {
-  kDegenerateFaces,       // "degenerate_faces": zero area (repeated index or collinear corners)
-  kDuplicateFaces,        // "duplicate_faces": same three vertices as an earlier face
-  kBoundaryEdges,         // "boundary_edges": edge of exactly one non-degenerate face
-  kNonmanifoldEdges,      // "nonmanifold_edges": edge of three or more faces
-  kNonmanifoldVertices,   // "nonmanifold_vertices": faces around it form several fans
+  kDegenerateFaces,          // "degenerate_faces": zero area (repeated index or collinear corners)
+  kDuplicateFaces,           // "duplicate_faces": same three vertices as an earlier face
+  kBoundaryEdges,            // "boundary_edges": edge of exactly one non-degenerate face
+  kNonmanifoldEdges,         // "nonmanifold_edges": edge of three or more faces
+  kNonmanifoldVertices,      // "nonmanifold_vertices": faces around it form several fans
   kInconsistentOrientation,  // "inconsistent_orientation": edge used twice in one direction
-  kInwardOrientation,     // "inward_orientation": closed, consistent, volume <= 0 (count 1)
-  kSelfIntersections,     // "self_intersections": pairs of faces that intersect improperly
-  kEmpty,                 // "empty": no faces
+  kInwardOrientation,        // "inward_orientation": closed, consistent, volume <= 0 (count 1)
+  kSelfIntersections,        // "self_intersections": pairs of faces that intersect improperly
+  kEmpty,                    // "empty": no faces
 };
 const char* problem_name(Problem problem);
 
@@ -43,7 +43,7 @@ struct ProblemReport {
 
 struct ValidationReport {
   std::string name;
-  size_t vertex_count = 0;      // as stored
+  size_t vertex_count = 0;  // as stored
   size_t face_count = 0;
   size_t merged_vertex_count = 0;  // vertices merged by the position weld
   size_t degenerate_face_count = 0;
@@ -55,7 +55,7 @@ struct ValidationReport {
   bool orientation_consistent = false;
   std::optional<bool> outward;  // set only when closed and consistently oriented
   double signed_volume = 0.0;
-  size_t component_count = 0;   // edge-connected components of faces
+  size_t component_count = 0;                          // edge-connected components of faces
   std::optional<size_t> self_intersecting_pair_count;  // unset when not checked
   bool valid_blocker = false;
   std::vector<ProblemReport> problems;  // one entry per failing property, in Problem order

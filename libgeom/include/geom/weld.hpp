@@ -10,9 +10,9 @@
 namespace geom {
 
 struct WeldResult {
-  Mesh mesh;                      // same faces, indices into the merged vertices
-  std::vector<uint32_t> remap;    // old vertex -> new vertex
-  size_t merged_vertex_count = 0; // input vertices minus output vertices
+  Mesh mesh;                       // same faces, indices into the merged vertices
+  std::vector<uint32_t> remap;     // old vertex -> new vertex
+  size_t merged_vertex_count = 0;  // input vertices minus output vertices
 };
 
 // tolerance == 0: vertices with bit-identical positions (-0.0 == +0.0) become one; the

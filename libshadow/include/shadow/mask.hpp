@@ -25,9 +25,9 @@ enum MaskValue : uint8_t {
 struct SurfaceBuffer {
   int width = 0;
   int height = 0;
-  std::vector<uint8_t> covered;       // 1 where geometry is visible
-  std::vector<glm::vec3> position;    // world-space surface point
-  std::vector<glm::vec3> normal;      // unit geometric normal, facing the eye
+  std::vector<uint8_t> covered;     // 1 where geometry is visible
+  std::vector<glm::vec3> position;  // world-space surface point
+  std::vector<glm::vec3> normal;    // unit geometric normal, facing the eye
 };
 
 // A mask image, row 0 at the top, one MaskValue per pixel.
