@@ -15,4 +15,4 @@ if ! command -v npm >/dev/null; then
   exit 1
 fi
 mkdir -p "$prefix"
-npm install --prefix "$prefix" --no-audit --no-fund --loglevel=error "gltf-validator@$version"
+timeout 600 npm install --prefix "$prefix" --no-audit --no-fund --loglevel=error "gltf-validator@$version"

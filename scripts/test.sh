@@ -3,7 +3,12 @@
 # input-parsing tests again under AddressSanitizer + UndefinedBehaviorSanitizer.
 source "$(dirname "$0")/common.sh"
 bash "$SHADOWKIT_ROOT/scripts/install-deps.sh"
-bash "$SHADOWKIT_ROOT/scripts/install-gltf-validator.sh"
+if ! bash "$SHADOWKIT_ROOT/scripts/install-gltf-validator.sh"; then
+  # The npm registry can be out of reach (a proxy, no network); the validator tests then
+  # skip with a message instead of failing the whole run.
+  echo "shadowkit: WARNING: could not install gltf-validator from npm; its tests will be skipped" >&2
+  export SHADOWKIT_ALLOW_MISSING_GLTF_VALIDATOR=1
+fi
 
 echo "== release build and all tests"
 configure_and_build "$SHADOWKIT_ROOT/build" -DSHADOWKIT_WERROR=ON --

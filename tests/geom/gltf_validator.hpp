@@ -12,7 +12,7 @@
 namespace testing_gltf {
 
 struct ValidatorRun {
-  bool skipped = false;  // node or npm is not installed
+  bool skipped = false;  // node or npm (or, when allowed, the package) is not installed
   int exit_code = 0;     // 0: zero errors
   std::string output;
 };
@@ -22,7 +22,8 @@ inline bool have_program(const char* name) {
   return std::system(cmd.c_str()) == 0;
 }
 
-// Skips only when node or npm is missing; a missing validator package (exit 77) is a
+// Skips when node or npm is missing, or when the validator package is missing and
+// SHADOWKIT_ALLOW_MISSING_GLTF_VALIDATOR=1; otherwise a missing package (exit 77) is a
 // failure with a message naming scripts/install-gltf-validator.sh.
 inline ValidatorRun run_gltf_validator(const std::filesystem::path& file) {
   ValidatorRun run;
@@ -43,6 +44,13 @@ inline ValidatorRun run_gltf_validator(const std::filesystem::path& file) {
   const int status = pclose(pipe);
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   if (run.exit_code == 77) {
+    // scripts/test.sh sets this only after the npm install failed (no registry reachable),
+    // having said so; anywhere else a missing validator is a failure.
+    if (const char* allow = std::getenv("SHADOWKIT_ALLOW_MISSING_GLTF_VALIDATOR");
+        allow != nullptr && std::string(allow) == "1") {
+      run.skipped = true;
+      return run;
+    }
     run.output += "\ngltf-validator is not installed: run scripts/install-gltf-validator.sh";
   }
   return run;

@@ -163,7 +163,7 @@ TEST_P(SceneWriterFormat, PassesTheKhronosValidator) {
   const fs::path path = temp_path(std::string("valid") + GetParam());
   ASSERT_TRUE(geom::save_scene(sample_scene(), path).ok());
   const testing_gltf::ValidatorRun run = testing_gltf::run_gltf_validator(path);
-  if (run.skipped) GTEST_SKIP() << "node/npm not installed";
+  if (run.skipped) GTEST_SKIP() << "glTF-Validator not available (node, npm or the package)";
   EXPECT_EQ(run.exit_code, 0) << run.output;
 }
 
