@@ -21,18 +21,6 @@ struct SceneOptions {
   bool json = false;
 };
 
-const char* light_kind_name(geom::LightKind kind) {
-  switch (kind) {
-    case geom::LightKind::kPoint:
-      return "point";
-    case geom::LightKind::kSpot:
-      return "spot";
-    case geom::LightKind::kDirectional:
-      return "directional";
-  }
-  return "?";
-}
-
 int run_scene(const SceneOptions& opts) {
   const samples::SceneEntry* entry = samples::find_scene(opts.name);
   if (!entry) {
@@ -64,7 +52,7 @@ int run_scene(const SceneOptions& opts) {
                                 {"triangles", triangles},
                                 {"meshes", scene.meshes.size()},
                                 {"instances", scene.instances.size()},
-                                {"light", light_kind_name(scene.lights.at(0).kind)},
+                                {"light", geom::light_kind_name(scene.lights.at(0).kind)},
                                 {"cameras", cameras}};
     std::printf("%s\n", doc.dump(2).c_str());
   } else {
@@ -74,7 +62,7 @@ int run_scene(const SceneOptions& opts) {
     std::printf(
         "%s: scene %s, %zu triangles in %zu meshes and %zu instances, %s light, cameras %s\n",
         opts.output.c_str(), entry->name, triangles, scene.meshes.size(), scene.instances.size(),
-        light_kind_name(scene.lights.at(0).kind), cameras.c_str());
+        geom::light_kind_name(scene.lights.at(0).kind), cameras.c_str());
   }
   return kExitOk;
 }

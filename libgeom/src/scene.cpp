@@ -10,6 +10,18 @@
 
 namespace geom {
 
+const char* light_kind_name(LightKind kind) {
+  switch (kind) {
+    case LightKind::kPoint:
+      return "point";
+    case LightKind::kSpot:
+      return "spot";
+    case LightKind::kDirectional:
+      return "directional";
+  }
+  return "?";
+}
+
 Mesh world_mesh(const Scene& scene, const Instance& instance) {
   SHADOWKIT_ASSERT(instance.mesh < scene.meshes.size());
   const Mesh& object = scene.meshes[instance.mesh];

@@ -30,15 +30,7 @@ constexpr int kHeight = 120;
 
 // "point", "spot" or "directional": for parameterised test names and failure messages.
 inline const char* kind_name(geom::LightKind kind) {
-  switch (kind) {
-    case geom::LightKind::kPoint:
-      return "point";
-    case geom::LightKind::kSpot:
-      return "spot";
-    case geom::LightKind::kDirectional:
-      return "directional";
-  }
-  return "?";
+  return geom::light_kind_name(kind);
 }
 
 // One context for the whole test program; nullptr (with the reason) when none can be made.

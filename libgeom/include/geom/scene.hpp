@@ -23,6 +23,9 @@ struct Instance {
 
 enum class LightKind { kPoint, kSpot, kDirectional };
 
+// "point", "spot" or "directional": the KHR_lights_punctual type names.
+const char* light_kind_name(LightKind kind);
+
 // KHR_lights_punctual semantics. position/direction are in world space; direction is where
 // the light shines (the light node's -Z). Cone angles in radians from the axis.
 struct Light {
