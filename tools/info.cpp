@@ -20,38 +20,37 @@ struct InfoOptions {
   bool json = false;
 };
 
-size_t kd_depth(const geom::KdSplit& split) {
-  if (split.nodes.empty()) return 0;
+// Depth of a binary tree stored as an array with node 0 the root; `children` gives a
+// node's two child indices. Bounded by the node count, so a corrupt file cannot loop.
+template <class Node, class Children>
+size_t tree_depth(const std::vector<Node>& nodes, Children children) {
+  if (nodes.empty()) return 0;
   size_t depth = 0;
   std::vector<std::pair<uint32_t, size_t>> stack = {{0, 1}};
   while (!stack.empty()) {
     const auto [n, d] = stack.back();
     stack.pop_back();
     depth = std::max(depth, d);
-    const geom::KdNode& node = split.nodes[n];
-    if (!node.leaf() && d < split.nodes.size()) {
-      stack.push_back({node.left, d + 1});
-      stack.push_back({node.right, d + 1});
+    const Node& node = nodes[n];
+    if (!node.leaf() && d < nodes.size()) {
+      const auto [left, right] = children(node);
+      stack.push_back({left, d + 1});
+      stack.push_back({right, d + 1});
     }
   }
   return depth;
 }
 
+size_t kd_depth(const geom::KdSplit& split) {
+  return tree_depth(split.nodes, [](const geom::KdNode& node) {
+    return std::pair<uint32_t, uint32_t>(node.left, node.right);
+  });
+}
+
 size_t bvh_depth(const geom::Hierarchy& h) {
-  if (h.nodes.empty()) return 0;
-  size_t depth = 0;
-  std::vector<std::pair<uint32_t, size_t>> stack = {{0, 1}};
-  while (!stack.empty()) {
-    const auto [n, d] = stack.back();
-    stack.pop_back();
-    depth = std::max(depth, d);
-    const geom::BvhNode& node = h.nodes[n];
-    if (!node.leaf() && d < h.nodes.size()) {
-      stack.push_back({node.first, d + 1});
-      stack.push_back({node.first + 1, d + 1});
-    }
-  }
-  return depth;
+  return tree_depth(h.nodes, [](const geom::BvhNode& node) {
+    return std::pair<uint32_t, uint32_t>(node.first, node.first + 1);
+  });
 }
 
 std::string hex(uint64_t v) {
