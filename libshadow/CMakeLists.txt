@@ -25,6 +25,8 @@ add_library(shadow STATIC
   src/stats.cpp
   src/gpu_scene.cpp
   src/renderer.cpp
+  src/light_view.cpp
+  src/depth_map.cpp
   src/methods/registry.cpp
   src/methods/volume_geometry.cpp
   src/methods/shadow_map.cpp

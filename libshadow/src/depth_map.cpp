@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "depth_map.hpp"
+
+#include <algorithm>
+
+namespace shadow {
+
+void DepthMap::create(int size, bool linear) {
+  const int n = std::clamp(size, 16, 16384);
+  const GLenum filter = linear ? GL_LINEAR : GL_NEAREST;
+  for (GLenum target : {GL_TEXTURE_2D, GL_TEXTURE_CUBE_MAP}) {
+    gl::Texture texture = gl::Texture::create(target);
+    glTextureStorage2D(texture.id(), 1, GL_DEPTH_COMPONENT32F, n, n);
+    glTextureParameteri(texture.id(), GL_TEXTURE_MIN_FILTER, filter);
+    glTextureParameteri(texture.id(), GL_TEXTURE_MAG_FILTER, filter);
+    glTextureParameteri(texture.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTextureParameteri(texture.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTextureParameteri(texture.id(), GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
+    glTextureParameteri(texture.id(), GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+    glTextureParameteri(texture.id(), GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+    (target == GL_TEXTURE_2D ? map_ : cube_) = std::move(texture);
+  }
+  size_ = n;
+  framebuffer_ = gl::Framebuffer::create();
+  glNamedFramebufferDrawBuffer(framebuffer_.id(), GL_NONE);
+  glNamedFramebufferReadBuffer(framebuffer_.id(), GL_NONE);
+}
+
+geom::Result<ResolveInputs> DepthMap::draw(FrameContext& ctx, float bias_slope, float bias_units,
+                                           const char* pass) {
+  auto program = ctx.programs.get(
+      {{GL_VERTEX_SHADER, "shadow_map.vert"}, {GL_FRAGMENT_SHADER, "shadow_map.frag"}});
+  if (!program) return program.error();
+  const GpuScene& scene = ctx.scene;
+  const LightViews views = light_views(ctx.frame.light, scene.bounds, scene.blocker_bounds);
+  glUseProgram((*program)->id());
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.id());
+  glViewport(0, 0, size_, size_);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_STENCIL_TEST);
+  glDisable(GL_CULL_FACE);
+  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  // Slope-scaled bias: the offset grows with the depth slope of each shadow-map triangle.
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(bias_slope, bias_units);
+  glClearDepth(1.0);
+
+  ResolveInputs inputs;
+  ctx.timer.begin(pass);
+  for (size_t face = 0; face < views.clip_from_world.size(); ++face) {
+    if (views.cube) {
+      glNamedFramebufferTextureLayer(framebuffer_.id(), GL_DEPTH_ATTACHMENT, cube_.id(), 0,
+                                     static_cast<GLint>(face));
+    } else {
+      glNamedFramebufferTexture(framebuffer_.id(), GL_DEPTH_ATTACHMENT, map_.id(), 0);
+    }
+    glClear(GL_DEPTH_BUFFER_BIT);
+    gl::set_uniform(**program, "u_light_clip_from_world", glm::mat4(views.clip_from_world[face]));
+    scene.draw_blockers();
+  }
+  ctx.timer.end();
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  if (views.cube) {
+    inputs.visibility = Visibility::kShadowCube;
+    inputs.texture = cube_.id();
+    inputs.cube_near = static_cast<float>(views.znear);
+    inputs.cube_far = static_cast<float>(views.zfar);
+  } else {
+    inputs.visibility = Visibility::kShadowMap2D;
+    inputs.texture = map_.id();
+    inputs.shadow_from_world = glm::mat4(texture_from_clip() * views.clip_from_world[0]);
+  }
+  return inputs;
+}
+
+}  // namespace shadow

@@ -1,0 +1,33 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The blockers' depth seen from the light, in a 2D depth texture (spot, directional) or a
+// depth cube map (point): the shadow map of `sm`, and the coarse map the hybrid classifies
+// pixels with. Comparison sampling (LEQUAL) is set, so sampler2DShadow/samplerCubeShadow
+// lookups and textureGather return the depth tests directly.
+#pragma once
+
+#include "frame_context.hpp"
+#include "gl/gl.hpp"
+#include "light_view.hpp"
+
+namespace shadow {
+
+class DepthMap {
+ public:
+  // Texels per side (per cube face); `linear` gives the hardware 2x2 compare filtering.
+  void create(int size, bool linear);
+  int size() const { return size_; }
+
+  // Draws the map for the frame's light with slope-scaled polygon offset, timed as `pass`.
+  // Returns what resolve() (and any shader reading the map) needs: visibility kind, texture,
+  // shadow_from_world or the cube's near/far.
+  geom::Result<ResolveInputs> draw(FrameContext& ctx, float bias_slope, float bias_units,
+                                   const char* pass);
+
+ private:
+  int size_ = 0;
+  gl::Texture map_;
+  gl::Texture cube_;
+  gl::Framebuffer framebuffer_;
+};
+
+}  // namespace shadow

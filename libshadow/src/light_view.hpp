@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The light's views of the scene, shared by every method that looks from the light (shadow
+// maps, the hybrid's map, the irregular z-buffer's light grid): one perspective view over a
+// spot cone, one orthographic view fitted to the scene for a directional light, six
+// 90-degree faces of a cube for a point light.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+
+#include "geom/mesh.hpp"
+#include "geom/scene.hpp"
+
+namespace shadow {
+
+struct LightViews {
+  bool cube = false;  // six faces in the GL cube-map order +X, -X, +Y, -Y, +Z, -Z
+  // Clip space from world per view (1 or 6). Window depth is the GL [0,1] depth of that clip.
+  std::vector<glm::dmat4> clip_from_world;
+  // The perspective's near and far distances (cube faces and spot); unused for directional.
+  double znear = 0.0;
+  double zfar = 0.0;
+};
+
+// Views that hold every receiver (`scene`) and blocker (`blockers`) the light reaches.
+LightViews light_views(const geom::Light& light, const geom::Bounds& scene,
+                       const geom::Bounds& blockers);
+
+// [0,1]^3 texture coordinates (and window depth) from clip space.
+glm::dmat4 texture_from_clip();
+
+std::array<glm::dvec3, 8> corners(const geom::Bounds& b);
+
+}  // namespace shadow
