@@ -10,8 +10,24 @@ set(SHADOW_SHADERS
   shaders/resolve.frag
   shaders/shadow_map.vert
   shaders/shadow_map.frag
+  shaders/shadow_map_conservative.geom
   shaders/stencil_volume.frag
   shaders/volume_overlay.frag
+  shaders/shadow_lookup.glsl
+  shaders/hybrid_common.glsl
+  shaders/hybrid_volume.glsl
+  shaders/hybrid_classify.comp
+  shaders/hybrid_bin.comp
+  shaders/hybrid_scan.comp
+  shaders/hybrid_raster.comp
+  shaders/hybrid_combine.comp
+  shaders/hybrid_mask.frag
+  shaders/izb_common.glsl
+  shaders/izb_insert.comp
+  shaders/izb_raster.comp
+  shaders/izb_visibility.comp
+  shaders/cc_boxes.vert
+  shaders/cc_boxes.frag
 )
 include(cmake/embed_shaders.cmake)
 shadow_embed_shaders(${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp ${SHADOW_SHADERS})
@@ -31,6 +47,14 @@ add_library(shadow STATIC
   src/methods/volume_geometry.cpp
   src/methods/shadow_map.cpp
   src/methods/stencil_volume.cpp
+  src/methods/hybrid.cpp
+  src/methods/cc_volume.cpp
+  src/cc_volumes.cpp
+  src/cc_culling.cpp
+  src/cc_clamping.cpp
+  src/cc_geometry.cpp
+  src/methods/irregular_zbuffer.cpp
+  src/izb_grid.cpp
   src/methods/reference.cpp
   src/methods/ray_traced.cpp
   src/image.cpp

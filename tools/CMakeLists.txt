@@ -10,6 +10,7 @@ add_executable(shadowkit
   scene.cpp
   prep.cpp
   info.cpp
+  cli_util.cpp
 )
 target_include_directories(shadowkit PRIVATE . ${STB_INCLUDE_DIR})
 target_link_libraries(shadowkit PRIVATE geom shadowkit_warnings CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
@@ -19,6 +20,12 @@ if(SHADOWKIT_BUILD_RENDERER)
   target_sources(shadowkit PRIVATE compare.cpp)
   target_sources(shadowkit PRIVATE render.cpp)
   target_sources(shadowkit PRIVATE demo_render.cpp)
-  target_link_libraries(shadowkit PRIVATE shadow)
+  target_sources(shadowkit PRIVATE bench.cpp)
+  target_sources(shadowkit PRIVATE method_flags.cpp)
+  # Charts drawn into shadow::Image, a library of its own so tests/tools/plot_test links it.
+  add_library(shadowkit_plot STATIC plot.cpp plot_font.cpp)
+  target_include_directories(shadowkit_plot PUBLIC .)
+  target_link_libraries(shadowkit_plot PUBLIC shadow PRIVATE shadowkit_warnings)
+  target_link_libraries(shadowkit PRIVATE shadow shadowkit_plot)
   target_compile_definitions(shadowkit PRIVATE SHADOWKIT_HAVE_RENDERER=1)
 endif()

@@ -13,6 +13,7 @@ std::function<int()> setup_info(CLI::App& app);
 #ifdef SHADOWKIT_HAVE_RENDERER
 std::function<int()> setup_compare(CLI::App& app);
 std::function<int()> setup_render(CLI::App& app);
+std::function<int()> setup_bench(CLI::App& app);
 #endif
 
 std::span<const Command> commands() {
@@ -29,6 +30,8 @@ std::span<const Command> commands() {
        setup_compare},
       {"render", "Render a scene headless with one shadow method: image, mask, stats",
        setup_render},
+      {"bench", "Time shadow methods per pass and shadow-map size, vs rt; table, JSON, plots",
+       setup_bench},
 #endif
   };
   return kCommands;

@@ -2,12 +2,10 @@
 // shadowkit render: one frame of a scene with one shadow method, headless. Writes the shaded
 // image, the mask and the stats JSON, and prints a readable summary (or JSON with --json).
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <memory>
 #include <string>
-#include <system_error>
 
+#include "cli_util.hpp"
 #include "command.hpp"
 #include "geom/io.hpp"
 #include "shadow/context.hpp"
@@ -32,40 +30,15 @@ struct RenderArgs {
   std::string viz;
   int shadow_map = 2048;
   bool pcf = false;
+  bool hybrid_plain = false;
+  std::string hybrid_mask = "auto";
+  std::string izb_backend = "cpu";  // MethodOptions' default (measured faster here)
+  int izb_logical = 0;
+  int izb_physical = 0;
+  bool cc_light_culling = false;
   bool json = false;
   bool no_warmup = false;
 };
-
-bool parse_size(const std::string& text, int& width, int& height) {
-  char x = 0;
-  char extra = 0;
-  return std::sscanf(text.c_str(), "%d%c%d%c", &width, &x, &height, &extra) == 3 &&
-         (x == 'x' || x == 'X');
-}
-
-// Temporary beside the target, then rename: never a partial stats file.
-bool write_text(const std::string& path, const std::string& text, std::string& why) {
-  const std::filesystem::path target(path);
-  std::filesystem::path temp = target;
-  temp += ".tmp";
-  {
-    std::ofstream out(temp, std::ios::binary);
-    if (!(out << text) || !out.flush()) {
-      why = "cannot write";
-      std::error_code ignored;
-      std::filesystem::remove(temp, ignored);
-      return false;
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(temp, target, ec);
-  if (ec) {
-    why = ec.message();
-    std::filesystem::remove(temp, ec);
-    return false;
-  }
-  return true;
-}
 
 int fail(const std::string& message) {
   std::fprintf(stderr, "shadowkit render: %s\n", message.c_str());
@@ -108,6 +81,18 @@ int run_render(const RenderArgs& args) {
   options.method_options.pcf = args.pcf;
   if (args.viz == "overdraw") options.method_options.viz = shadow::Viz::kOverdraw;
   if (args.viz == "volumes") options.method_options.viz = shadow::Viz::kVolumes;
+  if (args.viz == "silhouette") options.method_options.viz = shadow::Viz::kSilhouette;
+  if (args.viz == "samples") options.method_options.viz = shadow::Viz::kSamples;
+  options.method_options.hybrid_conservative = !args.hybrid_plain;
+  options.method_options.hybrid_mask = args.hybrid_mask == "compute" ? shadow::HybridMask::kCompute
+                                       : args.hybrid_mask == "stencil"
+                                           ? shadow::HybridMask::kStencil
+                                           : shadow::HybridMask::kAuto;
+  options.method_options.izb_backend =
+      args.izb_backend == "gl" ? shadow::IzbBackend::kGl : shadow::IzbBackend::kCpu;
+  options.method_options.izb_logical = args.izb_logical;
+  options.method_options.izb_physical = args.izb_physical;
+  options.method_options.cc_light_culling = args.cc_light_culling;
   // llvmpipe compiles shaders at their first draw, inside the timed passes: one untimed
   // warm-up frame first, so the reported times are the steady state.
   if (!args.no_warmup) {
@@ -121,8 +106,19 @@ int run_render(const RenderArgs& args) {
     std::fprintf(stderr, "shadowkit render: %s\n", line.c_str());
   }
   if (!result) return fail(result.error().to_string());
-  if (!args.viz.empty() && args.method.rfind("sv-", 0) != 0 && args.method != "hybrid" &&
-      args.method.rfind("cc", 0) != 0) {
+  if (args.viz == "samples" && args.method != "izb") {
+    std::fprintf(stderr,
+                 "shadowkit render: warning: --viz samples shows izb's light-view samples; "
+                 "'%s' has none\n",
+                 args.method.c_str());
+  } else if (args.viz == "silhouette" && args.method.find("hybrid") == std::string::npos) {
+    std::fprintf(stderr,
+                 "shadowkit render: warning: --viz silhouette shows the hybrid's pixel classes; "
+                 "'%s' has none\n",
+                 args.method.c_str());
+  } else if ((args.viz == "overdraw" || args.viz == "volumes") &&
+             args.method.rfind("sv-", 0) != 0 && args.method.find("hybrid") == std::string::npos &&
+             args.method.rfind("cc", 0) != 0) {
     std::fprintf(stderr,
                  "shadowkit render: warning: --viz %s shows shadow volumes; '%s' has none\n",
                  args.viz.c_str(), args.method.c_str());
@@ -171,13 +167,41 @@ std::function<int()> setup_render(CLI::App& app) {
   app.add_option("--size", args->size, "Image size WxH")->capture_default_str();
   app.add_option("--camera", args->camera, "Camera name or index (default: the first)");
   app.add_option("--light", args->light, "Light name or index (default: the first)");
-  app.add_option("--viz", args->viz,
-                 "Picture instead of the shaded image: overdraw (heat map "
-                 "of shadow-volume fragments) or volumes (translucent)")
-      ->check(CLI::IsMember({"overdraw", "volumes"}));
+  app.add_option(
+         "--viz", args->viz,
+         "Picture instead of the shaded image: overdraw (heat map "
+         "of shadow-volume fragments), volumes (translucent), silhouette (hybrid: "
+         "shadow map shadowed red / lit blue, volumes shadowed black / lit green), samples (izb: "
+         "the samples' density in the light view, coloured by eye-view tile)")
+      ->check(CLI::IsMember({"overdraw", "volumes", "silhouette", "samples"}));
   app.add_option("--shadow-map", args->shadow_map, "Shadow-map resolution (texels per side)")
       ->capture_default_str();
   app.add_flag("--pcf", args->pcf, "Percentage-closer filtering for sm (3x3)");
+  app.add_flag("--hybrid-plain", args->hybrid_plain,
+               "hybrid: classify with the plain shadow map only, as in the paper (fewer "
+               "silhouette pixels; blockers thinner than a texel can be missed)");
+  app.add_option("--hybrid-mask", args->hybrid_mask,
+                 "hybrid: how the volumes are confined to silhouette pixels: compute (test "
+                 "them there in compute passes), stencil (GL rasterizer under a stencil "
+                 "mask, plus the depth-bounds test where the driver has it), auto (stencil "
+                 "with EXT_depth_bounds_test, else compute)")
+      ->check(CLI::IsMember({"auto", "compute", "stencil"}))
+      ->capture_default_str();
+  app.add_option("--izb-backend", args->izb_backend,
+                 "Where izb runs: gl (compute shaders) or cpu (TBB)")
+      ->check(CLI::IsMember({"gl", "cpu"}))
+      ->capture_default_str();
+  app.add_option("--izb-logical", args->izb_logical,
+                 "izb logical grid cells per side (0: automatic from the image size)")
+      ->check(CLI::Range(0, 8192))
+      ->capture_default_str();
+  app.add_option("--izb-physical", args->izb_physical,
+                 "izb physical grid (list heads) per side (0: half the logical grid)")
+      ->check(CLI::Range(0, 8192))
+      ->capture_default_str();
+  app.add_flag("--cc-light-culling", args->cc_light_culling,
+               "cc: also cull casters hidden from the light (light-view occlusion queries; "
+               "may miss sub-texel gaps)");
   app.add_flag("--no-warmup", args->no_warmup,
                "Skip the untimed warm-up frame (times then include shader compilation)");
   app.add_flag("--json", args->json, "Print the stats as JSON instead of the summary");

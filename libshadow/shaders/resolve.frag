@@ -3,6 +3,7 @@
 // SHADOW_STENCIL (drawn twice under the stencil test, u_shadowed 0 or 1), SHADOW_MAP_2D,
 // SHADOW_CUBE, SHADOW_TEXTURE, none (all lit). PCF: 3x3 taps of the hardware 2x2 compare.
 #include "common.glsl"
+#include "shadow_lookup.glsl"
 
 layout(binding = 0) uniform sampler2D u_position;
 layout(binding = 1) uniform sampler2D u_normal;
@@ -14,11 +15,8 @@ uniform float u_bias;
 uniform float u_shadowed;
 #elif defined(SHADOW_MAP_2D)
 layout(binding = 3) uniform sampler2DShadow u_shadow_map;
-uniform mat4 u_shadow_from_world;
 #elif defined(SHADOW_CUBE)
 layout(binding = 3) uniform samplerCubeShadow u_shadow_cube;
-uniform float u_cube_near;
-uniform float u_cube_far;
 #elif defined(SHADOW_TEXTURE)
 layout(binding = 3) uniform sampler2D u_visibility;
 #endif
@@ -30,9 +28,8 @@ float visibility(vec3 p) {
 #if defined(SHADOW_STENCIL)
   return 1.0 - u_shadowed;
 #elif defined(SHADOW_MAP_2D)
-  vec4 s = u_shadow_from_world * vec4(p, 1.0);
-  vec3 c = s.xyz / s.w;
-  if (any(lessThan(c.xy, vec2(0.0))) || any(greaterThan(c.xy, vec2(1.0)))) return 1.0;
+  vec3 c = shadow_map_coord(p);
+  if (outside_shadow_map(c)) return 1.0;
   c.z -= u_bias;
 #ifdef PCF
   vec2 texel = 1.0 / vec2(textureSize(u_shadow_map, 0));
@@ -45,17 +42,13 @@ float visibility(vec3 p) {
 #endif
 #elif defined(SHADOW_CUBE)
   vec3 v = p - u_light.xyz;
-  vec3 a = abs(v);
-  float major = max(a.x, max(a.y, a.z));
-  // Window depth of a 90-degree perspective face at view depth `major`.
-  float n = u_cube_near, f = u_cube_far;
-  float ndc = (f + n) / (f - n) - 2.0 * f * n / ((f - n) * major);
-  float depth = ndc * 0.5 + 0.5 - u_bias;
+  float depth = shadow_cube_depth(v) - u_bias;
 #ifdef PCF
   float sum = 0.0;
   vec3 axis1 = normalize(cross(v, abs(v.y) < 0.9 * length(v) ? vec3(0, 1, 0) : vec3(1, 0, 0)));
   vec3 axis2 = cross(normalize(v), axis1);
-  float step_size = 2.0 * major / float(textureSize(u_shadow_cube, 0).x);
+  vec3 a = abs(v);
+  float step_size = 2.0 * max(a.x, max(a.y, a.z)) / float(textureSize(u_shadow_cube, 0).x);
   for (int y = -1; y <= 1; ++y)
     for (int x = -1; x <= 1; ++x)
       sum += texture(u_shadow_cube, vec4(v + (axis1 * x + axis2 * y) * step_size, depth));

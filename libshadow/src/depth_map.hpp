@@ -13,8 +13,9 @@ namespace shadow {
 
 class DepthMap {
  public:
-  // Texels per side (per cube face); `linear` gives the hardware 2x2 compare filtering.
-  void create(int size, bool linear);
+  // Texels per side (per cube face); `linear` gives the hardware 2x2 compare filtering;
+  // `conservative` rasterizes every texel a triangle touches (shadow_map_conservative.geom).
+  void create(int size, bool linear, bool conservative = false);
   int size() const { return size_; }
 
   // Draws the map for the frame's light with slope-scaled polygon offset, timed as `pass`.
@@ -25,6 +26,7 @@ class DepthMap {
 
  private:
   int size_ = 0;
+  bool conservative_ = false;
   gl::Texture map_;
   gl::Texture cube_;
   gl::Framebuffer framebuffer_;

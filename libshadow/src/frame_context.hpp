@@ -19,6 +19,7 @@
 #include "gl/program.hpp"
 #include "gpu_scene.hpp"
 #include "shadow/frame.hpp"
+#include "shadow/image.hpp"
 #include "shadow/mask.hpp"
 #include "shadow/method.hpp"
 
@@ -74,6 +75,7 @@ struct ResolveInputs {
   float cube_far = 100.0f;
   float depth_bias = 0.0f;  // subtracted from the compared depth
   bool pcf = false;
+  GLuint stencil_mask = 0xFF;  // kStencil: the bits that count (the hybrid keeps 2 for its mask)
 };
 
 // The framebuffers of one image size: the G-buffer and the output, sharing depth-stencil.
@@ -123,6 +125,10 @@ class FrameContext {
   // `inputs` says. Call exactly once per frame.
   geom::Status resolve(const ResolveInputs& inputs);
 
+  // The light, spot cone and eye uniforms of common.glsl (u_light, u_light_dir, u_cos_outer,
+  // u_cos_inner, u_light_color, u_eye).
+  void set_light_uniforms(const gl::Program& program) const;
+
   // The G-buffer read back as world positions and normals (row 0 at the top); cached.
   const SurfaceBuffer& surface();
 
@@ -133,6 +139,9 @@ class FrameContext {
 
   // Set by a method whose mask is computed elsewhere (rt): replaces the resolve's mask.
   std::optional<Mask> mask_override;
+  // Set by a method whose --viz picture is not the shaded image (izb's --viz samples): the
+  // image the renderer returns instead (row 0 at the top, RGBA).
+  std::optional<Image> image_override;
   // Set by methods with volumes: per-pixel volume fragments (row 0 at the top) for
   // --viz overdraw.
   std::vector<uint32_t> overdraw_counts;

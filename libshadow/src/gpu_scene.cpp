@@ -76,6 +76,7 @@ geom::Result<GpuScene> GpuScene::create(const geom::Scene& scene) {
     if (!why.empty()) {
       out.warnings.push_back("'" + world.name + "' is not a valid blocker, so it is drawn as a " +
                              "receiver only (casts no shadow): " + why);
+      out.receiver_meshes.push_back(std::move(world));
       continue;
     }
     for (size_t t = 0; t < world.indices.size(); ++t) {

@@ -45,6 +45,7 @@ class GpuScene {
   geom::Scene blocker_scene;  // the blockers as a scene of world-space meshes (for rt)
   geom::Bounds bounds;        // of everything
   geom::Bounds blocker_bounds;
+  std::vector<geom::Mesh> receiver_meshes;  // world space: the receiver-only instances
   std::vector<std::string> warnings;
   size_t triangle_count = 0;
 

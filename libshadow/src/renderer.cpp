@@ -156,11 +156,9 @@ void FrameContext::bind_gbuffer_for_stencil() const {
   glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
 }
 
-namespace {
-
-void set_light_uniforms(const gl::Program& program, const FrameContext& ctx) {
-  const geom::Light& light = ctx.frame.light;
-  gl::set_uniform(program, "u_light", glm::vec4(ctx.light_world));
+void FrameContext::set_light_uniforms(const gl::Program& program) const {
+  const geom::Light& light = frame.light;
+  gl::set_uniform(program, "u_light", glm::vec4(light_world));
   gl::set_uniform(program, "u_light_dir", glm::vec3(glm::normalize(light.direction)));
   const bool spot = light.kind == geom::LightKind::kSpot;
   gl::set_uniform(program, "u_cos_outer",
@@ -168,10 +166,8 @@ void set_light_uniforms(const gl::Program& program, const FrameContext& ctx) {
   gl::set_uniform(program, "u_cos_inner",
                   spot ? static_cast<float>(std::cos(light.inner_cone)) : -2.0f);
   gl::set_uniform(program, "u_light_color", glm::vec3(1.0f));
-  gl::set_uniform(program, "u_eye", ctx.eye);
+  gl::set_uniform(program, "u_eye", eye);
 }
-
-}  // namespace
 
 geom::Status FrameContext::resolve(const ResolveInputs& inputs) {
   SHADOWKIT_ASSERT(!resolved_);
@@ -198,7 +194,7 @@ geom::Status FrameContext::resolve(const ResolveInputs& inputs) {
       {{GL_VERTEX_SHADER, "fullscreen.vert"}, {GL_FRAGMENT_SHADER, "resolve.frag"}}, defines);
   if (!program) return program.error();
   const gl::Program& p = **program;
-  set_light_uniforms(p, *this);
+  set_light_uniforms(p);
   gl::set_uniform(p, "u_bias", inputs.depth_bias);
   gl::set_uniform(p, "u_shadow_from_world", inputs.shadow_from_world);
   gl::set_uniform(p, "u_cube_near", inputs.cube_near);
@@ -221,10 +217,10 @@ geom::Status FrameContext::resolve(const ResolveInputs& inputs) {
     // The shading rows of the stencil methods' pass tables: stencil 0 lit, else shadowed.
     glEnable(GL_STENCIL_TEST);
     glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
-    glStencilFunc(GL_EQUAL, 0, 0xFF);
+    glStencilFunc(GL_EQUAL, 0, inputs.stencil_mask);
     gl::set_uniform(p, "u_shadowed", 0.0f);
     glDrawArrays(GL_TRIANGLES, 0, 3);
-    glStencilFunc(GL_NOTEQUAL, 0, 0xFF);
+    glStencilFunc(GL_NOTEQUAL, 0, inputs.stencil_mask);
     gl::set_uniform(p, "u_shadowed", 1.0f);
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glDisable(GL_STENCIL_TEST);
@@ -376,9 +372,13 @@ geom::Result<RenderResult> Renderer::render(const Frame& frame, const RenderOpti
   State& s = *state_;
   // Options shape a method at creation (shadow-map size, PCF), so the cache key has them.
   const MethodOptions& mo = options.method_options;
-  const std::string key = options.method + "/" + std::to_string(mo.shadow_map_size) + "/" +
-                          std::to_string(mo.pcf) + "/" + std::to_string(mo.bias_slope) + "/" +
-                          std::to_string(mo.bias_units);
+  const std::string key =
+      options.method + "/" + std::to_string(mo.shadow_map_size) + "/" + std::to_string(mo.pcf) +
+      "/" + std::to_string(mo.bias_slope) + "/" + std::to_string(mo.bias_units) + "/" +
+      std::to_string(mo.hybrid_conservative) + "/" +
+      std::to_string(static_cast<int>(mo.hybrid_mask)) + "/" +
+      std::to_string(static_cast<int>(mo.izb_backend)) + "/" + std::to_string(mo.izb_logical) +
+      "/" + std::to_string(mo.izb_physical) + "/" + std::to_string(mo.cc_light_culling);
   auto it = s.methods.find(key);
   if (it == s.methods.end()) {
     std::unique_ptr<Method> method = entry->create(mo);
@@ -460,7 +460,11 @@ geom::Result<RenderResult> Renderer::render(const Frame& frame, const RenderOpti
   result.image.width = result.mask.width = frame.width;
   result.image.height = result.mask.height = frame.height;
   result.image.channels = 4;
-  result.image.pixels = read_rows(s.targets->color.id(), GL_RGBA, 4, frame.width, frame.height);
+  if (ctx.image_override) {
+    result.image = std::move(*ctx.image_override);
+  } else {
+    result.image.pixels = read_rows(s.targets->color.id(), GL_RGBA, 4, frame.width, frame.height);
+  }
   if (ctx.mask_override) {
     result.mask = std::move(*ctx.mask_override);
   } else {

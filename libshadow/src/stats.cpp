@@ -28,6 +28,15 @@ std::string to_json(const Stats& stats, int indent) {
                  {"facing_away", stats.counts.facing_away},
                  {"shadowed", stats.counts.shadowed},
                  {"lit", stats.counts.lit}};
+  if (!stats.light_views.empty()) {
+    nlohmann::ordered_json views = nlohmann::ordered_json::array();
+    for (const auto& table : stats.light_views) {
+      nlohmann::ordered_json view = nlohmann::ordered_json::object();
+      for (const auto& [name, value] : table) view[name] = value;
+      views.push_back(view);
+    }
+    j["light_views"] = views;
+  }
   for (const auto& [name, value] : stats.extra) j[name] = value;
   return j.dump(indent);
 }
@@ -68,6 +77,15 @@ std::string summary(const Stats& stats) {
   for (const auto& [name, value] : stats.extra) {
     std::snprintf(line, sizeof line, "  %s: %g\n", name.c_str(), value);
     out += line;
+  }
+  for (size_t v = 0; v < stats.light_views.size(); ++v) {
+    std::snprintf(line, sizeof line, "  light view %zu:", v);
+    out += line;
+    for (const auto& [name, value] : stats.light_views[v]) {
+      std::snprintf(line, sizeof line, " %s %g;", name.c_str(), value);
+      out += line;
+    }
+    out += "\n";
   }
   return out;
 }

@@ -19,8 +19,20 @@ class FrameContext;
 
 enum class Viz {
   kNone,
-  kOverdraw,  // heat map of shadow-volume fragments per pixel (Chan-Durand Fig. 10a)
-  kVolumes,   // the shadow volumes drawn translucent over the shaded image
+  kOverdraw,    // heat map of shadow-volume fragments per pixel (Chan-Durand Fig. 10a)
+  kVolumes,     // the shadow volumes drawn translucent over the shaded image
+  kSilhouette,  // hybrid: the pixel classes of Chan-Durand Fig. 6 (silhouette pixels, Fig. 10b)
+  kSamples,     // izb: the samples' density in the light view(s) (Johnson et al. Fig. 6)
+};
+
+// Where the irregular z-buffer (izb) runs: GL compute shaders or the CPU (TBB).
+enum class IzbBackend { kGl, kCpu };
+
+// How the hybrid confines the shadow volumes to silhouette pixels (hybrid.cpp).
+enum class HybridMask {
+  kAuto,     // kStencil (measured faster on llvmpipe; the paper's depth bounds on GPUs)
+  kCompute,  // compute passes test the volume triangles at the silhouette pixels only
+  kStencil,  // the GL rasterizer with a stencil mask (+ the depth-bounds test if present)
 };
 
 // Options every method receives; a method reads the ones that concern it.
@@ -31,6 +43,21 @@ struct MethodOptions {
   float bias_units = 4.0f;      // glPolygonOffset units
   bool count_fragments = true;  // run the untimed counting passes for sv_fragments & co.
   Viz viz = Viz::kNone;
+  // hybrid: classify with a second, conservatively rasterized map too, so that blockers
+  // thinner than a texel make silhouette pixels (more of them; see hybrid_classify.comp)
+  bool hybrid_conservative = true;
+  // hybrid: where the volumes' stencil update is confined to silhouette pixels
+  HybridMask hybrid_mask = HybridMask::kAuto;
+  // irregular z-buffer (izb)
+  IzbBackend izb_backend = IzbBackend::kCpu;  // measured faster on llvmpipe (2 cores)
+  int izb_logical = 0;   // logical grid cells per side per light view; 0: from the frame size
+  int izb_physical = 0;  // physical grid (list heads) per side; 0: half the logical grid
+  // CC shadow volumes (cc)
+  // Also cull casters hidden from the light (PSC by light-view occlusion queries, with the
+  // stencil variant, Lloyd et al. §3.1). Off by default: those queries sample the light's
+  // view and may miss a sub-texel gap, so a shadow can differ from sv-zfail's; the culling
+  // that stays on (spot cone, eye-view PSR) samples at the image's own pixels.
+  bool cc_light_culling = false;
 };
 
 // Dispatch happens once per frame, so a virtual interface is plenty (STYLE.md point 4).

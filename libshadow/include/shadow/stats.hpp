@@ -35,6 +35,9 @@ struct Stats {
   MaskCounts counts;
   // Method-specific numbers (e.g. silhouette_pixels, casters_culled), written as JSON numbers.
   std::vector<std::pair<std::string, double>> extra;
+  // Per light view (1, or 6 cube faces) name-value tables, written as the JSON array
+  // "light_views" of objects when non-empty: the irregular z-buffer's Table 1 rows.
+  std::vector<std::vector<std::pair<std::string, double>>> light_views;
 
   double overdraw() const {
     const double pixels = static_cast<double>(width) * height;
@@ -49,7 +52,8 @@ struct Stats {
 
 // The stats JSON: {"method", "width", "height", "gpu_ms": {PASS: ms, ..., "total"},
 // "cpu_ms": {...}, "sv_fragments", "overdraw", "fill_pixels", "stencil_updates",
-// "volume_triangles", "counts": {"background", "facing_away", "shadowed", "lit"}, extras...}.
+// "volume_triangles", "counts": {"background", "facing_away", "shadowed", "lit"},
+// "light_views": [{...}, ...] (only when non-empty), extras...}.
 // `indent` < 0 gives one line.
 std::string to_json(const Stats& stats, int indent = 2);
 

@@ -138,5 +138,8 @@ void set_uniform(const Program& program, const char* name, float value) {
 void set_uniform(const Program& program, const char* name, int value) {
   glProgramUniform1i(program.id(), glGetUniformLocation(program.id(), name), value);
 }
+void set_uniform(const Program& program, const char* name, const glm::ivec2& value) {
+  glProgramUniform2i(program.id(), glGetUniformLocation(program.id(), name), value.x, value.y);
+}
 
 }  // namespace shadow::gl

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
 
 #include "geom/error.hpp"
 #include "gl/gl.hpp"
@@ -36,5 +37,6 @@ void set_uniform(const Program& program, const char* name, const glm::vec4& valu
 void set_uniform(const Program& program, const char* name, const glm::vec3& value);
 void set_uniform(const Program& program, const char* name, float value);
 void set_uniform(const Program& program, const char* name, int value);
+void set_uniform(const Program& program, const char* name, const glm::ivec2& value);
 
 }  // namespace shadow::gl

@@ -11,6 +11,9 @@ std::unique_ptr<Method> make_shadow_map(const MethodOptions& options);
 std::unique_ptr<Method> make_stencil_volume_zpass(const MethodOptions& options);
 std::unique_ptr<Method> make_stencil_volume_zfail(const MethodOptions& options);
 std::unique_ptr<Method> make_ray_traced_reference(const MethodOptions& options);
+std::unique_ptr<Method> make_hybrid(const MethodOptions& options);
+std::unique_ptr<Method> make_irregular_zbuffer(const MethodOptions& options);
+std::unique_ptr<Method> make_cc_volume(const MethodOptions& options);
 
 std::span<const MethodEntry> methods() {
   static const MethodEntry kMethods[] = {
@@ -20,6 +23,14 @@ std::span<const MethodEntry> methods() {
        make_stencil_volume_zpass},
       {"sv-zfail", "stencil shadow volumes, robust z-fail with caps and an infinite far plane",
        make_stencil_volume_zfail},
+      {"hybrid",
+       "Chan-Durand hybrid: coarse shadow map, z-fail volumes only at shadow-silhouette pixels",
+       make_hybrid},
+      {"cc", "CC shadow volumes (Lloyd et al.): culled and clamped z-fail volumes, k-d sub-objects",
+       make_cc_volume},
+      {"izb",
+       "irregular z-buffer (Johnson et al.): light-view grid of the eye's samples, exact tests",
+       make_irregular_zbuffer},
       {"rt", "ray-traced reference (Embree shadow rays from the G-buffer's surface points)",
        make_ray_traced_reference},
   };

@@ -1,0 +1,96 @@
+#version 450 core
+// Chan-Durand hybrid, step 2: classify every eye-view pixel against the coarse shadow map.
+// One 8x8 work group per screen tile. A light-facing pixel is a silhouette pixel when the
+// depth comparisons against its four nearest shadow-map texels (textureGather: the 2x2
+// footprint of bilinear percentage-closer filtering, the paper's Figure 4) disagree.
+// A thin blocker can fall between the map's texel centres and leave no trace (the paper's
+// Figure 9). CONSERVATIVE: a second map of the same view, rasterized conservatively, has
+// every texel a blocker touches. Four conservative comparisons that all say lit prove the pixel lit (its
+// own texel is one of them); otherwise four plain comparisons that all say shadowed make it
+// shadowed; everything else is a silhouette pixel. (Measured at 160x120, tree with a
+// directional light, eye near the floor, 512 map: 234 pixels differed from rt with the plain
+// test alone.) Writes each pixel's class and each tile's 64-bit silhouette mask (which also
+// clears it).
+#include "common.glsl"
+#include "shadow_lookup.glsl"
+#include "hybrid_common.glsl"
+
+layout(local_size_x = 8, local_size_y = 8) in;
+
+layout(binding = 0) uniform sampler2D u_position;
+layout(binding = 1) uniform sampler2D u_normal;
+#if defined(SHADOW_CUBE)
+layout(binding = 3) uniform samplerCubeShadow u_shadow_cube;
+#ifdef CONSERVATIVE
+layout(binding = 4) uniform samplerCubeShadow u_conservative_cube;
+#endif
+#else
+layout(binding = 3) uniform sampler2DShadow u_shadow_map;
+#ifdef CONSERVATIVE
+layout(binding = 4) uniform sampler2DShadow u_conservative_map;
+#endif
+#endif
+layout(binding = 0, r8ui) uniform writeonly uimage2D u_classes;
+
+// The sums of the four depth comparisons (1 lit) around world point p: plain, conservative.
+vec2 lit_counts(vec3 p) {
+#if defined(SHADOW_CUBE)
+  vec3 v = p - u_light.xyz;
+  float depth = shadow_cube_depth(v);
+  vec4 plain = textureGather(u_shadow_cube, v, depth);
+#ifdef CONSERVATIVE
+  vec4 conservative = textureGather(u_conservative_cube, v, depth);
+#else
+  vec4 conservative = plain;
+#endif
+#else
+  vec3 c = shadow_map_coord(p);
+  if (outside_shadow_map(c)) return vec2(4.0);
+  vec4 plain = textureGather(u_shadow_map, c.xy, c.z);
+#ifdef CONSERVATIVE
+  vec4 conservative = textureGather(u_conservative_map, c.xy, c.z);
+#else
+  vec4 conservative = plain;
+#endif
+#endif
+  return vec2(dot(plain, vec4(1.0)), dot(conservative, vec4(1.0)));
+}
+
+shared uint s_bits[2];
+
+uint classify(ivec2 pixel) {
+  vec4 position = texelFetch(u_position, pixel, 0);
+  if (position.w == 0.0) return kClassOther;
+  vec3 p = position.xyz;
+  vec3 n = texelFetch(u_normal, pixel, 0).xyz;
+  // Facing away from the light (or outside the cone): in shadow, never a silhouette pixel.
+  if (dot(n, to_light(p)) <= 0.0 || cone_factor(p) <= 0.0) return kClassOther;
+  vec2 lit = lit_counts(p);
+  return lit.y >= 4.0 ? kClassLit : (lit.x <= 0.0 ? kClassShadowed : kClassSilhouette);
+}
+
+void main() {
+  if (gl_LocalInvocationIndex == 0u) {
+    s_bits[0] = 0u;
+    s_bits[1] = 0u;
+  }
+  barrier();
+  ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
+  if (all(lessThan(pixel, u_size))) {
+    uint cls = classify(pixel);
+    imageStore(u_classes, pixel, uvec4(cls));
+    uint bit = gl_LocalInvocationIndex;  // y * 8 + x within the tile
+    if (cls == kClassSilhouette) atomicOr(s_bits[bit >> 5], 1u << (bit & 31u));
+  }
+  barrier();
+  if (gl_LocalInvocationIndex == 0u) {
+    uint tile = gl_WorkGroupID.y * uint(u_tiles.x) + gl_WorkGroupID.x;
+    tile_bits[2u * tile] = s_bits[0];
+    tile_bits[2u * tile + 1u] = s_bits[1];
+    uint count = bitCount(s_bits[0]) + bitCount(s_bits[1]);
+    if (count > 0u) {
+      atomicAdd(counters.silhouette_pixels, count);
+      atomicAdd(counters.silhouette_tiles, 1u);
+    }
+  }
+}

@@ -1,0 +1,59 @@
+#version 450 core
+// Conservative depth-map rasterization: every texel a blocker triangle touches gets a depth.
+// The triangle is overestimated as in Hasselgren, Akenine-Moller and Ohlsson, "Conservative
+// Rasterization", GPU Gems 2 ch. 42: each edge is pushed out by the texel's half diagonal
+// in the edge's normal direction (h (|nx| + |ny|)), the new corners are the intersections of
+// neighbouring edges (limited to a few texels for slivers), and the depth continues the
+// triangle's plane. The hybrid uses it so that a blocker thinner than a texel still marks
+// the texels it crosses (the paper's Figure 9 misses them). Triangles reaching behind the
+// light's plane (w <= 0) pass unchanged.
+layout(triangles) in;
+layout(triangle_strip, max_vertices = 3) out;
+
+uniform float u_half_texel;  // half a texel in NDC: 1 / size
+const float kMaxGrowth = 8.0;  // half texels a corner may move
+
+void main() {
+  vec4 c[3] = vec4[3](gl_in[0].gl_Position, gl_in[1].gl_Position, gl_in[2].gl_Position);
+  bool grow = c[0].w > 0.0 && c[1].w > 0.0 && c[2].w > 0.0;
+  vec3 p[3];
+  float area = 0.0;
+  if (grow) {
+    for (int k = 0; k < 3; ++k) p[k] = c[k].xyz / c[k].w;
+    area = (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[2].x - p[0].x) * (p[1].y - p[0].y);
+    grow = abs(area) > 1e-14;
+  }
+  if (!grow) {
+    for (int k = 0; k < 3; ++k) {
+      gl_Position = c[k];
+      EmitVertex();
+    }
+    EndPrimitive();
+    return;
+  }
+  // Edge k runs from p[k] to p[k + 1]; n . x + d = 0 is the pushed-out line, > 0 outside.
+  float orientation = sign(area);
+  vec3 lines[3];
+  for (int k = 0; k < 3; ++k) {
+    vec2 e = p[(k + 1) % 3].xy - p[k].xy;
+    vec2 n = orientation * vec2(e.y, -e.x);
+    lines[k] = vec3(n, -dot(n, p[k].xy) - u_half_texel * (abs(n.x) + abs(n.y)));
+  }
+  // The depth plane z = z0 + a (x - x0) + b (y - y0).
+  vec3 normal = cross(p[1] - p[0], p[2] - p[0]);
+  vec2 slope = -normal.xy / normal.z;
+  for (int k = 0; k < 3; ++k) {
+    vec3 corner = cross(lines[(k + 2) % 3], lines[k]);  // the lines into and out of corner k
+    vec2 xy = p[k].xy;
+    if (abs(corner.z) > 1e-20) {
+      vec2 moved = corner.xy / corner.z - p[k].xy;
+      float limit = kMaxGrowth * u_half_texel;
+      float length_moved = length(moved);
+      xy += length_moved > limit ? moved * (limit / length_moved) : moved;
+    }
+    float z = p[0].z + dot(slope, xy - p[0].xy);
+    gl_Position = vec4(xy, clamp(z, -1.0, 1.0), 1.0);
+    EmitVertex();
+  }
+  EndPrimitive();
+}

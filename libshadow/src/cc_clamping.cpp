@@ -1,0 +1,179 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Continuous clamping of CC shadow volumes (Lloyd et al. 2004 §3.2.1).
+#include "cc_clamping.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "geom/error.hpp"
+
+namespace shadow {
+
+namespace {
+constexpr float kEverywhere = 1e30f;  // finite, as the sweep-and-prune requires
+}  // namespace
+
+void CcOverlaps::update(const geom::LightView& view, std::span<const geom::Bounds> boxes,
+                        std::span<const uint8_t> active) {
+  light_boxes_.resize(boxes.size());
+  id_of_item_.resize(boxes.size(), kNone);
+  for (uint32_t i = 0; i < boxes.size(); ++i) {
+    geom::LightSpaceBox& lb = light_boxes_[i];
+    lb = geom::project_bounds(view, boxes[i]);
+    // project_bounds gives such a box the window, conservative only for casters inside it;
+    // clamped casters may lie outside (all that clamping needs is to be in front).
+    if (!lb.in_front) lb.rect = {-kEverywhere, -kEverywhere, kEverywhere, kEverywhere};
+    const bool behind = view.projection == geom::LightProjection::kPerspective && lb.zmax <= 0.0;
+    const bool on = active[i] && !behind;
+    uint32_t& id = id_of_item_[i];
+    if (on && id == kNone) {
+      id = sap_.add(lb.rect);
+      if (item_of_id_.size() <= id) item_of_id_.resize(id + 1, kNone);
+      item_of_id_[id] = i;
+    } else if (on) {
+      sap_.update(id, lb.rect);
+    } else if (id != kNone) {
+      sap_.remove(id);
+      id = kNone;
+    }
+  }
+  sap_.commit();
+  pairs_.clear();
+  for (const geom::BoxPair& p : sap_.pairs()) {
+    const uint32_t a = item_of_id_[p.a], b = item_of_id_[p.b];
+    pairs_.push_back({std::min(a, b), std::max(a, b)});
+  }
+}
+
+namespace {
+
+std::vector<geom::DepthBox> depth_boxes(const CcOverlaps& overlaps, const CcRoles& roles) {
+  const auto boxes = overlaps.light_boxes();
+  std::vector<geom::DepthBox> out(boxes.size());
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    out[i] = {.zmin = boxes[i].zmin,
+              .zmax = boxes[i].zmax,
+              .caster = roles.caster[i] != 0,
+              .receiver = roles.receiver[i] != 0,
+              .cap_vertices = roles.cap_vertices[i],
+              .silhouette_vertices = roles.silhouette_vertices[i]};
+  }
+  return out;
+}
+
+}  // namespace
+
+geom::OccupiedIntervals cc_occupied_intervals(const CcOverlaps& overlaps, const CcRoles& roles,
+                                              const geom::OccupiedIntervalOptions& options) {
+  const std::vector<geom::DepthBox> boxes = depth_boxes(overlaps, roles);
+  return geom::occupied_intervals(boxes, overlaps.pairs(), options);
+}
+
+std::vector<uint8_t> casters_with_receivers(const CcOverlaps& overlaps, const CcRoles& roles) {
+  const auto boxes = overlaps.light_boxes();
+  std::vector<uint8_t> out(boxes.size(), 0);
+  for (size_t i = 0; i < boxes.size(); ++i) out[i] = roles.caster[i] && roles.receiver[i];
+  auto visit = [&](uint32_t t, uint32_t s) {
+    if (roles.caster[t] && roles.receiver[s] && boxes[s].zmax > boxes[t].zmin) out[t] = 1;
+  };
+  for (const geom::BoxPair& p : overlaps.pairs()) {
+    visit(p.a, p.b);
+    visit(p.b, p.a);
+  }
+  return out;
+}
+
+namespace {
+
+// Sutherland-Hodgman: the part of a convex polygon with p[axis] >= value (side > 0) or
+// <= value (side < 0).
+std::vector<glm::dvec3> clip(const std::vector<glm::dvec3>& polygon, int axis, double value,
+                             double side) {
+  std::vector<glm::dvec3> out;
+  for (size_t i = 0; i < polygon.size(); ++i) {
+    const glm::dvec3& a = polygon[i];
+    const glm::dvec3& b = polygon[(i + 1) % polygon.size()];
+    const double da = side * (a[axis] - value), db = side * (b[axis] - value);
+    if (da >= 0.0) out.push_back(a);
+    if ((da < 0.0) != (db < 0.0)) {
+      glm::dvec3 p = a + (b - a) * (da / (da - db));
+      p[axis] = value;  // exactly on the plane, whatever the rounding
+      out.push_back(p);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<geom::Bounds> receiver_tiles(const geom::Mesh& mesh, double cell, int max_cells) {
+  const geom::Bounds box = geom::compute_bounds(mesh);
+  if (box.empty()) return {};
+  glm::ivec3 n(1);
+  for (int k = 0; k < 3; ++k) {
+    n[k] = std::clamp(static_cast<int>(std::ceil((box.max[k] - box.min[k]) / cell)), 1, max_cells);
+  }
+  if (n == glm::ivec3(1)) return {box};
+  const glm::dvec3 size = (box.max - box.min) / glm::dvec3(n);
+  std::vector<geom::Bounds> cells(static_cast<size_t>(n.x) * n.y * n.z);
+  auto cell_of = [&](double x, int k) {
+    return std::clamp(static_cast<int>(std::floor((x - box.min[k]) / size[k])), 0, n[k] - 1);
+  };
+  for (size_t t = 0; t < mesh.face_count(); ++t) {
+    const std::vector<glm::dvec3> triangle = {mesh.positions[mesh.indices[3 * t]],
+                                              mesh.positions[mesh.indices[3 * t + 1]],
+                                              mesh.positions[mesh.indices[3 * t + 2]]};
+    geom::Bounds tb;
+    for (const glm::dvec3& p : triangle) tb.extend(p);
+    const glm::ivec3 lo(cell_of(tb.min.x, 0), cell_of(tb.min.y, 1), cell_of(tb.min.z, 2));
+    const glm::ivec3 hi(cell_of(tb.max.x, 0), cell_of(tb.max.y, 1), cell_of(tb.max.z, 2));
+    for (int z = lo.z; z <= hi.z; ++z) {
+      for (int y = lo.y; y <= hi.y; ++y) {
+        for (int x = lo.x; x <= hi.x; ++x) {
+          const glm::ivec3 c(x, y, z);
+          std::vector<glm::dvec3> piece = triangle;
+          for (int k = 0; k < 3 && !piece.empty(); ++k) {
+            // The outermost cells reach the box faces exactly (no rounding at the border).
+            const double lo_k = c[k] == 0 ? box.min[k] : box.min[k] + size[k] * c[k];
+            const double hi_k = c[k] == n[k] - 1 ? box.max[k] : box.min[k] + size[k] * (c[k] + 1);
+            piece = clip(piece, k, lo_k, 1.0);
+            if (!piece.empty()) piece = clip(piece, k, hi_k, -1.0);
+          }
+          geom::Bounds& b = cells[(static_cast<size_t>(z) * n.y + y) * n.x + x];
+          for (const glm::dvec3& p : piece) b.extend(p);
+        }
+      }
+    }
+  }
+  std::erase_if(cells, [](const geom::Bounds& b) { return b.empty(); });
+  return cells;
+}
+
+double gap_area_pixels(const geom::LightView& view, const geom::Rect& rect, double z0, double z1,
+                       const glm::dmat4& clip_from_world, int width, int height) {
+  const double full = static_cast<double>(width) * height;
+  double lo_x = 1e300, lo_y = 1e300, hi_x = -1e300, hi_y = -1e300;
+  for (int i = 0; i < 8; ++i) {
+    const double x = i & 1 ? rect.max_x : rect.min_x;
+    const double y = i & 2 ? rect.max_y : rect.min_y;
+    const double z = i & 4 ? z1 : z0;
+    // The world point at image (x, y) and planar depth z.
+    const glm::dvec3 world = view.projection == geom::LightProjection::kPerspective
+                                 ? view.origin + z * (view.axis + x * view.u + y * view.v)
+                                 : x * view.u + y * view.v + z * view.axis;
+    const glm::dvec4 clip = clip_from_world * glm::dvec4(world, 1.0);
+    if (clip.w <= 1e-9) return full;
+    lo_x = std::min(lo_x, clip.x / clip.w);
+    hi_x = std::max(hi_x, clip.x / clip.w);
+    lo_y = std::min(lo_y, clip.y / clip.w);
+    hi_y = std::max(hi_y, clip.y / clip.w);
+  }
+  const double w = std::clamp(hi_x, -1.0, 1.0) - std::clamp(lo_x, -1.0, 1.0);
+  const double h = std::clamp(hi_y, -1.0, 1.0) - std::clamp(lo_y, -1.0, 1.0);
+  return std::max(w, 0.0) * std::max(h, 0.0) * 0.25 * full;
+}
+
+}  // namespace shadow

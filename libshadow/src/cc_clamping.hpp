@@ -1,0 +1,80 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Continuous clamping of CC shadow volumes (Lloyd et al. 2004 §3.2.1): every object's box in
+// the light view, their image-plane overlaps kept by an incremental sweep-and-prune across
+// frames (temporal coherence), and the occupied depth intervals of each caster's volume.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+
+#include "geom/light_space.hpp"
+#include "geom/mesh.hpp"
+#include "geom/occupied_intervals.hpp"
+#include "geom/sweep_prune.hpp"
+
+namespace shadow {
+
+// The overlap state of a fixed set of world boxes ("items"), kept from frame to frame.
+class CcOverlaps {
+ public:
+  // Projects every box into `view` and updates the sweep-and-prune: boxes enter on their
+  // first active frame and then move (one insertion-sort pass over nearly sorted
+  // endpoints); inactive ones leave it. Boxes partly behind a perspective light get an
+  // unbounded rectangle (their part in front projects without bound), so that their
+  // overlaps stay conservative. Boxes wholly behind a perspective light (zmax <= 0) can be
+  // in no clamped volume and are inactive, as are those the caller marks 0 in `active`.
+  void update(const geom::LightView& view, std::span<const geom::Bounds> boxes,
+              std::span<const uint8_t> active);
+
+  std::span<const geom::LightSpaceBox> light_boxes() const { return light_boxes_; }
+  // Overlapping pairs of active items, as item indices.
+  std::span<const geom::BoxPair> pairs() const { return pairs_; }
+  const geom::SweepStats& sweep_stats() const { return sap_.last_stats(); }
+
+ private:
+  static constexpr uint32_t kNone = 0xffffffffu;
+  geom::SweepAndPrune sap_;
+  std::vector<uint32_t> id_of_item_;  // kNone while inactive
+  std::vector<uint32_t> item_of_id_;
+  std::vector<geom::LightSpaceBox> light_boxes_;
+  std::vector<geom::BoxPair> pairs_;
+};
+
+// Per item of CcOverlaps: whether it takes a clamped volume (caster) and whether its
+// surface may be seen (receiver), plus the heuristic's vertex counts (casters only).
+struct CcRoles {
+  std::vector<uint8_t> caster;
+  std::vector<uint8_t> receiver;
+  std::vector<uint32_t> cap_vertices;
+  std::vector<uint32_t> silhouette_vertices;
+};
+
+// The occupied intervals of every caster (geom::occupied_intervals on the light boxes and
+// the sweep-and-prune's pairs). `options` carries v, r and the gap-area estimate.
+geom::OccupiedIntervals cc_occupied_intervals(const CcOverlaps& overlaps, const CcRoles& roles,
+                                              const geom::OccupiedIntervalOptions& options);
+
+// 1 for each caster whose volume may hold a receiver other than itself (a pair with a
+// receiver whose zmax exceeds the caster's zmin), or that is a receiver itself: the others
+// cast shadows that nobody sees (§3.1) and need no volume.
+std::vector<uint8_t> casters_with_receivers(const CcOverlaps& overlaps, const CcRoles& roles);
+
+// The boxes that stand for one object as a receiver. The paper localizes large objects by
+// k-d sub-objects (§3); a floor or a wall of a dozen triangles stays one sub-object, yet its
+// box would reach every volume over its whole depth range. So an object wider than `cell`
+// becomes the bounds of its triangles clipped to each cell of a grid over its box (about
+// `cell` world units, at most max_cells per axis; empty cells dropped), each holding
+// exactly the object's surface inside that cell. A smaller object gives its bounds.
+std::vector<geom::Bounds> receiver_tiles(const geom::Mesh& mesh, double cell, int max_cells);
+
+// A: the eye-image area in pixels that a caster's volume covers between light depths z0 <
+// z1, estimated as the screen rectangle of the light-view frustum piece over the caster's
+// light-image rectangle `rect` (clipped to the image; the whole image when a corner lies
+// behind the eye). An overestimate, as the heuristic's crude model allows.
+double gap_area_pixels(const geom::LightView& view, const geom::Rect& rect, double z0, double z1,
+                       const glm::dmat4& clip_from_world, int width, int height);
+
+}  // namespace shadow

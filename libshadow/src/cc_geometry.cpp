@@ -1,0 +1,284 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// CC shadow-volume geometry (Lloyd et al. 2004 §3.3).
+#include "cc_geometry.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+#include <glm/geometric.hpp>
+
+namespace shadow {
+namespace {
+
+constexpr double kFar = std::numeric_limits<double>::infinity();
+// A standard volume is the clamped volume of this one interval: from the caster to infinity.
+constexpr geom::DepthInterval kWholeRay = {-kFar, kFar};
+
+// Where the light ray through p reaches light depth `target` (p itself when p already lies
+// at or beyond it): the vertex rule of geom::build_clamped_shadow_volume. Every end of every
+// interval, caps and merged side pieces alike, goes through this one function, so that two
+// leaves computing the same vertex at the same depth get the same floats.
+struct LightRays {
+  bool directional = false;
+  glm::dvec3 light{0.0};  // position (point, spot)
+  double zl = 0.0;        // its depth
+  glm::dvec3 d{0.0};      // ray direction (directional)
+  double rate = 0.0;      // depth per unit along d
+  geom::LightDepth depth;
+
+  LightRays(glm::dvec4 l, const geom::LightDepth& dep) : depth(dep) {
+    directional = l.w == 0.0;
+    if (directional) {
+      d = -glm::dvec3(l);
+      rate = glm::dot(dep.axis, d);
+    } else {
+      light = glm::dvec3(l) / l.w;
+      zl = dep.z(light);
+    }
+  }
+
+  // target = -inf: p itself; +inf: p extruded to infinity (w = 0), as
+  // geom::build_shadow_volume computes it, so standard volumes go through here too.
+  glm::vec4 at(const glm::dvec3& p, double z, double target) const {
+    if (target == kFar) {
+      return directional ? glm::vec4(glm::vec3(d), 0.0f) : glm::vec4(glm::vec3(p - light), 0.0f);
+    }
+    glm::dvec3 q = p;
+    if (directional) {
+      if (rate > 0.0 && z < target) q = p + d * ((target - z) / rate);
+    } else {
+      const double dz = z - zl;
+      if (dz > 0.0 && z < target) q = light + (p - light) * ((target - zl) / dz);
+    }
+    return glm::vec4(glm::vec3(q), 1.0f);
+  }
+};
+
+void push_triangle(std::vector<uint32_t>& out, uint32_t a, uint32_t b, uint32_t c) {
+  out.insert(out.end(), {a, b, c});
+}
+
+// One caster's part of the buffers, positions local to it.
+struct Part {
+  std::vector<glm::vec4> positions;
+  std::vector<uint32_t> sides;
+  std::vector<uint32_t> caps;
+  uint64_t merged_edges = 0;
+};
+
+// The intervals a caster's volume spans (none when culled).
+std::span<const geom::DepthInterval> spans(const CcVolumeInput& in, uint32_t caster) {
+  switch (in.modes[caster]) {
+    case CasterMode::kClamped:
+      return in.intervals->of(caster);
+    case CasterMode::kStandard:
+      return {&kWholeRay, 1};
+    case CasterMode::kCulled:
+      break;
+  }
+  return {};
+}
+
+// Whether `spans` covers the side piece [z0, z1] of an edge whose vertices lie at depths >=
+// `below` (a span starting at or below them starts at the vertices, as the piece does).
+bool covers(std::span<const geom::DepthInterval> spans, double z0, double z1, double below) {
+  for (const geom::DepthInterval& iv : spans) {
+    if ((iv.z0 <= z0 || iv.z0 <= below) && z1 <= iv.z1) return true;
+  }
+  return false;
+}
+
+// Caps at every interval end; sides per silhouette edge and interval, cut at every depth in
+// `breaks` (all interval ends of the blocker's leaves). The cuts make every leaf put the
+// same vertices on the light ray of a vertex they share, so the leaves' volumes meet
+// without T-junctions (which crack at pixel centres: measured, isolated wrong pixels on the
+// knot), and a piece of a shared edge that both sides span is the other side's piece
+// reversed: neither draws it (§3.3).
+Part caster_part(const CcSubObject& so, const CcSilhouette& s, uint32_t caster,
+                 const CcVolumeInput& in, const LightRays& rays, std::span<const double> breaks) {
+  Part part;
+  const std::span<const geom::DepthInterval> mine = spans(in, caster);
+  const uint32_t n = static_cast<uint32_t>(so.mesh.positions.size());
+  std::vector<double> z(n);
+  for (uint32_t v = 0; v < n; ++v) z[v] = rays.depth.z(so.mesh.positions[v]);
+  const uint32_t* idx = so.mesh.indices.data();
+  for (const geom::DepthInterval& iv : mine) {
+    const uint32_t base = static_cast<uint32_t>(part.positions.size());
+    for (uint32_t v = 0; v < n; ++v)
+      part.positions.push_back(rays.at(so.mesh.positions[v], z[v], iv.z0));
+    for (uint32_t v = 0; v < n; ++v)
+      part.positions.push_back(rays.at(so.mesh.positions[v], z[v], iv.z1));
+    for (size_t f = 0; f < s.light_facing.size(); ++f) {
+      if (!s.light_facing[f]) continue;
+      const uint32_t a = base + idx[3 * f], b = base + idx[3 * f + 1], c = base + idx[3 * f + 2];
+      push_triangle(part.caps, a, b, c);              // near end, as the lit face
+      push_triangle(part.caps, a + n, c + n, b + n);  // far end, reversed
+    }
+  }
+  auto piece = [&](const geom::SilhouetteEdge& e, double z0, double z1) {
+    const glm::dvec3 &p0 = so.mesh.positions[e.v0], &p1 = so.mesh.positions[e.v1];
+    const uint32_t base = static_cast<uint32_t>(part.positions.size());
+    part.positions.push_back(rays.at(p0, z[e.v0], z0));
+    part.positions.push_back(rays.at(p1, z[e.v1], z0));
+    part.positions.push_back(rays.at(p1, z[e.v1], z1));
+    part.positions.push_back(rays.at(p0, z[e.v0], z1));
+    push_triangle(part.sides, base, base + 1, base + 2);
+    push_triangle(part.sides, base, base + 2, base + 3);
+  };
+  for (size_t k = 0; k < s.edges.size(); ++k) {
+    const geom::SilhouetteEdge& e = s.edges[k];
+    const uint32_t other = s.lit_neighbour[k];
+    const std::span<const geom::DepthInterval> theirs =
+        other == kNoShared ? std::span<const geom::DepthInterval>() : spans(in, other);
+    const double below = std::min(z[e.v0], z[e.v1]);  // cuts at or below it change nothing
+    for (const geom::DepthInterval& iv : mine) {
+      if (iv.z1 <= below) continue;
+      double start = iv.z0;
+      auto cut = std::upper_bound(breaks.begin(), breaks.end(), std::max(start, below));
+      for (; cut != breaks.end() && *cut < iv.z1; ++cut) {
+        if (!covers(theirs, start, *cut, below)) piece(e, start, *cut);
+        start = *cut;
+      }
+      if (!covers(theirs, start, iv.z1, below)) piece(e, start, iv.z1);
+    }
+    part.merged_edges += !theirs.empty();
+  }
+  return part;
+}
+
+}  // namespace
+
+CcCasters make_cc_casters(const GpuScene& scene, const geom::KdSplitOptions& options) {
+  CcCasters out;
+  out.splits.resize(scene.blockers.size());
+  tbb::parallel_for(size_t{0}, scene.blockers.size(), [&](size_t b) {
+    out.splits[b] = geom::kd_split(scene.blockers[b].mesh, scene.blockers[b].adjacency, options);
+  });
+  for (uint32_t b = 0; b < scene.blockers.size(); ++b) {
+    out.first_caster.push_back(static_cast<uint32_t>(out.sub_objects.size()));
+    for (uint32_t s = 0; s < out.splits[b].sub_objects.size(); ++s) {
+      out.sub_objects.push_back({.blocker = b, .sub_object = s});
+    }
+  }
+  tbb::parallel_for(size_t{0}, out.sub_objects.size(), [&](size_t i) {
+    CcSubObject& so = out.sub_objects[i];
+    const geom::Mesh& mesh = scene.blockers[so.blocker].mesh;
+    const geom::KdSplit& split = out.splits[so.blocker];
+    const geom::SubObject& leaf = split.sub_objects[so.sub_object];
+    const auto faces =
+        std::span(split.triangle_order).subspan(leaf.first_triangle, leaf.triangle_count);
+    for (uint32_t f : faces) {
+      for (int k = 0; k < 3; ++k) so.global_vertices.push_back(mesh.indices[3 * f + k]);
+    }
+    std::sort(so.global_vertices.begin(), so.global_vertices.end());
+    so.global_vertices.erase(std::unique(so.global_vertices.begin(), so.global_vertices.end()),
+                             so.global_vertices.end());
+    for (uint32_t v : so.global_vertices) {
+      so.mesh.positions.push_back(mesh.positions[v]);
+      so.bounds.extend(mesh.positions[v]);
+    }
+    for (uint32_t f : faces) {
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t v = mesh.indices[3 * f + k];
+        so.mesh.indices.push_back(static_cast<uint32_t>(
+            std::lower_bound(so.global_vertices.begin(), so.global_vertices.end(), v) -
+            so.global_vertices.begin()));
+      }
+    }
+  });
+  return out;
+}
+
+CcSilhouette find_cc_silhouette(const CcCasters& casters, uint32_t caster,
+                                const geom::EdgeAdjacency& adjacency,
+                                std::span<const uint8_t> light_facing) {
+  const CcSubObject& so = casters.sub_objects[caster];
+  const geom::KdSplit& split = casters.splits[so.blocker];
+  const geom::SilhouetteEdges global =
+      geom::find_sub_object_silhouette(adjacency, split, so.sub_object, light_facing);
+  const geom::SubObject& leaf = split.sub_objects[so.sub_object];
+  const auto shared = std::span(split.shared_edges).subspan(leaf.first_shared, leaf.shared_count);
+  auto local = [&](uint32_t v) {
+    return static_cast<uint32_t>(
+        std::lower_bound(so.global_vertices.begin(), so.global_vertices.end(), v) -
+        so.global_vertices.begin());
+  };
+  CcSilhouette out;
+  out.light_facing = global.light_facing;
+  for (uint8_t lit : out.light_facing) out.lit_faces += lit != 0;
+  for (const geom::SilhouetteEdge& e : global.edges) {
+    out.edges.push_back({e.edge, local(e.v0), local(e.v1)});
+    uint32_t neighbour = kNoShared;
+    // Shared lists are in increasing edge id, like the silhouette.
+    auto it = std::lower_bound(shared.begin(), shared.end(), e.edge,
+                               [](const geom::SharedEdge& s, uint32_t id) { return s.edge < id; });
+    if (it != shared.end() && it->edge == e.edge) {
+      const geom::Edge& edge = adjacency.edges[e.edge];
+      const uint32_t other_face =
+          split.triangle_sub_object[edge.face0] == it->other ? edge.face0 : edge.face1;
+      if (light_facing[other_face]) neighbour = casters.first_caster[so.blocker] + it->other;
+    }
+    out.lit_neighbour.push_back(neighbour);
+  }
+  return out;
+}
+
+VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& input,
+                               CcVolumeCounts& counts) {
+  const size_t n = casters.sub_objects.size();
+  const LightRays rays(input.light_world, input.depth);
+  // Every interval end of every leaf with a volume, per blocker, where all its sides are cut.
+  std::vector<std::vector<double>> breaks(casters.splits.size());
+  for (size_t i = 0; i < n; ++i) {
+    for (const geom::DepthInterval& iv : spans(input, static_cast<uint32_t>(i))) {
+      for (double d : {iv.z0, iv.z1}) {
+        if (std::isfinite(d)) breaks[casters.sub_objects[i].blocker].push_back(d);
+      }
+    }
+  }
+  for (std::vector<double>& b : breaks) {
+    std::sort(b.begin(), b.end());
+    b.erase(std::unique(b.begin(), b.end()), b.end());
+  }
+  std::vector<Part> parts(n);
+  tbb::parallel_for(size_t{0}, n, [&](size_t i) {
+    const uint32_t c = static_cast<uint32_t>(i);
+    if (input.modes[i] != CasterMode::kCulled) {
+      const CcSubObject& so = casters.sub_objects[i];
+      // A leaf alone in its blocker shares no rays: its own interval ends are all the cuts.
+      const bool alone = casters.splits[so.blocker].sub_objects.size() == 1;
+      parts[i] = caster_part(so, input.silhouettes[i], c, input, rays,
+                             alone ? std::span<const double>() : breaks[so.blocker]);
+    }
+  });
+  std::vector<glm::vec4> positions;
+  std::vector<uint32_t> sides, caps;
+  for (size_t i = 0; i < n; ++i) {
+    const Part& part = parts[i];
+    if (input.modes[i] == CasterMode::kClamped) {
+      ++counts.clamped_casters;
+      counts.intervals += input.intervals->of(static_cast<uint32_t>(i)).size();
+    } else if (input.modes[i] == CasterMode::kStandard) {
+      ++counts.standard_casters;
+    }
+    counts.merged_edges += part.merged_edges;
+    const uint32_t base = static_cast<uint32_t>(positions.size());
+    positions.insert(positions.end(), part.positions.begin(), part.positions.end());
+    for (uint32_t k : part.sides) sides.push_back(base + k);
+    for (uint32_t k : part.caps) caps.push_back(base + k);
+  }
+  VolumeBuffers out;
+  out.side_index_count = static_cast<GLsizei>(sides.size());
+  out.cap_index_count = static_cast<GLsizei>(caps.size());
+  sides.insert(sides.end(), caps.begin(), caps.end());
+  out.positions = gl::make_buffer(positions.data(), positions.size() * sizeof(glm::vec4));
+  out.indices = gl::make_buffer(sides.data(), sides.size() * sizeof(uint32_t));
+  out.vao = make_position_vao(out.positions, &out.indices);
+  return out;
+}
+
+}  // namespace shadow

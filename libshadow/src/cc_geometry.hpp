@@ -1,0 +1,95 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The geometry of CC shadow volumes (Lloyd et al. 2004 §3.3): k-d sub-objects of the
+// blockers as casters of their own, their silhouettes, and their volumes, either clamped to
+// occupied depth intervals (sides between interval planes, caps at interval ends) or standard
+// (extruded to infinity, for casters outside the light's CC frustum, §3.4). The output is
+// the VolumeBuffers layout [sides | caps] every volume method draws.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/vec4.hpp>
+
+#include "geom/kd_split.hpp"
+#include "geom/mesh.hpp"
+#include "geom/occupied_intervals.hpp"
+#include "geom/shadow_volume.hpp"
+#include "geom/silhouette.hpp"
+#include "gpu_scene.hpp"
+#include "methods/volume_geometry.hpp"
+
+namespace shadow {
+
+// One k-d leaf of a blocker as a caster of its own. `mesh` holds only its vertices (world
+// space, the blocker's positions unchanged) and faces; global_vertices maps a local vertex
+// to the blocker's (sorted, so lower_bound inverts it).
+struct CcSubObject {
+  uint32_t blocker = 0;
+  uint32_t sub_object = 0;  // leaf id in the blocker's KdSplit
+  geom::Mesh mesh;
+  std::vector<uint32_t> global_vertices;
+  geom::Bounds bounds;  // world, exact (unpadded)
+};
+
+// Every blocker's leaves, in blocker order; first_caster[b] is the index of blocker b's leaf 0.
+struct CcCasters {
+  std::vector<geom::KdSplit> splits;  // per blocker
+  std::vector<CcSubObject> sub_objects;
+  std::vector<uint32_t> first_caster;  // per blocker
+};
+
+// Splits every blocker of `scene` (geom::kd_split with `options`) and builds the leaves'
+// local meshes. Deterministic.
+CcCasters make_cc_casters(const GpuScene& scene, const geom::KdSplitOptions& options);
+
+// A leaf's silhouette for one light, in local vertex ids: its edges whose own face is lit
+// and whose other face is unlit or in another leaf (geom::find_sub_object_silhouette), each
+// with the leaf on the other side when that face is lit too (a shared edge whose sides the
+// two leaves' volumes would both draw, §3.3), else kNoShared.
+inline constexpr uint32_t kNoShared = 0xffffffffu;
+struct CcSilhouette {
+  std::vector<geom::SilhouetteEdge> edges;
+  std::vector<uint32_t> lit_neighbour;  // per edge: caster index of the lit other side
+  std::vector<uint8_t> light_facing;    // per local face
+  uint32_t lit_faces = 0;
+};
+
+CcSilhouette find_cc_silhouette(const CcCasters& casters, uint32_t caster,
+                                const geom::EdgeAdjacency& adjacency,
+                                std::span<const uint8_t> light_facing);
+
+enum class CasterMode : uint8_t {
+  kCulled,    // no volume
+  kClamped,   // one closed volume per occupied interval
+  kStandard,  // the infinite z-fail volume
+};
+
+struct CcVolumeInput {
+  glm::dvec4 light_world{0.0};  // homogeneous (frame.hpp light_homogeneous)
+  geom::LightDepth depth;       // the light view's planar depth
+  std::span<const CasterMode> modes;
+  std::span<const CcSilhouette> silhouettes;
+  const geom::OccupiedIntervals* intervals = nullptr;  // indexed by caster (clamped ones)
+};
+
+// What was built, for the stats.
+struct CcVolumeCounts {
+  uint64_t clamped_casters = 0;
+  uint64_t standard_casters = 0;
+  uint64_t intervals = 0;
+  uint64_t merged_edges = 0;  // shared silhouette edges whose other side has a volume too
+};
+
+// Every caster's volume, uploaded as [sides | caps]: caps at both ends of each interval
+// (lit faces, the far ones reversed), sides per silhouette edge and interval. Standard
+// volumes are the one interval from the caster to infinity (w = 0 far end). In a blocker
+// split into several leaves, every side is cut at every interval end of the blocker's
+// leaves, so that leaves put the same vertices on the light rays they share (no
+// T-junctions), and the pieces of a shared edge that both sides span, being the same quads
+// reversed, are drawn by neither (§3.3). Parallel over casters.
+VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& input,
+                               CcVolumeCounts& counts);
+
+}  // namespace shadow

@@ -1,0 +1,292 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// CC shadow volumes per frame (Lloyd et al. 2004 §3, §4's order: queries first, then the
+// CPU clamping and the volumes).
+#include "cc_volumes.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include <glm/geometric.hpp>
+
+#include "geom/silhouette.hpp"
+
+namespace shadow {
+namespace {
+
+// Boxes are enlarged by this fraction of the scene's diagonal (the paper's "slightly
+// enlarged bounding boxes", §5.1): clamping planes then stay clear of the receivers they
+// bound (a far cap on a floor would z-fight with it), and query boxes clear of the surfaces
+// they enclose. Along any eye ray the gap is at least this distance, well above the depth
+// buffer's resolution at the sample scenes' distances.
+constexpr double kPadding = 1e-3;
+// Light-query boxes grow by this many texels (a texel's diagonal is 1.41 of its side).
+constexpr double kTexelMargin = 1.5;
+// Receivers wider than this fraction of the scene's diagonal are tiled (receiver_tiles).
+constexpr double kReceiverCell = 1.0 / 32.0;
+constexpr int kMaxReceiverCells = 64;
+
+geom::Bounds padded(geom::Bounds b, double pad) {
+  if (b.empty()) return b;
+  b.min -= glm::dvec3(pad);
+  b.max += glm::dvec3(pad);
+  return b;
+}
+
+// Spot cones are widened by this angle (radians) against the shader's float cone test.
+constexpr double kConeMargin = 1e-2;
+
+// 1 for each box that may meet the light's cone (every box for other lights): the box's
+// bounding sphere against the cone, conservative.
+std::vector<uint8_t> in_spot_cone(const geom::Light& light, std::span<const geom::Bounds> boxes) {
+  std::vector<uint8_t> out(boxes.size(), 1);
+  if (light.kind != geom::LightKind::kSpot) return out;
+  const double cone = light.outer_cone + kConeMargin;
+  if (cone >= 0.5 * std::numbers::pi) return out;
+  const glm::dvec3 axis = glm::normalize(light.direction);
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    const glm::dvec3 to = boxes[i].center() - light.position;
+    const double distance = glm::length(to);
+    const double radius = 0.5 * glm::length(boxes[i].max - boxes[i].min);
+    if (distance <= radius) continue;
+    const double angle = std::acos(std::clamp(glm::dot(to, axis) / distance, -1.0, 1.0));
+    out[i] = angle <= cone + std::asin(radius / distance);
+  }
+  return out;
+}
+
+// Every sub-object's silhouette, from per-blocker face classes (parallel).
+std::vector<CcSilhouette> find_silhouettes(const GpuScene& scene, const CcCasters& casters,
+                                           glm::dvec4 light_world) {
+  std::vector<std::vector<uint8_t>> light_facing(scene.blockers.size());
+  tbb::parallel_for(size_t{0}, scene.blockers.size(), [&](size_t b) {
+    light_facing[b] = geom::classify_faces(scene.blockers[b].mesh, light_world);
+  });
+  std::vector<CcSilhouette> out(casters.sub_objects.size());
+  tbb::parallel_for(size_t{0}, out.size(), [&](size_t i) {
+    const uint32_t b = casters.sub_objects[i].blocker;
+    out[i] = find_cc_silhouette(casters, static_cast<uint32_t>(i), scene.blockers[b].adjacency,
+                                light_facing[b]);
+  });
+  return out;
+}
+
+void add_volume_stats(const CcVolumeCounts& counts, Stats& stats) {
+  auto extra = [&](const char* name, double value) { stats.extra.emplace_back(name, value); };
+  extra("casters_clamped", static_cast<double>(counts.clamped_casters));
+  extra("casters_standard", static_cast<double>(counts.standard_casters));
+  extra("intervals", static_cast<double>(counts.intervals));
+  const double clamped = static_cast<double>(std::max<uint64_t>(counts.clamped_casters, 1));
+  extra("intervals_per_caster", static_cast<double>(counts.intervals) / clamped);
+  extra("shared_edges_lit_both_sides", static_cast<double>(counts.merged_edges));
+}
+
+class Stopwatch {
+ public:
+  double lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - start_).count();
+    start_ = now;
+    return ms;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+void CcVolumes::prepare(const GpuScene& scene, const CcOptions& options) {
+  options_ = options;
+  casters_ = make_cc_casters(scene, {.max_leaf_triangles = options.leaf_triangles});
+  const double diagonal = scene.bounds.diagonal();
+  const double pad = kPadding * diagonal;
+  const double cell = kReceiverCell * diagonal;
+  boxes_.clear();
+  receives_.clear();
+  std::vector<geom::Bounds> tiles;
+  auto add_receiver = [&](const geom::Mesh& mesh, bool caster_item) {
+    std::vector<geom::Bounds> t = receiver_tiles(mesh, cell, kMaxReceiverCells);
+    if (caster_item) {
+      receives_.push_back(t.size() == 1);  // a small caster receives as itself
+      if (t.size() == 1) return;
+    }
+    tiles.insert(tiles.end(), t.begin(), t.end());
+  };
+  for (const CcSubObject& so : casters_.sub_objects) {
+    boxes_.push_back(padded(so.bounds, pad));
+    add_receiver(so.mesh, true);
+  }
+  for (const geom::Mesh& mesh : scene.receiver_meshes) add_receiver(mesh, false);
+  for (const geom::Bounds& b : tiles) {
+    boxes_.push_back(padded(b, pad));
+    receives_.push_back(1);
+  }
+  // Twice the padding, so every padded box lies inside the directional window.
+  region_ = padded(scene.bounds, 2.0 * pad);
+  culling_.prepare(boxes_, options.light_size);
+  overlaps_ = CcOverlaps();
+}
+
+void CcVolumes::set_costs(double vertex_cost, double raster_cost) {
+  options_.vertex_cost = vertex_cost;
+  options_.raster_cost = raster_cost;
+}
+
+std::vector<geom::Bounds> CcVolumes::grown_for_light(
+    const geom::LightView& view, std::span<const geom::LightSpaceBox> light_boxes) const {
+  const geom::Rect& w = view.window;
+  const double texel = std::max(double(w.max_x) - w.min_x, double(w.max_y) - w.min_y) /
+                       std::max(options_.light_size, 1);
+  const bool perspective = view.projection == geom::LightProjection::kPerspective;
+  std::vector<geom::Bounds> grown(boxes_.size());
+  for (size_t i = 0; i < boxes_.size(); ++i) {
+    // A texel spans `texel` image units, i.e. texel * z world units at depth z (perspective).
+    const double footprint = texel * (perspective ? std::max(light_boxes[i].zmax, 0.0) : 1.0);
+    grown[i] = padded(boxes_[i], kTexelMargin * footprint);
+  }
+  return grown;
+}
+
+geom::Status CcVolumes::cull_hidden_from_light(FrameContext& ctx, const geom::LightView& view,
+                                               std::span<const uint8_t> psr,
+                                               std::vector<CasterMode>& modes) {
+  const auto light_boxes = overlaps_.light_boxes();
+  std::vector<uint8_t> candidates(boxes_.size(), 0);
+  double near = 1e300, far = 0.0;
+  for (size_t i = 0; i < boxes_.size(); ++i) {
+    // The light view covers its window only: casters outside it are never culled here.
+    if (i < modes.size()) candidates[i] = modes[i] == CasterMode::kClamped && light_boxes[i].inside;
+    if (light_boxes[i].in_front) near = std::min(near, light_boxes[i].zmin);
+    far = std::max(far, light_boxes[i].zmax);
+  }
+  if (near > far) return {};
+  const bool ortho = view.projection == geom::LightProjection::kOrthographic;
+  const double znear = ortho ? near : std::max(near * 0.5, 1e-6 * far);
+  const double zfar = far + 0.01 * std::abs(far - znear) + 1e-9;
+  geom::Result<std::vector<uint8_t>> psc = culling_.light_visible(
+      ctx, light_clip_from_world(view, znear, zfar), grown_for_light(view, light_boxes), candidates,
+      options_.stencil_culling ? psr : std::span<const uint8_t>());
+  if (!psc) return psc.error();
+  for (size_t i = 0; i < modes.size(); ++i) {
+    if (candidates[i] && !(*psc)[i]) modes[i] = CasterMode::kCulled;
+  }
+  return {};
+}
+
+geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& stats) {
+  const GpuScene& scene = ctx.scene;
+  const size_t caster_count = casters_.sub_objects.size();
+  const size_t item_count = boxes_.size();
+  Stopwatch clock;
+
+  const std::vector<CcSilhouette> silhouettes = find_silhouettes(scene, casters_, ctx.light_world);
+  stats.cpu_ms.emplace_back("cc_silhouettes", clock.lap());
+
+  // Light-space boxes and their overlaps (incremental).
+  const geom::LightView view = geom::make_light_view(ctx.frame.light, region_);
+  const std::vector<uint8_t> lit = in_spot_cone(ctx.frame.light, boxes_);
+  overlaps_.update(view, boxes_, lit);
+  const auto light_boxes = overlaps_.light_boxes();
+  double clamping_ms = clock.lap();
+
+  // Culling (§3.1). A spot light's PSC and PSR start with its cone: outside it every pixel
+  // is "outside the cone" whatever the stencil says, and a caster outside it casts only
+  // there. Casters partly behind the light keep standard volumes (§3.4).
+  std::vector<CasterMode> modes(caster_count, CasterMode::kClamped);
+  for (size_t i = 0; i < caster_count; ++i) {
+    if (!lit[i]) {
+      modes[i] = CasterMode::kCulled;
+    } else if (!light_boxes[i].in_front) {
+      modes[i] = CasterMode::kStandard;
+    }
+  }
+  std::vector<uint8_t> psr(item_count, 1);
+  double culling_ms = 0.0;
+  if (options_.culling) {
+    std::vector<uint8_t> frustum = culling_.frustum_test(ctx.frame);
+    for (size_t i = 0; i < item_count; ++i) {
+      if (!receives_[i]) frustum[i] = CcCulling::kOutside;  // its tiles stand for it
+    }
+    culling_ms += clock.lap();
+    geom::Result<std::vector<uint8_t>> eye = culling_.eye_visible(ctx, frustum);
+    if (!eye) return eye.error();
+    psr = std::move(eye.value());
+    clock.lap();  // GPU time, booked by the pass timer
+  }
+  if (options_.light_culling) {
+    geom::Status culled = cull_hidden_from_light(ctx, view, psr, modes);
+    if (!culled) return culled.error();
+    clock.lap();
+  }
+  uint64_t culled_light = 0;
+  for (CasterMode m : modes) culled_light += m == CasterMode::kCulled;
+  culling_ms += clock.lap();
+
+  // Continuous clamping (§3.2.1) over the visible receivers.
+  CcRoles roles;
+  roles.caster.assign(item_count, 0);
+  roles.receiver.resize(item_count);
+  for (size_t i = 0; i < item_count; ++i) roles.receiver[i] = psr[i] && receives_[i] && lit[i];
+  roles.cap_vertices.assign(item_count, 0);
+  roles.silhouette_vertices.assign(item_count, 0);
+  for (size_t i = 0; i < caster_count; ++i) {
+    roles.caster[i] = modes[i] == CasterMode::kClamped;
+    roles.cap_vertices[i] = 3 * silhouettes[i].lit_faces;
+    roles.silhouette_vertices[i] = 2 * static_cast<uint32_t>(silhouettes[i].edges.size());
+  }
+  // A clamped caster with no visible receiver in its volume casts a shadow nobody sees.
+  const std::vector<uint8_t> seen = casters_with_receivers(overlaps_, roles);
+  uint64_t culled_unseen = 0;
+  for (size_t i = 0; i < caster_count; ++i) {
+    if (roles.caster[i] && !seen[i]) {
+      modes[i] = CasterMode::kCulled;
+      roles.caster[i] = 0;
+      ++culled_unseen;
+    }
+  }
+  geom::OccupiedIntervalOptions interval_options{.vertex_cost = options_.vertex_cost,
+                                                 .raster_cost = options_.raster_cost};
+  if (options_.vertex_cost > 0.0 && options_.raster_cost > 0.0) {
+    const glm::dmat4 clip = clip_from_world(ctx.frame);
+    interval_options.gap_area = [&, clip](uint32_t caster, double z0, double z1) {
+      return gap_area_pixels(view, light_boxes[caster].rect, z0, z1, clip, ctx.width(),
+                             ctx.height());
+    };
+  }
+  const geom::OccupiedIntervals intervals =
+      cc_occupied_intervals(overlaps_, roles, interval_options);
+  clamping_ms += clock.lap();
+
+  // The volumes (§3.3).
+  CcVolumeCounts counts;
+  volumes_ = build_cc_volumes(casters_,
+                              {.light_world = ctx.light_world,
+                               .depth = view.depth(),
+                               .modes = modes,
+                               .silhouettes = silhouettes,
+                               .intervals = &intervals},
+                              counts);
+  stats.cpu_ms.emplace_back("cc_culling", culling_ms);
+  stats.cpu_ms.emplace_back("cc_clamping", clamping_ms);
+  stats.cpu_ms.emplace_back("cc_volume_geometry", clock.lap());
+
+  uint64_t receivers_visible = 0;
+  for (uint8_t v : roles.receiver) receivers_visible += v;
+  auto extra = [&](const char* name, double value) { stats.extra.emplace_back(name, value); };
+  extra("casters", static_cast<double>(caster_count));
+  extra("casters_culled", static_cast<double>(culled_light + culled_unseen));
+  extra("casters_culled_light", static_cast<double>(culled_light));  // spot cone, PSC queries
+  extra("casters_culled_unseen", static_cast<double>(culled_unseen));
+  add_volume_stats(counts, stats);
+  extra("receiver_tiles", static_cast<double>(item_count - caster_count));
+  extra("receivers_visible", static_cast<double>(receivers_visible));
+  extra("sap_pairs", static_cast<double>(overlaps_.pairs().size()));
+  extra("sap_swaps", static_cast<double>(overlaps_.sweep_stats().swaps));
+  return &volumes_;
+}
+
+}  // namespace shadow

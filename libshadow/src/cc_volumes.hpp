@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// CC shadow volumes per frame (Lloyd et al. 2004 §3): cull the casters (§3.1), clamp the
+// rest to the depth intervals that hold visible receivers (§3.2.1), build the clamped
+// volumes (§3.3), standard volumes outside the light's CC frustum (§3.4). The result is a
+// VolumeBuffers [sides | caps] that any volume method can draw (cc's z-fail passes, or the
+// hybrid's silhouette-pixel passes). The object persists across frames: the sweep-and-prune
+// inside keeps its sorted endpoints from one frame to the next (temporal coherence).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "cc_clamping.hpp"
+#include "cc_culling.hpp"
+#include "cc_geometry.hpp"
+#include "frame_context.hpp"
+#include "geom/error.hpp"
+#include "gpu_scene.hpp"
+#include "methods/volume_geometry.hpp"
+#include "shadow/stats.hpp"
+
+namespace shadow {
+
+struct CcOptions {
+  bool culling = true;            // PSR culling (§3.1): receivers and casters nobody sees
+  bool light_culling = false;     // PSC culling by light-view occlusion queries
+  bool stencil_culling = true;    // with light_culling: only casters over shadowed PSR
+  int light_size = 1024;          // light-view texels per side for the PSC queries
+  uint32_t leaf_triangles = 256;  // k-d leaf size of the sub-objects
+  // The V > R merge heuristic's costs (ms per vertex, ms per pixel); 0 turns it off.
+  double vertex_cost = 0.0;
+  double raster_cost = 0.0;
+};
+
+class CcVolumes {
+ public:
+  // Splits the blockers into sub-objects and uploads every object's (padded) box.
+  void prepare(const GpuScene& scene, const CcOptions& options);
+  void set_costs(double vertex_cost, double raster_cost);
+
+  // The frame's volumes, valid until the next build. Adds cpu_ms "cc_silhouettes",
+  // "cc_culling", "cc_clamping", "cc_volume_geometry", the culling passes' GPU times and
+  // the extras casters, casters_culled (_light: spot cone and PSC queries, _unseen: no
+  // visible receiver in the volume), casters_clamped, casters_standard, intervals,
+  // intervals_per_caster, shared_edges_lit_both_sides, receiver_tiles, receivers_visible,
+  // sap_pairs, sap_swaps.
+  geom::Result<const VolumeBuffers*> build(FrameContext& ctx, Stats& stats);
+
+ private:
+  // PSC: clamped casters inside the light's window whose grown boxes are hidden from the
+  // light (or, stencil variant, cover no shadowed part of PSR) become culled.
+  geom::Status cull_hidden_from_light(FrameContext& ctx, const geom::LightView& view,
+                                      std::span<const uint8_t> psr, std::vector<CasterMode>& modes);
+  std::vector<geom::Bounds> grown_for_light(const geom::LightView& view,
+                                            std::span<const geom::LightSpaceBox> light_boxes) const;
+
+  CcOptions options_;
+  CcCasters casters_;
+  // Items: the casters, then receiver tiles (of large casters and of receiver-only objects).
+  std::vector<geom::Bounds> boxes_;
+  std::vector<uint8_t> receives_;  // per item: it stands for a receiver surface
+  geom::Bounds region_;            // the light view's region (the scene, padded)
+  CcCulling culling_;
+  CcOverlaps overlaps_;
+  VolumeBuffers volumes_;
+};
+
+}  // namespace shadow

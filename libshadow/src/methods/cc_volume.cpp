@@ -1,0 +1,206 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// CC shadow volumes: culled and clamped z-fail stencil shadow volumes.
+// Based on: B. Lloyd, J. Wendt, N. Govindaraju and D. Manocha, "CC Shadow Volumes", EGSR 2004
+// (../shared/papers/cc-shadow-volumes-lloyd-2004.txt): §3.1 culling of casters that are in
+// shadow or whose shadows nobody sees (occlusion queries of bounding boxes from the eye and
+// from the light, with the stencil variant), §3.2.1 continuous clamping to occupied depth
+// intervals (light-space boxes, incremental sweep-and-prune, the V > R merge heuristic with
+// costs measured on this machine), §3.3 clamped volumes with shared sub-object edges merged,
+// §3.4 standard volumes outside the light's CC frustum. The volumes are drawn with
+// Everitt-Kilgard z-fail (methods/stencil_volume.cpp), so the mask is sv-zfail's.
+// The per-frame pipeline lives in cc_volumes.cpp (culling: cc_culling.cpp, clamping:
+// cc_clamping.cpp, geometry: cc_geometry.cpp), so that other volume methods can reuse it.
+#include <algorithm>
+#include <chrono>
+#include <memory>
+
+#include "cc_volumes.hpp"
+#include "frame_context.hpp"
+#include "methods/volume_geometry.hpp"
+#include "shadow/method.hpp"
+
+namespace shadow {
+namespace {
+
+struct StencilFace {
+  GLenum stencil_fail, depth_fail, depth_pass;  // glStencilOpSeparate's three ops
+};
+
+// One GPU pass, all its state in one row (STYLE.md point 5).
+struct Pass {
+  const char* name = "";
+  bool drawn_here = false;  // false: the renderer's G-buffer or shading pass
+  GLenum depth_func = GL_LESS;
+  bool depth_write = false;
+  bool stencil_test = false;
+  StencilFace front = {GL_KEEP, GL_KEEP, GL_KEEP};  // counter-clockwise in window space
+  StencilFace back = {GL_KEEP, GL_KEEP, GL_KEEP};
+};
+
+// clang-format off
+// The culling queries (cc_eye_queries, cc_light_depth, cc_light_queries) run first, inside
+// CcVolumes::build (§4: occlusion queries make the CPU wait, so they go before the volumes).
+// Then z-fail exactly as sv-zfail: the clamped volumes are closed, so counting the faces
+// behind the visible surface still gives the winding number of the surface point.
+constexpr Pass kPasses[] = {
+    {.name = "gbuffer", .drawn_here = false, .depth_func = GL_LESS, .depth_write = true},
+    {.name = "stencil_volumes", .drawn_here = true, .depth_func = GL_LESS, .depth_write = false,
+     .stencil_test = true,
+     .front = {GL_KEEP, GL_DECR_WRAP, GL_KEEP},   // depth fail: -1
+     .back = {GL_KEEP, GL_INCR_WRAP, GL_KEEP}},   // depth fail: +1
+    {.name = "shade", .drawn_here = false},  // stencil EQUAL 0 lit, NOTEQUAL 0 shadowed
+};
+// clang-format on
+
+void apply(const Pass& pass) {
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(pass.depth_func);
+  glDepthMask(pass.depth_write ? GL_TRUE : GL_FALSE);
+  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  glEnable(GL_STENCIL_TEST);
+  glStencilMask(0xFF);
+  glStencilFunc(GL_ALWAYS, 0, 0xFF);
+  glStencilOpSeparate(GL_FRONT, pass.front.stencil_fail, pass.front.depth_fail,
+                      pass.front.depth_pass);
+  glStencilOpSeparate(GL_BACK, pass.back.stencil_fail, pass.back.depth_fail, pass.back.depth_pass);
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  glDisable(GL_CULL_FACE);  // two-sided stencil needs both faces
+  glFrontFace(GL_CCW);
+}
+
+// The V > R heuristic's costs, measured as §3.2.1 says: "rendering at a low resolution, e.g.
+// 10x10, gives an estimate of v. Rendering at high resolution and subtracting v gives an
+// estimate of r." The typical set is the first frame's own volumes, drawn in the z-fail
+// state into a depth-stencil target of their own (the frame's stencil stays untouched).
+struct VolumeCosts {
+  double vertex_ms = 0.0;  // v, per volume vertex
+  double pixel_ms = 0.0;   // r, per rasterized volume fragment
+};
+
+constexpr int kCalibrationSmall = 10;
+constexpr int kCalibrationRepeats = 3;
+
+// Milliseconds of the fastest of a few draws of `volumes` at width x height.
+double time_volumes(const gl::Program& program, const glm::mat4& clip_from_world,
+                    const VolumeBuffers& volumes, int width, int height) {
+  gl::Renderbuffer depth_stencil = gl::Renderbuffer::create();
+  glNamedRenderbufferStorage(depth_stencil.id(), GL_DEPTH24_STENCIL8, width, height);
+  gl::Framebuffer target = gl::Framebuffer::create();
+  glNamedFramebufferRenderbuffer(target.id(), GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                                 depth_stencil.id());
+  glNamedFramebufferDrawBuffer(target.id(), GL_NONE);
+  glBindFramebuffer(GL_FRAMEBUFFER, target.id());
+  glViewport(0, 0, width, height);
+  glUseProgram(program.id());
+  gl::set_uniform(program, "u_clip_from_world", clip_from_world);
+  double best = 1e300;
+  for (int k = 0; k < kCalibrationRepeats; ++k) {
+    glDepthMask(GL_TRUE);
+    glStencilMask(0xFF);
+    glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+    apply(kPasses[1]);
+    glFinish();
+    const auto start = std::chrono::steady_clock::now();
+    draw_volume_buffers(volumes, true);
+    glFinish();
+    best = std::min(
+        best, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                  .count());
+  }
+  glDisable(GL_STENCIL_TEST);
+  return best;
+}
+
+VolumeCosts calibrate(FrameContext& ctx, const gl::Program& program, const VolumeBuffers& volumes,
+                      uint64_t fragments) {
+  const double small =
+      time_volumes(program, ctx.clip_from_world, volumes, kCalibrationSmall, kCalibrationSmall);
+  const double full =
+      time_volumes(program, ctx.clip_from_world, volumes, ctx.width(), ctx.height());
+  const double vertices = static_cast<double>(volumes.side_index_count + volumes.cap_index_count);
+  VolumeCosts costs;
+  costs.vertex_ms = vertices > 0.0 ? small / vertices : 0.0;
+  costs.pixel_ms =
+      fragments > 0 ? std::max(full - small, 0.0) / static_cast<double>(fragments) : 0.0;
+  return costs;
+}
+
+class CcVolume final : public Method {
+ public:
+  explicit CcVolume(const MethodOptions& options) : options_(options) {}
+
+  geom::Status prepare(const GpuScene& scene) override {
+    volumes_.prepare(scene, {.light_culling = options_.cc_light_culling});
+    return {};
+  }
+
+  geom::Status render(FrameContext& ctx, Stats& stats) override {
+    auto program = ctx.programs.get(
+        {{GL_VERTEX_SHADER, "scene.vert"}, {GL_FRAGMENT_SHADER, "stencil_volume.frag"}});
+    if (!program) return program.error();
+    geom::Result<const VolumeBuffers*> built = volumes_.build(ctx, stats);
+    if (!built) return built.error();
+    const VolumeBuffers& volumes = **built;
+    for (const Pass& pass : kPasses) {
+      if (!pass.drawn_here) continue;
+      ctx.bind_gbuffer_for_stencil();
+      apply(pass);
+      glUseProgram((*program)->id());
+      gl::set_uniform(**program, "u_clip_from_world", ctx.clip_from_world);
+      ctx.timer.begin(pass.name);
+      draw_volume_buffers(volumes, true);
+      ctx.timer.end();
+    }
+    glDisable(GL_STENCIL_TEST);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    stats.volume_triangles = volumes.triangle_count(true);
+    geom::Status shaded = ctx.resolve({.visibility = Visibility::kStencil});
+    if (!shaded) return shaded;
+    if (ctx.options.count_fragments || ctx.options.viz == Viz::kOverdraw) {
+      geom::Result<VolumeCounts> counts = count_volume_fragments(ctx, volumes, true);
+      if (!counts) return counts.error();
+      stats.sv_fragments = counts->fragments;
+      stats.fill_pixels = counts->pixels;
+      stats.stencil_updates = counts->fragments - counts->depth_pass;  // z-fail: depth fails
+      ctx.overdraw_counts = std::move(counts->per_pixel);
+    }
+    if (!calibrated_) {
+      geom::Status measured = measure_costs(ctx, **program, volumes, stats);
+      if (!measured) return measured;
+    }
+    stats.extra.emplace_back("cc_vertex_cost_ns", costs_.vertex_ms * 1e6);
+    stats.extra.emplace_back("cc_raster_cost_ns", costs_.pixel_ms * 1e6);
+    ctx.draw_volumes = [&volumes] { draw_volume_buffers(volumes, true); };
+    return {};
+  }
+
+ private:
+  // Once per method (the Renderer keeps it): v and r from this frame's volumes, for the
+  // intervals of the frames that follow.
+  geom::Status measure_costs(FrameContext& ctx, const gl::Program& program,
+                             const VolumeBuffers& volumes, const Stats& stats) {
+    uint64_t fragments = stats.sv_fragments;
+    if (fragments == 0) {
+      geom::Result<VolumeCounts> counts = count_volume_fragments(ctx, volumes, true);
+      if (!counts) return counts.error();
+      fragments = counts->fragments;
+    }
+    costs_ = calibrate(ctx, program, volumes, fragments);
+    volumes_.set_costs(costs_.vertex_ms, costs_.pixel_ms);
+    calibrated_ = true;
+    return {};
+  }
+
+  MethodOptions options_;
+  CcVolumes volumes_;
+  VolumeCosts costs_;
+  bool calibrated_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<Method> make_cc_volume(const MethodOptions& options) {
+  return std::make_unique<CcVolume>(options);
+}
+
+}  // namespace shadow

@@ -1,0 +1,212 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `shadowkit bench` as a script sees it: the JSON interface, the files it writes, exit codes
+// and one-line errors. One real benchmark run (tiny image, one frame) is shared by the cases
+// that read its output.
+#include <cmath>
+#include <filesystem>
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "shadow/context.hpp"
+#include "shadow/image.hpp"
+#include "support/cli_runner.hpp"
+#include "support/temp_dir.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using testing_support::CliResult;
+using testing_support::lines_of;
+using testing_support::run_cli;
+
+const testing_support::TempDir& dir() {
+  static const testing_support::TempDir kDir("bench-cli");
+  return kDir;
+}
+
+std::string path(const std::string& name) {
+  return (dir().path() / name).string();
+}
+
+// The cubes scene, written once by the real CLI.
+const std::string& scene() {
+  static const std::string kScene = [] {
+    const std::string file = path("cubes.gltf");
+    const CliResult r = run_cli({"scene", "cubes", "-o", file});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return file;
+  }();
+  return kScene;
+}
+
+// sm at two sizes and sv-zfail, 96x72, one timed frame, --json, into out/.
+const CliResult& bench_run() {
+  static const CliResult kRun =
+      run_cli({"bench", scene(), "--size", "96x72", "--frames", "1", "--methods", "sm,sv-zfail",
+               "--shadow-map", "128,64", "--out", path("out"), "--json"});
+  return kRun;
+}
+
+class BenchCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    static const std::string why_no_gl = [] {
+      geom::Result<shadow::Context> context = shadow::Context::create();
+      return context ? std::string() : context.error().to_string();
+    }();
+    if (!why_no_gl.empty()) GTEST_SKIP() << "no headless GL context: " << why_no_gl;
+  }
+
+  static json doc() {
+    const CliResult& r = bench_run();
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return json::parse(r.out);
+  }
+
+  // A run that must fail: non-zero exit, exactly one line on stderr, nothing on stdout.
+  static std::string expect_one_line_error(const std::vector<std::string>& args) {
+    const CliResult r = run_cli(args);
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_EQ(r.signal, 0);
+    EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    return r.err;
+  }
+};
+
+TEST_F(BenchCli, JsonHeaderDescribesTheFrame) {
+  const json d = doc();
+  EXPECT_EQ(d["scene"], scene());
+  EXPECT_EQ(d["width"], 96);
+  EXPECT_EQ(d["height"], 72);
+  EXPECT_EQ(d["frames"], 1);
+  EXPECT_FALSE(d["renderer"].get<std::string>().empty());
+}
+
+TEST_F(BenchCli, SmRunsOncePerShadowMapSizeAndRtIsNotARun) {
+  const json runs = doc()["runs"];
+  ASSERT_EQ(runs.size(), 3u) << runs.dump(1);
+  // Sizes are sorted; sv-zfail does not read the shadow map, so it runs once with null.
+  EXPECT_EQ(runs[0]["method"], "sm");
+  EXPECT_EQ(runs[0]["shadow_map"], 64);
+  EXPECT_EQ(runs[1]["method"], "sm");
+  EXPECT_EQ(runs[1]["shadow_map"], 128);
+  EXPECT_EQ(runs[2]["method"], "sv-zfail");
+  EXPECT_TRUE(runs[2]["shadow_map"].is_null());
+}
+
+TEST_F(BenchCli, EveryRunHasTheInterfaceKeysWithSaneValues) {
+  for (const json& run : doc()["runs"]) {
+    SCOPED_TRACE(run.dump());
+    for (const char* key :
+         {"method", "shadow_map", "gpu_ms", "cpu_ms", "sv_fragments", "overdraw", "stencil_updates",
+          "fill_pixels", "silhouette_pixels", "silhouette_fraction", "zfail_overdraw",
+          "differing_pixels", "differing_fraction", "image_l2"}) {
+      EXPECT_TRUE(run.contains(key)) << key;
+    }
+    EXPECT_GT(run["gpu_ms"]["total"].get<double>(), 0.0);
+    EXPECT_TRUE(run["gpu_ms"].contains("gbuffer"));
+    const double fraction = run["differing_fraction"].get<double>();
+    EXPECT_GE(fraction, 0.0);
+    EXPECT_LE(fraction, 1.0);
+    EXPECT_NEAR(fraction, run["differing_pixels"].get<double>() / (96.0 * 72.0), 1e-9);
+    const double l2 = run["image_l2"].get<double>();
+    EXPECT_GE(l2, 0.0);
+    EXPECT_LE(l2, 1.0);
+    // Neither sm nor sv-zfail reports the hybrid's extras: null, never a made-up 0.
+    EXPECT_TRUE(run["silhouette_pixels"].is_null());
+    EXPECT_TRUE(run["silhouette_fraction"].is_null());
+    EXPECT_TRUE(run["zfail_overdraw"].is_null());
+  }
+}
+
+TEST_F(BenchCli, VolumeCountersAreSetForSvZfailOnly) {
+  const json runs = doc()["runs"];
+  ASSERT_EQ(runs.size(), 3u);
+  const json& zfail = runs[2];
+  EXPECT_GT(zfail["overdraw"].get<double>(), 0.0);
+  EXPECT_GT(zfail["sv_fragments"].get<double>(), 0.0);
+  EXPECT_NEAR(zfail["overdraw"].get<double>(), zfail["sv_fragments"].get<double>() / (96 * 72),
+              1e-9);
+  EXPECT_GT(zfail["gpu_ms"]["stencil_volumes"].get<double>(), 0.0);
+  EXPECT_EQ(runs[0]["sv_fragments"], 0);
+  EXPECT_EQ(runs[0]["overdraw"].get<double>(), 0.0);
+}
+
+TEST_F(BenchCli, WritesTheSameJsonAndBothPlots) {
+  const json d = doc();
+  const json file = json::parse(testing_support::read_file(path("out/bench.json")));
+  EXPECT_EQ(file, d);
+  for (const char* name : {"fig11_overdraw.png", "fig12_passes.png"}) {
+    SCOPED_TRACE(name);
+    geom::Result<shadow::Image> image = shadow::read_png(path(std::string("out/") + name));
+    ASSERT_TRUE(image.ok()) << image.error().to_string();
+    EXPECT_EQ(image->width, 900);
+    EXPECT_EQ(image->height, 540);
+    const std::set<uint8_t> values(image->pixels.begin(), image->pixels.end());
+    EXPECT_GT(values.size(), 3u) << "a blank image";
+  }
+  // Only the three outputs: the temporaries were renamed, none left behind.
+  size_t files = 0;
+  for ([[maybe_unused]] const auto& entry : fs::directory_iterator(path("out"))) ++files;
+  EXPECT_EQ(files, 3u);
+}
+
+TEST_F(BenchCli, TableListsRtWhenAsked) {
+  const CliResult r = run_cli({"bench", scene(), "--size", "64x48", "--frames", "1", "--methods",
+                               "sv-zpass,rt", "--out", path("table")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<std::string> lines = lines_of(r.out);
+  ASSERT_GE(lines.size(), 4u) << r.out;
+  EXPECT_EQ(lines[1].rfind("method", 0), 0u) << r.out;
+  EXPECT_NE(lines[1].find("differ % vs rt"), std::string::npos);
+  EXPECT_EQ(lines[2].rfind("sv-zpass ", 0), 0u) << r.out;
+  EXPECT_EQ(lines[3].rfind("rt ", 0), 0u) << r.out;
+  // rt against itself differs nowhere.
+  EXPECT_NE(lines[3].find("0.000"), std::string::npos) << lines[3];
+  EXPECT_TRUE(r.err.empty()) << "progress is for terminals only: " << r.err;
+  EXPECT_TRUE(fs::exists(path("table/fig12_passes.png")));
+}
+
+TEST_F(BenchCli, UnknownMethodListsTheValidOnes) {
+  const std::string err =
+      expect_one_line_error({"bench", scene(), "--methods", "sm,teapot", "--out", path("unknown")});
+  EXPECT_NE(err.find("teapot"), std::string::npos) << err;
+  EXPECT_NE(err.find("sv-zfail"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(path("unknown")));
+}
+
+TEST_F(BenchCli, BadShadowMapSizesAreOneLineErrors) {
+  for (const char* sizes : {"8", "64,abc", "512px", "99999", ","}) {
+    SCOPED_TRACE(sizes);
+    const std::string err =
+        expect_one_line_error({"bench", scene(), "--shadow-map", sizes, "--out", path("badsize")});
+    EXPECT_NE(err.find("--shadow-map"), std::string::npos) << err;
+  }
+}
+
+TEST_F(BenchCli, UnwritableOutAndBadSceneAreOneLineErrors) {
+  testing_support::write_file(path("plain_file"), "x");
+  const std::string out =
+      expect_one_line_error({"bench", scene(), "--size", "32x24", "--frames", "1", "--methods",
+                             "sv-zfail", "--out", path("plain_file/sub")});
+  EXPECT_NE(out.find("plain_file"), std::string::npos) << out;
+  const std::string missing =
+      expect_one_line_error({"bench", path("nothere.gltf"), "--out", path("missing")});
+  EXPECT_NE(missing.find("nothere.gltf"), std::string::npos) << missing;
+  expect_one_line_error({"bench", scene(), "--size", "big", "--out", path("size")});
+}
+
+TEST_F(BenchCli, HelpTeachesWithAnExample) {
+  const CliResult r = run_cli({"bench", "--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* text : {"--methods", "--shadow-map", "--frames", "--out", "Example"}) {
+    EXPECT_NE(r.out.find(text), std::string::npos) << text;
+  }
+}
+
+}  // namespace

@@ -1,0 +1,248 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// CC shadow volumes against sv-zfail: culling and clamping may only remove volume parts
+// that change no pixel, so the masks must be equal, on every sample scene, camera and light
+// kind, along an orbit (the sweep-and-prune's incremental path), and on a scene built so
+// that culling has something to cull.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "render_test_support.hpp"
+#include "samples/scenes.hpp"
+#include "shadow/frame.hpp"
+#include "shadow/renderer.hpp"
+
+namespace shadow {
+namespace {
+
+using namespace testing;
+
+// Differences from sv-zfail that rasterization allows: cc draws the same shadow boundaries
+// with other triangles (a side ending at a clamping plane instead of at infinity), so a pixel
+// whose centre lies within depth rounding of a boundary can flip. Measured on the sample
+// scenes: 29 such pixels in 54 frames of 19200, none off a boundary. A wrong volume (a culled
+// caster that mattered, a crack between pieces) shows as pixels in the middle of a uniform
+// region, which must never happen, or as many pixels.
+constexpr size_t kBoundaryBudget = 8;  // per frame, about 0.04% of the pixels
+
+RenderResult render_or_die(Renderer& renderer, const Frame& frame, const std::string& method,
+                           bool light_culling = false) {
+  RenderOptions options{.method = method};
+  options.method_options.cc_light_culling = light_culling;
+  geom::Result<RenderResult> result = renderer.render(frame, options);
+  EXPECT_TRUE(result.ok()) << method << ": " << (result.ok() ? "" : result.error().to_string());
+  if (!result.ok()) return {};
+  return std::move(result.value());
+}
+
+double extra(const Stats& stats, const std::string& name) {
+  for (const auto& [key, value] : stats.extra) {
+    if (key == name) return value;
+  }
+  ADD_FAILURE() << "no extra '" << name << "' in the stats";
+  return -1.0;
+}
+
+// Pixels where `a` differs from `reference` and the reference's 3x3 neighbourhood is
+// uniform: not explained by a boundary.
+size_t off_boundary(const Mask& a, const Mask& reference) {
+  size_t n = 0;
+  const int w = reference.width, h = reference.height;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const uint8_t v = reference.pixels[static_cast<size_t>(y) * w + x];
+      if (a.pixels[static_cast<size_t>(y) * w + x] == v) continue;
+      bool uniform = true;
+      for (int yy = std::max(0, y - 1); yy <= std::min(h - 1, y + 1); ++yy) {
+        for (int xx = std::max(0, x - 1); xx <= std::min(w - 1, x + 1); ++xx) {
+          uniform = uniform && reference.pixels[static_cast<size_t>(yy) * w + xx] == v;
+        }
+      }
+      n += uniform;
+    }
+  }
+  return n;
+}
+
+struct Comparison {
+  size_t differing = 0;
+  size_t off_boundary = 0;
+  Stats cc;
+  Stats zfail;
+};
+
+// cc and sv-zfail on one frame (masks dumped with SHADOWKIT_TEST_OUTPUT when they differ).
+Comparison compare_with_zfail(Renderer& renderer, const Frame& frame, const std::string& name,
+                              bool light_culling = false) {
+  const RenderResult zfail = render_or_die(renderer, frame, "sv-zfail");
+  const RenderResult cc = render_or_die(renderer, frame, "cc", light_culling);
+  Comparison out;
+  out.differing = differing_pixels(cc.mask, zfail.mask);
+  out.off_boundary = off_boundary(cc.mask, zfail.mask);
+  if (out.differing != 0) dump_masks(name + "_cc_vs_zfail", cc.mask, zfail.mask);
+  out.cc = cc.stats;
+  out.zfail = zfail.stats;
+  return out;
+}
+
+// The conservative default must stay within the rasterization budget.
+void expect_close(const Comparison& c, const std::string& name) {
+  EXPECT_EQ(c.off_boundary, 0u) << name << ": cc differs from sv-zfail inside a uniform region";
+  EXPECT_LE(c.differing, kBoundaryBudget) << name;
+}
+
+class CcVolumeLights : public ::testing::TestWithParam<geom::LightKind> {};
+
+TEST_P(CcVolumeLights, EverySampleSceneAndCameraMatchesZFail) {
+  SHADOWKIT_REQUIRE_GL();
+  size_t total = 0, total_light_culling = 0, off_light_culling = 0;
+  for (const samples::SceneEntry& entry : samples::scenes()) {
+    SCOPED_TRACE(entry.name);
+    const geom::Scene scene = entry.make(GetParam());
+    auto renderer = Renderer::create(*shared_context(), scene);
+    ASSERT_TRUE(renderer.ok()) << renderer.error().to_string();
+    for (const geom::Camera& camera : scene.cameras) {
+      SCOPED_TRACE(camera.name);
+      auto frame = make_frame(scene, {.width = kWidth, .height = kHeight, .camera = camera.name});
+      ASSERT_TRUE(frame.ok());
+      const std::string name =
+          std::string(entry.name) + "_" + kind_name(GetParam()) + "_" + camera.name;
+      const Comparison c = compare_with_zfail(*renderer, *frame, name);
+      const Comparison l = compare_with_zfail(*renderer, *frame, name + "_light", true);
+      std::printf(
+          "  %-34s differing %zu (off boundary %zu); --cc-light-culling %zu (%zu); "
+          "casters %g culled %g (%g) clamped %g standard %g, intervals/caster %.2f\n",
+          name.c_str(), c.differing, c.off_boundary, l.differing, l.off_boundary,
+          extra(c.cc, "casters"), extra(c.cc, "casters_culled"), extra(l.cc, "casters_culled"),
+          extra(c.cc, "casters_clamped"), extra(c.cc, "casters_standard"),
+          extra(c.cc, "intervals_per_caster"));
+      expect_close(c, name);
+      // Light-view culling may miss sub-texel gaps (a few pixels on the cube lattice).
+      EXPECT_LE(l.differing, 2 * kBoundaryBudget) << name;
+      total += c.differing;
+      total_light_culling += l.differing;
+      off_light_culling += l.off_boundary;
+    }
+  }
+  std::printf("  total differing pixels: %zu; with --cc-light-culling %zu (%zu off boundary)\n",
+              total, total_light_culling, off_light_culling);
+  RecordProperty("differing_pixels", std::to_string(total));
+  RecordProperty("differing_pixels_light_culling", std::to_string(total_light_culling));
+}
+
+INSTANTIATE_TEST_SUITE_P(AllKinds, CcVolumeLights,
+                         ::testing::Values(geom::LightKind::kPoint, geom::LightKind::kSpot,
+                                           geom::LightKind::kDirectional),
+                         [](const auto& info) { return std::string(kind_name(info.param)); });
+
+// The same Renderer (so the same cc method object and its sweep-and-prune) over frames whose
+// camera and light move a little: the incremental overlap path must stay exact.
+TEST(CcVolume, OrbitStaysEqualToZFail) {
+  SHADOWKIT_REQUIRE_GL();
+  for (const char* scene_name : {"robots", "cubes"}) {
+    SCOPED_TRACE(scene_name);
+    const samples::SceneEntry* entry = samples::find_scene(scene_name);
+    ASSERT_NE(entry, nullptr);
+    const geom::Scene scene = entry->make(std::nullopt);
+    auto renderer = Renderer::create(*shared_context(), scene);
+    ASSERT_TRUE(renderer.ok());
+    auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
+    ASSERT_TRUE(frame.ok());
+    const glm::dvec3 centre = geom::world_bounds(scene).center();
+    const glm::dmat4 start_camera = frame->camera.world_from_camera;
+    const glm::dvec3 start_light = frame->light.position;
+    double swaps = 0.0;
+    for (int step = 0; step < 5; ++step) {
+      SCOPED_TRACE(step);
+      const glm::dmat4 turn = glm::translate(glm::dmat4(1.0), centre) *
+                              glm::rotate(glm::dmat4(1.0), 0.06 * step, glm::dvec3(0, 1, 0)) *
+                              glm::translate(glm::dmat4(1.0), -centre);
+      frame->camera.world_from_camera = turn * start_camera;
+      frame->light.position = start_light + glm::dvec3(0.15 * step, 0.0, -0.1 * step);
+      const std::string name = std::string(scene_name) + "_orbit" + std::to_string(step);
+      const Comparison c = compare_with_zfail(*renderer, *frame, name);
+      expect_close(c, name);
+      if (step > 0) swaps += extra(c.cc, "sap_swaps");
+    }
+    // The light moved, so the light-space boxes moved: the incremental sort did work.
+    EXPECT_GT(swaps, 0.0);
+  }
+}
+
+// A cube under a roof slab (in the roof's shadow, so invisible from the light) and a cube
+// whose shadow falls where the camera cannot see: both culled, the mask still exact.
+TEST(CcVolume, CullsHiddenAndUnseenCastersExactly) {
+  SHADOWKIT_REQUIRE_GL();
+  geom::Scene scene;
+  add_mesh(scene, box_mesh("floor", {-20, -0.2, -20}, {20, 0, 20}));
+  add_mesh(scene, box_mesh("roof", {-2.5, 3.0, -2.5}, {2.5, 3.2, 2.5}));
+  add_mesh(scene, box_mesh("under_roof", {-0.5, 1.0, -0.5}, {0.5, 2.0, 0.5}));
+  add_mesh(scene, box_mesh("behind_camera", {-0.5, 1.0, 14.0}, {0.5, 2.0, 15.0}));
+  geom::Light light;
+  light.name = "key";
+  light.kind = geom::LightKind::kDirectional;
+  light.direction = glm::normalize(glm::dvec3(0.1, -1.0, 0.05));
+  scene.lights.push_back(light);
+  scene.cameras.push_back(look_at("front", {0.0, 6.0, 9.0}, {0.0, 0.0, 0.0}));
+  auto renderer = Renderer::create(*shared_context(), scene);
+  ASSERT_TRUE(renderer.ok());
+  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
+  ASSERT_TRUE(frame.ok());
+  // Default: the caster behind the camera shadows only floor the eye cannot see.
+  const Comparison c = compare_with_zfail(*renderer, *frame, "culling");
+  ASSERT_GT(c.zfail.counts.shadowed, 100u);  // the roof's shadow is in view
+  EXPECT_EQ(c.differing, 0u);
+  EXPECT_GE(extra(c.cc, "casters_culled_unseen"), 1.0);
+  // With light-view culling the cube under the roof, hidden from the light, goes too.
+  const Comparison l = compare_with_zfail(*renderer, *frame, "culling_light", true);
+  EXPECT_EQ(l.differing, 0u);
+  EXPECT_GE(extra(l.cc, "casters_culled"), 2.0);
+  EXPECT_GE(extra(l.cc, "casters_culled_light"), 1.0);
+  EXPECT_LT(l.cc.sv_fragments, c.cc.sv_fragments);
+}
+
+// The paper's corridor: volumes of the trusses cross mostly empty space, so clamping must
+// cut the fill.
+TEST(CcVolume, CorridorFillBelowZFail) {
+  SHADOWKIT_REQUIRE_GL();
+  const geom::Scene scene = samples::find_scene("corridor")->make(std::nullopt);
+  auto renderer = Renderer::create(*shared_context(), scene);
+  ASSERT_TRUE(renderer.ok());
+  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
+  ASSERT_TRUE(frame.ok());
+  const Comparison c = compare_with_zfail(*renderer, *frame, "corridor_fill");
+  expect_close(c, "corridor_fill");
+  std::printf("  corridor: fill %llu vs %llu pixels, fragments %llu vs %llu (cc vs sv-zfail)\n",
+              static_cast<unsigned long long>(c.cc.fill_pixels),
+              static_cast<unsigned long long>(c.zfail.fill_pixels),
+              static_cast<unsigned long long>(c.cc.sv_fragments),
+              static_cast<unsigned long long>(c.zfail.sv_fragments));
+  EXPECT_GT(c.cc.fill_pixels, 0u);
+  EXPECT_LE(c.cc.fill_pixels, c.zfail.fill_pixels);
+  EXPECT_LT(c.cc.sv_fragments, c.zfail.sv_fragments);
+}
+
+TEST(CcVolume, StatsJsonHasTheCcKeys) {
+  SHADOWKIT_REQUIRE_GL();
+  const geom::Scene scene = cube_over_floor(geom::LightKind::kSpot);
+  auto renderer = Renderer::create(*shared_context(), scene);
+  ASSERT_TRUE(renderer.ok());
+  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
+  ASSERT_TRUE(frame.ok());
+  const RenderResult cc = render_or_die(*renderer, *frame, "cc");
+  const std::string json = to_json(cc.stats);
+  for (const char* key :
+       {"\"fill_pixels\"", "\"stencil_updates\"", "\"casters_culled\"", "\"intervals_per_caster\"",
+        "\"cc_culling\"", "\"cc_clamping\"", "\"stencil_volumes\"", "\"cc_eye_queries\""}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key << " missing in " << json;
+  }
+}
+
+}  // namespace
+}  // namespace shadow

@@ -1,0 +1,250 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The Chan-Durand hybrid against the Embree reference and z-fail: hand-built scenes, every
+// sample scene with every light kind and camera, the eye inside a shadow volume, the
+// statistics, the classification picture, and how the shadow-map resolution matters.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <set>
+#include <string>
+#include <tuple>
+
+#include "render_test_support.hpp"
+#include "samples/scenes.hpp"
+#include "shadow/frame.hpp"
+#include "shadow/renderer.hpp"
+
+namespace shadow {
+namespace {
+
+using namespace testing;
+constexpr double kBudget = 0.001;  // at most 0.1% of pixels may differ
+constexpr int kMapSize = 512;      // the shadow map for the correctness budget
+
+RenderResult render_or_die(Renderer& renderer, const Frame& frame, const std::string& method,
+                           int map_size = kMapSize, Viz viz = Viz::kNone,
+                           HybridMask mask = HybridMask::kAuto) {
+  RenderOptions options{.method = method};
+  options.method_options.shadow_map_size = map_size;
+  options.method_options.viz = viz;
+  options.method_options.hybrid_mask = mask;
+  geom::Result<RenderResult> result = renderer.render(frame, options);
+  EXPECT_TRUE(result.ok()) << method << ": " << (result.ok() ? "" : result.error().to_string());
+  if (!result.ok()) return {};
+  return std::move(result.value());
+}
+
+double extra(const Stats& stats, const std::string& key) {
+  for (const auto& [name, value] : stats.extra) {
+    if (name == key) return value;
+  }
+  ADD_FAILURE() << "no stats key " << key;
+  return -1.0;
+}
+
+constexpr size_t budget_pixels(double budget = kBudget) {
+  return static_cast<size_t>(budget * kWidth * kHeight);
+}
+
+// Pixels where the hybrid differs from `truth`, split by who decided them: the shadow map
+// (Figure 6's red and blue) or the volumes (black and green), read from --viz silhouette.
+struct Differences {
+  size_t by_map = 0;
+  size_t by_volumes = 0;
+};
+
+Differences differences_by_class(const RenderResult& viz, const Mask& truth) {
+  Differences d;
+  for (size_t i = 0; i < truth.pixels.size(); ++i) {
+    if (viz.mask.pixels[i] == truth.pixels[i]) continue;
+    const uint8_t* rgb = &viz.image.pixels[4 * i];
+    const bool volume_class = rgb[0] < 40 && (rgb[1] < 10 || rgb[1] > 200) && rgb[2] < 60;
+    ++(volume_class ? d.by_volumes : d.by_map);
+  }
+  return d;
+}
+
+class HybridLights : public ::testing::TestWithParam<geom::LightKind> {};
+
+TEST_P(HybridLights, MatchesRayTracedReferenceAndZFail) {
+  SHADOWKIT_REQUIRE_GL();
+  const geom::Scene scene = cube_over_floor(GetParam());
+  auto renderer = Renderer::create(*shared_context(), scene);
+  ASSERT_TRUE(renderer.ok()) << renderer.error().to_string();
+  for (const char* camera : {"overview", "inside_shadow"}) {
+    SCOPED_TRACE(camera);
+    auto frame = make_frame(scene, {.width = kWidth, .height = kHeight, .camera = camera});
+    ASSERT_TRUE(frame.ok());
+    const RenderResult rt = render_or_die(*renderer, *frame, "rt");
+    ASSERT_GT(count_value(rt.mask, kMaskShadowed), 100u);
+    const RenderResult zfail = render_or_die(*renderer, *frame, "sv-zfail");
+    const RenderResult hybrid = render_or_die(*renderer, *frame, "hybrid");
+    EXPECT_LE(differing_pixels(hybrid.mask, rt.mask), budget_pixels());
+    EXPECT_LE(differing_pixels(hybrid.mask, zfail.mask), budget_pixels());
+    dump_masks(std::string("hybrid_") + kind_name(GetParam()) + "_" + camera, hybrid.mask, rt.mask);
+    // The shadow edges went through the volumes, not the map.
+    EXPECT_GT(extra(hybrid.stats, "silhouette_pixels"), 0.0);
+    EXPECT_GT(hybrid.stats.stencil_updates, 0u);
+    // Both ways of confining the volumes to silhouette pixels decide the same pixels.
+    for (HybridMask mask : {HybridMask::kCompute, HybridMask::kStencil}) {
+      const RenderResult variant =
+          render_or_die(*renderer, *frame, "hybrid", kMapSize, Viz::kNone, mask);
+      EXPECT_LE(differing_pixels(variant.mask, rt.mask), budget_pixels());
+      EXPECT_LE(differing_pixels(variant.mask, hybrid.mask), budget_pixels(0.0005));
+      EXPECT_EQ(extra(variant.stats, "silhouette_pixels"),
+                extra(hybrid.stats, "silhouette_pixels"));
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllKinds, HybridLights,
+                         ::testing::Values(geom::LightKind::kPoint, geom::LightKind::kSpot,
+                                           geom::LightKind::kDirectional),
+                         [](const auto& info) { return std::string(kind_name(info.param)); });
+
+// Every sample scene, light kind and camera. The volumes must decide their pixels as z-fail
+// does (up to 0.05%: ties where the compute test and the GL rasterizer part ways). The map decides
+// the rest, and a 512 map cannot see light gaps narrower than a texel (the corridor's lattice roof,
+// the tree's twigs from a directional light: the paper's Figure 9): the budget holds for
+// cubes, cage and tree with the default point light, every view stays within 1%, and the per-view
+// numbers are printed.
+TEST(Hybrid, EverySampleSceneLightAndCameraMatchesReference) {
+  SHADOWKIT_REQUIRE_GL();
+  const std::set<std::string> strict = {"cubes", "cage", "tree"};
+  size_t within_budget = 0, views = 0;
+  for (const samples::SceneEntry& entry : samples::scenes()) {
+    for (geom::LightKind kind :
+         {geom::LightKind::kPoint, geom::LightKind::kSpot, geom::LightKind::kDirectional}) {
+      SCOPED_TRACE(std::string(entry.name) + "/" + kind_name(kind));
+      const geom::Scene scene = entry.make(kind);
+      auto renderer = Renderer::create(*shared_context(), scene);
+      ASSERT_TRUE(renderer.ok()) << renderer.error().to_string();
+      for (const geom::Camera& camera : scene.cameras) {
+        SCOPED_TRACE(camera.name);
+        auto frame = make_frame(scene, {.width = kWidth, .height = kHeight, .camera = camera.name});
+        ASSERT_TRUE(frame.ok());
+        const RenderResult rt = render_or_die(*renderer, *frame, "rt");
+        const RenderResult zfail = render_or_die(*renderer, *frame, "sv-zfail");
+        const RenderResult viz =
+            render_or_die(*renderer, *frame, "hybrid", kMapSize, Viz::kSilhouette);
+        const size_t vs_rt = differing_pixels(viz.mask, rt.mask);
+        const Differences vs_zfail = differences_by_class(viz, zfail.mask);
+        EXPECT_LE(vs_zfail.by_volumes, budget_pixels(0.0005));
+        EXPECT_LE(vs_rt, budget_pixels(0.01));
+        if (strict.count(entry.name) && kind == geom::LightKind::kPoint) {
+          EXPECT_LE(vs_rt, budget_pixels());
+          EXPECT_LE(vs_zfail.by_map + vs_zfail.by_volumes, budget_pixels());
+        }
+        ++views;
+        within_budget += vs_rt <= budget_pixels() ? 1 : 0;
+        dump_masks(std::string("hybrid_") + entry.name + "_" + kind_name(kind) + "_" + camera.name,
+                   viz.mask, rt.mask);
+        std::printf("  %-8s %-11s %-13s vs rt %3zu, vs z-fail %3zu by the map + %zu by volumes\n",
+                    entry.name, kind_name(kind), camera.name.c_str(), vs_rt, vs_zfail.by_map,
+                    vs_zfail.by_volumes);
+      }
+    }
+  }
+  std::printf("  %zu of %zu views within 0.1%% of rt with a %d map\n", within_budget, views,
+              kMapSize);
+}
+
+// The paper's Figures 9 and 11: a coarser map makes more silhouette pixels (more work for the
+// volumes) and misses small features; a finer one fewer. Printed for the record; the
+// silhouette fraction has to fall as the map grows, and every size stays near rt.
+TEST(Hybrid, ShadowMapResolutionTradesSilhouettePixelsForAccuracy) {
+  SHADOWKIT_REQUIRE_GL();
+  const samples::SceneEntry* cage = samples::find_scene("cage");
+  ASSERT_NE(cage, nullptr);
+  const geom::Scene scene = cage->make(geom::LightKind::kPoint);
+  auto renderer = Renderer::create(*shared_context(), scene);
+  ASSERT_TRUE(renderer.ok());
+  auto frame = make_frame(scene, {.width = 320, .height = 240});
+  ASSERT_TRUE(frame.ok());
+  const RenderResult rt = render_or_die(*renderer, *frame, "rt");
+  double previous_fraction = 1.0;
+  for (int size : {256, 512, 1024, 2048}) {
+    const RenderResult hybrid = render_or_die(*renderer, *frame, "hybrid", size);
+    const double fraction = extra(hybrid.stats, "silhouette_fraction");
+    const size_t differing = differing_pixels(hybrid.mask, rt.mask);
+    std::printf("  cage 320x240, map %4d: silhouette pixels %.2f%%, differing from rt %zu\n", size,
+                100.0 * fraction, differing);
+    RecordProperty("map_" + std::to_string(size) + "_differing", std::to_string(differing));
+    EXPECT_LT(fraction, previous_fraction) << "map " << size;
+    EXPECT_LE(differing, static_cast<size_t>(0.004 * 320 * 240)) << "map " << size;
+    previous_fraction = fraction;
+  }
+}
+
+// The volume work is confined to silhouette pixels, and the counters say so consistently.
+TEST(Hybrid, StatisticsAreConsistent) {
+  SHADOWKIT_REQUIRE_GL();
+  const samples::SceneEntry* cage = samples::find_scene("cage");
+  ASSERT_NE(cage, nullptr);
+  const geom::Scene scene = cage->make(geom::LightKind::kPoint);
+  auto renderer = Renderer::create(*shared_context(), scene);
+  ASSERT_TRUE(renderer.ok());
+  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
+  ASSERT_TRUE(frame.ok());
+  const RenderResult zfail = render_or_die(*renderer, *frame, "sv-zfail");
+  const RenderResult computed =
+      render_or_die(*renderer, *frame, "hybrid", kMapSize, Viz::kNone, HybridMask::kCompute);
+  const RenderResult stenciled =
+      render_or_die(*renderer, *frame, "hybrid", kMapSize, Viz::kNone, HybridMask::kStencil);
+  for (const Stats* s : {&computed.stats, &stenciled.stats}) {
+    const double silhouette = extra(*s, "silhouette_pixels");
+    EXPECT_GT(silhouette, 0.0);
+    EXPECT_DOUBLE_EQ(extra(*s, "silhouette_fraction"), silhouette / (kWidth * kHeight));
+    EXPECT_LE(static_cast<double>(s->fill_pixels), silhouette);
+    EXPECT_LE(s->stencil_updates, s->sv_fragments);
+    // What plain z-fail would have drawn is what sv-zfail did draw.
+    EXPECT_DOUBLE_EQ(extra(*s, "zfail_sv_fragments"),
+                     static_cast<double>(zfail.stats.sv_fragments));
+    EXPECT_DOUBLE_EQ(extra(*s, "zfail_overdraw"), zfail.stats.overdraw());
+    EXPECT_EQ(s->volume_triangles, zfail.stats.volume_triangles);
+  }
+  // Compute: only the fragments at silhouette pixels exist, each one an exact test.
+  EXPECT_LE(static_cast<double>(computed.stats.sv_fragments), extra(computed.stats, "pixel_tests"));
+  EXPECT_LT(computed.stats.sv_fragments, zfail.stats.sv_fragments);
+  // Stencil: the rasterizer makes every fragment; the mask passes the same ones.
+  EXPECT_EQ(stenciled.stats.sv_fragments, zfail.stats.sv_fragments);
+  EXPECT_DOUBLE_EQ(extra(stenciled.stats, "mask_passed_fragments"),
+                   static_cast<double>(computed.stats.sv_fragments));
+  auto has_pass = [](const Stats& s, const std::string& pass) {
+    for (const auto& [name, ms] : s.gpu_ms) {
+      if (name == pass) return true;
+    }
+    return false;
+  };
+  for (const char* pass : {"shadow_map", "classify", "volume_bin", "volume_raster", "shade"})
+    EXPECT_TRUE(has_pass(computed.stats, pass)) << pass;
+  for (const char* pass : {"shadow_map", "classify", "computation_mask", "stencil_volumes"})
+    EXPECT_TRUE(has_pass(stenciled.stats, pass)) << pass;
+}
+
+// --viz silhouette paints Figure 6's four classes.
+TEST(Hybrid, SilhouetteVizShowsTheFourClasses) {
+  SHADOWKIT_REQUIRE_GL();
+  const geom::Scene scene = cube_over_floor(geom::LightKind::kPoint);
+  auto renderer = Renderer::create(*shared_context(), scene);
+  ASSERT_TRUE(renderer.ok());
+  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
+  ASSERT_TRUE(frame.ok());
+  const RenderResult viz = render_or_die(*renderer, *frame, "hybrid", kMapSize, Viz::kSilhouette);
+  std::set<std::tuple<int, int, int>> colours;
+  for (size_t i = 0; i + 3 < viz.image.pixels.size(); i += 4) {
+    colours.emplace(viz.image.pixels[i], viz.image.pixels[i + 1], viz.image.pixels[i + 2]);
+  }
+  // rgba8 of hybrid_combine.comp's VIZ colours.
+  for (auto rgb : {std::tuple{217, 31, 26}, std::tuple{38, 76, 230}, std::tuple{0, 0, 0},
+                   std::tuple{26, 230, 51}}) {
+    EXPECT_TRUE(colours.count(rgb))
+        << std::get<0>(rgb) << "," << std::get<1>(rgb) << "," << std::get<2>(rgb);
+  }
+  // The mask is the method's, whatever the picture.
+  const RenderResult plain = render_or_die(*renderer, *frame, "hybrid");
+  EXPECT_EQ(differing_pixels(viz.mask, plain.mask), 0u);
+}
+
+}  // namespace
+}  // namespace shadow

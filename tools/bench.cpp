@@ -1,0 +1,566 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// shadowkit bench: times several shadow methods on one frame of a scene, each method that
+// reads the shadow-map size once per size, and measures every configuration's error against
+// the ray-traced reference. Prints a table (or JSON) and writes bench.json plus the two plots
+// of Chan & Durand 2004: Figure 11 (overdraw and silhouette pixels per shadow-map resolution)
+// and Figure 12 (time per pass, stacked, per method).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_util.hpp"
+#include "command.hpp"
+#include "geom/io.hpp"
+#include "method_flags.hpp"
+#include "plot.hpp"
+#include "report.hpp"
+#include "shadow/context.hpp"
+#include "shadow/frame.hpp"
+#include "shadow/image.hpp"
+#include "shadow/method.hpp"
+#include "shadow/renderer.hpp"
+#include "shadow/stats.hpp"
+
+namespace tools {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+using Timings = std::vector<std::pair<std::string, double>>;
+
+struct BenchArgs {
+  std::string scene;
+  std::string methods = "sm,sv-zfail,hybrid";
+  std::string shadow_maps = "256,512,1024";
+  std::string size = "1024x768";
+  std::string camera;
+  std::string light;
+  int frames = 5;
+  std::string out;
+  bool json = false;
+  MethodFlags method_flags;
+};
+
+// One configuration: a method, and the shadow-map size for methods that read it.
+struct RunSpec {
+  std::string method;
+  std::optional<int> shadow_map;
+
+  std::string label() const {
+    return shadow_map ? method + "@" + std::to_string(*shadow_map) : method;
+  }
+};
+
+struct RunResult {
+  RunSpec spec;
+  Timings gpu_ms;             // median per pass over the timed frames, in pass order
+  double gpu_total_ms = 0.0;  // median of the frames' totals (not the sum of the medians)
+  Timings cpu_ms;
+  shadow::Stats stats;            // the last timed frame's counters
+  uint64_t differing_pixels = 0;  // mask pixels that differ from rt's
+  double differing_fraction = 0.0;
+  double image_l2 = 0.0;  // RMS of the RGB difference from rt's image, 0..1
+};
+
+struct BenchResult {
+  std::string scene;
+  int width = 0, height = 0;
+  std::string renderer;
+  int frames = 0;
+  std::vector<int> shadow_maps;
+  std::vector<RunResult> runs;
+};
+
+int fail(const std::string& message) {
+  std::fprintf(stderr, "shadowkit bench: %s\n", message.c_str());
+  return kExitBadInput;
+}
+
+geom::Error usage(std::string message) {
+  return geom::Error{.code = geom::ErrorCode::kUsage, .message = std::move(message)};
+}
+
+// Methods whose result depends on MethodOptions::shadow_map_size. New methods (hybrid, izb,
+// cc volumes with a map) are assumed to read it; the volume methods and rt do not.
+bool uses_shadow_map(std::string_view method) {
+  return method.rfind("sv-", 0) != 0 && method != "rt";
+}
+
+// ---- Options ----
+
+geom::Result<std::vector<std::string>> parse_methods(const std::string& text) {
+  std::vector<std::string> names;
+  for (const std::string& name : split_list(text)) {
+    if (shadow::find_method(name) == nullptr) {
+      return usage("--methods: unknown method '" + name + "' (methods: " + shadow::method_names() +
+                   ")");
+    }
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+  }
+  if (names.empty()) return usage("--methods: expected a list such as sm,sv-zfail");
+  return names;
+}
+
+// Sorted and without repeats: the sizes are the x axis of Figure 11.
+geom::Result<std::vector<int>> parse_shadow_maps(const std::string& text) {
+  std::vector<int> sizes;
+  for (const std::string& item : split_list(text)) {
+    const std::optional<int> size = parse_int(item);
+    if (!size || *size < 16 || *size > 16384) {
+      return usage("--shadow-map: expected sizes from 16 to 16384 texels, got '" + item + "'");
+    }
+    sizes.push_back(*size);
+  }
+  if (sizes.empty()) return usage("--shadow-map: expected a list such as 256,512,1024");
+  std::sort(sizes.begin(), sizes.end());
+  sizes.erase(std::unique(sizes.begin(), sizes.end()), sizes.end());
+  return sizes;
+}
+
+std::vector<RunSpec> plan_runs(const std::vector<std::string>& methods,
+                               const std::vector<int>& sizes) {
+  std::vector<RunSpec> runs;
+  for (const std::string& method : methods) {
+    if (!uses_shadow_map(method)) {
+      runs.push_back({method, std::nullopt});
+      continue;
+    }
+    for (int size : sizes) runs.push_back({method, size});
+  }
+  return runs;
+}
+
+// ---- Measuring ----
+
+double median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  const size_t mid = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + mid, values.end());
+  if (values.size() % 2 == 1) return values[mid];
+  const double upper = values[mid];
+  return (upper + *std::max_element(values.begin(), values.begin() + mid)) / 2.0;
+}
+
+// Median per pass name over the frames, in the order the passes first appear.
+Timings median_passes(const std::vector<shadow::Stats>& frames, Timings shadow::Stats::*member) {
+  std::vector<std::pair<std::string, std::vector<double>>> samples;
+  for (const shadow::Stats& frame : frames) {
+    for (const auto& [name, ms] : frame.*member) {
+      auto it = std::find_if(samples.begin(), samples.end(),
+                             [&](const auto& entry) { return entry.first == name; });
+      if (it == samples.end()) it = samples.insert(samples.end(), {name, {}});
+      it->second.push_back(ms);
+    }
+  }
+  Timings medians;
+  for (auto& [name, values] : samples) medians.emplace_back(name, median(std::move(values)));
+  return medians;
+}
+
+shadow::RenderOptions render_options(const RunSpec& spec, const MethodFlags& flags,
+                                     bool count_fragments) {
+  shadow::RenderOptions options;
+  options.method = spec.method;
+  apply_method_flags(flags, options.method_options);
+  if (spec.shadow_map) options.method_options.shadow_map_size = *spec.shadow_map;
+  options.method_options.count_fragments = count_fragments;
+  return options;
+}
+
+// RMS over the RGB samples of two same-sized images, in 0..1.
+double image_l2(const shadow::Image& a, const shadow::Image& b) {
+  if (a.width != b.width || a.height != b.height || a.channels != b.channels)
+    return std::numeric_limits<double>::quiet_NaN();
+  const int colour_channels = std::min(a.channels, 3);
+  double sum = 0.0;
+  size_t count = 0;
+  for (size_t i = 0; i < a.pixels.size(); i += a.channels) {
+    for (int c = 0; c < colour_channels; ++c) {
+      const double d = (a.pixels[i + c] - b.pixels[i + c]) / 255.0;
+      sum += d * d;
+      ++count;
+    }
+  }
+  return count ? std::sqrt(sum / count) : 0.0;
+}
+
+geom::Status compare_with_reference(const shadow::RenderResult& frame,
+                                    const shadow::RenderResult& reference, RunResult& run) {
+  geom::Result<shadow::Comparison> masks =
+      shadow::compare(shadow::to_image(frame.mask), shadow::to_image(reference.mask));
+  if (!masks) return masks.error();
+  run.differing_pixels = masks->differing_count;
+  run.differing_fraction =
+      masks->pixel_count ? static_cast<double>(masks->differing_count) / masks->pixel_count : 0.0;
+  run.image_l2 = image_l2(frame.image, reference.image);
+  return {};
+}
+
+// One untimed warm-up frame (llvmpipe compiles shaders at their first draw), then `frames`
+// timed ones. Only the last frame runs the (untimed) counting passes: its counters are the
+// ones reported, and they do not change between frames of one view.
+geom::Result<RunResult> measure(shadow::Renderer& renderer, const shadow::Frame& frame,
+                                const RunSpec& spec, const MethodFlags& flags, int frames,
+                                const shadow::RenderResult& reference) {
+  geom::Result<shadow::RenderResult> warmup =
+      renderer.render(frame, render_options(spec, flags, false));
+  if (!warmup) return warmup.error();
+  std::vector<shadow::Stats> timed;
+  std::optional<shadow::RenderResult> last;
+  for (int i = 0; i < frames; ++i) {
+    geom::Result<shadow::RenderResult> result =
+        renderer.render(frame, render_options(spec, flags, i + 1 == frames));
+    if (!result) return result.error();
+    timed.push_back(result->stats);
+    if (i + 1 == frames) last = std::move(result.value());
+  }
+  RunResult run{.spec = spec, .stats = last->stats};
+  run.gpu_ms = median_passes(timed, &shadow::Stats::gpu_ms);
+  run.cpu_ms = median_passes(timed, &shadow::Stats::cpu_ms);
+  std::vector<double> totals;
+  for (const shadow::Stats& stats : timed) totals.push_back(stats.gpu_total_ms());
+  run.gpu_total_ms = median(std::move(totals));
+  geom::Status compared = compare_with_reference(*last, reference, run);
+  if (!compared) return compared.error();
+  return run;
+}
+
+// ---- Reporting ----
+
+std::optional<double> extra(const shadow::Stats& stats, std::string_view key) {
+  for (const auto& [name, value] : stats.extra) {
+    if (name == key) return value;
+  }
+  return std::nullopt;
+}
+
+Json number_or_null(std::optional<double> value) {
+  return value && std::isfinite(*value) ? Json(*value) : Json(nullptr);
+}
+
+Json timings_json(const Timings& timings, std::optional<double> total) {
+  Json j = Json::object();
+  for (const auto& [name, ms] : timings) j[name] = ms;
+  if (total) j["total"] = *total;
+  return j;
+}
+
+Json run_json(const RunResult& run) {
+  const shadow::Stats& s = run.stats;
+  Json j;
+  j["method"] = run.spec.method;
+  j["shadow_map"] = run.spec.shadow_map ? Json(*run.spec.shadow_map) : Json(nullptr);
+  j["gpu_ms"] = timings_json(run.gpu_ms, run.gpu_total_ms);
+  j["cpu_ms"] = timings_json(run.cpu_ms, std::nullopt);
+  j["sv_fragments"] = s.sv_fragments;
+  j["overdraw"] = s.overdraw();
+  j["stencil_updates"] = s.stencil_updates;
+  j["fill_pixels"] = s.fill_pixels;
+  j["silhouette_pixels"] = number_or_null(extra(s, "silhouette_pixels"));
+  j["silhouette_fraction"] = number_or_null(extra(s, "silhouette_fraction"));
+  j["zfail_overdraw"] = number_or_null(extra(s, "zfail_overdraw"));
+  j["differing_pixels"] = run.differing_pixels;
+  j["differing_fraction"] = run.differing_fraction;
+  j["image_l2"] = number_or_null(run.image_l2);
+  return j;
+}
+
+Json bench_json(const BenchResult& bench) {
+  Json j;
+  j["scene"] = bench.scene;
+  j["width"] = bench.width;
+  j["height"] = bench.height;
+  j["renderer"] = bench.renderer;
+  j["frames"] = bench.frames;
+  j["runs"] = Json::array();
+  for (const RunResult& run : bench.runs) j["runs"].push_back(run_json(run));
+  return j;
+}
+
+std::string frames_text(int frames) {
+  return std::to_string(frames) + (frames == 1 ? " frame" : " frames");
+}
+
+// Every GPU pass name over all runs, in the order they first appear.
+std::vector<std::string> pass_names(const BenchResult& bench) {
+  std::vector<std::string> names;
+  for (const RunResult& run : bench.runs) {
+    for (const auto& [name, ms] : run.gpu_ms) {
+      if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+    }
+  }
+  return names;
+}
+
+std::string format(const char* pattern, double value) {
+  char text[64];
+  std::snprintf(text, sizeof text, pattern, value);
+  return text;
+}
+
+std::optional<double> pass_ms(const RunResult& run, const std::string& pass) {
+  for (const auto& [name, ms] : run.gpu_ms) {
+    if (name == pass) return ms;
+  }
+  return std::nullopt;
+}
+
+std::vector<std::string> table_row(const RunResult& run, const std::vector<std::string>& passes) {
+  std::vector<std::string> row = {run.spec.method,
+                                  run.spec.shadow_map ? std::to_string(*run.spec.shadow_map) : "-",
+                                  format("%.2f", run.gpu_total_ms)};
+  for (const std::string& pass : passes) {
+    const std::optional<double> ms = pass_ms(run, pass);
+    row.push_back(ms ? format("%.2f", *ms) : "-");
+  }
+  const std::optional<double> silhouette = extra(run.stats, "silhouette_fraction");
+  row.push_back(run.stats.sv_fragments > 0 ? format("%.2f", run.stats.overdraw()) : "-");
+  row.push_back(silhouette ? format("%.2f", 100.0 * *silhouette) : "-");
+  row.push_back(format("%.3f", 100.0 * run.differing_fraction));
+  return row;
+}
+
+// Text columns left-aligned, numbers right-aligned, two spaces apart.
+void print_table(const BenchResult& bench) {
+  const std::vector<std::string> passes = pass_names(bench);
+  std::vector<std::string> header = {"method", "shadow map", "total ms"};
+  for (const std::string& pass : passes) header.push_back(pass + " ms");
+  for (const char* column : {"overdraw", "silhouette %", "differ % vs rt"})
+    header.push_back(column);
+  std::vector<std::vector<std::string>> rows = {header};
+  for (const RunResult& run : bench.runs) rows.push_back(table_row(run, passes));
+  std::vector<size_t> widths(header.size(), 0);
+  for (const auto& row : rows) {
+    for (size_t c = 0; c < row.size(); ++c) widths[c] = std::max(widths[c], row[c].size());
+  }
+  std::printf("%s  %dx%d  %s  median of %s, GPU ms\n", bench.scene.c_str(), bench.width,
+              bench.height, bench.renderer.c_str(), frames_text(bench.frames).c_str());
+  for (const auto& row : rows) {
+    std::string line;
+    for (size_t c = 0; c < row.size(); ++c) {
+      const std::string pad(widths[c] - row[c].size(), ' ');
+      line += c == 0 ? row[c] + pad : "  " + pad + row[c];
+    }
+    std::printf("%s\n", line.c_str());
+  }
+}
+
+// ---- Figures ----
+
+std::vector<const RunResult*> runs_of(const BenchResult& bench, std::string_view method) {
+  std::vector<const RunResult*> runs;
+  for (const RunResult& run : bench.runs) {
+    if (run.spec.method == method) runs.push_back(&run);
+  }
+  return runs;
+}
+
+// sv-zfail's overdraw does not depend on the shadow map: a flat line over the sizes, from
+// its own run, else from what hybrid reports plain z-fail would have cost.
+std::optional<plot::Series> zfail_series(const BenchResult& bench,
+                                         const std::vector<const RunResult*>& hybrid) {
+  plot::Series series{.name = "sv-zfail overdraw", .dashed = true};
+  if (const auto zfail = runs_of(bench, "sv-zfail"); !zfail.empty()) {
+    series.points.emplace_back(bench.shadow_maps.front(), zfail.front()->stats.overdraw());
+    if (bench.shadow_maps.size() > 1) {
+      series.points.emplace_back(bench.shadow_maps.back(), zfail.front()->stats.overdraw());
+    }
+    return series;
+  }
+  for (const RunResult* run : hybrid) {
+    if (const auto overdraw = extra(run->stats, "zfail_overdraw")) {
+      series.points.emplace_back(*run->spec.shadow_map, *overdraw);
+    }
+  }
+  if (series.points.empty()) return std::nullopt;
+  return series;
+}
+
+plot::LineChart overdraw_chart(const BenchResult& bench) {
+  plot::LineChart chart{.title = "Fig. 11: overdraw per shadow-map resolution",
+                        .x = {.label = "shadow-map resolution (texels per side)", .log2 = true},
+                        .y = {.label = "overdraw (fragments / pixel)"}};
+  const std::vector<const RunResult*> hybrid = runs_of(bench, "hybrid");
+  plot::Series hybrid_overdraw{.name = "hybrid overdraw"};
+  plot::Series silhouette{.name = "silhouette pixels %", .right_axis = true};
+  for (const RunResult* run : hybrid) {
+    const double size = *run->spec.shadow_map;
+    hybrid_overdraw.points.emplace_back(size, run->stats.overdraw());
+    if (const auto fraction = extra(run->stats, "silhouette_fraction")) {
+      silhouette.points.emplace_back(size, 100.0 * *fraction);
+    }
+  }
+  // Fixed colours per meaning, so figures of different runs read alike.
+  if (!hybrid.empty()) {
+    hybrid_overdraw.color = plot::palette_color(0);
+    chart.series.push_back(std::move(hybrid_overdraw));
+  }
+  const std::optional<plot::Series> zfail = zfail_series(bench, hybrid);
+  if (zfail) {
+    chart.series.push_back(*zfail);
+    chart.series.back().color = plot::palette_color(1);
+  }
+  if (!silhouette.points.empty()) {
+    silhouette.color = plot::palette_color(2);
+    chart.series.push_back(std::move(silhouette));
+    chart.y_right = plot::Axis{.label = "silhouette pixels (% of image)"};
+  }
+  if (hybrid.empty()) {
+    chart.title += zfail ? " (no hybrid run: sv-zfail only)" : " (no hybrid or sv-zfail run)";
+  }
+  return chart;
+}
+
+plot::StackedBarChart passes_chart(const BenchResult& bench) {
+  plot::StackedBarChart chart{
+      .title = "Fig. 12: GPU time per pass, median of " + frames_text(bench.frames) + ", " +
+               std::to_string(bench.width) + "x" + std::to_string(bench.height),
+      .y_label = "GPU ms"};
+  for (const RunResult& run : bench.runs) {
+    chart.bars.push_back(
+        {.label = run.spec.label(), .segments = run.gpu_ms, .total = run.gpu_total_ms});
+  }
+  return chart;
+}
+
+// ---- The command ----
+
+geom::Status write_outputs(const BenchResult& bench, const std::string& json, const fs::path& dir) {
+  std::string why;
+  const fs::path json_path = dir / "bench.json";
+  if (!write_text(json_path.string(), json + "\n", why)) {
+    return geom::Error{.code = geom::ErrorCode::kIo, .message = json_path.string() + ": " + why};
+  }
+  geom::Status written =
+      shadow::write_png(plot::draw(overdraw_chart(bench)), dir / "fig11_overdraw.png");
+  if (!written) return written;
+  return shadow::write_png(plot::draw(passes_chart(bench)), dir / "fig12_passes.png");
+}
+
+// Made before any rendering, so a bad --out fails in a moment, not after the benchmark.
+geom::Status make_out_dir(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir, ec)) {
+    return geom::Error{.code = geom::ErrorCode::kIo,
+                       .message = "--out " + dir.string() + ": cannot create the directory" +
+                                  (ec ? " (" + ec.message() + ")" : "")};
+  }
+  return {};
+}
+
+void print_warnings(const std::string& scene, const std::vector<std::string>& warnings) {
+  for (const std::string& warning : warnings) {
+    std::fprintf(stderr, "shadowkit bench: %s: warning: %s\n", scene.c_str(), warning.c_str());
+  }
+}
+
+int run_bench(const BenchArgs& args) {
+  int width = 0, height = 0;
+  if (!parse_size(args.size, width, height)) {
+    return fail("--size: expected WxH (e.g. 1024x768), got '" + args.size + "'");
+  }
+  geom::Result<std::vector<std::string>> methods = parse_methods(args.methods);
+  if (!methods) return fail(methods.error().message);
+  geom::Result<std::vector<int>> sizes = parse_shadow_maps(args.shadow_maps);
+  if (!sizes) return fail(sizes.error().message);
+  geom::Result<geom::Scene> scene = geom::load(args.scene);
+  if (!scene) return fail(scene.error().to_string());
+  print_warnings(args.scene, scene->warnings);
+  geom::Result<shadow::Frame> frame = shadow::make_frame(
+      *scene, {.width = width, .height = height, .camera = args.camera, .light = args.light});
+  if (!frame) return fail(args.scene + ": " + frame.error().message);
+  const fs::path out = args.out.empty() ? fs::path("bench-" + fs::path(args.scene).stem().string())
+                                        : fs::path(args.out);
+  if (geom::Status made = make_out_dir(out); !made) return fail(made.error().message);
+
+  geom::Result<shadow::Context> context = shadow::Context::create();
+  if (!context) return fail(context.error().to_string());
+  geom::Result<shadow::Renderer> renderer = shadow::Renderer::create(*context, *scene);
+  if (!renderer) return fail(args.scene + ": " + renderer.error().message);
+  print_warnings(args.scene, renderer->warnings());
+
+  geom::Result<shadow::RenderResult> reference =
+      renderer->render(*frame, render_options({"rt", std::nullopt}, args.method_flags, false));
+  if (!reference) return fail("rt reference: " + reference.error().to_string());
+  BenchResult bench{.scene = args.scene,
+                    .width = width,
+                    .height = height,
+                    .renderer = context->info().renderer,
+                    .frames = args.frames,
+                    .shadow_maps = *sizes};
+  const std::vector<RunSpec> plan = plan_runs(*methods, *sizes);
+  const bool progress = progress_enabled();
+  for (size_t i = 0; i < plan.size(); ++i) {
+    if (progress) {
+      std::fprintf(stderr, "shadowkit bench: [%zu/%zu] %s\n", i + 1, plan.size(),
+                   plan[i].label().c_str());
+    }
+    geom::Result<RunResult> run =
+        measure(*renderer, *frame, plan[i], args.method_flags, args.frames, *reference);
+    for (const std::string& line : context->take_log()) {
+      std::fprintf(stderr, "shadowkit bench: %s\n", line.c_str());
+    }
+    if (!run) return fail(plan[i].label() + ": " + run.error().to_string());
+    bench.runs.push_back(std::move(run.value()));
+  }
+
+  const std::string json = bench_json(bench).dump(2);
+  if (geom::Status written = write_outputs(bench, json, out); !written) {
+    return fail(written.error().to_string());
+  }
+  if (args.json) {
+    std::printf("%s\n", json.c_str());
+  } else {
+    print_table(bench);
+    std::printf("wrote %s/{bench.json, fig11_overdraw.png, fig12_passes.png}\n",
+                out.string().c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+std::function<int()> setup_bench(CLI::App& app) {
+  auto args = std::make_shared<BenchArgs>();
+  app.footer(
+      "Methods: " + shadow::method_names() +
+      "\nMethods that read the shadow-map size (all but sv-* and rt) run once per --shadow-map "
+      "size. Every configuration is also compared with the rt reference of the same frame "
+      "(differing mask pixels, RMS image error).\nTimes are GPU timer queries: the median of "
+      "--frames timed frames after one untimed warm-up.\nExample:\n"
+      "  shadowkit scene cage -o cage.gltf\n"
+      "  shadowkit bench cage.gltf --methods sm,sv-zfail,hybrid --shadow-map 256,512,1024 "
+      "--out bench-cage\n"
+      "  (writes bench-cage/bench.json, fig11_overdraw.png, fig12_passes.png)");
+  app.add_option("scene", args->scene,
+                 "Scene or mesh file (.gltf/.glb, prepared .glb too, .obj/.ply/.off/.stl)")
+      ->required();
+  app.add_option("--methods", args->methods, "Comma-separated shadow methods")
+      ->capture_default_str();
+  app.add_option("--shadow-map", args->shadow_maps,
+                 "Comma-separated shadow-map sizes (texels per side, 16 to 16384)")
+      ->capture_default_str();
+  app.add_option("--size", args->size, "Image size WxH")->capture_default_str();
+  app.add_option("--camera", args->camera, "Camera name or index (default: the first)");
+  app.add_option("--light", args->light, "Light name or index (default: the first)");
+  app.add_option("--frames", args->frames, "Timed frames per configuration")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  app.add_option("--out", args->out,
+                 "Output directory for bench.json and the plots (default: bench-<scene name>)");
+  app.add_flag("--json", args->json, "Print the JSON to stdout instead of the table");
+  add_method_flags(app, args->method_flags);
+  return [args] { return run_bench(*args); };
+}
+
+}  // namespace tools

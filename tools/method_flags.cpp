@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "method_flags.hpp"
+
+namespace tools {
+
+void add_method_flags(CLI::App& app, MethodFlags& flags) {
+  app.add_flag("--pcf", flags.pcf, "Percentage-closer filtering for sm (3x3)");
+  app.add_flag("--hybrid-plain", flags.hybrid_plain,
+               "hybrid: classify with the plain shadow map only, as in the paper (fewer "
+               "silhouette pixels; blockers thinner than a texel can be missed)");
+  app.add_option("--hybrid-mask", flags.hybrid_mask,
+                 "hybrid: how the volumes are confined to silhouette pixels: compute (test "
+                 "them there in compute passes), stencil (GL rasterizer under a stencil "
+                 "mask, plus the depth-bounds test where the driver has it), auto (stencil)")
+      ->check(CLI::IsMember({"auto", "compute", "stencil"}))
+      ->capture_default_str();
+  app.add_option("--izb-backend", flags.izb_backend,
+                 "Where izb runs: gl (compute shaders) or cpu (TBB)")
+      ->check(CLI::IsMember({"gl", "cpu"}))
+      ->capture_default_str();
+  app.add_option("--izb-logical", flags.izb_logical,
+                 "izb logical grid cells per side (0: automatic from the image size)")
+      ->check(CLI::Range(0, 8192))
+      ->capture_default_str();
+  app.add_option("--izb-physical", flags.izb_physical,
+                 "izb physical grid (list heads) per side (0: half the logical grid)")
+      ->check(CLI::Range(0, 8192))
+      ->capture_default_str();
+}
+
+void apply_method_flags(const MethodFlags& flags, shadow::MethodOptions& options) {
+  options.pcf = flags.pcf;
+  options.hybrid_conservative = !flags.hybrid_plain;
+  options.hybrid_mask = flags.hybrid_mask == "compute"   ? shadow::HybridMask::kCompute
+                        : flags.hybrid_mask == "stencil" ? shadow::HybridMask::kStencil
+                                                         : shadow::HybridMask::kAuto;
+  options.izb_backend =
+      flags.izb_backend == "gl" ? shadow::IzbBackend::kGl : shadow::IzbBackend::kCpu;
+  options.izb_logical = flags.izb_logical;
+  options.izb_physical = flags.izb_physical;
+}
+
+}  // namespace tools

@@ -1,0 +1,28 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The per-method flags that render and bench share (--pcf, --hybrid-*, --izb-*): declared
+// once, applied to shadow::MethodOptions once.
+#pragma once
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "shadow/method.hpp"
+
+namespace tools {
+
+struct MethodFlags {
+  bool pcf = false;
+  bool hybrid_plain = false;
+  std::string hybrid_mask = "auto";
+  std::string izb_backend = "cpu";  // MethodOptions' default (measured faster here)
+  int izb_logical = 0;
+  int izb_physical = 0;
+};
+
+void add_method_flags(CLI::App& app, MethodFlags& flags);
+
+// Sets the options the flags name; leaves the others (shadow-map size, viz, ...) alone.
+void apply_method_flags(const MethodFlags& flags, shadow::MethodOptions& options);
+
+}  // namespace tools
