@@ -28,6 +28,7 @@ set(SHADOW_SHADERS
   shaders/izb_visibility.comp
   shaders/cc_boxes.vert
   shaders/cc_boxes.frag
+  shaders/cc_slices.frag
 )
 include(cmake/embed_shaders.cmake)
 shadow_embed_shaders(${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp ${SHADOW_SHADERS})
@@ -50,6 +51,7 @@ add_library(shadow STATIC
   src/methods/hybrid.cpp
   src/methods/cc_volume.cpp
   src/cc_volumes.cpp
+  src/cc_slicing.cpp
   src/cc_culling.cpp
   src/cc_clamping.cpp
   src/cc_geometry.cpp

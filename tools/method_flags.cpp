@@ -26,6 +26,18 @@ void add_method_flags(CLI::App& app, MethodFlags& flags) {
                  "izb physical grid (list heads) per side (0: half the logical grid)")
       ->check(CLI::Range(0, 8192))
       ->capture_default_str();
+  app.add_flag("--cc-light-culling", flags.cc_light_culling,
+               "cc: also cull casters hidden from the light (light-view occlusion queries; "
+               "may miss sub-texel gaps)");
+  app.add_option("--cc", flags.cc_clamping,
+                 "cc: clamping of the volumes: continuous (receivers' boxes), discrete "
+                 "(slicing planes through the eye, conservative), both (discrete within the "
+                 "continuous intervals)")
+      ->check(CLI::IsMember({"continuous", "discrete", "both"}))
+      ->capture_default_str();
+  app.add_option("--slices", flags.cc_slices, "cc: slices of the discrete clamping")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
 }
 
 void apply_method_flags(const MethodFlags& flags, shadow::MethodOptions& options) {
@@ -38,6 +50,11 @@ void apply_method_flags(const MethodFlags& flags, shadow::MethodOptions& options
       flags.izb_backend == "gl" ? shadow::IzbBackend::kGl : shadow::IzbBackend::kCpu;
   options.izb_logical = flags.izb_logical;
   options.izb_physical = flags.izb_physical;
+  options.cc_light_culling = flags.cc_light_culling;
+  options.cc_clamping = flags.cc_clamping == "discrete" ? shadow::CcClamping::kDiscrete
+                        : flags.cc_clamping == "both"   ? shadow::CcClamping::kBoth
+                                                        : shadow::CcClamping::kContinuous;
+  options.cc_slices = flags.cc_slices;
 }
 
 }  // namespace tools

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The per-method flags that render and bench share (--pcf, --hybrid-*, --izb-*): declared
+// The per-method flags that render and bench share (--pcf, --hybrid-*, --izb-*, --cc-*): declared
 // once, applied to shadow::MethodOptions once.
 #pragma once
 
@@ -18,6 +18,9 @@ struct MethodFlags {
   std::string izb_backend = "cpu";  // MethodOptions' default (measured faster here)
   int izb_logical = 0;
   int izb_physical = 0;
+  bool cc_light_culling = false;
+  std::string cc_clamping = "continuous";
+  int cc_slices = 8;
 };
 
 void add_method_flags(CLI::App& app, MethodFlags& flags);

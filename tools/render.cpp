@@ -8,6 +8,7 @@
 #include "cli_util.hpp"
 #include "command.hpp"
 #include "geom/io.hpp"
+#include "method_flags.hpp"
 #include "shadow/context.hpp"
 #include "shadow/frame.hpp"
 #include "shadow/image.hpp"
@@ -29,13 +30,7 @@ struct RenderArgs {
   std::string light;
   std::string viz;
   int shadow_map = 2048;
-  bool pcf = false;
-  bool hybrid_plain = false;
-  std::string hybrid_mask = "auto";
-  std::string izb_backend = "cpu";  // MethodOptions' default (measured faster here)
-  int izb_logical = 0;
-  int izb_physical = 0;
-  bool cc_light_culling = false;
+  MethodFlags method_flags;
   bool json = false;
   bool no_warmup = false;
 };
@@ -78,21 +73,11 @@ int run_render(const RenderArgs& args) {
   shadow::RenderOptions options;
   options.method = args.method;
   options.method_options.shadow_map_size = args.shadow_map;
-  options.method_options.pcf = args.pcf;
+  apply_method_flags(args.method_flags, options.method_options);
   if (args.viz == "overdraw") options.method_options.viz = shadow::Viz::kOverdraw;
   if (args.viz == "volumes") options.method_options.viz = shadow::Viz::kVolumes;
   if (args.viz == "silhouette") options.method_options.viz = shadow::Viz::kSilhouette;
   if (args.viz == "samples") options.method_options.viz = shadow::Viz::kSamples;
-  options.method_options.hybrid_conservative = !args.hybrid_plain;
-  options.method_options.hybrid_mask = args.hybrid_mask == "compute" ? shadow::HybridMask::kCompute
-                                       : args.hybrid_mask == "stencil"
-                                           ? shadow::HybridMask::kStencil
-                                           : shadow::HybridMask::kAuto;
-  options.method_options.izb_backend =
-      args.izb_backend == "gl" ? shadow::IzbBackend::kGl : shadow::IzbBackend::kCpu;
-  options.method_options.izb_logical = args.izb_logical;
-  options.method_options.izb_physical = args.izb_physical;
-  options.method_options.cc_light_culling = args.cc_light_culling;
   // llvmpipe compiles shaders at their first draw, inside the timed passes: one untimed
   // warm-up frame first, so the reported times are the steady state.
   if (!args.no_warmup) {
@@ -176,32 +161,7 @@ std::function<int()> setup_render(CLI::App& app) {
       ->check(CLI::IsMember({"overdraw", "volumes", "silhouette", "samples"}));
   app.add_option("--shadow-map", args->shadow_map, "Shadow-map resolution (texels per side)")
       ->capture_default_str();
-  app.add_flag("--pcf", args->pcf, "Percentage-closer filtering for sm (3x3)");
-  app.add_flag("--hybrid-plain", args->hybrid_plain,
-               "hybrid: classify with the plain shadow map only, as in the paper (fewer "
-               "silhouette pixels; blockers thinner than a texel can be missed)");
-  app.add_option("--hybrid-mask", args->hybrid_mask,
-                 "hybrid: how the volumes are confined to silhouette pixels: compute (test "
-                 "them there in compute passes), stencil (GL rasterizer under a stencil "
-                 "mask, plus the depth-bounds test where the driver has it), auto (stencil "
-                 "with EXT_depth_bounds_test, else compute)")
-      ->check(CLI::IsMember({"auto", "compute", "stencil"}))
-      ->capture_default_str();
-  app.add_option("--izb-backend", args->izb_backend,
-                 "Where izb runs: gl (compute shaders) or cpu (TBB)")
-      ->check(CLI::IsMember({"gl", "cpu"}))
-      ->capture_default_str();
-  app.add_option("--izb-logical", args->izb_logical,
-                 "izb logical grid cells per side (0: automatic from the image size)")
-      ->check(CLI::Range(0, 8192))
-      ->capture_default_str();
-  app.add_option("--izb-physical", args->izb_physical,
-                 "izb physical grid (list heads) per side (0: half the logical grid)")
-      ->check(CLI::Range(0, 8192))
-      ->capture_default_str();
-  app.add_flag("--cc-light-culling", args->cc_light_culling,
-               "cc: also cull casters hidden from the light (light-view occlusion queries; "
-               "may miss sub-texel gaps)");
+  add_method_flags(app, args->method_flags);
   app.add_flag("--no-warmup", args->no_warmup,
                "Skip the untimed warm-up frame (times then include shader compilation)");
   app.add_flag("--json", args->json, "Print the stats as JSON instead of the summary");

@@ -149,13 +149,18 @@ geom::Result<std::vector<uint8_t>> CcCulling::eye_visible(FrameContext& ctx,
   glDepthFunc(GL_LEQUAL);
   glDepthMask(GL_FALSE);
   glDisable(GL_STENCIL_TEST);
-  glDisable(GL_CULL_FACE);
+  // Front faces only: where a back face passes, the front face over it is nearer and passes
+  // too (boxes around the eye never get here), and the pass rasterizes half the area.
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  glFrontFace(GL_CCW);
   glEnable(GL_POLYGON_OFFSET_FILL);
   glPolygonOffset(kTowardViewerFactor, kTowardViewerUnits);
   gl::set_uniform(**program, "u_clip_from_world", ctx.clip_from_world);
   ctx.timer.begin("cc_eye_queries");
   std::vector<uint8_t> visible = draw_boxes(**program, corners_, query, true);
   ctx.timer.end();
+  glDisable(GL_CULL_FACE);
   glDisable(GL_POLYGON_OFFSET_FILL);
   glDepthFunc(GL_LESS);
   for (size_t i = 0; i < visible.size(); ++i) visible[i] = visible[i] || frustum[i] == kVisible;

@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
 
 #include <glm/geometric.hpp>
@@ -20,7 +19,7 @@ constexpr geom::DepthInterval kWholeRay = {-kFar, kFar};
 
 // Where the light ray through p reaches light depth `target` (p itself when p already lies
 // at or beyond it): the vertex rule of geom::build_clamped_shadow_volume. Every end of every
-// interval, caps and merged side pieces alike, goes through this one function, so that two
+// interval, caps and side pieces alike, goes through this one function, so that two
 // leaves computing the same vertex at the same depth get the same floats.
 struct LightRays {
   bool directional = false;
@@ -56,6 +55,17 @@ struct LightRays {
     }
     return glm::vec4(glm::vec3(q), 1.0f);
   }
+
+  // The light ray through p as p + lambda dir(p), lambda >= 0 beyond p; its depth grows by
+  // step(z) per unit of lambda.
+  glm::dvec3 dir(const glm::dvec3& p) const { return directional ? d : p - light; }
+  double step(double z) const { return directional ? rate : z - zl; }
+  // lambda where the ray reaches depth `target` (0 when p lies at or beyond it).
+  double to_depth(double z, double target) const {
+    const double s = step(z);
+    if (target == kFar) return kFar;
+    return std::isfinite(target) && s > 0.0 && z < target ? (target - z) / s : 0.0;
+  }
 };
 
 void push_triangle(std::vector<uint32_t>& out, uint32_t a, uint32_t b, uint32_t c) {
@@ -74,6 +84,7 @@ struct Part {
 std::span<const geom::DepthInterval> spans(const CcVolumeInput& in, uint32_t caster) {
   switch (in.modes[caster]) {
     case CasterMode::kClamped:
+      if (in.intervals == nullptr) return {&in.ranges[caster], 1};
       return in.intervals->of(caster);
     case CasterMode::kStandard:
       return {&kWholeRay, 1};
@@ -133,7 +144,9 @@ Part caster_part(const CcSubObject& so, const CcSilhouette& s, uint32_t caster,
     const geom::SilhouetteEdge& e = s.edges[k];
     const uint32_t other = s.lit_neighbour[k];
     const std::span<const geom::DepthInterval> theirs =
-        other == kNoShared ? std::span<const geom::DepthInterval>() : spans(in, other);
+        other == kNoShared || (!in.wedges.empty() && in.modes[other] == CasterMode::kClamped)
+            ? std::span<const geom::DepthInterval>()  // a discrete neighbour draws its own
+            : spans(in, other);
     const double below = std::min(z[e.v0], z[e.v1]);  // cuts at or below it change nothing
     for (const geom::DepthInterval& iv : mine) {
       if (iv.z1 <= below) continue;
@@ -146,6 +159,155 @@ Part caster_part(const CcSubObject& so, const CcSilhouette& s, uint32_t caster,
       if (!covers(theirs, start, iv.z1, below)) piece(e, start, iv.z1);
     }
     part.merged_edges += !theirs.empty();
+  }
+  return part;
+}
+
+// One end of a discretely clamped volume: lambda per vertex along its light ray, and
+// whether all of them lie on one slicing plane (then the cap has no area on the screen).
+struct End {
+  std::vector<double> lambda;
+  bool plane = false;     // on a wedge plane
+  bool on_plane = false;  // on a wedge plane through the eye: no cap
+};
+
+// A wedge plane as a clamp of one end, when that is conservative for the whole caster: the
+// light outside the half-space {dot(P, x) >= 0} makes it a near end (every vertex outside
+// too, every ray entering ahead of it), the light inside a far end (every vertex inside,
+// every ray leaving ahead). Anything else (a caster across the plane, a ray that never
+// crosses it, the light on it, a crossing beyond every receiver) keeps the depth ends: the
+// paper's projection is only valid where the ray meets the plane beyond the object
+// (§3.2.2); this is the conservative reading of its "extrude from the last plane onto
+// which the object can be projected". Returns false, or fills `out`.
+bool plane_end(const CcSubObject& so, const LightRays& rays, const CcVolumeInput& in,
+               const glm::dvec4& plane, bool near, End* out) {
+  const double light_side = glm::dot(plane, in.light_world);
+  if (light_side == 0.0 || (light_side < 0.0) != near) return false;
+  const glm::dvec3 normal(plane);
+  if (out != nullptr) {
+    out->lambda.resize(so.mesh.positions.size());
+    out->plane = true;
+    out->on_plane = in.planes_through_eye;
+  }
+  for (size_t v = 0; v < so.mesh.positions.size(); ++v) {
+    const glm::dvec3& p = so.mesh.positions[v];
+    // M = c (x) p - (p.c) I maps p to c (P.p) - (P.c) p: on the ray, at lambda = -P.p / P.dir.
+    const double at = glm::dot(normal, p) + plane.w;
+    const double slope = glm::dot(normal, rays.dir(p));
+    if (near ? (at > 0.0 || slope <= 0.0) : (at < 0.0 || slope >= 0.0)) return false;
+    const double lambda = -at / slope;
+    if (!(lambda <= rays.to_depth(rays.depth.z(p), in.receiver_depth))) return false;
+    if (out != nullptr) out->lambda[v] = lambda;
+  }
+  return true;
+}
+
+// The end's lambdas by `choice`: -1 the depth end of `iv`, else wedge plane `choice`.
+End make_end(const CcSubObject& so, const LightRays& rays, const CcVolumeInput& in,
+             const CcWedge& wedge, const geom::DepthInterval& iv, bool near, int choice) {
+  End end;
+  if (choice >= 0 && plane_end(so, rays, in, wedge.planes[choice], near, &end)) return end;
+  end.lambda.resize(so.mesh.positions.size());
+  for (size_t v = 0; v < so.mesh.positions.size(); ++v) {
+    end.lambda[v] = rays.to_depth(rays.depth.z(so.mesh.positions[v]), near ? iv.z0 : iv.z1);
+  }
+  return end;
+}
+
+double sum(const std::vector<double>& values) {
+  double total = 0.0;
+  for (double x : values) total += x;
+  return total;
+}
+
+// Per blocker, the end choices of its discretely clamped leaves (which share one wedge and
+// one range): per end, the depth end or the wedge plane that is valid for every such leaf
+// and clamps most (the largest total lambda at the near end, the smallest at the far end).
+// One choice for the whole blocker puts every leaf's ends at the same points on a shared
+// vertex's ray, so that shared edges merge as in the continuous case (§3.3).
+struct EndChoice {
+  int near = -1;
+  int far = -1;
+};
+
+EndChoice choose_ends(const CcCasters& casters, std::span<const uint32_t> leaves,
+                      const CcVolumeInput& in, const LightRays& rays) {
+  EndChoice out;
+  if (leaves.empty()) return out;
+  const CcWedge& wedge = in.wedges[leaves[0]];
+  const geom::DepthInterval& iv = in.ranges[leaves[0]];
+  for (int e = 0; e < 2; ++e) {
+    const bool near = e == 0;
+    double best = 0.0;
+    for (uint32_t c : leaves)
+      best += sum(make_end(casters.sub_objects[c], rays, in, wedge, iv, near, -1).lambda);
+    int choice = -1;
+    for (int k = 0; k < wedge.count; ++k) {
+      double total = 0.0;
+      bool valid = true;
+      for (uint32_t c : leaves) {
+        End end;
+        valid = valid && plane_end(casters.sub_objects[c], rays, in, wedge.planes[k], near, &end);
+        if (!valid) break;
+        total += sum(end.lambda);
+      }
+      if (valid && (near ? total > best : total < best)) {
+        best = total;
+        choice = k;
+      }
+    }
+    (near ? out.near : out.far) = choice;
+  }
+  return out;
+}
+
+// A discretely clamped caster (§3.2.2, §3.3) over its range: near and far ends as chosen;
+// sides are the silhouette edges' quads between the two ends' vertices (not the shared
+// edges whose other side is discretely clamped too: the same quads reversed); caps are
+// drawn only at ends off the slicing planes.
+Part discrete_part(const CcSubObject& so, const CcSilhouette& s, uint32_t caster,
+                   const CcVolumeInput& in, const LightRays& rays, EndChoice choice,
+                   CcVolumeCounts& counts) {
+  Part part;
+  const uint32_t n = static_cast<uint32_t>(so.mesh.positions.size());
+  const CcWedge& wedge = in.wedges[caster];
+  const geom::DepthInterval& iv = in.ranges[caster];
+  const uint32_t* idx = so.mesh.indices.data();
+  End ends[2] = {make_end(so, rays, in, wedge, iv, true, choice.near),
+                 make_end(so, rays, in, wedge, iv, false, choice.far)};
+  // An empty stretch of a ray (its far end before its near end) stays empty; the far end
+  // then leaves its plane, and its cap is drawn.
+  for (uint32_t v = 0; v < n; ++v) {
+    if (ends[1].lambda[v] >= ends[0].lambda[v]) continue;
+    ends[1].lambda[v] = ends[0].lambda[v];
+    ends[1].on_plane = false;
+  }
+  for (const End& end : ends) {
+    for (uint32_t v = 0; v < n; ++v) {
+      const glm::dvec3& p = so.mesh.positions[v];
+      // An infinite end (no plane, no receiver bound): extruded as sv-zfail does.
+      part.positions.push_back(std::isinf(end.lambda[v])
+                                   ? rays.at(p, rays.depth.z(p), kFar)
+                                   : glm::vec4(glm::vec3(p + end.lambda[v] * rays.dir(p)), 1.0f));
+    }
+    ++(end.plane ? counts.plane_ends : counts.depth_ends);
+  }
+  for (size_t f = 0; f < s.light_facing.size(); ++f) {
+    if (!s.light_facing[f]) continue;
+    const uint32_t a = idx[3 * f], b = idx[3 * f + 1], c = idx[3 * f + 2];
+    if (!ends[0].on_plane) push_triangle(part.caps, a, b, c);
+    if (!ends[1].on_plane) push_triangle(part.caps, a + n, c + n, b + n);
+  }
+  for (size_t k = 0; k < s.edges.size(); ++k) {
+    const geom::SilhouetteEdge& e = s.edges[k];
+    const uint32_t other = s.lit_neighbour[k];
+    if (other != kNoShared && in.modes[other] == CasterMode::kClamped) {
+      ++part.merged_edges;
+      continue;
+    }
+    const uint32_t a = e.v0, b = e.v1;
+    push_triangle(part.sides, a, b, b + n);
+    push_triangle(part.sides, a, b + n, a + n);
   }
   return part;
 }
@@ -245,10 +407,25 @@ VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& in
     b.erase(std::unique(b.begin(), b.end()), b.end());
   }
   std::vector<Part> parts(n);
+  std::vector<CcVolumeCounts> discrete_counts(n);
+  const bool discrete = !input.wedges.empty();
+  std::vector<EndChoice> choices(casters.splits.size());
+  if (discrete) {
+    std::vector<std::vector<uint32_t>> leaves(casters.splits.size());
+    for (uint32_t i = 0; i < n; ++i) {
+      if (input.modes[i] == CasterMode::kClamped)
+        leaves[casters.sub_objects[i].blocker].push_back(i);
+    }
+    tbb::parallel_for(size_t{0}, leaves.size(),
+                      [&](size_t b) { choices[b] = choose_ends(casters, leaves[b], input, rays); });
+  }
   tbb::parallel_for(size_t{0}, n, [&](size_t i) {
     const uint32_t c = static_cast<uint32_t>(i);
-    if (input.modes[i] != CasterMode::kCulled) {
-      const CcSubObject& so = casters.sub_objects[i];
+    const CcSubObject& so = casters.sub_objects[i];
+    if (discrete && input.modes[i] == CasterMode::kClamped) {
+      parts[i] = discrete_part(so, input.silhouettes[i], c, input, rays, choices[so.blocker],
+                               discrete_counts[i]);
+    } else if (input.modes[i] != CasterMode::kCulled) {
       // A leaf alone in its blocker shares no rays: its own interval ends are all the cuts.
       const bool alone = casters.splits[so.blocker].sub_objects.size() == 1;
       parts[i] = caster_part(so, input.silhouettes[i], c, input, rays,
@@ -261,7 +438,9 @@ VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& in
     const Part& part = parts[i];
     if (input.modes[i] == CasterMode::kClamped) {
       ++counts.clamped_casters;
-      counts.intervals += input.intervals->of(static_cast<uint32_t>(i)).size();
+      counts.intervals += spans(input, static_cast<uint32_t>(i)).size();
+      counts.plane_ends += discrete_counts[i].plane_ends;
+      counts.depth_ends += discrete_counts[i].depth_ends;
     } else if (input.modes[i] == CasterMode::kStandard) {
       ++counts.standard_casters;
     }

@@ -66,12 +66,27 @@ enum class CasterMode : uint8_t {
   kStandard,  // the infinite z-fail volume
 };
 
+// Discrete clamping (§3.2.2): the half-spaces {x : dot(plane, (x, 1)) >= 0} a caster's
+// clamped volume is also clamped to, the wedge in front of the eye over its occupied slices
+// (cc_slicing.hpp). count 0: none.
+struct CcWedge {
+  glm::dvec4 planes[2] = {glm::dvec4(0.0), glm::dvec4(0.0)};
+  uint8_t count = 0;
+};
+
 struct CcVolumeInput {
   glm::dvec4 light_world{0.0};  // homogeneous (frame.hpp light_homogeneous)
   geom::LightDepth depth;       // the light view's planar depth
   std::span<const CasterMode> modes;
   std::span<const CcSilhouette> silhouettes;
   const geom::OccupiedIntervals* intervals = nullptr;  // indexed by caster (clamped ones)
+  // Discrete clamping: per caster, or empty (continuous only); then `intervals` is null and
+  // every clamped caster spans the one interval ranges[caster]. All leaves of a blocker
+  // must have the same wedge and range (their shared edges merge).
+  std::span<const CcWedge> wedges;
+  std::span<const geom::DepthInterval> ranges;
+  double receiver_depth = 0.0;     // light depth beyond every receiver (planes beyond: unused)
+  bool planes_through_eye = true;  // ends on wedge planes need no caps
 };
 
 // What was built, for the stats.
@@ -80,6 +95,8 @@ struct CcVolumeCounts {
   uint64_t standard_casters = 0;
   uint64_t intervals = 0;
   uint64_t merged_edges = 0;  // shared silhouette edges whose other side has a volume too
+  uint64_t plane_ends = 0;    // discrete: volume ends on a slicing plane
+  uint64_t depth_ends = 0;    // discrete: ends at the caster, at a depth or at infinity
 };
 
 // Every caster's volume, uploaded as [sides | caps]: caps at both ends of each interval
@@ -88,7 +105,11 @@ struct CcVolumeCounts {
 // split into several leaves, every side is cut at every interval end of the blocker's
 // leaves, so that leaves put the same vertices on the light rays they share (no
 // T-junctions), and the pieces of a shared edge that both sides span, being the same quads
-// reversed, are drawn by neither (§3.3). Parallel over casters.
+// reversed, are drawn by neither (§3.3). With wedges (discrete clamping), a clamped caster's
+// range's ends are projected onto a wedge plane where that is conservative for all the
+// blocker's discrete leaves (no cap is drawn there when planes_through_eye: it has no area
+// on the screen) and are the depth ends otherwise; shared edges between discrete leaves
+// merge. Parallel over casters.
 VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& input,
                                CcVolumeCounts& counts);
 

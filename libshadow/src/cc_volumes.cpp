@@ -8,11 +8,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <glm/geometric.hpp>
 
 #include "geom/silhouette.hpp"
+#include "light_view.hpp"
 
 namespace shadow {
 namespace {
@@ -23,6 +25,12 @@ namespace {
 // they enclose. Along any eye ray the gap is at least this distance, well above the depth
 // buffer's resolution at the sample scenes' distances.
 constexpr double kPadding = 1e-3;
+// Volume ends go onto the slicing planes moved this many paddings away from the wedge, off
+// the eye, and keep their caps (thin slivers on the screen). Ends exactly on planes through
+// the eye need no caps (§3.3), but a pixel centre within rounding of such a plane's image
+// line is then decided by how the rasterizer rounds the sides' ends: measured, isolated
+// wrong pixels in uniform regions (1 in 54 frames at 160x120) with kSliceOffset = 0.
+constexpr double kSliceOffset = 1.0;
 // Light-query boxes grow by this many texels (a texel's diagonal is 1.41 of its side).
 constexpr double kTexelMargin = 1.5;
 // Receivers wider than this fraction of the scene's diagonal are tiled (receiver_tiles).
@@ -129,6 +137,9 @@ void CcVolumes::prepare(const GpuScene& scene, const CcOptions& options) {
   region_ = padded(scene.bounds, 2.0 * pad);
   culling_.prepare(boxes_, options.light_size);
   overlaps_ = CcOverlaps();
+  if (options.clamping != CcClamping::kContinuous) {
+    slice_queries_.prepare(casters_.sub_objects.size(), options.slices);
+  }
 }
 
 void CcVolumes::set_costs(double vertex_cost, double raster_cost) {
@@ -257,18 +268,90 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
                              ctx.height());
     };
   }
+  // Continuous clamping (also the ranges of kBoth).
   const geom::OccupiedIntervals intervals =
-      cc_occupied_intervals(overlaps_, roles, interval_options);
+      options_.clamping != CcClamping::kDiscrete
+          ? cc_occupied_intervals(overlaps_, roles, interval_options)
+          : geom::OccupiedIntervals();
+  clamping_ms += clock.lap();
+
+  // Discrete clamping (§3.2.2): the occupied slices of every clamped caster.
+  const geom::LightDepth depth = view.depth();
+  double zfar = -1e300;
+  for (const glm::dvec3& c : corners(region_)) zfar = std::max(zfar, depth.z(c));
+  const double pad = kPadding * scene.bounds.diagonal();
+  const bool discrete = options_.clamping != CcClamping::kContinuous;
+  std::vector<CcWedge> wedges;
+  std::vector<geom::DepthInterval> ranges;
+  uint64_t culled_slices = 0, occupied_slices = 0, sliced_casters = 0;
+  if (discrete) {
+    const CcSlicing slicing =
+        make_slicing(clip_from_world(ctx.frame), ctx.light_world, options_.slices);
+    std::vector<uint8_t> candidates(caster_count, 0);
+    for (size_t i = 0; i < caster_count; ++i) candidates[i] = roles.caster[i];
+    geom::Result<std::vector<uint8_t>> flags = slice_queries_.occupied(ctx, slicing,
+                                                                       {.view = view,
+                                                                        .light_boxes = light_boxes,
+                                                                        .candidates = candidates,
+                                                                        .zfar = zfar,
+                                                                        .depth_margin = pad});
+    if (!flags) return flags.error();
+    clock.lap();  // GPU time, booked by the pass timer
+    // Per blocker, the union of its leaves' occupied slices and (kBoth) the hull of their
+    // continuous intervals: one wedge and one range for all its leaves, so that their
+    // shared edges merge (cc_geometry.hpp). kDiscrete: the whole ray, as sv-zfail's.
+    const size_t k = static_cast<size_t>(slicing.count);
+    const size_t blocker_count = casters_.splits.size();
+    std::vector<uint8_t> blocker_flags(blocker_count * k, 0);
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    std::vector<geom::DepthInterval> hull(blocker_count, {kInf, -kInf});
+    for (size_t i = 0; i < caster_count; ++i) {
+      if (!candidates[i]) continue;
+      const std::span<const uint8_t> mine = std::span(*flags).subspan(i * k, k);
+      uint64_t occupied = 0;
+      for (uint8_t f : mine) occupied += f;
+      occupied_slices += occupied;
+      ++sliced_casters;
+      if (occupied == 0) {
+        // No visible surface point lies in the caster's shadow region (§3.1's PSR test
+        // made per pixel): its volume changes no pixel.
+        modes[i] = CasterMode::kCulled;
+        ++culled_slices;
+        continue;
+      }
+      const uint32_t b = casters_.sub_objects[i].blocker;
+      for (size_t s = 0; s < k; ++s) blocker_flags[b * k + s] |= mine[s];
+      if (options_.clamping == CcClamping::kBoth) {
+        for (const geom::DepthInterval& iv : intervals.of(static_cast<uint32_t>(i))) {
+          hull[b].z0 = std::min(hull[b].z0, iv.z0);
+          hull[b].z1 = std::max(hull[b].z1, iv.z1);
+        }
+      }
+    }
+    wedges.resize(caster_count);
+    ranges.assign(caster_count, {-kInf, kInf});
+    for (size_t i = 0; i < caster_count; ++i) {
+      if (modes[i] != CasterMode::kClamped) continue;
+      const uint32_t b = casters_.sub_objects[i].blocker;
+      wedges[i] = occupied_wedge(slicing, std::span(blocker_flags).subspan(b * k, k));
+      for (int j = 0; j < wedges[i].count; ++j) wedges[i].planes[j].w += kSliceOffset * pad;
+      if (options_.clamping == CcClamping::kBoth && hull[b].z0 <= hull[b].z1) ranges[i] = hull[b];
+    }
+  }
   clamping_ms += clock.lap();
 
   // The volumes (§3.3).
   CcVolumeCounts counts;
   volumes_ = build_cc_volumes(casters_,
                               {.light_world = ctx.light_world,
-                               .depth = view.depth(),
+                               .depth = depth,
                                .modes = modes,
                                .silhouettes = silhouettes,
-                               .intervals = &intervals},
+                               .intervals = discrete ? nullptr : &intervals,
+                               .wedges = wedges,
+                               .ranges = ranges,
+                               .receiver_depth = zfar + 2.0 * pad,
+                               .planes_through_eye = kSliceOffset == 0.0},
                               counts);
   stats.cpu_ms.emplace_back("cc_culling", culling_ms);
   stats.cpu_ms.emplace_back("cc_clamping", clamping_ms);
@@ -278,10 +361,19 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   for (uint8_t v : roles.receiver) receivers_visible += v;
   auto extra = [&](const char* name, double value) { stats.extra.emplace_back(name, value); };
   extra("casters", static_cast<double>(caster_count));
-  extra("casters_culled", static_cast<double>(culled_light + culled_unseen));
+  extra("casters_culled", static_cast<double>(culled_light + culled_unseen + culled_slices));
   extra("casters_culled_light", static_cast<double>(culled_light));  // spot cone, PSC queries
   extra("casters_culled_unseen", static_cast<double>(culled_unseen));
   add_volume_stats(counts, stats);
+  if (options_.clamping != CcClamping::kContinuous) {
+    extra("slices", static_cast<double>(options_.slices));
+    extra("slices_occupied_per_caster",
+          static_cast<double>(occupied_slices) /
+              static_cast<double>(std::max<uint64_t>(sliced_casters, 1)));
+    extra("casters_culled_slices", static_cast<double>(culled_slices));
+    extra("plane_ends", static_cast<double>(counts.plane_ends));
+    extra("depth_ends", static_cast<double>(counts.depth_ends));
+  }
   extra("receiver_tiles", static_cast<double>(item_count - caster_count));
   extra("receivers_visible", static_cast<double>(receivers_visible));
   extra("sap_pairs", static_cast<double>(overlaps_.pairs().size()));

@@ -13,6 +13,7 @@
 #include "cc_clamping.hpp"
 #include "cc_culling.hpp"
 #include "cc_geometry.hpp"
+#include "cc_slicing.hpp"
 #include "frame_context.hpp"
 #include "geom/error.hpp"
 #include "gpu_scene.hpp"
@@ -30,6 +31,10 @@ struct CcOptions {
   // The V > R merge heuristic's costs (ms per vertex, ms per pixel); 0 turns it off.
   double vertex_cost = 0.0;
   double raster_cost = 0.0;
+  // Discrete clamping (§3.2.2, conservative as §3.2.3): alone or within the continuous
+  // intervals (kBoth), over `slices` slicing planes.
+  CcClamping clamping = CcClamping::kContinuous;
+  int slices = 8;
 };
 
 class CcVolumes {
@@ -43,7 +48,9 @@ class CcVolumes {
   // the extras casters, casters_culled (_light: spot cone and PSC queries, _unseen: no
   // visible receiver in the volume), casters_clamped, casters_standard, intervals,
   // intervals_per_caster, shared_edges_lit_both_sides, receiver_tiles, receivers_visible,
-  // sap_pairs, sap_swaps.
+  // sap_pairs, sap_swaps; with discrete clamping also "cc_slice_queries" and slices,
+  // slices_occupied_per_caster, casters_culled_slices (no occupied slice), plane_ends,
+  // depth_ends.
   geom::Result<const VolumeBuffers*> build(FrameContext& ctx, Stats& stats);
 
  private:
@@ -62,6 +69,7 @@ class CcVolumes {
   geom::Bounds region_;            // the light view's region (the scene, padded)
   CcCulling culling_;
   CcOverlaps overlaps_;
+  CcSliceQueries slice_queries_;
   VolumeBuffers volumes_;
 };
 

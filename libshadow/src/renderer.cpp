@@ -378,7 +378,8 @@ geom::Result<RenderResult> Renderer::render(const Frame& frame, const RenderOpti
       std::to_string(mo.hybrid_conservative) + "/" +
       std::to_string(static_cast<int>(mo.hybrid_mask)) + "/" +
       std::to_string(static_cast<int>(mo.izb_backend)) + "/" + std::to_string(mo.izb_logical) +
-      "/" + std::to_string(mo.izb_physical) + "/" + std::to_string(mo.cc_light_culling);
+      "/" + std::to_string(mo.izb_physical) + "/" + std::to_string(mo.cc_light_culling) + "/" +
+      std::to_string(static_cast<int>(mo.cc_clamping)) + "/" + std::to_string(mo.cc_slices);
   auto it = s.methods.find(key);
   if (it == s.methods.end()) {
     std::unique_ptr<Method> method = entry->create(mo);

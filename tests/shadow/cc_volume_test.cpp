@@ -13,6 +13,8 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "cc_clamping.hpp"
+#include "cc_slicing.hpp"
 #include "render_test_support.hpp"
 #include "samples/scenes.hpp"
 #include "shadow/frame.hpp"
@@ -31,22 +33,13 @@ using namespace testing;
 // region, which must never happen, or as many pixels.
 constexpr size_t kBoundaryBudget = 8;  // per frame, about 0.04% of the pixels
 
-RenderResult render_or_die(Renderer& renderer, const Frame& frame, const std::string& method,
-                           bool light_culling = false) {
-  RenderOptions options{.method = method};
-  options.method_options.cc_light_culling = light_culling;
-  geom::Result<RenderResult> result = renderer.render(frame, options);
-  EXPECT_TRUE(result.ok()) << method << ": " << (result.ok() ? "" : result.error().to_string());
-  if (!result.ok()) return {};
-  return std::move(result.value());
-}
-
-double extra(const Stats& stats, const std::string& name) {
-  for (const auto& [key, value] : stats.extra) {
-    if (key == name) return value;
-  }
-  ADD_FAILURE() << "no extra '" << name << "' in the stats";
-  return -1.0;
+MethodOptions cc_options(bool light_culling = false, CcClamping clamping = CcClamping::kContinuous,
+                         int slices = 8) {
+  MethodOptions options;
+  options.cc_light_culling = light_culling;
+  options.cc_clamping = clamping;
+  options.cc_slices = slices;
+  return options;
 }
 
 // Pixels where `a` differs from `reference` and the reference's 3x3 neighbourhood is
@@ -79,9 +72,11 @@ struct Comparison {
 
 // cc and sv-zfail on one frame (masks dumped with SHADOWKIT_TEST_OUTPUT when they differ).
 Comparison compare_with_zfail(Renderer& renderer, const Frame& frame, const std::string& name,
-                              bool light_culling = false) {
+                              bool light_culling = false,
+                              CcClamping clamping = CcClamping::kContinuous, int slices = 8) {
   const RenderResult zfail = render_or_die(renderer, frame, "sv-zfail");
-  const RenderResult cc = render_or_die(renderer, frame, "cc", light_culling);
+  const RenderResult cc =
+      render_or_die(renderer, frame, "cc", cc_options(light_culling, clamping, slices));
   Comparison out;
   out.differing = differing_pixels(cc.mask, zfail.mask);
   out.off_boundary = off_boundary(cc.mask, zfail.mask);
@@ -102,38 +97,62 @@ class CcVolumeLights : public ::testing::TestWithParam<geom::LightKind> {};
 TEST_P(CcVolumeLights, EverySampleSceneAndCameraMatchesZFail) {
   SHADOWKIT_REQUIRE_GL();
   size_t total = 0, total_light_culling = 0, off_light_culling = 0;
-  for (const samples::SceneEntry& entry : samples::scenes()) {
-    SCOPED_TRACE(entry.name);
-    const geom::Scene scene = entry.make(GetParam());
-    auto renderer = Renderer::create(*shared_context(), scene);
-    ASSERT_TRUE(renderer.ok()) << renderer.error().to_string();
-    for (const geom::Camera& camera : scene.cameras) {
-      SCOPED_TRACE(camera.name);
-      auto frame = make_frame(scene, {.width = kWidth, .height = kHeight, .camera = camera.name});
-      ASSERT_TRUE(frame.ok());
-      const std::string name =
-          std::string(entry.name) + "_" + kind_name(GetParam()) + "_" + camera.name;
-      const Comparison c = compare_with_zfail(*renderer, *frame, name);
-      const Comparison l = compare_with_zfail(*renderer, *frame, name + "_light", true);
-      std::printf(
-          "  %-34s differing %zu (off boundary %zu); --cc-light-culling %zu (%zu); "
-          "casters %g culled %g (%g) clamped %g standard %g, intervals/caster %.2f\n",
-          name.c_str(), c.differing, c.off_boundary, l.differing, l.off_boundary,
-          extra(c.cc, "casters"), extra(c.cc, "casters_culled"), extra(l.cc, "casters_culled"),
-          extra(c.cc, "casters_clamped"), extra(c.cc, "casters_standard"),
-          extra(c.cc, "intervals_per_caster"));
-      expect_close(c, name);
-      // Light-view culling may miss sub-texel gaps (a few pixels on the cube lattice).
-      EXPECT_LE(l.differing, 2 * kBoundaryBudget) << name;
-      total += c.differing;
-      total_light_culling += l.differing;
-      off_light_culling += l.off_boundary;
-    }
-  }
+  for_each_sample_view(GetParam(), [&](const std::string&, Renderer& renderer, const Frame& frame,
+                                       const std::string& name) {
+    const Comparison c = compare_with_zfail(renderer, frame, name);
+    const Comparison l = compare_with_zfail(renderer, frame, name + "_light", true);
+    std::printf(
+        "  %-34s differing %zu (off boundary %zu); --cc-light-culling %zu (%zu); "
+        "casters %g culled %g (%g) clamped %g standard %g, intervals/caster %.2f\n",
+        name.c_str(), c.differing, c.off_boundary, l.differing, l.off_boundary,
+        stats_extra(c.cc, "casters"), stats_extra(c.cc, "casters_culled"),
+        stats_extra(l.cc, "casters_culled"), stats_extra(c.cc, "casters_clamped"),
+        stats_extra(c.cc, "casters_standard"), stats_extra(c.cc, "intervals_per_caster"));
+    expect_close(c, name);
+    // Light-view culling may miss sub-texel gaps (a few pixels on the cube lattice).
+    EXPECT_LE(l.differing, 2 * kBoundaryBudget) << name;
+    total += c.differing;
+    total_light_culling += l.differing;
+    off_light_culling += l.off_boundary;
+  });
   std::printf("  total differing pixels: %zu; with --cc-light-culling %zu (%zu off boundary)\n",
               total, total_light_culling, off_light_culling);
   RecordProperty("differing_pixels", std::to_string(total));
   RecordProperty("differing_pixels_light_culling", std::to_string(total_light_culling));
+}
+
+// Discrete clamping (conservative, §3.2.3), alone and within the continuous intervals: the
+// same budget as the continuous default, on every scene, camera and light kind.
+TEST_P(CcVolumeLights, DiscreteClampingMatchesZFail) {
+  SHADOWKIT_REQUIRE_GL();
+  size_t total[2] = {0, 0};
+  double plane_ends = 0.0;
+  for_each_sample_view(GetParam(), [&](const std::string&, Renderer& renderer, const Frame& frame,
+                                       const std::string& name) {
+    const Comparison d =
+        compare_with_zfail(renderer, frame, name + "_discrete", false, CcClamping::kDiscrete);
+    const Comparison b =
+        compare_with_zfail(renderer, frame, name + "_both", false, CcClamping::kBoth);
+    std::printf(
+        "  %-34s discrete differing %zu (off boundary %zu), slices occupied/caster %.2f, "
+        "culled %g; both %zu (%zu); fragments %llu / %llu vs sv-zfail %llu\n",
+        name.c_str(), d.differing, d.off_boundary, stats_extra(d.cc, "slices_occupied_per_caster"),
+        stats_extra(d.cc, "casters_culled_slices"), b.differing, b.off_boundary,
+        static_cast<unsigned long long>(d.cc.sv_fragments),
+        static_cast<unsigned long long>(b.cc.sv_fragments),
+        static_cast<unsigned long long>(d.zfail.sv_fragments));
+    expect_close(d, name + " discrete");
+    expect_close(b, name + " both");
+    EXPECT_EQ(stats_extra(d.cc, "slices"), 8.0);
+    total[0] += d.differing;
+    total[1] += b.differing;
+    plane_ends += stats_extra(d.cc, "plane_ends") + stats_extra(b.cc, "plane_ends");
+  });
+  std::printf("  total differing pixels: discrete %zu, both %zu\n", total[0], total[1]);
+  // Some volume ends do lie on slicing planes (uncapped), or the test tests nothing new.
+  EXPECT_GT(plane_ends, 0.0);
+  RecordProperty("differing_pixels_discrete", std::to_string(total[0]));
+  RecordProperty("differing_pixels_both", std::to_string(total[1]));
 }
 
 INSTANTIATE_TEST_SUITE_P(AllKinds, CcVolumeLights,
@@ -168,7 +187,7 @@ TEST(CcVolume, OrbitStaysEqualToZFail) {
       const std::string name = std::string(scene_name) + "_orbit" + std::to_string(step);
       const Comparison c = compare_with_zfail(*renderer, *frame, name);
       expect_close(c, name);
-      if (step > 0) swaps += extra(c.cc, "sap_swaps");
+      if (step > 0) swaps += stats_extra(c.cc, "sap_swaps");
     }
     // The light moved, so the light-space boxes moved: the incremental sort did work.
     EXPECT_GT(swaps, 0.0);
@@ -198,12 +217,12 @@ TEST(CcVolume, CullsHiddenAndUnseenCastersExactly) {
   const Comparison c = compare_with_zfail(*renderer, *frame, "culling");
   ASSERT_GT(c.zfail.counts.shadowed, 100u);  // the roof's shadow is in view
   EXPECT_EQ(c.differing, 0u);
-  EXPECT_GE(extra(c.cc, "casters_culled_unseen"), 1.0);
+  EXPECT_GE(stats_extra(c.cc, "casters_culled_unseen"), 1.0);
   // With light-view culling the cube under the roof, hidden from the light, goes too.
   const Comparison l = compare_with_zfail(*renderer, *frame, "culling_light", true);
   EXPECT_EQ(l.differing, 0u);
-  EXPECT_GE(extra(l.cc, "casters_culled"), 2.0);
-  EXPECT_GE(extra(l.cc, "casters_culled_light"), 1.0);
+  EXPECT_GE(stats_extra(l.cc, "casters_culled"), 2.0);
+  EXPECT_GE(stats_extra(l.cc, "casters_culled_light"), 1.0);
   EXPECT_LT(l.cc.sv_fragments, c.cc.sv_fragments);
 }
 
@@ -242,6 +261,66 @@ TEST(CcVolume, StatsJsonHasTheCcKeys) {
         "\"cc_culling\"", "\"cc_clamping\"", "\"stencil_volumes\"", "\"cc_eye_queries\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key << " missing in " << json;
   }
+}
+
+// Slicing planes hold the eye, face the light, and cut the image into equal strips across
+// the light's image direction; a wedge is the half-spaces of its first and last slices.
+TEST(CcSlicing, PlanesThroughTheEyeFacingTheLight) {
+  const glm::dvec3 eye(1.0, 2.0, 3.0);
+  const glm::dmat4 clip = glm::perspective(1.0, 4.0 / 3.0, 0.1, 100.0) *
+                          glm::lookAt(eye, eye + glm::dvec3(0, 0, -1), glm::dvec3(0, 1, 0));
+  const glm::dvec4 light(eye + glm::dvec3(50.0, 0.0, -10.0), 1.0);  // far off to the right
+  const CcSlicing slicing = make_slicing(clip, light, 4);
+  ASSERT_EQ(slicing.planes.size(), 5u);
+  EXPECT_NEAR(slicing.direction.x, 1.0, 1e-9);
+  for (const glm::dvec4& p : slicing.planes) {
+    EXPECT_NEAR(glm::dot(p, glm::dvec4(eye, 1.0)), 0.0, 1e-9);
+    EXPECT_GT(glm::dot(p, light), 0.0);  // the light lies beyond the image: every plane faces it
+  }
+  // A point straight ahead lies in slice 1 or 2 of 4 (x = 0 in NDC is their boundary).
+  const glm::dvec4 ahead(eye + glm::dvec3(0.1, 0.0, -5.0), 1.0);
+  EXPECT_GT(glm::dot(slicing.planes[2], ahead), 0.0);
+  EXPECT_LT(glm::dot(slicing.planes[3], ahead), 0.0);
+  const std::vector<uint8_t> flags = {0, 0, 1, 0};
+  const CcWedge wedge = occupied_wedge(slicing, flags);
+  ASSERT_EQ(wedge.count, 2);
+  EXPECT_GE(glm::dot(wedge.planes[0], ahead), 0.0);
+  EXPECT_GE(glm::dot(wedge.planes[1], ahead), 0.0);
+  const glm::dvec4 left(eye + glm::dvec3(-3.0, 0.0, -5.0), 1.0);
+  EXPECT_LT(glm::dot(wedge.planes[0], left), 0.0);
+  EXPECT_EQ(occupied_wedge(slicing, std::vector<uint8_t>{0, 0, 0, 0}).count, 0);
+  EXPECT_EQ(occupied_wedge(slicing, std::vector<uint8_t>{1, 1, 1, 1}).count, 0);
+}
+
+// Receiver tiles stand for a big object's surface cell by cell: together they cover it, each
+// holds only surface, and a thin diagonal strip leaves the cells it misses out.
+TEST(CcReceiverTiles, TilesCoverTheSurfaceAndOnlyIt) {
+  const geom::Mesh floor = box_mesh("floor", {-6, -0.2, -6}, {6, 0, 6});
+  const std::vector<geom::Bounds> tiles = receiver_tiles(floor, 1.0, 64);
+  EXPECT_EQ(tiles.size(), 144u);  // 12 x 1 x 12 cells, all holding surface
+  geom::Bounds all;
+  for (const geom::Bounds& t : tiles) {
+    EXPECT_LE(t.max.x - t.min.x, 1.0 + 1e-9);
+    EXPECT_LE(t.max.z - t.min.z, 1.0 + 1e-9);
+    all.extend(t.min);
+    all.extend(t.max);
+  }
+  EXPECT_EQ(all.min, glm::dvec3(-6, -0.2, -6));
+  EXPECT_EQ(all.max, glm::dvec3(6, 0, 6));
+
+  geom::Mesh strip;  // one triangle along the diagonal of a 10 x 10 square
+  strip.positions = {{0, 0, 0}, {10, 0, 10}, {10, 0, 9.5}};
+  strip.indices = {0, 1, 2};
+  const std::vector<geom::Bounds> cells = receiver_tiles(strip, 1.0, 64);
+  EXPECT_GE(cells.size(), 10u);
+  EXPECT_LT(cells.size(), 30u);  // of the 100 cells of the grid
+  for (const geom::Bounds& c : cells) {
+    // A tile holds part of the triangle, which lies within 0.5 of the diagonal x = z.
+    EXPECT_LT(c.min.x - c.max.z, 1e-9);
+    EXPECT_LT(c.min.z - c.max.x, 0.5 + 1e-9);
+  }
+  // A small object is its own box.
+  EXPECT_EQ(receiver_tiles(box_mesh("cube", {0, 0, 0}, {0.5, 0.5, 0.5}), 1.0, 64).size(), 1u);
 }
 
 }  // namespace

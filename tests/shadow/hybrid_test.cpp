@@ -21,25 +21,13 @@ using namespace testing;
 constexpr double kBudget = 0.001;  // at most 0.1% of pixels may differ
 constexpr int kMapSize = 512;      // the shadow map for the correctness budget
 
-RenderResult render_or_die(Renderer& renderer, const Frame& frame, const std::string& method,
-                           int map_size = kMapSize, Viz viz = Viz::kNone,
-                           HybridMask mask = HybridMask::kAuto) {
-  RenderOptions options{.method = method};
-  options.method_options.shadow_map_size = map_size;
-  options.method_options.viz = viz;
-  options.method_options.hybrid_mask = mask;
-  geom::Result<RenderResult> result = renderer.render(frame, options);
-  EXPECT_TRUE(result.ok()) << method << ": " << (result.ok() ? "" : result.error().to_string());
-  if (!result.ok()) return {};
-  return std::move(result.value());
-}
-
-double extra(const Stats& stats, const std::string& key) {
-  for (const auto& [name, value] : stats.extra) {
-    if (name == key) return value;
-  }
-  ADD_FAILURE() << "no stats key " << key;
-  return -1.0;
+MethodOptions hybrid_options(int map_size = kMapSize, Viz viz = Viz::kNone,
+                             HybridMask mask = HybridMask::kAuto) {
+  MethodOptions options;
+  options.shadow_map_size = map_size;
+  options.viz = viz;
+  options.hybrid_mask = mask;
+  return options;
 }
 
 constexpr size_t budget_pixels(double budget = kBudget) {
@@ -78,22 +66,27 @@ TEST_P(HybridLights, MatchesRayTracedReferenceAndZFail) {
     const RenderResult rt = render_or_die(*renderer, *frame, "rt");
     ASSERT_GT(count_value(rt.mask, kMaskShadowed), 100u);
     const RenderResult zfail = render_or_die(*renderer, *frame, "sv-zfail");
-    const RenderResult hybrid = render_or_die(*renderer, *frame, "hybrid");
+    const RenderResult hybrid = render_or_die(*renderer, *frame, "hybrid", hybrid_options());
     EXPECT_LE(differing_pixels(hybrid.mask, rt.mask), budget_pixels());
     EXPECT_LE(differing_pixels(hybrid.mask, zfail.mask), budget_pixels());
     dump_masks(std::string("hybrid_") + kind_name(GetParam()) + "_" + camera, hybrid.mask, rt.mask);
     // The shadow edges went through the volumes, not the map.
-    EXPECT_GT(extra(hybrid.stats, "silhouette_pixels"), 0.0);
+    EXPECT_GT(stats_extra(hybrid.stats, "silhouette_pixels"), 0.0);
     EXPECT_GT(hybrid.stats.stencil_updates, 0u);
     // Both ways of confining the volumes to silhouette pixels decide the same pixels.
     for (HybridMask mask : {HybridMask::kCompute, HybridMask::kStencil}) {
       const RenderResult variant =
-          render_or_die(*renderer, *frame, "hybrid", kMapSize, Viz::kNone, mask);
+          render_or_die(*renderer, *frame, "hybrid", hybrid_options(kMapSize, Viz::kNone, mask));
       EXPECT_LE(differing_pixels(variant.mask, rt.mask), budget_pixels());
       EXPECT_LE(differing_pixels(variant.mask, hybrid.mask), budget_pixels(0.0005));
-      EXPECT_EQ(extra(variant.stats, "silhouette_pixels"),
-                extra(hybrid.stats, "silhouette_pixels"));
+      EXPECT_EQ(stats_extra(variant.stats, "silhouette_pixels"),
+                stats_extra(hybrid.stats, "silhouette_pixels"));
     }
+    // cc-hybrid: the same classification, CC's clamped volumes at the silhouette pixels.
+    const RenderResult clamped = render_or_die(*renderer, *frame, "cc-hybrid", hybrid_options());
+    EXPECT_LE(differing_pixels(clamped.mask, rt.mask), budget_pixels());
+    EXPECT_LE(differing_pixels(clamped.mask, hybrid.mask), budget_pixels(0.0005));
+    EXPECT_GT(stats_extra(clamped.stats, "intervals_per_caster"), 0.0);  // the volumes were CC's
   }
 }
 
@@ -112,38 +105,28 @@ TEST(Hybrid, EverySampleSceneLightAndCameraMatchesReference) {
   SHADOWKIT_REQUIRE_GL();
   const std::set<std::string> strict = {"cubes", "cage", "tree"};
   size_t within_budget = 0, views = 0;
-  for (const samples::SceneEntry& entry : samples::scenes()) {
-    for (geom::LightKind kind :
-         {geom::LightKind::kPoint, geom::LightKind::kSpot, geom::LightKind::kDirectional}) {
-      SCOPED_TRACE(std::string(entry.name) + "/" + kind_name(kind));
-      const geom::Scene scene = entry.make(kind);
-      auto renderer = Renderer::create(*shared_context(), scene);
-      ASSERT_TRUE(renderer.ok()) << renderer.error().to_string();
-      for (const geom::Camera& camera : scene.cameras) {
-        SCOPED_TRACE(camera.name);
-        auto frame = make_frame(scene, {.width = kWidth, .height = kHeight, .camera = camera.name});
-        ASSERT_TRUE(frame.ok());
-        const RenderResult rt = render_or_die(*renderer, *frame, "rt");
-        const RenderResult zfail = render_or_die(*renderer, *frame, "sv-zfail");
-        const RenderResult viz =
-            render_or_die(*renderer, *frame, "hybrid", kMapSize, Viz::kSilhouette);
-        const size_t vs_rt = differing_pixels(viz.mask, rt.mask);
-        const Differences vs_zfail = differences_by_class(viz, zfail.mask);
-        EXPECT_LE(vs_zfail.by_volumes, budget_pixels(0.0005));
-        EXPECT_LE(vs_rt, budget_pixels(0.01));
-        if (strict.count(entry.name) && kind == geom::LightKind::kPoint) {
-          EXPECT_LE(vs_rt, budget_pixels());
-          EXPECT_LE(vs_zfail.by_map + vs_zfail.by_volumes, budget_pixels());
-        }
-        ++views;
-        within_budget += vs_rt <= budget_pixels() ? 1 : 0;
-        dump_masks(std::string("hybrid_") + entry.name + "_" + kind_name(kind) + "_" + camera.name,
-                   viz.mask, rt.mask);
-        std::printf("  %-8s %-11s %-13s vs rt %3zu, vs z-fail %3zu by the map + %zu by volumes\n",
-                    entry.name, kind_name(kind), camera.name.c_str(), vs_rt, vs_zfail.by_map,
-                    vs_zfail.by_volumes);
+  for (geom::LightKind kind :
+       {geom::LightKind::kPoint, geom::LightKind::kSpot, geom::LightKind::kDirectional}) {
+    for_each_sample_view(kind, [&](const std::string& scene_name, Renderer& renderer,
+                                   const Frame& frame, const std::string& view) {
+      const RenderResult rt = render_or_die(renderer, frame, "rt");
+      const RenderResult zfail = render_or_die(renderer, frame, "sv-zfail");
+      const RenderResult viz =
+          render_or_die(renderer, frame, "hybrid", hybrid_options(kMapSize, Viz::kSilhouette));
+      const size_t vs_rt = differing_pixels(viz.mask, rt.mask);
+      const Differences vs_zfail = differences_by_class(viz, zfail.mask);
+      EXPECT_LE(vs_zfail.by_volumes, budget_pixels(0.0005));
+      EXPECT_LE(vs_rt, budget_pixels(0.01));
+      if (strict.count(scene_name) && kind == geom::LightKind::kPoint) {
+        EXPECT_LE(vs_rt, budget_pixels());
+        EXPECT_LE(vs_zfail.by_map + vs_zfail.by_volumes, budget_pixels());
       }
-    }
+      ++views;
+      within_budget += vs_rt <= budget_pixels() ? 1 : 0;
+      dump_masks("hybrid_" + view, viz.mask, rt.mask);
+      std::printf("  %-34s vs rt %3zu, vs z-fail %3zu by the map + %zu by volumes\n", view.c_str(),
+                  vs_rt, vs_zfail.by_map, vs_zfail.by_volumes);
+    });
   }
   std::printf("  %zu of %zu views within 0.1%% of rt with a %d map\n", within_budget, views,
               kMapSize);
@@ -164,8 +147,8 @@ TEST(Hybrid, ShadowMapResolutionTradesSilhouettePixelsForAccuracy) {
   const RenderResult rt = render_or_die(*renderer, *frame, "rt");
   double previous_fraction = 1.0;
   for (int size : {256, 512, 1024, 2048}) {
-    const RenderResult hybrid = render_or_die(*renderer, *frame, "hybrid", size);
-    const double fraction = extra(hybrid.stats, "silhouette_fraction");
+    const RenderResult hybrid = render_or_die(*renderer, *frame, "hybrid", hybrid_options(size));
+    const double fraction = stats_extra(hybrid.stats, "silhouette_fraction");
     const size_t differing = differing_pixels(hybrid.mask, rt.mask);
     std::printf("  cage 320x240, map %4d: silhouette pixels %.2f%%, differing from rt %zu\n", size,
                 100.0 * fraction, differing);
@@ -187,28 +170,29 @@ TEST(Hybrid, StatisticsAreConsistent) {
   auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
   ASSERT_TRUE(frame.ok());
   const RenderResult zfail = render_or_die(*renderer, *frame, "sv-zfail");
-  const RenderResult computed =
-      render_or_die(*renderer, *frame, "hybrid", kMapSize, Viz::kNone, HybridMask::kCompute);
-  const RenderResult stenciled =
-      render_or_die(*renderer, *frame, "hybrid", kMapSize, Viz::kNone, HybridMask::kStencil);
+  const RenderResult computed = render_or_die(
+      *renderer, *frame, "hybrid", hybrid_options(kMapSize, Viz::kNone, HybridMask::kCompute));
+  const RenderResult stenciled = render_or_die(
+      *renderer, *frame, "hybrid", hybrid_options(kMapSize, Viz::kNone, HybridMask::kStencil));
   for (const Stats* s : {&computed.stats, &stenciled.stats}) {
-    const double silhouette = extra(*s, "silhouette_pixels");
+    const double silhouette = stats_extra(*s, "silhouette_pixels");
     EXPECT_GT(silhouette, 0.0);
-    EXPECT_DOUBLE_EQ(extra(*s, "silhouette_fraction"), silhouette / (kWidth * kHeight));
+    EXPECT_DOUBLE_EQ(stats_extra(*s, "silhouette_fraction"), silhouette / (kWidth * kHeight));
     EXPECT_LE(static_cast<double>(s->fill_pixels), silhouette);
     EXPECT_LE(s->stencil_updates, s->sv_fragments);
     // What plain z-fail would have drawn is what sv-zfail did draw.
-    EXPECT_DOUBLE_EQ(extra(*s, "zfail_sv_fragments"),
+    EXPECT_DOUBLE_EQ(stats_extra(*s, "zfail_sv_fragments"),
                      static_cast<double>(zfail.stats.sv_fragments));
-    EXPECT_DOUBLE_EQ(extra(*s, "zfail_overdraw"), zfail.stats.overdraw());
+    EXPECT_DOUBLE_EQ(stats_extra(*s, "zfail_overdraw"), zfail.stats.overdraw());
     EXPECT_EQ(s->volume_triangles, zfail.stats.volume_triangles);
   }
   // Compute: only the fragments at silhouette pixels exist, each one an exact test.
-  EXPECT_LE(static_cast<double>(computed.stats.sv_fragments), extra(computed.stats, "pixel_tests"));
+  EXPECT_LE(static_cast<double>(computed.stats.sv_fragments),
+            stats_extra(computed.stats, "pixel_tests"));
   EXPECT_LT(computed.stats.sv_fragments, zfail.stats.sv_fragments);
   // Stencil: the rasterizer makes every fragment; the mask passes the same ones.
   EXPECT_EQ(stenciled.stats.sv_fragments, zfail.stats.sv_fragments);
-  EXPECT_DOUBLE_EQ(extra(stenciled.stats, "mask_passed_fragments"),
+  EXPECT_DOUBLE_EQ(stats_extra(stenciled.stats, "mask_passed_fragments"),
                    static_cast<double>(computed.stats.sv_fragments));
   auto has_pass = [](const Stats& s, const std::string& pass) {
     for (const auto& [name, ms] : s.gpu_ms) {
@@ -230,7 +214,8 @@ TEST(Hybrid, SilhouetteVizShowsTheFourClasses) {
   ASSERT_TRUE(renderer.ok());
   auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
   ASSERT_TRUE(frame.ok());
-  const RenderResult viz = render_or_die(*renderer, *frame, "hybrid", kMapSize, Viz::kSilhouette);
+  const RenderResult viz =
+      render_or_die(*renderer, *frame, "hybrid", hybrid_options(kMapSize, Viz::kSilhouette));
   std::set<std::tuple<int, int, int>> colours;
   for (size_t i = 0; i + 3 < viz.image.pixels.size(); i += 4) {
     colours.emplace(viz.image.pixels[i], viz.image.pixels[i + 1], viz.image.pixels[i + 2]);
@@ -242,7 +227,7 @@ TEST(Hybrid, SilhouetteVizShowsTheFourClasses) {
         << std::get<0>(rgb) << "," << std::get<1>(rgb) << "," << std::get<2>(rgb);
   }
   // The mask is the method's, whatever the picture.
-  const RenderResult plain = render_or_die(*renderer, *frame, "hybrid");
+  const RenderResult plain = render_or_die(*renderer, *frame, "hybrid", hybrid_options());
   EXPECT_EQ(differing_pixels(viz.mask, plain.mask), 0u);
 }
 

@@ -213,15 +213,6 @@ TEST(IzbGrid, CoveredSpanIsExactlyTheCoveredCellsOfEachRow) {
   EXPECT_GT(cells, 10000u);
 }
 
-RenderResult render_or_die(Renderer& renderer, const Frame& frame, const std::string& method,
-                           MethodOptions options = {}) {
-  geom::Result<RenderResult> result =
-      renderer.render(frame, {.method = method, .method_options = options});
-  EXPECT_TRUE(result.ok()) << method << ": " << (result.ok() ? "" : result.error().to_string());
-  if (!result.ok()) return {};
-  return std::move(result.value());
-}
-
 class IzbLights : public ::testing::TestWithParam<geom::LightKind> {};
 
 // Every sample scene and camera: izb (both back ends) against rt, and the back ends against
@@ -230,37 +221,26 @@ TEST_P(IzbLights, EverySampleSceneMatchesRayTracedReference) {
   SHADOWKIT_REQUIRE_GL();
   const size_t budget = static_cast<size_t>(kBudget * kWidth * kHeight);
   size_t shadowed_total = 0;
-  for (const samples::SceneEntry& entry : samples::scenes()) {
-    SCOPED_TRACE(entry.name);
-    const geom::Scene scene = entry.make(GetParam());
-    auto renderer = Renderer::create(*shared_context(), scene);
-    ASSERT_TRUE(renderer.ok()) << renderer.error().to_string();
-    for (const geom::Camera& camera : scene.cameras) {
-      SCOPED_TRACE(camera.name);
-      auto frame = make_frame(scene, {.width = kWidth, .height = kHeight, .camera = camera.name});
-      ASSERT_TRUE(frame.ok());
-      const RenderResult rt = render_or_die(*renderer, *frame, "rt");
-      const RenderResult cpu =
-          render_or_die(*renderer, *frame, "izb", {.izb_backend = IzbBackend::kCpu});
-      const RenderResult gpu =
-          render_or_die(*renderer, *frame, "izb", {.izb_backend = IzbBackend::kGl});
-      const size_t cpu_rt = differing_pixels(cpu.mask, rt.mask);
-      const size_t gl_rt = differing_pixels(gpu.mask, rt.mask);
-      const size_t cpu_gl = differing_pixels(cpu.mask, gpu.mask);
-      std::printf("  %-12s %-11s %-14s shadowed %5zu  cpu/rt %zu  gl/rt %zu  cpu/gl %zu\n",
-                  kind_name(GetParam()), entry.name, camera.name.c_str(),
-                  count_value(rt.mask, kMaskShadowed), cpu_rt, gl_rt, cpu_gl);
-      EXPECT_LE(cpu_rt, budget);
-      EXPECT_LE(gl_rt, budget);
-      // Same layout and formulas in float on both sides; only the compilers' rounding of
-      // the same expressions may differ, which moves exact ties at most.
-      EXPECT_LE(cpu_gl, 2u);
-      testing::dump_masks(
-          std::string("izb_") + kind_name(GetParam()) + "_" + entry.name + "_" + camera.name,
-          cpu.mask, rt.mask);
-      shadowed_total += count_value(rt.mask, kMaskShadowed);
-    }
-  }
+  for_each_sample_view(GetParam(), [&](const std::string&, Renderer& renderer, const Frame& frame,
+                                       const std::string& view) {
+    const RenderResult rt = render_or_die(renderer, frame, "rt");
+    const RenderResult cpu =
+        render_or_die(renderer, frame, "izb", {.izb_backend = IzbBackend::kCpu});
+    const RenderResult gpu =
+        render_or_die(renderer, frame, "izb", {.izb_backend = IzbBackend::kGl});
+    const size_t cpu_rt = differing_pixels(cpu.mask, rt.mask);
+    const size_t gl_rt = differing_pixels(gpu.mask, rt.mask);
+    const size_t cpu_gl = differing_pixels(cpu.mask, gpu.mask);
+    std::printf("  %-34s shadowed %5zu  cpu/rt %zu  gl/rt %zu  cpu/gl %zu\n", view.c_str(),
+                count_value(rt.mask, kMaskShadowed), cpu_rt, gl_rt, cpu_gl);
+    EXPECT_LE(cpu_rt, budget);
+    EXPECT_LE(gl_rt, budget);
+    // Same layout and formulas in float on both sides; only the compilers' rounding of
+    // the same expressions may differ, which moves exact ties at most.
+    EXPECT_LE(cpu_gl, 2u);
+    testing::dump_masks("izb_" + view, cpu.mask, rt.mask);
+    shadowed_total += count_value(rt.mask, kMaskShadowed);
+  });
   EXPECT_GT(shadowed_total, 1000u);  // the scenes do cast shadows, so the test can fail
 }
 

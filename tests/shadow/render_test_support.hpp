@@ -17,6 +17,7 @@
 #include <glm/matrix.hpp>
 
 #include "geom/scene.hpp"
+#include "samples/scenes.hpp"
 #include "shadow/context.hpp"
 #include "shadow/mask.hpp"
 #include "shadow/renderer.hpp"
@@ -126,6 +127,45 @@ inline void dump_masks(const std::string& name, const Mask& a, const Mask& b) {
   (void)write_png(b, base + "_b.png");
   auto diff = compare(to_image(a), to_image(b));
   if (diff.ok()) (void)write_png(diff->diff, base + "_diff.png");
+}
+
+// One frame, or a test failure naming the method and the error (and an empty result).
+inline RenderResult render_or_die(Renderer& renderer, const Frame& frame, const std::string& method,
+                                  const MethodOptions& options = {}) {
+  geom::Result<RenderResult> result =
+      renderer.render(frame, {.method = method, .method_options = options});
+  EXPECT_TRUE(result.ok()) << method << ": " << (result.ok() ? "" : result.error().to_string());
+  if (!result.ok()) return {};
+  return std::move(result.value());
+}
+
+// A method's own number from Stats::extra, or a test failure.
+inline double stats_extra(const Stats& stats, const std::string& key) {
+  for (const auto& [name, value] : stats.extra) {
+    if (name == key) return value;
+  }
+  ADD_FAILURE() << "no stats key " << key;
+  return -1.0;
+}
+
+// Every sample scene made with `kind`, uploaded once, and each of its cameras at the test
+// size: visit(scene_name, renderer, frame, view_name), view_name "scene_kind_camera".
+// Failures carry the scene and camera.
+template <class Visit>
+void for_each_sample_view(geom::LightKind kind, Visit visit) {
+  for (const samples::SceneEntry& entry : samples::scenes()) {
+    SCOPED_TRACE(std::string(entry.name) + "/" + kind_name(kind));
+    const geom::Scene scene = entry.make(kind);
+    auto renderer = Renderer::create(*shared_context(), scene);
+    ASSERT_TRUE(renderer.ok()) << renderer.error().to_string();
+    for (const geom::Camera& camera : scene.cameras) {
+      SCOPED_TRACE(camera.name);
+      auto frame = make_frame(scene, {.width = kWidth, .height = kHeight, .camera = camera.name});
+      ASSERT_TRUE(frame.ok());
+      const std::string view = std::string(entry.name) + "_" + kind_name(kind) + "_" + camera.name;
+      visit(std::string(entry.name), *renderer, *frame, view);
+    }
+  }
 }
 
 inline size_t count_value(const Mask& m, uint8_t value) {

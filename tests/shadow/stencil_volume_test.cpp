@@ -22,13 +22,6 @@ namespace {
 using namespace testing;
 constexpr double kBudget = 0.001;  // at most 0.1% of pixels may differ from rt
 
-RenderResult render_or_die(Renderer& renderer, const Frame& frame, const std::string& method) {
-  geom::Result<RenderResult> result = renderer.render(frame, {.method = method});
-  EXPECT_TRUE(result.ok()) << method << ": " << (result.ok() ? "" : result.error().to_string());
-  if (!result.ok()) return {};
-  return std::move(result.value());
-}
-
 // Whether the eye or a corner of the near-plane rectangle is in shadow (rt rays from there):
 // z-pass is only expected to be right when none is.
 bool near_plane_in_shadow(const geom::Scene& scene, const Frame& frame) {

@@ -35,6 +35,8 @@ enum class HybridMask {
   kStencil,  // the GL rasterizer with a stencil mask (+ the depth-bounds test if present)
 };
 
+enum class CcClamping { kContinuous, kDiscrete, kBoth };
+
 // Options every method receives; a method reads the ones that concern it.
 struct MethodOptions {
   int shadow_map_size = 2048;   // texels per side (per cube face for point lights)
@@ -58,6 +60,11 @@ struct MethodOptions {
   // view and may miss a sub-texel gap, so a shadow can differ from sv-zfail's; the culling
   // that stays on (spot cone, eye-view PSR) samples at the image's own pixels.
   bool cc_light_culling = false;
+  // Clamping of the clamped volumes: continuous (§3.2.1, receivers' boxes), discrete (§3.2.2
+  // and §3.2.3: slicing planes through the eye, conservative), or both (discrete within the
+  // continuous intervals). cc_slices: the number of slices (1..64).
+  CcClamping cc_clamping = CcClamping::kContinuous;
+  int cc_slices = 8;
 };
 
 // Dispatch happens once per frame, so a virtual interface is plenty (STYLE.md point 4).

@@ -5,11 +5,12 @@
 // shadow or whose shadows nobody sees (occlusion queries of bounding boxes from the eye and
 // from the light, with the stencil variant), §3.2.1 continuous clamping to occupied depth
 // intervals (light-space boxes, incremental sweep-and-prune, the V > R merge heuristic with
-// costs measured on this machine), §3.3 clamped volumes with shared sub-object edges merged,
-// §3.4 standard volumes outside the light's CC frustum. The volumes are drawn with
-// Everitt-Kilgard z-fail (methods/stencil_volume.cpp), so the mask is sv-zfail's.
-// The per-frame pipeline lives in cc_volumes.cpp (culling: cc_culling.cpp, clamping:
-// cc_clamping.cpp, geometry: cc_geometry.cpp), so that other volume methods can reuse it.
+// costs measured on this machine), §3.2.2-3.2.3 discrete clamping (--cc discrete|both:
+// slicing planes through the eye, conservative, cc_slicing.cpp), §3.3 clamped volumes with shared
+// sub-object edges merged, §3.4 standard volumes outside the light's CC frustum. The volumes are
+// drawn with Everitt-Kilgard z-fail (methods/stencil_volume.cpp), so the mask is sv-zfail's. The
+// per-frame pipeline lives in cc_volumes.cpp (culling: cc_culling.cpp, clamping: cc_clamping.cpp,
+// geometry: cc_geometry.cpp), so that other volume methods can reuse it.
 #include <algorithm>
 #include <chrono>
 #include <memory>
@@ -38,7 +39,8 @@ struct Pass {
 };
 
 // clang-format off
-// The culling queries (cc_eye_queries, cc_light_depth, cc_light_queries) run first, inside
+// The culling queries (cc_eye_queries, cc_light_depth, cc_light_queries) and, with discrete
+// clamping, the slice queries (cc_slice_queries) run first, inside
 // CcVolumes::build (§4: occlusion queries make the CPU wait, so they go before the volumes).
 // Then z-fail exactly as sv-zfail: the clamped volumes are closed, so counting the faces
 // behind the visible surface still gives the winding number of the surface point.
@@ -51,6 +53,7 @@ constexpr Pass kPasses[] = {
     {.name = "shade", .drawn_here = false},  // stencil EQUAL 0 lit, NOTEQUAL 0 shadowed
 };
 // clang-format on
+constexpr const Pass& kVolumePass = kPasses[1];
 
 void apply(const Pass& pass) {
   glEnable(GL_DEPTH_TEST);
@@ -98,7 +101,7 @@ double time_volumes(const gl::Program& program, const glm::mat4& clip_from_world
     glDepthMask(GL_TRUE);
     glStencilMask(0xFF);
     glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-    apply(kPasses[1]);
+    apply(kVolumePass);
     glFinish();
     const auto start = std::chrono::steady_clock::now();
     draw_volume_buffers(volumes, true);
@@ -130,7 +133,9 @@ class CcVolume final : public Method {
   explicit CcVolume(const MethodOptions& options) : options_(options) {}
 
   geom::Status prepare(const GpuScene& scene) override {
-    volumes_.prepare(scene, {.light_culling = options_.cc_light_culling});
+    volumes_.prepare(scene, {.light_culling = options_.cc_light_culling,
+                             .clamping = options_.cc_clamping,
+                             .slices = std::clamp(options_.cc_slices, 1, 64)});
     return {};
   }
 

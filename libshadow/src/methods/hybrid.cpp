@@ -28,6 +28,7 @@
 
 #include <glm/matrix.hpp>
 
+#include "cc_volumes.hpp"
 #include "depth_map.hpp"
 #include "frame_context.hpp"
 #include "methods/volume_geometry.hpp"
@@ -127,9 +128,13 @@ void set_ray_uniforms(const gl::Program& p, const FrameContext& ctx) {
 
 class Hybrid final : public Method {
  public:
-  explicit Hybrid(const MethodOptions& options) : options_(options) {}
+  // `clamped`: draw CC shadow volumes (cc_volumes.hpp, culled and clamped) instead of
+  // the infinite ones: `cc-hybrid`, the two papers' approaches combined.
+  Hybrid(const MethodOptions& options, bool clamped) : options_(options), clamped_(clamped) {}
 
-  geom::Status prepare(const GpuScene&) override {
+  geom::Status prepare(const GpuScene& scene) override {
+    // v and r stay 0 (no V > R merging): cc calibrates them on its full volume pass.
+    if (clamped_) cc_.prepare(scene, {.light_culling = options_.cc_light_culling});
     depth_bounds_ = epoxy_has_gl_extension("GL_EXT_depth_bounds_test");
     rasterized_mask_ = options_.hybrid_mask != HybridMask::kCompute;
     map_.create(options_.shadow_map_size, false);
@@ -141,12 +146,19 @@ class Hybrid final : public Method {
   }
 
   geom::Status render(FrameContext& ctx, Stats& stats) override {
-    auto start = std::chrono::steady_clock::now();
-    volumes_ = build_volume_buffers(ctx.scene, ctx.light_world);
-    stats.cpu_ms.emplace_back("volume_geometry", std::chrono::duration<double, std::milli>(
-                                                     std::chrono::steady_clock::now() - start)
-                                                     .count());
-    stats.volume_triangles = volumes_.triangle_count(true);
+    if (clamped_) {
+      geom::Result<const VolumeBuffers*> built = cc_.build(ctx, stats);
+      if (!built) return built.error();
+      volumes_ = *built;
+    } else {
+      auto start = std::chrono::steady_clock::now();
+      infinite_volumes_ = build_volume_buffers(ctx.scene, ctx.light_world);
+      stats.cpu_ms.emplace_back("volume_geometry", std::chrono::duration<double, std::milli>(
+                                                       std::chrono::steady_clock::now() - start)
+                                                       .count());
+      volumes_ = &infinite_volumes_;
+    }
+    stats.volume_triangles = volumes_->triangle_count(true);
 
     geom::Result<ResolveInputs> map =
         map_.draw(ctx, options_.bias_slope, options_.bias_units, "shadow_map");
@@ -179,7 +191,7 @@ class Hybrid final : public Method {
     }
     if (geom::Status s = count(ctx, stats); !s) return s;
     stats.extra.emplace_back("shadow_map_size", map_.size());
-    ctx.draw_volumes = [this] { draw_volume_buffers(volumes_, true); };
+    ctx.draw_volumes = [this] { draw_volume_buffers(*volumes_, true); };
     return {};
   }
 
@@ -187,8 +199,8 @@ class Hybrid final : public Method {
   void bind_buffers() const {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kTileBits, targets_.tile_bits.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kCounters, counters_.id());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kPositions, volumes_.positions.id());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kIndices, volumes_.indices.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kPositions, volumes_->positions.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kIndices, volumes_->indices.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kTileFill, targets_.tile_fill.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kTileStart, targets_.tile_start.id());
     if (pairs_) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kPairs, pairs_.id());
@@ -235,7 +247,7 @@ class Hybrid final : public Method {
     if (!placing) return placing.error();
     auto scan = ctx.programs.get({{GL_COMPUTE_SHADER, "hybrid_scan.comp"}});
     if (!scan) return scan.error();
-    const int triangles = static_cast<int>(volumes_.triangle_count(true));
+    const int triangles = static_cast<int>(volumes_->triangle_count(true));
     for (const gl::Program* p : {*counting, *placing, *scan}) {
       set_grid_uniforms(*p, targets_);
       gl::set_uniform(*p, "u_clip_from_world", ctx.clip_from_world);
@@ -380,7 +392,7 @@ class Hybrid final : public Method {
       glDepthBoundsEXT(kDepthBoundsEpsilon, 1.0);
     }
     ctx.timer.begin("stencil_volumes");
-    draw_volume_buffers(volumes_, true);
+    draw_volume_buffers(*volumes_, true);
     ctx.timer.end();
     if (depth_bounds_) glDisable(GL_DEPTH_BOUNDS_TEST_EXT);
     glStencilMask(0xFF);
@@ -413,7 +425,7 @@ class Hybrid final : public Method {
     stats.fill_pixels = static_cast<uint64_t>(
         std::count_if(per_pixel.begin(), per_pixel.end(), [](uint32_t c) { return c != 0; }));
     ctx.overdraw_counts = std::move(per_pixel);
-    geom::Result<VolumeCounts> zfail = count_volume_fragments(ctx, volumes_, true);
+    geom::Result<VolumeCounts> zfail = count_volume_fragments(ctx, *volumes_, true);
     if (!zfail) return zfail.error();
     stats.extra.emplace_back("zfail_sv_fragments", static_cast<double>(zfail->fragments));
     stats.extra.emplace_back("zfail_overdraw", zfail->fragments / pixels);
@@ -433,7 +445,10 @@ class Hybrid final : public Method {
   bool rasterized_mask_ = false;  // draw_masked_volumes, not compute_volumes
   DepthMap map_;
   DepthMap conservative_map_;  // the same view, every touched texel (hybrid_classify.comp)
-  VolumeBuffers volumes_;
+  bool clamped_ = false;
+  CcVolumes cc_;                            // clamped_: its volumes
+  VolumeBuffers infinite_volumes_;          // otherwise
+  const VolumeBuffers* volumes_ = nullptr;  // this frame's
   HybridTargets targets_;
   gl::Buffer counters_;
   gl::Buffer pairs_;
@@ -444,7 +459,11 @@ class Hybrid final : public Method {
 }  // namespace
 
 std::unique_ptr<Method> make_hybrid(const MethodOptions& options) {
-  return std::make_unique<Hybrid>(options);
+  return std::make_unique<Hybrid>(options, false);
+}
+
+std::unique_ptr<Method> make_cc_hybrid(const MethodOptions& options) {
+  return std::make_unique<Hybrid>(options, true);
 }
 
 }  // namespace shadow

@@ -12,6 +12,7 @@ std::unique_ptr<Method> make_stencil_volume_zpass(const MethodOptions& options);
 std::unique_ptr<Method> make_stencil_volume_zfail(const MethodOptions& options);
 std::unique_ptr<Method> make_ray_traced_reference(const MethodOptions& options);
 std::unique_ptr<Method> make_hybrid(const MethodOptions& options);
+std::unique_ptr<Method> make_cc_hybrid(const MethodOptions& options);
 std::unique_ptr<Method> make_irregular_zbuffer(const MethodOptions& options);
 std::unique_ptr<Method> make_cc_volume(const MethodOptions& options);
 
@@ -28,6 +29,8 @@ std::span<const MethodEntry> methods() {
        make_hybrid},
       {"cc", "CC shadow volumes (Lloyd et al.): culled and clamped z-fail volumes, k-d sub-objects",
        make_cc_volume},
+      {"cc-hybrid", "the hybrid drawing CC's culled and clamped volumes at silhouette pixels",
+       make_cc_hybrid},
       {"izb",
        "irregular z-buffer (Johnson et al.): light-view grid of the eye's samples, exact tests",
        make_irregular_zbuffer},
