@@ -77,6 +77,7 @@ struct BenchResult {
   std::string renderer;
   int frames = 0;
   std::vector<int> shadow_maps;
+  int map_views = 1;  // light views per shadow map: 6 cube faces for a point light
   std::vector<RunResult> runs;
 };
 
@@ -89,10 +90,10 @@ geom::Error usage(std::string message) {
   return geom::Error{.code = geom::ErrorCode::kUsage, .message = std::move(message)};
 }
 
-// Methods whose result depends on MethodOptions::shadow_map_size. New methods (hybrid, izb,
-// cc volumes with a map) are assumed to read it; the volume methods and rt do not.
+// Methods whose result depends on MethodOptions::shadow_map_size (the registry says).
 bool uses_shadow_map(std::string_view method) {
-  return method.rfind("sv-", 0) != 0 && method != "rt";
+  const shadow::MethodEntry* entry = shadow::find_method(method);
+  return entry != nullptr && entry->reads_shadow_map;
 }
 
 // ---- Options ----
@@ -420,6 +421,39 @@ plot::LineChart overdraw_chart(const BenchResult& bench) {
   return chart;
 }
 
+// Fig. 8 of the irregular z-buffer paper: error against the rt reference per number of light
+// samples: a map's texels (times its views) for sm and the hybrids, the eye's visible points
+// for izb. Differing mask pixels on the left axis, the RMS image error (dashed) on the right.
+plot::LineChart error_chart(const BenchResult& bench) {
+  plot::LineChart chart{.title = "Fig. 8: error against rt per shadow-map samples",
+                        .x = {.label = "shadow-map samples", .log2 = true},
+                        .y = {.label = "differing pixels (%)"},
+                        .y_right = plot::Axis{.label = "RMS image error"}};
+  int colour = 0;
+  for (const char* method : {"sm", "hybrid", "cc-hybrid", "izb"}) {
+    plot::Series differing{.name = std::string(method) + " differing"};
+    plot::Series l2{.name = std::string(method) + " RMS", .right_axis = true, .dashed = true};
+    for (const RunResult* run : runs_of(bench, method)) {
+      std::optional<double> samples;
+      if (run->spec.shadow_map) {
+        const double side = *run->spec.shadow_map;
+        samples = side * side * bench.map_views;
+      } else {
+        samples = extra(run->stats, "izb_samples");
+      }
+      if (!samples || *samples <= 0.0) continue;
+      differing.points.emplace_back(*samples, 100.0 * run->differing_fraction);
+      l2.points.emplace_back(*samples, run->image_l2);
+    }
+    if (differing.points.empty()) continue;
+    differing.color = l2.color = plot::palette_color(colour++);
+    chart.series.push_back(std::move(differing));
+    chart.series.push_back(std::move(l2));
+  }
+  if (chart.series.empty()) chart.title += " (no sm, hybrid or izb run)";
+  return chart;
+}
+
 plot::StackedBarChart passes_chart(const BenchResult& bench) {
   plot::StackedBarChart chart{
       .title = "Fig. 12: GPU time per pass, median of " + frames_text(bench.frames) + ", " +
@@ -442,6 +476,8 @@ geom::Status write_outputs(const BenchResult& bench, const std::string& json, co
   }
   geom::Status written =
       shadow::write_png(plot::draw(overdraw_chart(bench)), dir / "fig11_overdraw.png");
+  if (!written) return written;
+  written = shadow::write_png(plot::draw(error_chart(bench)), dir / "fig8_error.png");
   if (!written) return written;
   return shadow::write_png(plot::draw(passes_chart(bench)), dir / "fig12_passes.png");
 }
@@ -497,7 +533,8 @@ int run_bench(const BenchArgs& args) {
                     .height = height,
                     .renderer = context->info().renderer,
                     .frames = args.frames,
-                    .shadow_maps = *sizes};
+                    .shadow_maps = *sizes,
+                    .map_views = frame->light.kind == geom::LightKind::kPoint ? 6 : 1};
   const std::vector<RunSpec> plan = plan_runs(*methods, *sizes);
   const bool progress = progress_enabled();
   for (size_t i = 0; i < plan.size(); ++i) {
@@ -522,7 +559,7 @@ int run_bench(const BenchArgs& args) {
     std::printf("%s\n", json.c_str());
   } else {
     print_table(bench);
-    std::printf("wrote %s/{bench.json, fig11_overdraw.png, fig12_passes.png}\n",
+    std::printf("wrote %s/{bench.json, fig8_error.png, fig11_overdraw.png, fig12_passes.png}\n",
                 out.string().c_str());
   }
   return kExitOk;
@@ -534,14 +571,15 @@ std::function<int()> setup_bench(CLI::App& app) {
   auto args = std::make_shared<BenchArgs>();
   app.footer(
       "Methods: " + shadow::method_names() +
-      "\nMethods that read the shadow-map size (all but sv-* and rt) run once per --shadow-map "
-      "size. Every configuration is also compared with the rt reference of the same frame "
+      "\nMethods that read the shadow-map size (sm, hybrid, cc-hybrid) run once per "
+      "--shadow-map size. Every configuration is also compared with the rt reference of the same "
+      "frame "
       "(differing mask pixels, RMS image error).\nTimes are GPU timer queries: the median of "
       "--frames timed frames after one untimed warm-up.\nExample:\n"
       "  shadowkit scene cage -o cage.gltf\n"
       "  shadowkit bench cage.gltf --methods sm,sv-zfail,hybrid --shadow-map 256,512,1024 "
       "--out bench-cage\n"
-      "  (writes bench-cage/bench.json, fig11_overdraw.png, fig12_passes.png)");
+      "  (writes bench-cage/bench.json, fig8_error.png, fig11_overdraw.png, fig12_passes.png)");
   app.add_option("scene", args->scene,
                  "Scene or mesh file (.gltf/.glb, prepared .glb too, .obj/.ply/.off/.stl)")
       ->required();

@@ -126,11 +126,18 @@ Ticks log2_ticks(double lo, double hi) {
   // A quarter octave beyond the outer ticks keeps the end points off the box.
   t.lo = std::exp2(e0 - 0.25);
   t.hi = std::exp2(e1 + 0.25);
-  const int every = (e1 - e0) > 10 ? 2 : 1;
+  // At most about eight labels; powers of two from 2^10 up as K and M (sample counts).
+  const int every = std::max(1, (e1 - e0 + 8) / 8);
   for (int e = e0; e <= e1; e += every) {
     const double v = std::exp2(e);
     t.values.push_back(v);
-    t.labels.push_back(format_tick(v, e >= 0 ? 1.0 : v));
+    if (e >= 20) {
+      t.labels.push_back(std::to_string(1 << (e - 20)) + "M");
+    } else if (e >= 10) {
+      t.labels.push_back(std::to_string(1 << (e - 10)) + "K");
+    } else {
+      t.labels.push_back(format_tick(v, e >= 0 ? 1.0 : v));
+    }
   }
   return t;
 }

@@ -137,11 +137,11 @@ TEST_F(BenchCli, VolumeCountersAreSetForSvZfailOnly) {
   EXPECT_EQ(runs[0]["overdraw"].get<double>(), 0.0);
 }
 
-TEST_F(BenchCli, WritesTheSameJsonAndBothPlots) {
+TEST_F(BenchCli, WritesTheSameJsonAndThePlots) {
   const json d = doc();
   const json file = json::parse(testing_support::read_file(path("out/bench.json")));
   EXPECT_EQ(file, d);
-  for (const char* name : {"fig11_overdraw.png", "fig12_passes.png"}) {
+  for (const char* name : {"fig8_error.png", "fig11_overdraw.png", "fig12_passes.png"}) {
     SCOPED_TRACE(name);
     geom::Result<shadow::Image> image = shadow::read_png(path(std::string("out/") + name));
     ASSERT_TRUE(image.ok()) << image.error().to_string();
@@ -150,10 +150,10 @@ TEST_F(BenchCli, WritesTheSameJsonAndBothPlots) {
     const std::set<uint8_t> values(image->pixels.begin(), image->pixels.end());
     EXPECT_GT(values.size(), 3u) << "a blank image";
   }
-  // Only the three outputs: the temporaries were renamed, none left behind.
+  // Only the four outputs: the temporaries were renamed, none left behind.
   size_t files = 0;
   for ([[maybe_unused]] const auto& entry : fs::directory_iterator(path("out"))) ++files;
-  EXPECT_EQ(files, 3u);
+  EXPECT_EQ(files, 4u);
 }
 
 TEST_F(BenchCli, TableListsRtWhenAsked) {

@@ -86,6 +86,7 @@ struct MethodEntry {
   const char* name;     // "sm", "sv-zpass", "sv-zfail", "rt", ...
   const char* summary;  // one line
   std::unique_ptr<Method> (*create)(const MethodOptions& options);
+  bool reads_shadow_map = false;  // its result depends on MethodOptions::shadow_map_size
 };
 
 std::span<const MethodEntry> methods();
