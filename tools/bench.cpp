@@ -3,7 +3,9 @@
 // reads the shadow-map size once per size, and measures every configuration's error against
 // the ray-traced reference. Prints a table (or JSON) and writes bench.json plus the two plots
 // of Chan & Durand 2004: Figure 11 (overdraw and silhouette pixels per shadow-map resolution)
-// and Figure 12 (time per pass, stacked, per method).
+// and Figure 12 (time per pass, stacked, per method). With --orbit N it instead moves camera and
+// light along a path for N frames and plots Figures 7 and 9 of Lloyd et al. 2004 (fill and
+// shadow-volume time per frame for sv-zpass, sv-zfail and the cc clampings; time per slices).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,11 +17,13 @@
 #include <system_error>
 #include <vector>
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
 #include "cli_util.hpp"
 #include "command.hpp"
 #include "geom/io.hpp"
+#include "geom/scene.hpp"
 #include "method_flags.hpp"
 #include "plot.hpp"
 #include "report.hpp"
@@ -45,6 +49,7 @@ struct BenchArgs {
   std::string camera;
   std::string light;
   int frames = 5;
+  std::optional<int> orbit;  // --orbit N: N views along orbit_frame's path
   std::string out;
   bool json = false;
   MethodFlags method_flags;
@@ -330,21 +335,13 @@ std::vector<std::string> table_row(const RunResult& run, const std::vector<std::
   return row;
 }
 
-// Text columns left-aligned, numbers right-aligned, two spaces apart.
-void print_table(const BenchResult& bench) {
-  const std::vector<std::string> passes = pass_names(bench);
-  std::vector<std::string> header = {"method", "shadow map", "total ms"};
-  for (const std::string& pass : passes) header.push_back(pass + " ms");
-  for (const char* column : {"overdraw", "silhouette %", "differ % vs rt"})
-    header.push_back(column);
-  std::vector<std::vector<std::string>> rows = {header};
-  for (const RunResult& run : bench.runs) rows.push_back(table_row(run, passes));
-  std::vector<size_t> widths(header.size(), 0);
+// The first column left-aligned, the others (numbers) right-aligned, two spaces apart.
+void print_rows(const std::vector<std::vector<std::string>>& rows) {
+  std::vector<size_t> widths;
   for (const auto& row : rows) {
+    widths.resize(std::max(widths.size(), row.size()), 0);
     for (size_t c = 0; c < row.size(); ++c) widths[c] = std::max(widths[c], row[c].size());
   }
-  std::printf("%s  %dx%d  %s  median of %s, GPU ms\n", bench.scene.c_str(), bench.width,
-              bench.height, bench.renderer.c_str(), frames_text(bench.frames).c_str());
   for (const auto& row : rows) {
     std::string line;
     for (size_t c = 0; c < row.size(); ++c) {
@@ -353,6 +350,19 @@ void print_table(const BenchResult& bench) {
     }
     std::printf("%s\n", line.c_str());
   }
+}
+
+void print_table(const BenchResult& bench) {
+  const std::vector<std::string> passes = pass_names(bench);
+  std::vector<std::string> header = {"method", "shadow map", "total ms"};
+  for (const std::string& pass : passes) header.push_back(pass + " ms");
+  for (const char* column : {"overdraw", "silhouette %", "differ % vs rt"})
+    header.push_back(column);
+  std::vector<std::vector<std::string>> rows = {header};
+  for (const RunResult& run : bench.runs) rows.push_back(table_row(run, passes));
+  std::printf("%s  %dx%d  %s  median of %s, GPU ms\n", bench.scene.c_str(), bench.width,
+              bench.height, bench.renderer.c_str(), frames_text(bench.frames).c_str());
+  print_rows(rows);
 }
 
 // ---- Figures ----
@@ -468,12 +478,17 @@ plot::StackedBarChart passes_chart(const BenchResult& bench) {
 
 // ---- The command ----
 
-geom::Status write_outputs(const BenchResult& bench, const std::string& json, const fs::path& dir) {
+geom::Status write_json(const std::string& json, const fs::path& dir) {
   std::string why;
   const fs::path json_path = dir / "bench.json";
   if (!write_text(json_path.string(), json + "\n", why)) {
     return geom::Error{.code = geom::ErrorCode::kIo, .message = json_path.string() + ": " + why};
   }
+  return {};
+}
+
+geom::Status write_outputs(const BenchResult& bench, const std::string& json, const fs::path& dir) {
+  if (geom::Status written = write_json(json, dir); !written) return written;
   geom::Status written =
       shadow::write_png(plot::draw(overdraw_chart(bench)), dir / "fig11_overdraw.png");
   if (!written) return written;
@@ -500,10 +515,292 @@ void print_warnings(const std::string& scene, const std::vector<std::string>& wa
   }
 }
 
+void print_log(shadow::Context& context) {
+  for (const std::string& line : context.take_log()) {
+    std::fprintf(stderr, "shadowkit bench: %s\n", line.c_str());
+  }
+}
+
+void print_progress(size_t index, size_t count, const std::string& label) {
+  if (progress_enabled()) {
+    std::fprintf(stderr, "shadowkit bench: [%zu/%zu] %s\n", index + 1, count, label.c_str());
+  }
+}
+
+// ---- Orbit: Figures 7 and 9 of Lloyd et al. 2004 ----
+
+// The path of --orbit: view `i` of `count` turns the camera about the vertical (+Y) axis
+// through `centre` by 360 degrees * i / count (its whole world_from_camera, so the look
+// direction turns with the position), and the light (position and direction) by a quarter of
+// that, 90 degrees * i / count. Successive views differ a little: temporal coherence matters.
+shadow::Frame orbit_frame(const shadow::Frame& first, const glm::dvec3& centre, int i, int count) {
+  const auto about_vertical = [&](double degrees) {
+    const glm::dmat4 rotation =
+        glm::rotate(glm::dmat4(1.0), glm::radians(degrees), glm::dvec3(0.0, 1.0, 0.0));
+    return glm::translate(glm::dmat4(1.0), centre) * rotation *
+           glm::translate(glm::dmat4(1.0), -centre);
+  };
+  shadow::Frame frame = first;
+  frame.camera.world_from_camera =
+      about_vertical(360.0 * i / count) * first.camera.world_from_camera;
+  const glm::dmat4 light = about_vertical(90.0 * i / count);
+  frame.light.position = glm::dvec3(light * glm::dvec4(first.light.position, 1.0));
+  frame.light.direction =
+      glm::normalize(glm::dvec3(light * glm::dvec4(first.light.direction, 0.0)));
+  return frame;
+}
+
+struct OrbitMethod {
+  std::string label;
+  std::string method;
+  std::optional<shadow::CcClamping> clamping;  // for cc
+};
+
+const std::vector<OrbitMethod>& orbit_methods() {
+  static const std::vector<OrbitMethod> kMethods = {
+      {"sv-zpass", "sv-zpass", std::nullopt},
+      {"sv-zfail", "sv-zfail", std::nullopt},
+      {"cc-continuous", "cc", shadow::CcClamping::kContinuous},
+      {"cc-discrete", "cc", shadow::CcClamping::kDiscrete},
+      {"cc-both", "cc", shadow::CcClamping::kBoth}};
+  return kMethods;
+}
+
+struct OrbitSample {
+  uint64_t fill_pixels = 0;
+  double sv_ms = 0.0;  // the shadow-volume passes' GPU ms
+  double total_ms = 0.0;
+  double cpu_ms = 0.0;
+};
+
+struct OrbitRun {
+  std::string label;
+  std::vector<OrbitSample> frames;
+  double mean_fill_pixels = 0.0;
+  double mean_sv_ms = 0.0;
+};
+
+struct SliceRun {
+  int slices = 0;
+  double sv_ms = 0.0;  // stencil_volumes + cc_slice_queries, median over --frames
+  double total_ms = 0.0;
+};
+
+struct OrbitResult {
+  std::vector<OrbitRun> runs;
+  std::vector<SliceRun> slices;
+};
+
+double sum_of(const Timings& timings, std::initializer_list<std::string_view> names) {
+  double sum = 0.0;
+  for (const auto& [name, ms] : timings) {
+    if (names.size() == 0 || std::find(names.begin(), names.end(), name) != names.end()) sum += ms;
+  }
+  return sum;
+}
+
+shadow::RenderOptions orbit_options(const OrbitMethod& method, const MethodFlags& flags,
+                                    bool count_fragments) {
+  shadow::RenderOptions options =
+      render_options({method.method, std::nullopt}, flags, count_fragments);
+  if (method.clamping) options.method_options.cc_clamping = *method.clamping;
+  return options;
+}
+
+// One untimed warm-up on the first view, then every view once, on the same renderer (cc keeps
+// its sweep-and-prune state between them).
+geom::Result<OrbitRun> measure_orbit(shadow::Renderer& renderer,
+                                     const std::vector<shadow::Frame>& views,
+                                     const OrbitMethod& method, const MethodFlags& flags) {
+  geom::Result<shadow::RenderResult> warmup =
+      renderer.render(views.front(), orbit_options(method, flags, false));
+  if (!warmup) return warmup.error();
+  OrbitRun run{.label = method.label};
+  for (const shadow::Frame& view : views) {
+    geom::Result<shadow::RenderResult> result =
+        renderer.render(view, orbit_options(method, flags, true));
+    if (!result) return result.error();
+    const shadow::Stats& s = result->stats;
+    run.frames.push_back({.fill_pixels = s.fill_pixels,
+                          .sv_ms = sum_of(s.gpu_ms, {"stencil_volumes"}),
+                          .total_ms = s.gpu_total_ms(),
+                          .cpu_ms = sum_of(s.cpu_ms, {})});
+    run.mean_fill_pixels += static_cast<double>(s.fill_pixels) / views.size();
+    run.mean_sv_ms += run.frames.back().sv_ms / views.size();
+  }
+  return run;
+}
+
+// Figure 9: cc with discrete clamping on the first view per number of slices, the median of
+// `frames` timed frames after one warm-up.
+geom::Result<SliceRun> measure_slices(shadow::Renderer& renderer, const shadow::Frame& view,
+                                      int slices, const MethodFlags& flags, int frames) {
+  MethodFlags sliced = flags;
+  sliced.cc_slices = slices;
+  const OrbitMethod method{"cc-discrete", "cc", shadow::CcClamping::kDiscrete};
+  std::vector<double> sv, total;
+  for (int i = 0; i <= frames; ++i) {
+    geom::Result<shadow::RenderResult> result =
+        renderer.render(view, orbit_options(method, sliced, false));
+    if (!result) return result.error();
+    if (i == 0) continue;  // the warm-up
+    sv.push_back(sum_of(result->stats.gpu_ms, {"stencil_volumes", "cc_slice_queries"}));
+    total.push_back(result->stats.gpu_total_ms());
+  }
+  return SliceRun{.slices = slices, .sv_ms = median(std::move(sv)), .total_ms = median(total)};
+}
+
+Json orbit_json(const OrbitResult& orbit, int frames) {
+  Json j;
+  j["frames"] = frames;
+  j["runs"] = Json::array();
+  for (const OrbitRun& run : orbit.runs) {
+    Json r;
+    r["method"] = run.label;
+    r["frames"] = Json::array();
+    for (const OrbitSample& f : run.frames) {
+      r["frames"].push_back({{"fill_pixels", f.fill_pixels},
+                             {"sv_ms", f.sv_ms},
+                             {"total_ms", f.total_ms},
+                             {"cpu_ms", f.cpu_ms}});
+    }
+    r["mean_fill_pixels"] = run.mean_fill_pixels;
+    r["mean_sv_ms"] = run.mean_sv_ms;
+    j["runs"].push_back(std::move(r));
+  }
+  j["slices"] = Json::array();
+  for (const SliceRun& s : orbit.slices) {
+    j["slices"].push_back({{"slices", s.slices}, {"sv_ms", s.sv_ms}, {"total_ms", s.total_ms}});
+  }
+  return j;
+}
+
+std::string ratio_text(double value, double reference) {
+  return reference > 0.0 ? format("%.3f", value / reference) : "-";
+}
+
+// bench.frames: the timed frames per slice count; `views`: the orbit's frames.
+void print_orbit_table(const BenchResult& bench, const OrbitResult& orbit, int views) {
+  const auto zfail = std::find_if(orbit.runs.begin(), orbit.runs.end(),
+                                  [](const OrbitRun& run) { return run.label == "sv-zfail"; });
+  std::printf("%s  %dx%d  %s  orbit of %s, mean per frame, GPU ms\n", bench.scene.c_str(),
+              bench.width, bench.height, bench.renderer.c_str(), frames_text(views).c_str());
+  std::vector<std::vector<std::string>> rows = {
+      {"method", "fill pixels", "sv ms", "fill / sv-zfail", "sv ms / sv-zfail"}};
+  for (const OrbitRun& run : orbit.runs) {
+    rows.push_back({run.label, format("%.0f", run.mean_fill_pixels), format("%.3f", run.mean_sv_ms),
+                    ratio_text(run.mean_fill_pixels, zfail->mean_fill_pixels),
+                    ratio_text(run.mean_sv_ms, zfail->mean_sv_ms)});
+  }
+  print_rows(rows);
+  std::printf("cc-discrete on the first view, median of %s, GPU ms\n",
+              frames_text(bench.frames).c_str());
+  rows = {{"slices", "sv ms", "total ms"}};
+  for (const SliceRun& s : orbit.slices) {
+    rows.push_back({std::to_string(s.slices), format("%.3f", s.sv_ms), format("%.3f", s.total_ms)});
+  }
+  print_rows(rows);
+}
+
+// Fig. 7: one line per method over the frames, of fill pixels or of shadow-volume ms.
+plot::LineChart orbit_chart(const OrbitResult& orbit, bool fill) {
+  plot::LineChart chart{
+      .title =
+          fill ? "Fig. 7: shadow-volume fill per frame" : "Fig. 7: shadow-volume time per frame",
+      .x = {.label = "frame"},
+      .y = {.label = fill ? "fill (pixels touched by volumes)" : "shadow-volume GPU ms"}};
+  for (size_t m = 0; m < orbit.runs.size(); ++m) {
+    plot::Series series{.name = orbit.runs[m].label, .color = plot::palette_color(m)};
+    for (size_t i = 0; i < orbit.runs[m].frames.size(); ++i) {
+      const OrbitSample& f = orbit.runs[m].frames[i];
+      series.points.emplace_back(static_cast<double>(i),
+                                 fill ? static_cast<double>(f.fill_pixels) : f.sv_ms);
+    }
+    chart.series.push_back(std::move(series));
+  }
+  return chart;
+}
+
+// Fig. 9: cc discrete's time per number of slices.
+plot::LineChart slices_chart(const OrbitResult& orbit) {
+  plot::LineChart chart{.title = "Fig. 9: cc-discrete time per number of slices",
+                        .x = {.label = "slices", .log2 = true},
+                        .y = {.label = "GPU ms"}};
+  plot::Series sv{.name = "shadow volumes + slice queries", .color = plot::palette_color(0)};
+  plot::Series total{.name = "total", .color = plot::palette_color(1), .dashed = true};
+  for (const SliceRun& s : orbit.slices) {
+    sv.points.emplace_back(s.slices, s.sv_ms);
+    total.points.emplace_back(s.slices, s.total_ms);
+  }
+  chart.series = {std::move(sv), std::move(total)};
+  return chart;
+}
+
+geom::Status write_orbit_outputs(const OrbitResult& orbit, const std::string& json,
+                                 const fs::path& dir) {
+  if (geom::Status written = write_json(json, dir); !written) return written;
+  geom::Status written =
+      shadow::write_png(plot::draw(orbit_chart(orbit, true)), dir / "fig7_fill.png");
+  if (!written) return written;
+  written = shadow::write_png(plot::draw(orbit_chart(orbit, false)), dir / "fig7_time.png");
+  if (!written) return written;
+  return shadow::write_png(plot::draw(slices_chart(orbit)), dir / "fig9_slices.png");
+}
+
+int run_orbit(const BenchArgs& args, shadow::Context& context, shadow::Renderer& renderer,
+              const shadow::Frame& first, const glm::dvec3& centre, const fs::path& out) {
+  std::vector<shadow::Frame> views;
+  for (int i = 0; i < *args.orbit; ++i) views.push_back(orbit_frame(first, centre, i, *args.orbit));
+  const std::vector<int> slice_counts = {1, 2, 4, 8, 16, 32};
+  const size_t steps = orbit_methods().size() + slice_counts.size();
+  OrbitResult orbit;
+  for (const OrbitMethod& method : orbit_methods()) {
+    print_progress(orbit.runs.size(), steps, method.label);
+    geom::Result<OrbitRun> run = measure_orbit(renderer, views, method, args.method_flags);
+    print_log(context);
+    if (!run) return fail(method.label + ": " + run.error().to_string());
+    orbit.runs.push_back(std::move(run.value()));
+  }
+  for (int slices : slice_counts) {
+    print_progress(orbit.runs.size() + orbit.slices.size(), steps,
+                   "cc-discrete, " + std::to_string(slices) + " slices");
+    geom::Result<SliceRun> run =
+        measure_slices(renderer, views.front(), slices, args.method_flags, args.frames);
+    print_log(context);
+    if (!run)
+      return fail("cc-discrete, " + std::to_string(slices) + " slices: " + run.error().to_string());
+    orbit.slices.push_back(run.value());
+  }
+
+  const BenchResult bench{.scene = args.scene,
+                          .width = first.width,
+                          .height = first.height,
+                          .renderer = context.info().renderer,
+                          .frames = args.frames};
+  Json j = bench_json(bench);
+  j.erase("runs");
+  j["orbit"] = orbit_json(orbit, *args.orbit);
+  const std::string json = j.dump(2);
+  if (geom::Status written = write_orbit_outputs(orbit, json, out); !written) {
+    return fail(written.error().to_string());
+  }
+  if (args.json) {
+    std::printf("%s\n", json.c_str());
+  } else {
+    print_orbit_table(bench, orbit, *args.orbit);
+    std::printf("wrote %s/{bench.json, fig7_fill.png, fig7_time.png, fig9_slices.png}\n",
+                out.string().c_str());
+  }
+  return kExitOk;
+}
+
 int run_bench(const BenchArgs& args) {
   int width = 0, height = 0;
   if (!parse_size(args.size, width, height)) {
     return fail("--size: expected WxH (e.g. 1024x768), got '" + args.size + "'");
+  }
+  if (args.orbit && (*args.orbit < 2 || *args.orbit > 10000)) {
+    return fail("--orbit: expected 2 to 10000 frames, got " + std::to_string(*args.orbit));
   }
   geom::Result<std::vector<std::string>> methods = parse_methods(args.methods);
   if (!methods) return fail(methods.error().message);
@@ -524,6 +821,9 @@ int run_bench(const BenchArgs& args) {
   geom::Result<shadow::Renderer> renderer = shadow::Renderer::create(*context, *scene);
   if (!renderer) return fail(args.scene + ": " + renderer.error().message);
   print_warnings(args.scene, renderer->warnings());
+  if (args.orbit) {
+    return run_orbit(args, *context, *renderer, *frame, geom::world_bounds(*scene).center(), out);
+  }
 
   geom::Result<shadow::RenderResult> reference =
       renderer->render(*frame, render_options({"rt", std::nullopt}, args.method_flags, false));
@@ -536,17 +836,11 @@ int run_bench(const BenchArgs& args) {
                     .shadow_maps = *sizes,
                     .map_views = frame->light.kind == geom::LightKind::kPoint ? 6 : 1};
   const std::vector<RunSpec> plan = plan_runs(*methods, *sizes);
-  const bool progress = progress_enabled();
   for (size_t i = 0; i < plan.size(); ++i) {
-    if (progress) {
-      std::fprintf(stderr, "shadowkit bench: [%zu/%zu] %s\n", i + 1, plan.size(),
-                   plan[i].label().c_str());
-    }
+    print_progress(i, plan.size(), plan[i].label());
     geom::Result<RunResult> run =
         measure(*renderer, *frame, plan[i], args.method_flags, args.frames, *reference);
-    for (const std::string& line : context->take_log()) {
-      std::fprintf(stderr, "shadowkit bench: %s\n", line.c_str());
-    }
+    print_log(*context);
     if (!run) return fail(plan[i].label() + ": " + run.error().to_string());
     bench.runs.push_back(std::move(run.value()));
   }
@@ -579,7 +873,9 @@ std::function<int()> setup_bench(CLI::App& app) {
       "  shadowkit scene cage -o cage.gltf\n"
       "  shadowkit bench cage.gltf --methods sm,sv-zfail,hybrid --shadow-map 256,512,1024 "
       "--out bench-cage\n"
-      "  (writes bench-cage/bench.json, fig8_error.png, fig11_overdraw.png, fig12_passes.png)");
+      "  (writes bench-cage/bench.json, fig8_error.png, fig11_overdraw.png, fig12_passes.png)\n"
+      "  shadowkit bench cage.gltf --orbit 60 --out orbit-cage\n"
+      "  (writes orbit-cage/bench.json, fig7_fill.png, fig7_time.png, fig9_slices.png)");
   app.add_option("scene", args->scene,
                  "Scene or mesh file (.gltf/.glb, prepared .glb too, .obj/.ply/.off/.stl)")
       ->required();
@@ -596,6 +892,12 @@ std::function<int()> setup_bench(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--out", args->out,
                  "Output directory for bench.json and the plots (default: bench-<scene name>)");
+  app.add_option("--orbit", args->orbit,
+                 "Move camera (a full turn) and light (a quarter turn) about the vertical axis "
+                 "through the scene's centre over N frames (2 to 10000), and time sv-zpass, "
+                 "sv-zfail and cc (continuous, discrete, both) per frame, then cc discrete per "
+                 "number of slices: Figures 7 and 9 of Lloyd et al. 2004 (fig7_fill.png, "
+                 "fig7_time.png, fig9_slices.png). --methods and --shadow-map are not used");
   app.add_flag("--json", args->json, "Print the JSON to stdout instead of the table");
   add_method_flags(app, args->method_flags);
   return [args] { return run_bench(*args); };

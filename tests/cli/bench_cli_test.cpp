@@ -201,6 +201,53 @@ TEST_F(BenchCli, UnwritableOutAndBadSceneAreOneLineErrors) {
   expect_one_line_error({"bench", scene(), "--size", "big", "--out", path("size")});
 }
 
+// --orbit: Figures 7 and 9 of Lloyd et al. 2004 over three views of a moving camera and light.
+TEST_F(BenchCli, OrbitTimesTheFiveMethodsPerFrameAndPlotsFigures7And9) {
+  const CliResult r = run_cli({"bench", scene(), "--orbit", "3", "--size", "64x48", "--frames", "1",
+                               "--out", path("orbit")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << "progress is for terminals only: " << r.err;
+  EXPECT_NE(r.out.find("sv ms / sv-zfail"), std::string::npos) << r.out;
+  const json orbit = json::parse(testing_support::read_file(path("orbit/bench.json")))["orbit"];
+  EXPECT_EQ(orbit["frames"], 3);
+  const json& runs = orbit["runs"];
+  ASSERT_EQ(runs.size(), 5u) << orbit.dump(1);
+  const std::vector<std::string> methods = {"sv-zpass", "sv-zfail", "cc-continuous", "cc-discrete",
+                                            "cc-both"};
+  for (size_t m = 0; m < methods.size(); ++m) {
+    SCOPED_TRACE(methods[m]);
+    EXPECT_EQ(runs[m]["method"], methods[m]);
+    ASSERT_EQ(runs[m]["frames"].size(), 3u);
+    for (const json& frame : runs[m]["frames"]) {
+      for (const char* key : {"fill_pixels", "sv_ms", "total_ms", "cpu_ms"}) {
+        EXPECT_TRUE(frame.contains(key)) << key;
+      }
+      if (methods[m] == "sv-zfail") {
+        EXPECT_GT(frame["fill_pixels"].get<double>(), 0.0);
+        EXPECT_GT(frame["sv_ms"].get<double>(), 0.0);
+      }
+    }
+    EXPECT_TRUE(runs[m].contains("mean_fill_pixels"));
+    EXPECT_TRUE(runs[m].contains("mean_sv_ms"));
+  }
+  ASSERT_EQ(orbit["slices"].size(), 6u);
+  EXPECT_EQ(orbit["slices"][0]["slices"], 1);
+  EXPECT_EQ(orbit["slices"][5]["slices"], 32);
+  for (const char* name : {"fig7_fill.png", "fig7_time.png", "fig9_slices.png"}) {
+    SCOPED_TRACE(name);
+    geom::Result<shadow::Image> image = shadow::read_png(path(std::string("orbit/") + name));
+    ASSERT_TRUE(image.ok()) << image.error().to_string();
+    const std::set<uint8_t> values(image->pixels.begin(), image->pixels.end());
+    EXPECT_GT(values.size(), 3u) << "a blank image";
+  }
+  for (const char* frames : {"0", "1"}) {
+    SCOPED_TRACE(frames);
+    const std::string err = expect_one_line_error(
+        {"bench", scene(), "--orbit", frames, "--size", "32x24", "--out", path("badorbit")});
+    EXPECT_NE(err.find("--orbit"), std::string::npos) << err;
+  }
+}
+
 TEST_F(BenchCli, HelpTeachesWithAnExample) {
   const CliResult r = run_cli({"bench", "--help"});
   EXPECT_EQ(r.exit_code, 0);
