@@ -450,14 +450,7 @@ VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& in
     for (uint32_t k : part.sides) sides.push_back(base + k);
     for (uint32_t k : part.caps) caps.push_back(base + k);
   }
-  VolumeBuffers out;
-  out.side_index_count = static_cast<GLsizei>(sides.size());
-  out.cap_index_count = static_cast<GLsizei>(caps.size());
-  sides.insert(sides.end(), caps.begin(), caps.end());
-  out.positions = gl::make_buffer(positions.data(), positions.size() * sizeof(glm::vec4));
-  out.indices = gl::make_buffer(sides.data(), sides.size() * sizeof(uint32_t));
-  out.vao = make_position_vao(out.positions, &out.indices);
-  return out;
+  return upload_volume_buffers(positions, std::move(sides), caps);
 }
 
 }  // namespace shadow

@@ -3,6 +3,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include <utility>
+
 #include <glm/matrix.hpp>
 
 #include "geom/shadow_volume.hpp"
@@ -28,6 +30,12 @@ VolumeBuffers build_volume_buffers(const GpuScene& scene, glm::dvec4 light_world
     for (uint32_t i : part.front_cap_indices) caps.push_back(base + i);
     for (uint32_t i : part.back_cap_indices) caps.push_back(base + i);
   }
+  return upload_volume_buffers(positions, std::move(sides), caps);
+}
+
+VolumeBuffers upload_volume_buffers(const std::vector<glm::vec4>& positions,
+                                    std::vector<uint32_t> sides,
+                                    const std::vector<uint32_t>& caps) {
   VolumeBuffers out;
   out.side_index_count = static_cast<GLsizei>(sides.size());
   out.cap_index_count = static_cast<GLsizei>(caps.size());

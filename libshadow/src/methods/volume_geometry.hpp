@@ -32,6 +32,10 @@ struct VolumeBuffers {
 // blocker for the homogeneous world-space light, in parallel, uploaded.
 VolumeBuffers build_volume_buffers(const GpuScene& scene, glm::dvec4 light_world);
 
+// Uploads world-space positions and the side and cap triangles as one [sides | caps] buffer.
+VolumeBuffers upload_volume_buffers(const std::vector<glm::vec4>& positions,
+                                    std::vector<uint32_t> sides, const std::vector<uint32_t>& caps);
+
 // Draws the sides, and the caps when `caps`, with the bound program and state.
 void draw_volume_buffers(const VolumeBuffers& volumes, bool caps);
 
