@@ -370,16 +370,9 @@ geom::Result<RenderResult> Renderer::render(const Frame& frame, const RenderOpti
         .message = "unknown method '" + options.method + "' (methods: " + method_names() + ")"};
   }
   State& s = *state_;
-  // Options shape a method at creation (shadow-map size, PCF), so the cache key has them.
+  // Options shape a method at creation (shadow-map size, PCF, ...), so they are in the key.
   const MethodOptions& mo = options.method_options;
-  const std::string key =
-      options.method + "/" + std::to_string(mo.shadow_map_size) + "/" + std::to_string(mo.pcf) +
-      "/" + std::to_string(mo.bias_slope) + "/" + std::to_string(mo.bias_units) + "/" +
-      std::to_string(mo.hybrid_conservative) + "/" +
-      std::to_string(static_cast<int>(mo.hybrid_mask)) + "/" +
-      std::to_string(static_cast<int>(mo.izb_backend)) + "/" + std::to_string(mo.izb_logical) +
-      "/" + std::to_string(mo.izb_physical) + "/" + std::to_string(mo.cc_light_culling) + "/" +
-      std::to_string(static_cast<int>(mo.cc_clamping)) + "/" + std::to_string(mo.cc_slices);
+  const std::string key = options.method + "/" + creation_key(mo);
   auto it = s.methods.find(key);
   if (it == s.methods.end()) {
     std::unique_ptr<Method> method = entry->create(mo);

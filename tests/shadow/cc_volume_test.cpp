@@ -256,11 +256,9 @@ TEST(CcVolume, StatsJsonHasTheCcKeys) {
   ASSERT_TRUE(frame.ok());
   const RenderResult cc = render_or_die(*renderer, *frame, "cc");
   const std::string json = to_json(cc.stats);
-  for (const char* key :
-       {"\"fill_pixels\"", "\"stencil_updates\"", "\"casters_culled\"", "\"intervals_per_caster\"",
-        "\"cc_culling\"", "\"cc_clamping\"", "\"stencil_volumes\"", "\"cc_eye_queries\""}) {
-    EXPECT_NE(json.find(key), std::string::npos) << key << " missing in " << json;
-  }
+  expect_json_keys(json, {"\"fill_pixels\"", "\"stencil_updates\"", "\"casters_culled\"",
+                          "\"intervals_per_caster\"", "\"cc_culling\"", "\"cc_clamping\"",
+                          "\"stencil_volumes\"", "\"cc_eye_queries\""});
 }
 
 // Slicing planes hold the eye, face the light, and cut the image into equal strips across

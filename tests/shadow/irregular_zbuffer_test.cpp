@@ -294,12 +294,10 @@ TEST(Izb, TableOneStatsAreConsistent) {
       EXPECT_GE(shadowed_tests, static_cast<double>(c.shadowed));  // each one lowered Znear once
       EXPECT_GT(c.shadowed, 100u);
       const std::string json = to_json(r.stats);
-      for (const char* key :
-           {"\"light_views\"", "\"depth_complexity\"", "\"grid_fragments\"",
-            "\"izb_construct_ns_per_point\"", "\"izb_raster_ns_per_triangle_sample\"",
-            "\"izb_construct\"", "\"izb_raster\""}) {
-        EXPECT_NE(json.find(key), std::string::npos) << key << " missing in " << json;
-      }
+      expect_json_keys(json,
+                       {"\"light_views\"", "\"depth_complexity\"", "\"grid_fragments\"",
+                        "\"izb_construct_ns_per_point\"", "\"izb_raster_ns_per_triangle_sample\"",
+                        "\"izb_construct\"", "\"izb_raster\""});
     }
   }
 }

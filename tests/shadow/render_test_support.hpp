@@ -168,6 +168,13 @@ void for_each_sample_view(geom::LightKind kind, Visit visit) {
   }
 }
 
+// Every `keys` entry (a quoted JSON key, e.g. "\"fill_pixels\"") appears in `json`.
+inline void expect_json_keys(const std::string& json, std::initializer_list<const char*> keys) {
+  for (const char* key : keys) {
+    EXPECT_NE(json.find(key), std::string::npos) << key << " missing in " << json;
+  }
+}
+
 inline size_t count_value(const Mask& m, uint8_t value) {
   size_t n = 0;
   for (uint8_t v : m.pixels) n += v == value;

@@ -123,12 +123,10 @@ TEST(StencilVolume, StatsJsonHasTheContractKeys) {
   ASSERT_TRUE(frame.ok());
   const RenderResult zfail = render_or_die(*renderer, *frame, "sv-zfail");
   const std::string json = to_json(zfail.stats);
-  for (const char* key :
-       {"\"method\"", "\"width\"", "\"height\"", "\"gpu_ms\"", "\"total\"", "\"stencil_volumes\"",
-        "\"sv_fragments\"", "\"overdraw\"", "\"fill_pixels\"", "\"stencil_updates\"", "\"counts\"",
-        "\"background\"", "\"facing_away\"", "\"shadowed\"", "\"lit\""}) {
-    EXPECT_NE(json.find(key), std::string::npos) << key << " missing in " << json;
-  }
+  expect_json_keys(json, {"\"method\"", "\"width\"", "\"height\"", "\"gpu_ms\"", "\"total\"",
+                          "\"stencil_volumes\"", "\"sv_fragments\"", "\"overdraw\"",
+                          "\"fill_pixels\"", "\"stencil_updates\"", "\"counts\"", "\"background\"",
+                          "\"facing_away\"", "\"shadowed\"", "\"lit\""});
   EXPECT_DOUBLE_EQ(zfail.stats.overdraw(),
                    static_cast<double>(zfail.stats.sv_fragments) / (kWidth * kHeight));
   const MaskCounts& c = zfail.stats.counts;

@@ -67,6 +67,11 @@ struct MethodOptions {
   int cc_slices = 8;
 };
 
+// The options a method is created with, as text: methods built with equal keys are
+// interchangeable (the Renderer caches them by it). Everything but viz and count_fragments,
+// which every frame reads afresh; a new field of MethodOptions belongs here too.
+std::string creation_key(const MethodOptions& options);
+
 // Dispatch happens once per frame, so a virtual interface is plenty (STYLE.md point 4).
 class Method {
  public:
