@@ -3,6 +3,7 @@
 #include "geom/light_space.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -116,9 +117,22 @@ LightView make_light_view(const Light& light, const Bounds& region) {
   return view;
 }
 
-LightSpaceBox project_bounds(const LightView& view, const Bounds& box) {
+std::array<LightView, 6> cube_face_views(const Light& light) {
+  std::array<LightView, 6> views;
+  for (int f = 0; f < 6; ++f) {
+    glm::dvec3 axis(0.0);
+    axis[f / 2] = f % 2 == 0 ? 1.0 : -1.0;
+    views[f].projection = LightProjection::kPerspective;
+    views[f].origin = light.position;
+    make_frame(axis, views[f]);
+    views[f].window = square(1.0);
+  }
+  return views;
+}
+
+LightSpaceBox project_points(const LightView& view, std::span<const glm::dvec3> points) {
   LightSpaceBox out;
-  if (box.empty()) {
+  if (points.empty()) {
     const float cx = 0.5f * (view.window.min_x + view.window.max_x);
     const float cy = 0.5f * (view.window.min_y + view.window.max_y);
     out.rect = {cx, cy, cx, cy};
@@ -126,8 +140,8 @@ LightSpaceBox project_bounds(const LightView& view, const Bounds& box) {
   }
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
   bool front = true;
-  for (int i = 0; i < 8; ++i) {
-    const glm::dvec3 p = view.project(corner(box, i));
+  for (const glm::dvec3& point : points) {
+    const glm::dvec3 p = view.project(point);
     if (view.projection == LightProjection::kPerspective && !(p.z > 0.0)) front = false;
     for (int k = 0; k < 3; ++k) {
       lo[k] = std::min(lo[k], p[k]);
@@ -141,12 +155,19 @@ LightSpaceBox project_bounds(const LightView& view, const Bounds& box) {
     out.rect = view.window;
     return out;
   }
-  // Corners suffice: with every corner in front, the box is convex and in front, and the
-  // perspective map sends its hull to the hull of the corners' images.
+  // With every point in front, the perspective map sends the points' convex hull to the
+  // hull of their images: the rectangle of the images bounds the whole hull.
   out.rect = {down(lo[0]), down(lo[1]), up(hi[0]), up(hi[1])};
   out.inside = out.rect.min_x >= view.window.min_x && out.rect.max_x <= view.window.max_x &&
                out.rect.min_y >= view.window.min_y && out.rect.max_y <= view.window.max_y;
   return out;
+}
+
+LightSpaceBox project_bounds(const LightView& view, const Bounds& box) {
+  if (box.empty()) return project_points(view, {});
+  std::array<glm::dvec3, 8> corners;
+  for (int i = 0; i < 8; ++i) corners[i] = corner(box, i);
+  return project_points(view, corners);
 }
 
 }  // namespace geom

@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
@@ -16,14 +19,56 @@ namespace {
 constexpr float kEverywhere = 1e30f;  // finite, as the sweep-and-prune requires
 }  // namespace
 
-void CcOverlaps::update(const geom::LightView& view, std::span<const geom::Bounds> boxes,
+namespace {
+
+// `box` grown by `pad` world units in every direction: its depths by pad * sqrt(3) (a cube of
+// half-size pad, seen along any axis) and, in a perspective view, its rectangle by the
+// largest image motion of such a displacement, |d| (1 + |x|) / (z - |d|); an orthographic
+// image moves by |d|. A box whose grown part reaches the light's plane becomes unbounded.
+geom::LightSpaceBox grown(const geom::LightView& view, geom::LightSpaceBox box, double pad) {
+  const double d = pad * std::sqrt(3.0);
+  box.zmin -= d;
+  box.zmax += d;
+  if (!box.in_front) return box;
+  double image = d;
+  if (view.projection == geom::LightProjection::kPerspective) {
+    if (!(box.zmin > 0.0)) {
+      box.in_front = false;
+      box.inside = false;
+      box.rect = view.window;
+      return box;
+    }
+    const double x = std::max({std::abs(double(box.rect.min_x)), std::abs(double(box.rect.max_x)),
+                               std::abs(double(box.rect.min_y)), std::abs(double(box.rect.max_y))});
+    image = d * (1.0 + x) / box.zmin;
+  }
+  const auto out = [](double v) { return static_cast<float>(v); };
+  box.rect = {std::nextafter(out(box.rect.min_x - image), -kEverywhere),
+              std::nextafter(out(box.rect.min_y - image), -kEverywhere),
+              std::nextafter(out(box.rect.max_x + image), kEverywhere),
+              std::nextafter(out(box.rect.max_y + image), kEverywhere)};
+  const geom::Rect& w = view.window;
+  box.inside = box.rect.min_x >= w.min_x && box.rect.max_x <= w.max_x &&
+               box.rect.min_y >= w.min_y && box.rect.max_y <= w.max_y;
+  return box;
+}
+
+}  // namespace
+
+void CcOverlaps::update(const geom::LightView& view, const CcPointSets& items, double pad,
                         std::span<const uint8_t> active) {
-  light_boxes_.resize(boxes.size());
-  id_of_item_.resize(boxes.size(), kNone);
-  for (uint32_t i = 0; i < boxes.size(); ++i) {
+  const size_t count = items.size();
+  light_boxes_.resize(count);
+  id_of_item_.resize(count, kNone);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, count, 256),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      for (size_t i = r.begin(); i != r.end(); ++i) {
+                        light_boxes_[i] = grown(view, geom::project_points(view, items.of(i)), pad);
+                      }
+                    });
+  for (uint32_t i = 0; i < count; ++i) {
     geom::LightSpaceBox& lb = light_boxes_[i];
-    lb = geom::project_bounds(view, boxes[i]);
-    // project_bounds gives such a box the window, conservative only for casters inside it;
+    // project_points gives such a box the window, conservative only for casters inside it;
     // clamped casters may lie outside (all that clamping needs is to be in front).
     if (!lb.in_front) lb.rect = {-kEverywhere, -kEverywhere, kEverywhere, kEverywhere};
     const bool behind = view.projection == geom::LightProjection::kPerspective && lb.zmax <= 0.0;
@@ -109,16 +154,24 @@ std::vector<glm::dvec3> clip(const std::vector<glm::dvec3>& polygon, int axis, d
 
 }  // namespace
 
-std::vector<geom::Bounds> receiver_tiles(const geom::Mesh& mesh, double cell, int max_cells) {
+std::vector<ReceiverTile> receiver_tiles(const geom::Mesh& mesh, double cell, int max_cells) {
   const geom::Bounds box = geom::compute_bounds(mesh);
   if (box.empty()) return {};
+  auto unique = [](std::vector<glm::dvec3> points) {
+    auto less = [](const glm::dvec3& a, const glm::dvec3& b) {
+      return a.x != b.x ? a.x < b.x : a.y != b.y ? a.y < b.y : a.z < b.z;
+    };
+    std::sort(points.begin(), points.end(), less);
+    points.erase(std::unique(points.begin(), points.end()), points.end());
+    return points;
+  };
   glm::ivec3 n(1);
   for (int k = 0; k < 3; ++k) {
     n[k] = std::clamp(static_cast<int>(std::ceil((box.max[k] - box.min[k]) / cell)), 1, max_cells);
   }
-  if (n == glm::ivec3(1)) return {box};
+  if (n == glm::ivec3(1)) return {{box, unique(mesh.positions)}};
   const glm::dvec3 size = (box.max - box.min) / glm::dvec3(n);
-  std::vector<geom::Bounds> cells(static_cast<size_t>(n.x) * n.y * n.z);
+  std::vector<ReceiverTile> cells(static_cast<size_t>(n.x) * n.y * n.z);
   auto cell_of = [&](double x, int k) {
     return std::clamp(static_cast<int>(std::floor((x - box.min[k]) / size[k])), 0, n[k] - 1);
   };
@@ -142,13 +195,15 @@ std::vector<geom::Bounds> receiver_tiles(const geom::Mesh& mesh, double cell, in
             piece = clip(piece, k, lo_k, 1.0);
             if (!piece.empty()) piece = clip(piece, k, hi_k, -1.0);
           }
-          geom::Bounds& b = cells[(static_cast<size_t>(z) * n.y + y) * n.x + x];
-          for (const glm::dvec3& p : piece) b.extend(p);
+          ReceiverTile& tile = cells[(static_cast<size_t>(z) * n.y + y) * n.x + x];
+          for (const glm::dvec3& p : piece) tile.bounds.extend(p);
+          tile.points.insert(tile.points.end(), piece.begin(), piece.end());
         }
       }
     }
   }
-  std::erase_if(cells, [](const geom::Bounds& b) { return b.empty(); });
+  std::erase_if(cells, [](const ReceiverTile& t) { return t.bounds.empty(); });
+  for (ReceiverTile& t : cells) t.points = unique(std::move(t.points));
   return cells;
 }
 

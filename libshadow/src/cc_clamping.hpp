@@ -17,16 +17,38 @@
 
 namespace shadow {
 
-// The overlap state of a fixed set of world boxes ("items"), kept from frame to frame.
+// One point set per item: what the light sees of it (a sub-object's vertices, a receiver
+// tile's clipped surface). The paper's overlap tests use "the AABBs of the objects'
+// projection on the light's image plane": the rectangle of the points' images, much
+// tighter than the image of a world box for tilted parts (a truss's diagonals, a slanted
+// roof) seen from an oblique light.
+struct CcPointSets {
+  std::vector<glm::dvec3> points;
+  std::vector<uint32_t> offsets{0};
+
+  size_t size() const { return offsets.size() - 1; }
+  std::span<const glm::dvec3> of(size_t item) const {
+    return std::span<const glm::dvec3>(points).subspan(offsets[item],
+                                                       offsets[item + 1] - offsets[item]);
+  }
+  void add(std::span<const glm::dvec3> item_points) {
+    points.insert(points.end(), item_points.begin(), item_points.end());
+    offsets.push_back(static_cast<uint32_t>(points.size()));
+  }
+};
+
+// The overlap state of a fixed set of items, kept from frame to frame.
 class CcOverlaps {
  public:
-  // Projects every box into `view` and updates the sweep-and-prune: boxes enter on their
-  // first active frame and then move (one insertion-sort pass over nearly sorted
-  // endpoints); inactive ones leave it. Boxes partly behind a perspective light get an
-  // unbounded rectangle (their part in front projects without bound), so that their
-  // overlaps stay conservative. Boxes wholly behind a perspective light (zmax <= 0) can be
-  // in no clamped volume and are inactive, as are those the caller marks 0 in `active`.
-  void update(const geom::LightView& view, std::span<const geom::Bounds> boxes,
+  // Projects every item's points into `view` and grows the result by `pad` world units
+  // (geom::project_points, then every depth by pad and the rectangle by the image of a
+  // displacement of pad), then updates the sweep-and-prune: items enter on their first
+  // active frame and then move (one insertion-sort pass over nearly sorted endpoints);
+  // inactive ones leave it. Items partly behind a perspective light get an unbounded
+  // rectangle (their part in front projects without bound), so that their overlaps stay
+  // conservative. Items wholly behind a perspective light (zmax <= 0) can be in no clamped
+  // volume and are inactive, as are those the caller marks 0 in `active`.
+  void update(const geom::LightView& view, const CcPointSets& items, double pad,
               std::span<const uint8_t> active);
 
   std::span<const geom::LightSpaceBox> light_boxes() const { return light_boxes_; }
@@ -65,10 +87,15 @@ std::vector<uint8_t> casters_with_receivers(const CcOverlaps& overlaps, const Cc
 // The boxes that stand for one object as a receiver. The paper localizes large objects by
 // k-d sub-objects (§3); a floor or a wall of a dozen triangles stays one sub-object, yet its
 // box would reach every volume over its whole depth range. So an object wider than `cell`
-// becomes the bounds of its triangles clipped to each cell of a grid over its box (about
+// becomes its triangles clipped to each cell of a grid over its box (about
 // `cell` world units, at most max_cells per axis; empty cells dropped), each holding
 // exactly the object's surface inside that cell. A smaller object gives its bounds.
-std::vector<geom::Bounds> receiver_tiles(const geom::Mesh& mesh, double cell, int max_cells);
+// Each tile keeps its clipped surface's corners (deduplicated) for CcOverlaps.
+struct ReceiverTile {
+  geom::Bounds bounds;
+  std::vector<glm::dvec3> points;
+};
+std::vector<ReceiverTile> receiver_tiles(const geom::Mesh& mesh, double cell, int max_cells);
 
 // A: the eye-image area in pixels that a caster's volume covers between light depths z0 <
 // z1, estimated as the screen rectangle of the light-view frustum piece over the caster's

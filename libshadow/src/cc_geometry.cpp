@@ -392,7 +392,12 @@ CcSilhouette find_cc_silhouette(const CcCasters& casters, uint32_t caster,
 VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& input,
                                CcVolumeCounts& counts) {
   const size_t n = casters.sub_objects.size();
-  const LightRays rays(input.light_world, input.depth);
+  std::vector<LightRays> blocker_rays;
+  blocker_rays.reserve(casters.splits.size());
+  for (size_t b = 0; b < casters.splits.size(); ++b) {
+    blocker_rays.emplace_back(input.light_world,
+                              input.blocker_depths.empty() ? input.depth : input.blocker_depths[b]);
+  }
   // Every interval end of every leaf with a volume, per blocker, where all its sides are cut.
   std::vector<std::vector<double>> breaks(casters.splits.size());
   for (size_t i = 0; i < n; ++i) {
@@ -416,12 +421,14 @@ VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& in
       if (input.modes[i] == CasterMode::kClamped)
         leaves[casters.sub_objects[i].blocker].push_back(i);
     }
-    tbb::parallel_for(size_t{0}, leaves.size(),
-                      [&](size_t b) { choices[b] = choose_ends(casters, leaves[b], input, rays); });
+    tbb::parallel_for(size_t{0}, leaves.size(), [&](size_t b) {
+      choices[b] = choose_ends(casters, leaves[b], input, blocker_rays[b]);
+    });
   }
   tbb::parallel_for(size_t{0}, n, [&](size_t i) {
     const uint32_t c = static_cast<uint32_t>(i);
     const CcSubObject& so = casters.sub_objects[i];
+    const LightRays& rays = blocker_rays[so.blocker];
     if (discrete && input.modes[i] == CasterMode::kClamped) {
       parts[i] = discrete_part(so, input.silhouettes[i], c, input, rays, choices[so.blocker],
                                discrete_counts[i]);

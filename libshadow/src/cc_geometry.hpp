@@ -77,6 +77,11 @@ struct CcWedge {
 struct CcVolumeInput {
   glm::dvec4 light_world{0.0};  // homogeneous (frame.hpp light_homogeneous)
   geom::LightDepth depth;       // the light view's planar depth
+  // Per blocker, when its volumes are clamped in a view of their own (a point light's cube
+  // face, §3.4): that view's planar depth, in which `intervals` are then given. Empty:
+  // `depth` for all. All leaves of a blocker share one depth (their sides are cut at the
+  // same depths, so that their volumes meet without T-junctions).
+  std::span<const geom::LightDepth> blocker_depths;
   std::span<const CasterMode> modes;
   std::span<const CcSilhouette> silhouettes;
   const geom::OccupiedIntervals* intervals = nullptr;  // indexed by caster (clamped ones)

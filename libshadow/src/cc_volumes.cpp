@@ -92,6 +92,30 @@ void add_volume_stats(const CcVolumeCounts& counts, Stats& stats) {
   extra("shared_edges_lit_both_sides", static_cast<double>(counts.merged_edges));
 }
 
+// Per blocker, the cube face (index into `faces`) that every one of its leaves lies wholly
+// in front of with the largest least depth, or -1 when none does (it surrounds the light).
+std::vector<int> choose_faces(const CcCasters& casters, std::span<const CcOverlaps> faces) {
+  std::vector<int> out(casters.splits.size(), -1);
+  for (size_t b = 0; b < out.size(); ++b) {
+    const uint32_t first = casters.first_caster[b];
+    const size_t leaves = casters.splits[b].sub_objects.size();
+    double best = 0.0;
+    for (size_t f = 0; f < faces.size(); ++f) {
+      const auto boxes = faces[f].light_boxes();
+      double least = std::numeric_limits<double>::infinity();
+      for (size_t i = first; i < first + leaves; ++i) {
+        least = boxes[i].in_front ? std::min(least, boxes[i].zmin) : -1.0;
+        if (least <= 0.0) break;
+      }
+      if (least > best) {
+        best = least;
+        out[b] = static_cast<int>(f);
+      }
+    }
+  }
+  return out;
+}
+
 class Stopwatch {
  public:
   double lap() {
@@ -115,24 +139,28 @@ void CcVolumes::prepare(const GpuScene& scene, const CcOptions& options) {
   const double cell = kReceiverCell * diagonal;
   boxes_.clear();
   receives_.clear();
-  std::vector<geom::Bounds> tiles;
+  shapes_ = CcPointSets();
+  std::vector<ReceiverTile> tiles;
   auto add_receiver = [&](const geom::Mesh& mesh, bool caster_item) {
-    std::vector<geom::Bounds> t = receiver_tiles(mesh, cell, kMaxReceiverCells);
+    std::vector<ReceiverTile> t = receiver_tiles(mesh, cell, kMaxReceiverCells);
     if (caster_item) {
       receives_.push_back(t.size() == 1);  // a small caster receives as itself
       if (t.size() == 1) return;
     }
-    tiles.insert(tiles.end(), t.begin(), t.end());
+    for (ReceiverTile& tile : t) tiles.push_back(std::move(tile));
   };
   for (const CcSubObject& so : casters_.sub_objects) {
     boxes_.push_back(padded(so.bounds, pad));
+    shapes_.add(so.mesh.positions);
     add_receiver(so.mesh, true);
   }
   for (const geom::Mesh& mesh : scene.receiver_meshes) add_receiver(mesh, false);
-  for (const geom::Bounds& b : tiles) {
-    boxes_.push_back(padded(b, pad));
+  for (const ReceiverTile& t : tiles) {
+    boxes_.push_back(padded(t.bounds, pad));
+    shapes_.add(t.points);
     receives_.push_back(1);
   }
+  pad_ = pad;
   // Twice the padding, so every padded box lies inside the directional window.
   region_ = padded(scene.bounds, 2.0 * pad);
   culling_.prepare(boxes_, options.light_size);
@@ -200,8 +228,24 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   // Light-space boxes and their overlaps (incremental).
   const geom::LightView view = geom::make_light_view(ctx.frame.light, region_);
   const std::vector<uint8_t> lit = in_spot_cone(ctx.frame.light, boxes_);
-  overlaps_.update(view, boxes_, lit);
+  overlaps_.update(view, shapes_, pad_, lit);
   const auto light_boxes = overlaps_.light_boxes();
+  // A point light clamps every blocker in the cube face it lies deepest in front of (§3.4
+  // with six frusta): only blockers around the light keep standard volumes. Discrete
+  // clamping keeps the one view its slice queries use.
+  const bool faces = ctx.frame.light.kind == geom::LightKind::kPoint &&
+                     options_.clamping == CcClamping::kContinuous;
+  std::vector<int> face_of_blocker;
+  std::vector<geom::LightDepth> face_depths;
+  const std::array<geom::LightView, 6> face_views = geom::cube_face_views(ctx.frame.light);
+  if (faces) {
+    for (int f = 0; f < 6; ++f) face_overlaps_[f].update(face_views[f], shapes_, pad_, lit);
+    face_of_blocker = choose_faces(casters_, face_overlaps_);
+    for (int f : face_of_blocker) face_depths.push_back(face_views[std::max(f, 0)].depth());
+  }
+  auto face_of = [&](size_t caster) {
+    return face_of_blocker[casters_.sub_objects[caster].blocker];
+  };
   double clamping_ms = clock.lap();
 
   // Culling (§3.1). A spot light's PSC and PSR start with its cone: outside it every pixel
@@ -211,7 +255,7 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   for (size_t i = 0; i < caster_count; ++i) {
     if (!lit[i]) {
       modes[i] = CasterMode::kCulled;
-    } else if (!light_boxes[i].in_front) {
+    } else if (faces ? face_of(i) < 0 : !light_boxes[i].in_front) {
       modes[i] = CasterMode::kStandard;
     }
   }
@@ -249,32 +293,62 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
     roles.cap_vertices[i] = 3 * silhouettes[i].lit_faces;
     roles.silhouette_vertices[i] = 2 * static_cast<uint32_t>(silhouettes[i].edges.size());
   }
-  // A clamped caster with no visible receiver in its volume casts a shadow nobody sees.
-  const std::vector<uint8_t> seen = casters_with_receivers(overlaps_, roles);
-  uint64_t culled_unseen = 0;
-  for (size_t i = 0; i < caster_count; ++i) {
-    if (roles.caster[i] && !seen[i]) {
-      modes[i] = CasterMode::kCulled;
-      roles.caster[i] = 0;
-      ++culled_unseen;
+  // Per view (the one light view, or each cube face), its casters' roles.
+  const int view_count = faces ? 6 : 1;
+  std::vector<CcRoles> view_roles(view_count, roles);
+  if (faces) {
+    for (int f = 0; f < 6; ++f) {
+      for (size_t i = 0; i < caster_count; ++i)
+        view_roles[f].caster[i] = roles.caster[i] && face_of(i) == f;
     }
   }
-  geom::OccupiedIntervalOptions interval_options{.vertex_cost = options_.vertex_cost,
-                                                 .raster_cost = options_.raster_cost};
-  if (options_.vertex_cost > 0.0 && options_.raster_cost > 0.0) {
-    const glm::dmat4 clip = clip_from_world(ctx.frame);
-    interval_options.gap_area = [&, clip](uint32_t caster, double z0, double z1) {
-      return gap_area_pixels(view, light_boxes[caster].rect, z0, z1, clip, ctx.width(),
-                             ctx.height());
-    };
+  auto view_overlaps = [&](int v) -> const CcOverlaps& {
+    return faces ? face_overlaps_[v] : overlaps_;
+  };
+  // A clamped caster with no visible receiver in its volume casts a shadow nobody sees.
+  uint64_t culled_unseen = 0;
+  for (int v = 0; v < view_count; ++v) {
+    const std::vector<uint8_t> seen = casters_with_receivers(view_overlaps(v), view_roles[v]);
+    for (size_t i = 0; i < caster_count; ++i) {
+      if (view_roles[v].caster[i] && !seen[i]) {
+        modes[i] = CasterMode::kCulled;
+        roles.caster[i] = view_roles[v].caster[i] = 0;
+        ++culled_unseen;
+      }
+    }
   }
+  const glm::dmat4 clip = clip_from_world(ctx.frame);
+  auto clamp_in_view = [&](int v) {
+    const geom::LightView& lv = faces ? face_views[v] : view;
+    const auto boxes = view_overlaps(v).light_boxes();
+    geom::OccupiedIntervalOptions interval_options{.vertex_cost = options_.vertex_cost,
+                                                   .raster_cost = options_.raster_cost};
+    if (options_.vertex_cost > 0.0 && options_.raster_cost > 0.0) {
+      interval_options.gap_area = [&, boxes](uint32_t caster, double z0, double z1) {
+        return gap_area_pixels(lv, boxes[caster].rect, z0, z1, clip, ctx.width(), ctx.height());
+      };
+    }
+    return cc_occupied_intervals(view_overlaps(v), view_roles[v], interval_options);
+  };
   // Continuous clamping (also the ranges of kBoth).
-  const geom::OccupiedIntervals intervals =
-      options_.clamping != CcClamping::kDiscrete
-          ? cc_occupied_intervals(overlaps_, roles, interval_options)
-          : geom::OccupiedIntervals();
+  geom::OccupiedIntervals intervals;
+  if (options_.clamping != CcClamping::kDiscrete) {
+    if (!faces) {
+      intervals = clamp_in_view(0);
+    } else {
+      std::vector<geom::OccupiedIntervals> per_face;
+      for (int f = 0; f < 6; ++f) per_face.push_back(clamp_in_view(f));
+      intervals.offsets.assign(1, 0);
+      for (size_t i = 0; i < item_count; ++i) {
+        if (i < caster_count && face_of(i) >= 0) {
+          const auto mine = per_face[face_of(i)].of(static_cast<uint32_t>(i));
+          intervals.intervals.insert(intervals.intervals.end(), mine.begin(), mine.end());
+        }
+        intervals.offsets.push_back(static_cast<uint32_t>(intervals.intervals.size()));
+      }
+    }
+  }
   clamping_ms += clock.lap();
-
   // Discrete clamping (§3.2.2): the occupied slices of every clamped caster.
   const geom::LightDepth depth = view.depth();
   double zfar = -1e300;
@@ -345,6 +419,7 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   volumes_ = build_cc_volumes(casters_,
                               {.light_world = ctx.light_world,
                                .depth = depth,
+                               .blocker_depths = face_depths,
                                .modes = modes,
                                .silhouettes = silhouettes,
                                .intervals = discrete ? nullptr : &intervals,

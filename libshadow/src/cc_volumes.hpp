@@ -7,6 +7,7 @@
 // inside keeps its sorted endpoints from one frame to the next (temporal coherence).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -65,10 +66,13 @@ class CcVolumes {
   CcCasters casters_;
   // Items: the casters, then receiver tiles (of large casters and of receiver-only objects).
   std::vector<geom::Bounds> boxes_;
+  CcPointSets shapes_;             // per item: what the light sees of it
+  double pad_ = 0.0;               // world units every item's light-space box grows by
   std::vector<uint8_t> receives_;  // per item: it stands for a receiver surface
   geom::Bounds region_;            // the light view's region (the scene, padded)
   CcCulling culling_;
   CcOverlaps overlaps_;
+  std::array<CcOverlaps, 6> face_overlaps_;  // a point light's cube faces
   CcSliceQueries slice_queries_;
   VolumeBuffers volumes_;
 };

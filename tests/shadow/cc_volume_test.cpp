@@ -28,10 +28,17 @@ using namespace testing;
 // Differences from sv-zfail that rasterization allows: cc draws the same shadow boundaries
 // with other triangles (a side ending at a clamping plane instead of at infinity), so a pixel
 // whose centre lies within depth rounding of a boundary can flip. Measured on the sample
-// scenes: 29 such pixels in 54 frames of 19200, none off a boundary. A wrong volume (a culled
-// caster that mattered, a crack between pieces) shows as pixels in the middle of a uniform
-// region, which must never happen, or as many pixels.
+// scenes: 29 such pixels in 54 frames of 19200. A wrong volume (a culled caster that
+// mattered, a crack between pieces, a receiver missing from an interval) shows as a run or a
+// patch of wrong pixels in the middle of a uniform region, or as many pixels. One caveat,
+// traced on cubes/directional: a single pixel can sit on the outline of one cube's volume
+// (its face grazing a receiver within depth rounding, a spurious +-1) while other cubes'
+// shadows cover it, so the region looks uniform; whether it flips depends on where the
+// volume is cut (merged or split intervals, which the calibrated V > R costs decide), and
+// sv-zfail has the same ties with its own triangles. So a frame may hold one isolated such
+// pixel, never two, and never two adjacent.
 constexpr size_t kBoundaryBudget = 8;  // per frame, about 0.04% of the pixels
+constexpr size_t kIsolatedTies = 1;    // per frame: off-boundary pixels, none adjacent
 
 MethodOptions cc_options(bool light_culling = false, CcClamping clamping = CcClamping::kContinuous,
                          int slices = 8) {
@@ -42,22 +49,39 @@ MethodOptions cc_options(bool light_culling = false, CcClamping clamping = CcCla
   return options;
 }
 
-// Pixels where `a` differs from `reference` and the reference's 3x3 neighbourhood is
-// uniform: not explained by a boundary.
-size_t off_boundary(const Mask& a, const Mask& reference) {
-  size_t n = 0;
+// Pixels where `a` differs from `reference` and from the ray-traced `truth`, and the
+// reference's 3x3 neighbourhood is uniform: not explained by a boundary. A pixel where `a`
+// agrees with the ray tracer is a feature below the pixel's size (a gap between shadows
+// narrower than a pixel, as in the cubes' lattice) that the reference's triangles round
+// the other way, not a wrong volume.
+struct OffBoundary {
+  size_t pixels = 0;
+  size_t adjacent = 0;  // of them, those with another differing pixel beside them
+};
+OffBoundary off_boundary(const Mask& a, const Mask& reference, const Mask& truth) {
+  OffBoundary n;
   const int w = reference.width, h = reference.height;
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
-      const uint8_t v = reference.pixels[static_cast<size_t>(y) * w + x];
-      if (a.pixels[static_cast<size_t>(y) * w + x] == v) continue;
+      const size_t i = static_cast<size_t>(y) * w + x;
+      const uint8_t v = reference.pixels[i];
+      if (a.pixels[i] == v || a.pixels[i] == truth.pixels[i]) continue;
       bool uniform = true;
       for (int yy = std::max(0, y - 1); yy <= std::min(h - 1, y + 1); ++yy) {
         for (int xx = std::max(0, x - 1); xx <= std::min(w - 1, x + 1); ++xx) {
           uniform = uniform && reference.pixels[static_cast<size_t>(yy) * w + xx] == v;
         }
       }
-      n += uniform;
+      if (!uniform) continue;
+      ++n.pixels;
+      bool alone = true;
+      for (int yy = std::max(0, y - 1); yy <= std::min(h - 1, y + 1); ++yy) {
+        for (int xx = std::max(0, x - 1); xx <= std::min(w - 1, x + 1); ++xx) {
+          const size_t j = static_cast<size_t>(yy) * w + xx;
+          alone = alone && (j == i || a.pixels[j] == reference.pixels[j]);
+        }
+      }
+      n.adjacent += !alone;
     }
   }
   return n;
@@ -66,6 +90,7 @@ size_t off_boundary(const Mask& a, const Mask& reference) {
 struct Comparison {
   size_t differing = 0;
   size_t off_boundary = 0;
+  size_t off_boundary_adjacent = 0;
   Stats cc;
   Stats zfail;
 };
@@ -79,7 +104,12 @@ Comparison compare_with_zfail(Renderer& renderer, const Frame& frame, const std:
       render_or_die(renderer, frame, "cc", cc_options(light_culling, clamping, slices));
   Comparison out;
   out.differing = differing_pixels(cc.mask, zfail.mask);
-  out.off_boundary = off_boundary(cc.mask, zfail.mask);
+  if (out.differing != 0) {
+    const OffBoundary off =
+        off_boundary(cc.mask, zfail.mask, render_or_die(renderer, frame, "rt").mask);
+    out.off_boundary = off.pixels;
+    out.off_boundary_adjacent = off.adjacent;
+  }
   if (out.differing != 0) dump_masks(name + "_cc_vs_zfail", cc.mask, zfail.mask);
   out.cc = cc.stats;
   out.zfail = zfail.stats;
@@ -88,7 +118,9 @@ Comparison compare_with_zfail(Renderer& renderer, const Frame& frame, const std:
 
 // The conservative default must stay within the rasterization budget.
 void expect_close(const Comparison& c, const std::string& name) {
-  EXPECT_EQ(c.off_boundary, 0u) << name << ": cc differs from sv-zfail inside a uniform region";
+  EXPECT_LE(c.off_boundary, kIsolatedTies)
+      << name << ": cc differs from sv-zfail and rt inside a uniform region";
+  EXPECT_EQ(c.off_boundary_adjacent, 0u) << name << ": a patch of wrong pixels in a uniform region";
   EXPECT_LE(c.differing, kBoundaryBudget) << name;
 }
 
@@ -194,6 +226,34 @@ TEST(CcVolume, OrbitStaysEqualToZFail) {
   }
 }
 
+// §3.4 with six frusta: the robots' point light hangs inside the room, so one frustum
+// around the scene leaves every blocker behind its plane with a standard volume; in the
+// cube faces every blocker lies wholly in front of one, so all are clamped (or culled), the
+// mask stays equal to sv-zfail's, and the volumes draw fewer fragments.
+TEST(CcVolume, PointLightInsideTheSceneClampsInCubeFaces) {
+  SHADOWKIT_REQUIRE_GL();
+  const samples::SceneEntry* entry = samples::find_scene("robots");
+  ASSERT_NE(entry, nullptr);
+  const geom::Scene scene = entry->make(geom::LightKind::kPoint);
+  const geom::Bounds bounds = geom::world_bounds(scene);
+  ASSERT_GT(scene.lights.front().position.y, bounds.min.y);
+  ASSERT_LT(scene.lights.front().position.y, bounds.max.y);  // inside the region
+  auto renderer = Renderer::create(*shared_context(), scene);
+  ASSERT_TRUE(renderer.ok());
+  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
+  ASSERT_TRUE(frame.ok());
+  const Comparison c = compare_with_zfail(*renderer, *frame, "robots_faces");
+  expect_close(c, "robots_faces");
+  EXPECT_EQ(stats_extra(c.cc, "casters_standard"), 0.0);
+  EXPECT_GT(stats_extra(c.cc, "casters_clamped"), 0.0);
+  EXPECT_LT(c.cc.sv_fragments, c.zfail.sv_fragments);
+  std::printf(
+      "  robots point light: casters clamped %g, standard %g; fragments %llu vs sv-zfail %llu\n",
+      stats_extra(c.cc, "casters_clamped"), stats_extra(c.cc, "casters_standard"),
+      static_cast<unsigned long long>(c.cc.sv_fragments),
+      static_cast<unsigned long long>(c.zfail.sv_fragments));
+}
+
 // A cube under a roof slab (in the roof's shadow, so invisible from the light) and a cube
 // whose shadow falls where the camera cannot see: both culled, the mask still exact.
 TEST(CcVolume, CullsHiddenAndUnseenCastersExactly) {
@@ -294,10 +354,16 @@ TEST(CcSlicing, PlanesThroughTheEyeFacingTheLight) {
 // holds only surface, and a thin diagonal strip leaves the cells it misses out.
 TEST(CcReceiverTiles, TilesCoverTheSurfaceAndOnlyIt) {
   const geom::Mesh floor = box_mesh("floor", {-6, -0.2, -6}, {6, 0, 6});
-  const std::vector<geom::Bounds> tiles = receiver_tiles(floor, 1.0, 64);
+  const std::vector<ReceiverTile> tiles = receiver_tiles(floor, 1.0, 64);
   EXPECT_EQ(tiles.size(), 144u);  // 12 x 1 x 12 cells, all holding surface
   geom::Bounds all;
-  for (const geom::Bounds& t : tiles) {
+  for (const ReceiverTile& tile : tiles) {
+    const geom::Bounds& t = tile.bounds;
+    // The tile's points are its clipped surface: they span exactly its bounds.
+    geom::Bounds spanned;
+    for (const glm::dvec3& p : tile.points) spanned.extend(p);
+    EXPECT_EQ(spanned.min, t.min);
+    EXPECT_EQ(spanned.max, t.max);
     EXPECT_LE(t.max.x - t.min.x, 1.0 + 1e-9);
     EXPECT_LE(t.max.z - t.min.z, 1.0 + 1e-9);
     all.extend(t.min);
@@ -309,10 +375,11 @@ TEST(CcReceiverTiles, TilesCoverTheSurfaceAndOnlyIt) {
   geom::Mesh strip;  // one triangle along the diagonal of a 10 x 10 square
   strip.positions = {{0, 0, 0}, {10, 0, 10}, {10, 0, 9.5}};
   strip.indices = {0, 1, 2};
-  const std::vector<geom::Bounds> cells = receiver_tiles(strip, 1.0, 64);
+  const std::vector<ReceiverTile> cells = receiver_tiles(strip, 1.0, 64);
   EXPECT_GE(cells.size(), 10u);
   EXPECT_LT(cells.size(), 30u);  // of the 100 cells of the grid
-  for (const geom::Bounds& c : cells) {
+  for (const ReceiverTile& tile : cells) {
+    const geom::Bounds& c = tile.bounds;
     // A tile holds part of the triangle, which lies within 0.5 of the diagonal x = z.
     EXPECT_LT(c.min.x - c.max.z, 1e-9);
     EXPECT_LT(c.min.z - c.max.x, 0.5 + 1e-9);

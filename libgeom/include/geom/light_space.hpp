@@ -3,6 +3,9 @@
 // interval, the inputs of CC shadow volumes' overlap tests (Lloyd et al. 2004 §3.2.1).
 #pragma once
 
+#include <array>
+#include <span>
+
 #include <glm/vec3.hpp>
 
 #include "geom/mesh.hpp"
@@ -64,8 +67,19 @@ struct LightSpaceBox {
 // A zero-size region or direction gives an axis of -Z.
 LightView make_light_view(const Light& light, const Bounds& region);
 
-// Projects the eight corners of `box` (world space). An empty box gives in_front = false,
-// inside = false, zmin = zmax = 0 and an empty rect at the window's centre.
+// The six 90-degree views of a point light around its position, axes +X, -X, +Y, -Y, +Z,
+// -Z (the GL cube-map order), windows [-1, 1]^2. Every point but the light's own position
+// lies in front of at least one, so an object that does not surround the light is wholly in
+// front of one of them (CC §3.4 with six frusta instead of one).
+std::array<LightView, 6> cube_face_views(const Light& light);
+
+// The light-space box of a point set (world space): the bounding rectangle of the points'
+// images and their depth range, which bound the images of the points' convex hull. No
+// points give in_front = false, inside = false, zmin = zmax = 0 and an empty rect at the
+// window's centre.
+LightSpaceBox project_points(const LightView& view, std::span<const glm::dvec3> points);
+
+// project_points of the eight corners of `box` (world space).
 LightSpaceBox project_bounds(const LightView& view, const Bounds& box);
 
 }  // namespace geom
