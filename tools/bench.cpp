@@ -686,7 +686,7 @@ void print_orbit_table(const BenchResult& bench, const OrbitResult& orbit, int v
   std::printf("%s  %dx%d  %s  orbit of %s, mean per frame, GPU ms\n", bench.scene.c_str(),
               bench.width, bench.height, bench.renderer.c_str(), frames_text(views).c_str());
   std::vector<std::vector<std::string>> rows = {
-      {"method", "fill pixels", "sv ms", "fill / sv-zfail", "sv ms / sv-zfail"}};
+      {"method", "fill", "sv ms", "fill / sv-zfail", "sv ms / sv-zfail"}};
   for (const OrbitRun& run : orbit.runs) {
     rows.push_back({run.label, format("%.0f", run.mean_fill_pixels), format("%.3f", run.mean_sv_ms),
                     ratio_text(run.mean_fill_pixels, zfail->mean_fill_pixels),
@@ -708,7 +708,7 @@ plot::LineChart orbit_chart(const OrbitResult& orbit, bool fill) {
       .title =
           fill ? "Fig. 7: shadow-volume fill per frame" : "Fig. 7: shadow-volume time per frame",
       .x = {.label = "frame"},
-      .y = {.label = fill ? "fill (pixels touched by volumes)" : "shadow-volume GPU ms"}};
+      .y = {.label = fill ? "fill (volume fragments, depth test off)" : "shadow-volume GPU ms"}};
   for (size_t m = 0; m < orbit.runs.size(); ++m) {
     plot::Series series{.name = orbit.runs[m].label, .color = plot::palette_color(m)};
     for (size_t i = 0; i < orbit.runs[m].frames.size(); ++i) {

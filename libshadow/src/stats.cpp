@@ -22,6 +22,7 @@ std::string to_json(const Stats& stats, int indent) {
   j["sv_fragments"] = stats.sv_fragments;
   j["overdraw"] = stats.overdraw();
   j["fill_pixels"] = stats.fill_pixels;
+  j["covered_pixels"] = stats.covered_pixels;
   j["stencil_updates"] = stats.stencil_updates;
   j["volume_triangles"] = stats.volume_triangles;
   j["counts"] = {{"background", stats.counts.background},
@@ -59,11 +60,11 @@ std::string summary(const Stats& stats) {
   out += "\n";
   if (stats.sv_fragments > 0 || stats.volume_triangles > 0) {
     std::snprintf(line, sizeof line,
-                  "  volumes: %llu triangles, %llu fragments, overdraw %.2f, fill %llu pixels, "
-                  "%llu stencil updates\n",
+                  "  volumes: %llu triangles, %llu fragments (fill), overdraw %.2f, %llu pixels "
+                  "covered, %llu stencil updates\n",
                   static_cast<unsigned long long>(stats.volume_triangles),
                   static_cast<unsigned long long>(stats.sv_fragments), stats.overdraw(),
-                  static_cast<unsigned long long>(stats.fill_pixels),
+                  static_cast<unsigned long long>(stats.covered_pixels),
                   static_cast<unsigned long long>(stats.stencil_updates));
     out += line;
   }

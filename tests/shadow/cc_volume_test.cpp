@@ -297,14 +297,15 @@ TEST(CcVolume, CorridorFillBelowZFail) {
   ASSERT_TRUE(frame.ok());
   const Comparison c = compare_with_zfail(*renderer, *frame, "corridor_fill");
   expect_close(c, "corridor_fill");
-  std::printf("  corridor: fill %llu vs %llu pixels, fragments %llu vs %llu (cc vs sv-zfail)\n",
+  std::printf("  corridor: fill %llu vs %llu, covering %llu vs %llu pixels (cc vs sv-zfail)\n",
               static_cast<unsigned long long>(c.cc.fill_pixels),
               static_cast<unsigned long long>(c.zfail.fill_pixels),
-              static_cast<unsigned long long>(c.cc.sv_fragments),
-              static_cast<unsigned long long>(c.zfail.sv_fragments));
+              static_cast<unsigned long long>(c.cc.covered_pixels),
+              static_cast<unsigned long long>(c.zfail.covered_pixels));
   EXPECT_GT(c.cc.fill_pixels, 0u);
-  EXPECT_LE(c.cc.fill_pixels, c.zfail.fill_pixels);
-  EXPECT_LT(c.cc.sv_fragments, c.zfail.sv_fragments);
+  EXPECT_LT(c.cc.fill_pixels, c.zfail.fill_pixels);
+  EXPECT_EQ(c.cc.fill_pixels, c.cc.sv_fragments);
+  EXPECT_LE(c.cc.covered_pixels, c.zfail.covered_pixels);
 }
 
 TEST(CcVolume, StatsJsonHasTheCcKeys) {

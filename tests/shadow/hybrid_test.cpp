@@ -178,7 +178,7 @@ TEST(Hybrid, StatisticsAreConsistent) {
     const double silhouette = stats_extra(*s, "silhouette_pixels");
     EXPECT_GT(silhouette, 0.0);
     EXPECT_DOUBLE_EQ(stats_extra(*s, "silhouette_fraction"), silhouette / (kWidth * kHeight));
-    EXPECT_LE(static_cast<double>(s->fill_pixels), silhouette);
+    EXPECT_LE(static_cast<double>(s->covered_pixels), silhouette);
     EXPECT_LE(s->stencil_updates, s->sv_fragments);
     // What plain z-fail would have drawn is what sv-zfail did draw.
     EXPECT_DOUBLE_EQ(stats_extra(*s, "zfail_sv_fragments"),

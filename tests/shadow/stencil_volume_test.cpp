@@ -66,7 +66,9 @@ TEST_P(StencilVolumeLights, MatchesRayTracedReference) {
     EXPECT_LE(differing, static_cast<size_t>(kBudget * kWidth * kHeight))
         << kind_name(GetParam()) << ": " << differing << " pixels differ from rt";
     EXPECT_GT(sv.stats.sv_fragments, 0u);
-    EXPECT_GE(sv.stats.sv_fragments, sv.stats.fill_pixels);
+    EXPECT_EQ(sv.stats.fill_pixels, sv.stats.sv_fragments);  // the paper's fill
+    EXPECT_GE(sv.stats.fill_pixels, sv.stats.covered_pixels);
+    EXPECT_GT(sv.stats.covered_pixels, 0u);
     EXPECT_GT(sv.stats.stencil_updates, 0u);
     EXPECT_EQ(sv.stats.counts.shadowed, count_value(sv.mask, kMaskShadowed));
   }

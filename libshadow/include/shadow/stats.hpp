@@ -27,8 +27,12 @@ struct Stats {
   std::vector<std::pair<std::string, double>> cpu_ms;
   // Shadow-volume counters, 0 for methods without volumes. Measured by separate counting
   // passes over the same volume geometry (untimed), with image atomics per pixel:
-  uint64_t sv_fragments = 0;     // volume fragments rasterized, depth test ignored
-  uint64_t fill_pixels = 0;      // distinct pixels touched by the volumes, depth test off
+  uint64_t sv_fragments = 0;  // volume fragments rasterized, depth test ignored
+  // Fill as Lloyd et al. measure it (§4): "the total number of pixels touched when rendering
+  // the shadow volumes with the depth test disabled", every touch counted, so it equals
+  // sv_fragments; covered_pixels counts each touched pixel once.
+  uint64_t fill_pixels = 0;
+  uint64_t covered_pixels = 0;
   uint64_t stencil_updates = 0;  // fragments whose stencil op fired (z-pass: depth pass;
                                  // z-fail: depth fail)
   uint64_t volume_triangles = 0;
@@ -51,7 +55,7 @@ struct Stats {
 };
 
 // The stats JSON: {"method", "width", "height", "gpu_ms": {PASS: ms, ..., "total"},
-// "cpu_ms": {...}, "sv_fragments", "overdraw", "fill_pixels", "stencil_updates",
+// "cpu_ms": {...}, "sv_fragments", "overdraw", "fill_pixels", "covered_pixels", "stencil_updates",
 // "volume_triangles", "counts": {"background", "facing_away", "shadowed", "lit"},
 // "light_views": [{...}, ...] (only when non-empty), extras...}.
 // `indent` < 0 gives one line.

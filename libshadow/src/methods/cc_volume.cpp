@@ -165,7 +165,8 @@ class CcVolume final : public Method {
       geom::Result<VolumeCounts> counts = count_volume_fragments(ctx, volumes, true);
       if (!counts) return counts.error();
       stats.sv_fragments = counts->fragments;
-      stats.fill_pixels = counts->pixels;
+      stats.fill_pixels = counts->fragments;
+      stats.covered_pixels = counts->pixels;
       stats.stencil_updates = counts->fragments - counts->depth_pass;  // z-fail: depth fails
       ctx.overdraw_counts = std::move(counts->per_pixel);
     }

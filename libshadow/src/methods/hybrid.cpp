@@ -422,20 +422,23 @@ class Hybrid final : public Method {
     stats.stencil_updates = counted.updates;
     stats.extra.emplace_back("pixel_tests", counted.pixel_tests);
     std::vector<uint32_t> per_pixel = ctx.read_counts();
-    stats.fill_pixels = static_cast<uint64_t>(
+    stats.fill_pixels = counted.fragments;
+    stats.covered_pixels = static_cast<uint64_t>(
         std::count_if(per_pixel.begin(), per_pixel.end(), [](uint32_t c) { return c != 0; }));
     ctx.overdraw_counts = std::move(per_pixel);
     geom::Result<VolumeCounts> zfail = count_volume_fragments(ctx, *volumes_, true);
     if (!zfail) return zfail.error();
     stats.extra.emplace_back("zfail_sv_fragments", static_cast<double>(zfail->fragments));
     stats.extra.emplace_back("zfail_overdraw", zfail->fragments / pixels);
-    stats.extra.emplace_back("zfail_fill_pixels", static_cast<double>(zfail->pixels));
+    stats.extra.emplace_back("zfail_fill_pixels", static_cast<double>(zfail->fragments));
+    stats.extra.emplace_back("zfail_covered_pixels", static_cast<double>(zfail->pixels));
     stats.extra.emplace_back("zfail_stencil_updates",
                              static_cast<double>(zfail->fragments - zfail->depth_pass));
     if (rasterized_mask_) {
       // The GL rasterizer produced every volume fragment; the mask passed only those above.
       stats.extra.emplace_back("mask_passed_fragments", static_cast<double>(counted.fragments));
       stats.sv_fragments = zfail->fragments;
+      stats.fill_pixels = zfail->fragments;
     }
     return {};
   }

@@ -157,7 +157,8 @@ class StencilVolume final : public Method {
       geom::Result<VolumeCounts> counts = count_volume_fragments(ctx, volumes_, caps);
       if (!counts) return counts.error();
       stats.sv_fragments = counts->fragments;
-      stats.fill_pixels = counts->pixels;
+      stats.fill_pixels = counts->fragments;
+      stats.covered_pixels = counts->pixels;
       // z-pass updates where the depth test passes, z-fail where it fails.
       stats.stencil_updates = caps ? counts->fragments - counts->depth_pass : counts->depth_pass;
       ctx.overdraw_counts = std::move(counts->per_pixel);
