@@ -35,6 +35,11 @@ void add_method_flags(CLI::App& app, MethodFlags& flags) {
                  "continuous intervals)")
       ->check(CLI::IsMember({"continuous", "discrete", "both"}))
       ->capture_default_str();
+  app.add_option("--cc-leaf-triangles", flags.cc_leaf_triangles,
+                 "cc: triangles per k-d sub-object, the casters culled and clamped one by one "
+                 "(smaller: tighter boxes, more volumes)")
+      ->check(CLI::Range(1, 1 << 20))
+      ->capture_default_str();
   app.add_option("--slices", flags.cc_slices, "cc: slices of the discrete clamping")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
@@ -55,6 +60,7 @@ void apply_method_flags(const MethodFlags& flags, shadow::MethodOptions& options
                         : flags.cc_clamping == "both"   ? shadow::CcClamping::kBoth
                                                         : shadow::CcClamping::kContinuous;
   options.cc_slices = flags.cc_slices;
+  options.cc_leaf_triangles = flags.cc_leaf_triangles;
 }
 
 }  // namespace tools

@@ -21,6 +21,7 @@ struct MethodFlags {
   bool cc_light_culling = false;
   std::string cc_clamping = "continuous";
   int cc_slices = 8;
+  int cc_leaf_triangles = 256;
 };
 
 void add_method_flags(CLI::App& app, MethodFlags& flags);

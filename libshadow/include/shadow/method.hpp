@@ -65,6 +65,8 @@ struct MethodOptions {
   // continuous intervals). cc_slices: the number of slices (1..64).
   CcClamping cc_clamping = CcClamping::kContinuous;
   int cc_slices = 8;
+  // Triangles per k-d sub-object (the casters CC culls and clamps one by one).
+  int cc_leaf_triangles = 256;
 };
 
 // The options a method is created with, as text: methods built with equal keys are

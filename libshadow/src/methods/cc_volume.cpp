@@ -134,6 +134,8 @@ class CcVolume final : public Method {
 
   geom::Status prepare(const GpuScene& scene) override {
     volumes_.prepare(scene, {.light_culling = options_.cc_light_culling,
+                             .leaf_triangles = static_cast<uint32_t>(
+                                 std::clamp(options_.cc_leaf_triangles, 1, 1 << 20)),
                              .clamping = options_.cc_clamping,
                              .slices = std::clamp(options_.cc_slices, 1, 64)});
     return {};

@@ -134,7 +134,10 @@ class Hybrid final : public Method {
 
   geom::Status prepare(const GpuScene& scene) override {
     // v and r stay 0 (no V > R merging): cc calibrates them on its full volume pass.
-    if (clamped_) cc_.prepare(scene, {.light_culling = options_.cc_light_culling});
+    if (clamped_)
+      cc_.prepare(scene, {.light_culling = options_.cc_light_culling,
+                          .leaf_triangles = static_cast<uint32_t>(
+                              std::clamp(options_.cc_leaf_triangles, 1, 1 << 20))});
     depth_bounds_ = epoxy_has_gl_extension("GL_EXT_depth_bounds_test");
     rasterized_mask_ = options_.hybrid_mask != HybridMask::kCompute;
     map_.create(options_.shadow_map_size, false);
