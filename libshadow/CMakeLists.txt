@@ -54,6 +54,7 @@ add_library(shadow STATIC
   src/cc_slicing.cpp
   src/cc_culling.cpp
   src/cc_clamping.cpp
+  src/cc_costs.cpp
   src/cc_geometry.cpp
   src/methods/irregular_zbuffer.cpp
   src/izb_grid.cpp

@@ -8,12 +8,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "cc_clamping.hpp"
+#include "cc_costs.hpp"
 #include "cc_slicing.hpp"
 #include "render_test_support.hpp"
 #include "samples/scenes.hpp"
@@ -306,6 +310,52 @@ TEST(CcVolume, CorridorFillBelowZFail) {
   EXPECT_LT(c.cc.fill_pixels, c.zfail.fill_pixels);
   EXPECT_EQ(c.cc.fill_pixels, c.cc.sv_fragments);
   EXPECT_LE(c.cc.covered_pixels, c.zfail.covered_pixels);
+}
+
+// v and r are measured once per GL renderer and stored: a second Renderer (a later run)
+// clamps with the stored numbers from its first frame; a broken file is measured anew and
+// rewritten, never an error.
+TEST(CcVolume, CostsAreMeasuredOnceAndStored) {
+  SHADOWKIT_REQUIRE_GL();
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() /
+      ("shadowkit-cc-costs-test-" +
+       std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + ".json");
+  std::filesystem::remove(file);
+  const char* before = std::getenv("SHADOWKIT_CC_COSTS");
+  const std::string saved = before != nullptr ? before : "";
+  ::setenv("SHADOWKIT_CC_COSTS", file.c_str(), 1);
+  const geom::Scene scene = samples::find_scene("cubes")->make(std::nullopt);
+  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
+  ASSERT_TRUE(frame.ok());
+  auto run = [&] {
+    auto renderer = Renderer::create(*shared_context(), scene);
+    EXPECT_TRUE(renderer.ok());
+    return render_or_die(*renderer, *frame, "cc").stats;
+  };
+  const Stats first = run();
+  EXPECT_EQ(stats_extra(first, "cc_costs_stored"), 0.0);
+  ASSERT_TRUE(std::filesystem::exists(file));
+  const std::optional<VolumeCosts> stored =
+      load_volume_costs(reinterpret_cast<const char*>(glGetString(GL_RENDERER)));
+  ASSERT_TRUE(stored.has_value());
+  EXPECT_NEAR(stored->vertex_ms * 1e6, stats_extra(first, "cc_vertex_cost_ns"), 1e-9);
+  const Stats second = run();
+  EXPECT_EQ(stats_extra(second, "cc_costs_stored"), 1.0);
+  for (const char* key : {"cc_vertex_cost_ns", "cc_raster_cost_ns"}) {
+    EXPECT_NEAR(stats_extra(second, key), stats_extra(first, key), 1e-9 * stats_extra(first, key))
+        << key;  // through the file's decimal digits
+  }
+  std::ofstream(file) << "{ not json";
+  const Stats third = run();
+  EXPECT_EQ(stats_extra(third, "cc_costs_stored"), 0.0);
+  EXPECT_TRUE(load_volume_costs(reinterpret_cast<const char*>(glGetString(GL_RENDERER))));
+  std::filesystem::remove(file);
+  if (before != nullptr) {
+    ::setenv("SHADOWKIT_CC_COSTS", saved.c_str(), 1);
+  } else {
+    ::unsetenv("SHADOWKIT_CC_COSTS");
+  }
 }
 
 TEST(CcVolume, StatsJsonHasTheCcKeys) {

@@ -15,6 +15,7 @@
 #include <chrono>
 #include <memory>
 
+#include "cc_costs.hpp"
 #include "cc_volumes.hpp"
 #include "frame_context.hpp"
 #include "methods/volume_geometry.hpp"
@@ -75,12 +76,11 @@ void apply(const Pass& pass) {
 // 10x10, gives an estimate of v. Rendering at high resolution and subtracting v gives an
 // estimate of r." The typical set is the first frame's own volumes, drawn in the z-fail
 // state into a depth-stencil target of their own (the frame's stencil stays untouched).
-struct VolumeCosts {
-  double vertex_ms = 0.0;  // v, per volume vertex
-  double pixel_ms = 0.0;   // r, per rasterized volume fragment
-};
+// Measured once per machine (GL renderer) and stored (cc_costs.hpp).
 
 constexpr int kCalibrationSmall = 10;
+constexpr int kCalibrationWidth = 1024;
+constexpr int kCalibrationHeight = 768;
 constexpr int kCalibrationRepeats = 3;
 
 // Milliseconds of the fastest of a few draws of `volumes` at width x height.
@@ -118,8 +118,13 @@ VolumeCosts calibrate(FrameContext& ctx, const gl::Program& program, const Volum
                       uint64_t fragments) {
   const double small =
       time_volumes(program, ctx.clip_from_world, volumes, kCalibrationSmall, kCalibrationSmall);
+  // At one size whatever the frame's, so that the stored r does not depend on the size of
+  // the run that measured it; the frame's fragment count scales with the pixels (the same
+  // clip-space coverage).
   const double full =
-      time_volumes(program, ctx.clip_from_world, volumes, ctx.width(), ctx.height());
+      time_volumes(program, ctx.clip_from_world, volumes, kCalibrationWidth, kCalibrationHeight);
+  fragments = static_cast<uint64_t>(static_cast<double>(fragments) * kCalibrationWidth *
+                                    kCalibrationHeight / ctx.pixels());
   const double vertices = static_cast<double>(volumes.side_index_count + volumes.cap_index_count);
   VolumeCosts costs;
   costs.vertex_ms = vertices > 0.0 ? small / vertices : 0.0;
@@ -138,6 +143,12 @@ class CcVolume final : public Method {
                                  std::clamp(options_.cc_leaf_triangles, 1, 1 << 20)),
                              .clamping = options_.cc_clamping,
                              .slices = std::clamp(options_.cc_slices, 1, 64)});
+    if (const std::optional<VolumeCosts> stored = load_volume_costs(gl_renderer())) {
+      costs_ = *stored;
+      volumes_.set_costs(costs_.vertex_ms, costs_.pixel_ms);
+      calibrated_ = true;
+      stored_ = true;
+    }
     return {};
   }
 
@@ -178,6 +189,7 @@ class CcVolume final : public Method {
     }
     stats.extra.emplace_back("cc_vertex_cost_ns", costs_.vertex_ms * 1e6);
     stats.extra.emplace_back("cc_raster_cost_ns", costs_.pixel_ms * 1e6);
+    stats.extra.emplace_back("cc_costs_stored", stored_ ? 1.0 : 0.0);
     ctx.draw_volumes = [&volumes] { draw_volume_buffers(volumes, true); };
     return {};
   }
@@ -196,13 +208,20 @@ class CcVolume final : public Method {
     costs_ = calibrate(ctx, program, volumes, fragments);
     volumes_.set_costs(costs_.vertex_ms, costs_.pixel_ms);
     calibrated_ = true;
+    (void)store_volume_costs(gl_renderer(), costs_);  // best effort: else measured next run too
     return {};
+  }
+
+  static std::string gl_renderer() {
+    const auto* name = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    return name != nullptr ? name : "unknown";
   }
 
   MethodOptions options_;
   CcVolumes volumes_;
   VolumeCosts costs_;
   bool calibrated_ = false;
+  bool stored_ = false;  // the costs came from the store (cc_costs.hpp), not this run
 };
 
 }  // namespace
