@@ -28,7 +28,7 @@ set(SHADOW_SHADERS
   shaders/izb_visibility.comp
   shaders/cc_boxes.vert
   shaders/cc_boxes.frag
-  shaders/cc_slices.frag
+  shaders/cc_slices.comp
 )
 include(cmake/embed_shaders.cmake)
 shadow_embed_shaders(${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp ${SHADOW_SHADERS})

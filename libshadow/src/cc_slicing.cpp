@@ -15,8 +15,8 @@ namespace {
 
 // The 12 triangles of a hexahedron over corners numbered bit 0 x, bit 1 y, bit 2 z (both
 // faces are drawn, so the winding does not matter).
-constexpr uint32_t kHexIndices[36] = {0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4,
-                                      2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5};
+// Cells per side of the light-image grid that lists the casters for the per-pixel queries.
+constexpr int kGridCells = 128;
 
 // §3.2.3's enlarged bounds. A pixel within this many pixels of a slice boundary marks the
 // slices on both sides, so that a clamping plane keeps that far from every shadowed pixel
@@ -74,13 +74,8 @@ void CcSliceQueries::prepare(size_t caster_count, int slices) {
   caster_count_ = caster_count;
   slices_ = std::max(slices, 1);
   const size_t n = std::max<size_t>(caster_count, 1);
-  corners_ = gl::make_buffer(nullptr, 8 * n * sizeof(glm::vec4));
   regions_ = gl::make_buffer(nullptr, 2 * n * sizeof(glm::vec4));
-  indices_ = gl::make_buffer(kHexIndices, sizeof(kHexIndices));
-  items_ = gl::make_buffer(nullptr, n * sizeof(uint32_t));
   flags_ = gl::make_buffer(nullptr, n * static_cast<size_t>(slices_) * sizeof(uint32_t));
-  vao_ = gl::VertexArray::create();
-  glVertexArrayElementBuffer(vao_.id(), indices_.id());
 }
 
 geom::Result<std::vector<uint8_t>> CcSliceQueries::occupied(FrameContext& ctx,
@@ -88,60 +83,94 @@ geom::Result<std::vector<uint8_t>> CcSliceQueries::occupied(FrameContext& ctx,
                                                             const CcSliceQuery& query) {
   const size_t k = static_cast<size_t>(slices_);
   std::vector<uint8_t> out(caster_count_ * k, 0);
-  auto program = ctx.programs.get(
-      {{GL_VERTEX_SHADER, "cc_boxes.vert"}, {GL_FRAGMENT_SHADER, "cc_slices.frag"}});
+  auto program = ctx.programs.get({{GL_COMPUTE_SHADER, "cc_slices.comp"}});
   if (!program) return program.error();
   const geom::LightView& view = query.view;
   const bool perspective = view.projection == geom::LightProjection::kPerspective;
   const geom::Rect& w = view.window;
   const double rect_margin =
       kRectMargin * std::max(double(w.max_x) - w.min_x, double(w.max_y) - w.min_y);
-  std::vector<glm::vec4> corners(8 * caster_count_), regions(2 * caster_count_);
+  // Each candidate's region: its light rectangle and depths zmin..far, and, grown by twice
+  // the shader's margins, the rectangle it is listed under in the grid.
+  std::vector<glm::vec4> regions(2 * caster_count_);
   std::vector<uint32_t> items;
+  std::vector<geom::Rect> listed;
+  geom::Rect all{1e30f, 1e30f, -1e30f, -1e30f};
   for (uint32_t i = 0; i < caster_count_; ++i) {
     if (!query.candidates[i]) continue;
-    items.push_back(i);
     const geom::LightSpaceBox& b = query.light_boxes[i];
-    // The light-frustum piece over the caster's (grown) rectangle, from its zmin to zfar.
-    const double x0 = b.rect.min_x - 2.0 * rect_margin, x1 = b.rect.max_x + 2.0 * rect_margin;
-    const double y0 = b.rect.min_y - 2.0 * rect_margin, y1 = b.rect.max_y + 2.0 * rect_margin;
-    const double z0 = b.zmin - 2.0 * query.depth_margin;
-    const double z1 = std::max(query.zfar, b.zmax) + 2.0 * query.depth_margin;
-    for (int c = 0; c < 8; ++c) {
-      const double x = c & 1 ? x1 : x0, y = c & 2 ? y1 : y0, z = c & 4 ? z1 : z0;
-      const glm::dvec3 world = perspective ? view.origin + z * (view.axis + x * view.u + y * view.v)
-                                           : x * view.u + y * view.v + z * view.axis;
-      corners[8 * i + static_cast<size_t>(c)] = glm::vec4(glm::vec3(world), 1.0f);
-    }
+    const double far = query.far_depths.empty() ? query.zfar : query.far_depths[i];
     regions[2 * i] = glm::vec4(b.rect.min_x, b.rect.min_y, b.rect.max_x, b.rect.max_y);
-    regions[2 * i + 1] = glm::vec4(static_cast<float>(b.zmin), 0.0f, 0.0f, 0.0f);
+    regions[2 * i + 1] = glm::vec4(static_cast<float>(b.zmin),
+                                   static_cast<float>(std::max(far, b.zmax)), 0.0f, 0.0f);
+    const geom::Rect r{static_cast<float>(b.rect.min_x - 2.0 * rect_margin),
+                       static_cast<float>(b.rect.min_y - 2.0 * rect_margin),
+                       static_cast<float>(b.rect.max_x + 2.0 * rect_margin),
+                       static_cast<float>(b.rect.max_y + 2.0 * rect_margin)};
+    items.push_back(i);
+    listed.push_back(r);
+    all = {std::min(all.min_x, r.min_x), std::min(all.min_y, r.min_y), std::max(all.max_x, r.max_x),
+           std::max(all.max_y, r.max_y)};
   }
   if (items.empty()) return out;
-  glNamedBufferSubData(corners_.id(), 0,
-                       static_cast<GLsizeiptr>(corners.size() * sizeof(glm::vec4)), corners.data());
+  // The grid (CSR: cell_start, cell_items) over where most rectangles lie: from the 2nd
+  // percentile of their low sides to the 98th of their high ones. Rectangles reaching past
+  // it are listed in its border cells, and points past it look there (cc_slices.comp clamps
+  // the cell), so nothing is lost; a caster near the light's plane has a huge rectangle, and
+  // a grid over all of them would list every caster in a few cells.
+  auto quantile = [&](auto side, double q) {
+    std::vector<float> v;
+    v.reserve(listed.size());
+    for (const geom::Rect& r : listed) v.push_back(side(r));
+    const size_t at = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(at), v.end());
+    return v[at];
+  };
+  all = {quantile([](const geom::Rect& r) { return r.min_x; }, 0.02),
+         quantile([](const geom::Rect& r) { return r.min_y; }, 0.02),
+         quantile([](const geom::Rect& r) { return r.max_x; }, 0.98),
+         quantile([](const geom::Rect& r) { return r.max_y; }, 0.98)};
+  if (!(all.min_x < all.max_x) || !(all.min_y < all.max_y)) {
+    all = {all.min_x, all.min_y, all.min_x + 1.0f, all.min_y + 1.0f};
+  }
+  const int g = kGridCells;
+  const double cw = std::max(double(all.max_x) - all.min_x, 1e-9) / g;
+  const double ch = std::max(double(all.max_y) - all.min_y, 1e-9) / g;
+  auto cell = [g](double f) { return std::clamp(static_cast<int>(std::floor(f)), 0, g - 1); };
+  std::vector<uint32_t> start(static_cast<size_t>(g) * g + 1, 0);
+  auto for_cells = [&](const geom::Rect& r, auto&& visit) {
+    const int x0 = cell((r.min_x - all.min_x) / cw), x1 = cell((r.max_x - all.min_x) / cw);
+    const int y0 = cell((r.min_y - all.min_y) / ch), y1 = cell((r.max_y - all.min_y) / ch);
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) visit(static_cast<size_t>(y) * g + x);
+    }
+  };
+  for (const geom::Rect& r : listed) for_cells(r, [&](size_t c) { ++start[c + 1]; });
+  for (size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  std::vector<uint32_t> cell_items(start.back());
+  {
+    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+    for (size_t j = 0; j < items.size(); ++j) {
+      for_cells(listed[j], [&](size_t c) { cell_items[fill[c]++] = items[j]; });
+    }
+  }
+  gl::Buffer cell_start = gl::make_buffer(start.data(), start.size() * sizeof(uint32_t));
+  gl::Buffer cell_list = gl::make_buffer(cell_items.data(), cell_items.size() * sizeof(uint32_t));
   glNamedBufferSubData(regions_.id(), 0,
                        static_cast<GLsizeiptr>(regions.size() * sizeof(glm::vec4)), regions.data());
-  glNamedBufferSubData(items_.id(), 0, static_cast<GLsizeiptr>(items.size() * sizeof(uint32_t)),
-                       items.data());
   const uint32_t zero = 0;
   glClearNamedBufferData(flags_.id(), GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
 
   const gl::Program& p = **program;
-  ctx.bind_gbuffer_for_stencil();
-  glDisable(GL_DEPTH_TEST);
-  glDepthMask(GL_FALSE);
-  glDisable(GL_STENCIL_TEST);
-  glDisable(GL_CULL_FACE);  // both faces: every pixel the piece covers, eye inside or not
-  glDisable(GL_POLYGON_OFFSET_FILL);
-  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
   glUseProgram(p.id());
-  gl::set_uniform(p, "u_clip_from_world", ctx.clip_from_world);
-  glUniform2f(glGetUniformLocation(p.id(), "u_view_size"), static_cast<float>(ctx.width()),
-              static_cast<float>(ctx.height()));
+  glUniform2i(glGetUniformLocation(p.id(), "u_view_size"), ctx.width(), ctx.height());
   glUniform2f(glGetUniformLocation(p.id(), "u_direction"), static_cast<float>(slicing.direction.x),
               static_cast<float>(slicing.direction.y));
   glUniform2f(glGetUniformLocation(p.id(), "u_margin"), static_cast<float>(rect_margin),
               static_cast<float>(query.depth_margin));
+  glUniform4f(glGetUniformLocation(p.id(), "u_grid"), all.min_x, all.min_y, static_cast<float>(cw),
+              static_cast<float>(ch));
+  gl::set_uniform(p, "u_grid_cells", g);
   gl::set_uniform(p, "u_s0", static_cast<float>(slicing.s0));
   gl::set_uniform(p, "u_ds", static_cast<float>(slicing.ds));
   const double pixel = 2.0 / std::min(ctx.width(), ctx.height());
@@ -152,21 +181,23 @@ geom::Result<std::vector<uint8_t>> CcSliceQueries::occupied(FrameContext& ctx,
   gl::set_uniform(p, "u_u", glm::vec3(view.u));
   gl::set_uniform(p, "u_v", glm::vec3(view.v));
   gl::set_uniform(p, "u_axis", glm::vec3(view.axis));
+  glUniform4f(glGetUniformLocation(p.id(), "u_light"), static_cast<float>(ctx.light_world.x),
+              static_cast<float>(ctx.light_world.y), static_cast<float>(ctx.light_world.z),
+              static_cast<float>(ctx.light_world.w));
   glBindTextureUnit(0, ctx.targets.position.id());
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, corners_.id());
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, items_.id());
+  glBindTextureUnit(1, ctx.targets.normal.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, cell_start.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, cell_list.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, flags_.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, regions_.id());
-  glBindVertexArray(vao_.id());
   ctx.timer.begin("cc_slice_queries");
-  glDrawElementsInstanced(GL_TRIANGLES, 36, GL_UNSIGNED_INT, nullptr,
-                          static_cast<GLsizei>(items.size()));
+  glDispatchCompute(static_cast<GLuint>((ctx.width() + 7) / 8),
+                    static_cast<GLuint>((ctx.height() + 7) / 8), 1);
   glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
   std::vector<uint32_t> flags(out.size());
   glGetNamedBufferSubData(flags_.id(), 0, static_cast<GLsizeiptr>(flags.size() * sizeof(uint32_t)),
                           flags.data());
   ctx.timer.end();
-  glEnable(GL_DEPTH_TEST);
   for (size_t i = 0; i < flags.size(); ++i) out[i] = flags[i] != 0;
   return out;
 }

@@ -43,11 +43,18 @@ struct CcSliceQuery {
   std::span<const geom::LightSpaceBox> light_boxes;  // per item, the casters first
   std::span<const uint8_t> candidates;               // per caster
   double zfar = 0.0;                                 // light depth beyond every receiver
-  double depth_margin = 0.0;                         // world units
+  // Per caster, a light depth beyond every receiver in its volume (the end of its
+  // continuous intervals), or empty: zfar for all.
+  std::span<const double> far_depths;
+  double depth_margin = 0.0;  // world units
 };
 
-// Occupied slices per caster (flags[caster * count + slice]), by one instanced draw against
-// the G-buffer positions. Timed as "cc_slice_queries".
+// Occupied slices per caster (flags[caster * count + slice]), by one compute pass over the
+// G-buffer positions (shaders/cc_slices.comp): each pixel tests the casters that a grid
+// over the light's image lists at its point. The paper's occlusion queries rasterize one
+// region per caster; per pixel the work is the casters near the point, not the regions'
+// screen area (measured: corridor close 1280x1024, 2396 ms rasterized -> see the note).
+// Timed as "cc_slice_queries".
 class CcSliceQueries {
  public:
   void prepare(size_t caster_count, int slices);
@@ -57,12 +64,8 @@ class CcSliceQueries {
  private:
   size_t caster_count_ = 0;
   int slices_ = 0;
-  gl::Buffer corners_;  // 8 per caster
   gl::Buffer regions_;  // 2 vec4 per caster
-  gl::Buffer indices_;
-  gl::Buffer items_;
   gl::Buffer flags_;
-  gl::VertexArray vao_;
 };
 
 // The wedge of the occupied slices in `flags` (one caster's `count` flags); none when no

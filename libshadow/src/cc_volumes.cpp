@@ -330,9 +330,9 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
     }
     return cc_occupied_intervals(view_overlaps(v), view_roles[v], interval_options);
   };
-  // Continuous clamping (also the ranges of kBoth).
+  // Continuous clamping (also the ranges of kBoth, and the slice queries' far ends).
   geom::OccupiedIntervals intervals;
-  if (options_.clamping != CcClamping::kDiscrete) {
+  {
     if (!faces) {
       intervals = clamp_in_view(0);
     } else {
@@ -362,12 +362,18 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
     const CcSlicing slicing =
         make_slicing(clip_from_world(ctx.frame), ctx.light_world, options_.slices);
     std::vector<uint8_t> candidates(caster_count, 0);
-    for (size_t i = 0; i < caster_count; ++i) candidates[i] = roles.caster[i];
+    std::vector<double> far_depths(caster_count, zfar);
+    for (size_t i = 0; i < caster_count; ++i) {
+      candidates[i] = roles.caster[i];
+      const auto mine = intervals.of(static_cast<uint32_t>(i));
+      if (!mine.empty()) far_depths[i] = mine.back().z1;  // no receiver in the volume beyond
+    }
     geom::Result<std::vector<uint8_t>> flags = slice_queries_.occupied(ctx, slicing,
                                                                        {.view = view,
                                                                         .light_boxes = light_boxes,
                                                                         .candidates = candidates,
                                                                         .zfar = zfar,
+                                                                        .far_depths = far_depths,
                                                                         .depth_margin = pad});
     if (!flags) return flags.error();
     clock.lap();  // GPU time, booked by the pass timer
