@@ -19,6 +19,7 @@ set(SHADOW_SHADERS
   shaders/hybrid_classify.comp
   shaders/hybrid_bin.comp
   shaders/hybrid_scan.comp
+  shaders/hybrid_rows.comp
   shaders/hybrid_raster.comp
   shaders/hybrid_combine.comp
   shaders/hybrid_mask.frag

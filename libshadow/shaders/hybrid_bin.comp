@@ -2,8 +2,9 @@
 // Chan-Durand hybrid, step 3a: bin the shadow-volume triangles into the screen tiles that
 // hold silhouette pixels. One invocation per volume triangle: its screen bounds (clipped at
 // the near plane), then the tiles holding silhouette pixels that its
-// three edge functions do not exclude, row by row. Work per triangle grows with the tile
-// rows it spans and the tiles its edges allow, never with its screen area in pixels.
+// three edge functions do not exclude, row by row, visiting only the row's marked tiles
+// (hybrid_rows.comp). Work per triangle grows with the tile rows it spans and the marked
+// tiles its edges allow, never with its screen area in pixels.
 // Two dispatches sort the pairs by tile (a counting sort): plain, count the pairs per tile;
 // WRITE (after hybrid_scan.comp turned the counts into starts and cleared them), place each
 // pair in its tile's run, so that neighbouring invocations of the raster pass share a tile.
@@ -84,14 +85,28 @@ void main() {
   pixel_edges(t, edges);
   ivec4 tiles = ivec4(rect) / 8;
   for (int ty = tiles.y; ty <= tiles.w; ++ty) {
+    uint row = uint(ty) * uint(u_tiles.x + 1);
+    uint marked = row_tiles[row];
+    if (marked == 0u) continue;
     // The span of tile columns the three edges allow in this tile row (one pixel of margin:
     // the exact test uses the surface point's ray, not the pixel centre's).
     vec2 span = tile_row_span(edges, float(ty * 8 - 1), float(ty * 8 + 9));
     int tx0 = max(tiles.x, int(ceil((max(span.x, -16.0) - 9.0) / 8.0)));
     int tx1 = min(tiles.z, int(floor((min(span.y, float(u_size.x) + 16.0) + 1.0) / 8.0)));
-    for (int tx = tx0; tx <= tx1; ++tx) {
+    // The row's first marked column >= tx0 (binary search), then the marked ones up to tx1.
+    uint lo = 0u, hi = marked;
+    while (lo < hi) {
+      uint mid = (lo + hi) / 2u;
+      if (int(row_tiles[row + 1u + mid]) < tx0) {
+        lo = mid + 1u;
+      } else {
+        hi = mid;
+      }
+    }
+    for (uint k = lo; k < marked; ++k) {
+      int tx = int(row_tiles[row + 1u + k]);
+      if (tx > tx1) break;
       uint tile = uint(ty * u_tiles.x + tx);
-      if ((tile_bits[2u * tile] | tile_bits[2u * tile + 1u]) == 0u) continue;
       uint slot = atomicAdd(tile_fill[tile], 1u);
 #ifdef WRITE
       slot += tile_start[tile];

@@ -19,3 +19,6 @@ layout(std430, binding = 2) buffer Counters {
 } counters;
 layout(std430, binding = 6) buffer TileFill { uint tile_fill[]; };    // pairs per tile
 layout(std430, binding = 7) buffer TileStart { uint tile_start[]; };  // first pair per tile
+// Per tile row: the count of its tiles with silhouette pixels, then their columns
+// (stride tiles.x + 1; hybrid_rows.comp).
+layout(std430, binding = 8) buffer RowTiles { uint row_tiles[]; };

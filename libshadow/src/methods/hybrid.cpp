@@ -64,6 +64,7 @@ enum Binding : GLuint {
   kPairs = 5,
   kTileFill = 6,
   kTileStart = 7,
+  kRowTiles = 8,
 };
 
 int ceil_div(int a, int b) {
@@ -80,6 +81,7 @@ struct HybridTargets {
   gl::Buffer tile_bits;    // 2 x uint32 per tile
   gl::Buffer tile_fill;    // pairs per tile (the counting sort's counts and cursors)
   gl::Buffer tile_start;   // first pair of each tile
+  gl::Buffer row_tiles;    // per tile row: count, then the columns with silhouette pixels
 
   void create(int w, int h) {
     width = w;
@@ -91,6 +93,7 @@ struct HybridTargets {
     tile_bits = gl::make_buffer(nullptr, sizeof(uint32_t) * 2 * tiles.x * tiles.y);
     tile_fill = gl::make_buffer(nullptr, sizeof(uint32_t) * tiles.x * tiles.y);
     tile_start = gl::make_buffer(nullptr, sizeof(uint32_t) * tiles.x * tiles.y);
+    row_tiles = gl::make_buffer(nullptr, sizeof(uint32_t) * (tiles.x + 1) * tiles.y);
   }
 };
 
@@ -206,6 +209,7 @@ class Hybrid final : public Method {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kIndices, volumes_->indices.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kTileFill, targets_.tile_fill.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kTileStart, targets_.tile_start.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kRowTiles, targets_.row_tiles.id());
     if (pairs_) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kPairs, pairs_.id());
   }
 
@@ -250,6 +254,9 @@ class Hybrid final : public Method {
     if (!placing) return placing.error();
     auto scan = ctx.programs.get({{GL_COMPUTE_SHADER, "hybrid_scan.comp"}});
     if (!scan) return scan.error();
+    auto rows = ctx.programs.get({{GL_COMPUTE_SHADER, "hybrid_rows.comp"}});
+    if (!rows) return rows.error();
+    set_grid_uniforms(**rows, targets_);
     const int triangles = static_cast<int>(volumes_->triangle_count(true));
     for (const gl::Program* p : {*counting, *placing, *scan}) {
       set_grid_uniforms(*p, targets_);
@@ -259,6 +266,9 @@ class Hybrid final : public Method {
     }
     const GLuint groups = static_cast<GLuint>(ceil_div(std::max(triangles, 1), 64));
     if (timed) ctx.timer.begin("volume_bin");
+    glUseProgram((*rows)->id());
+    glDispatchCompute(static_cast<GLuint>(ceil_div(targets_.tiles.y, 64)), 1, 1);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
     glUseProgram((*counting)->id());
     glDispatchCompute(groups, 1, 1);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
