@@ -704,11 +704,10 @@ void print_orbit_table(const BenchResult& bench, const OrbitResult& orbit, int v
 
 // Fig. 7: one line per method over the frames, of fill pixels or of shadow-volume ms.
 plot::LineChart orbit_chart(const OrbitResult& orbit, bool fill) {
-  plot::LineChart chart{
-      .title =
-          fill ? "Fig. 7: shadow-volume fill per frame" : "Fig. 7: shadow-volume time per frame",
-      .x = {.label = "frame"},
-      .y = {.label = fill ? "fill (volume fragments, depth test off)" : "shadow-volume GPU ms"}};
+  plot::LineChart chart{.title = fill ? "Fig. 7: shadow-volume fill per frame"
+                                      : "Fig. 7: shadow-volume time per frame",
+                        .x = {.label = "frame"},
+                        .y = {.label = fill ? "fill (volume fragments)" : "shadow-volume GPU ms"}};
   for (size_t m = 0; m < orbit.runs.size(); ++m) {
     plot::Series series{.name = orbit.runs[m].label, .color = plot::palette_color(m)};
     for (size_t i = 0; i < orbit.runs[m].frames.size(); ++i) {

@@ -83,13 +83,30 @@ struct Ticks {
   std::vector<std::string> labels;
 };
 
-std::string format_tick(double value, double step) {
+}  // namespace
+
+std::string tick_label(double value, double step) {
+  // Steps of a thousand and more read in k, M, G: "400M", not "400000000".
+  const char* suffix = "";
+  double unit = 1.0;
+  for (const auto& [scale, name] : {std::pair{1e9, "G"}, {1e6, "M"}, {1e3, "k"}}) {
+    if (step >= scale) {
+      unit = scale;
+      suffix = name;
+      break;
+    }
+  }
+  value /= unit;
+  step /= unit;
   char text[32];
   const int decimals =
-      step >= 1.0 ? 0 : std::min(6, static_cast<int>(-std::floor(std::log10(step))));
+      step >= 1.0 - 1e-9 ? 0 : std::min(6, static_cast<int>(-std::floor(std::log10(step))));
   std::snprintf(text, sizeof text, "%.*f", decimals, value);
-  return std::string(text) == "-0" ? "0" : text;
+  std::string out = std::string(text) == "-0" ? "0" : text;
+  return out == "0" ? out : out + suffix;
 }
+
+namespace {
 
 // The smallest 1, 2 or 5 times a power of ten that spans `range` in at most `target` + 1
 // steps: about `target` ticks, never a range much larger than the data.
@@ -109,7 +126,7 @@ Ticks linear_ticks(double lo, double hi) {
   t.hi = std::ceil(hi / step - 1e-9) * step;
   for (double v = t.lo; v <= t.hi + step * 1e-6; v += step) {
     t.values.push_back(v);
-    t.labels.push_back(format_tick(v, step));
+    t.labels.push_back(tick_label(v, step));
   }
   return t;
 }
@@ -136,7 +153,7 @@ Ticks log2_ticks(double lo, double hi) {
     } else if (e >= 10) {
       t.labels.push_back(std::to_string(1 << (e - 10)) + "K");
     } else {
-      t.labels.push_back(format_tick(v, e >= 0 ? 1.0 : v));
+      t.labels.push_back(tick_label(v, e >= 0 ? 1.0 : v));
     }
   }
   return t;

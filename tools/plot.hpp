@@ -103,6 +103,10 @@ Rect plot_area(const StackedBarChart& chart);
 // first appear, bars left to right, so one name has one colour in every bar.
 std::vector<std::string> segment_names(const StackedBarChart& chart);
 
+// The label of an axis tick at `value` on an axis of ticks `step` apart: as many decimals as
+// the step needs, and steps of 1000 or more in k, M or G ("1.5k", "400M").
+std::string tick_label(double value, double step);
+
 // Draws the chart (RGB, chart.width x chart.height). Never fails: a chart without data gets
 // its axes, title and "no data"; non-finite values and points outside a log axis's domain
 // (x <= 0) are skipped.

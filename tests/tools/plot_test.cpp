@@ -227,4 +227,19 @@ TEST(Font, TextFitsItsMeasuredBoxAndTurnsForVerticalLabels) {
   }
 }
 
+// Tick labels: the step's decimals, big steps in k, M, G.
+TEST(Plot, TickLabelsReadAtAGlance) {
+  EXPECT_EQ(plot::tick_label(0.0, 0.5), "0.0");
+  EXPECT_EQ(plot::tick_label(1.5, 0.5), "1.5");
+  EXPECT_EQ(plot::tick_label(40.0, 20.0), "40");
+  EXPECT_EQ(plot::tick_label(1500.0, 500.0), "1500");
+  EXPECT_EQ(plot::tick_label(1500.0, 1000.0), "2k");
+  EXPECT_EQ(plot::tick_label(2.5e6, 5e5), "2500k");
+  EXPECT_EQ(plot::tick_label(4e8, 2e8), "400M");
+  EXPECT_EQ(plot::tick_label(1.5e9, 5e8), "1500M");
+  EXPECT_EQ(plot::tick_label(3e9, 1e9), "3G");
+  EXPECT_EQ(plot::tick_label(0.0, 2e8), "0");
+  EXPECT_EQ(plot::tick_label(-0.0, 1.0), "0");
+}
+
 }  // namespace
