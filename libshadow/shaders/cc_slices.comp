@@ -24,12 +24,15 @@ uniform float u_ds;        // the strips' width (NDC)
 uniform float u_eps;       // the conservative margin (NDC)
 uniform int u_slices;
 uniform int u_orthographic;
-uniform vec3 u_origin;
-uniform vec3 u_u;
-uniform vec3 u_v;
-uniform vec3 u_axis;
+// The light's views (1, or a point light's six cube faces), each with its grid; a caster's
+// region is given in its own view and listed in that view's grid only.
+uniform int u_views;
+uniform vec3 u_origin[6];
+uniform vec3 u_u[6];
+uniform vec3 u_v[6];
+uniform vec3 u_axis[6];
+uniform vec4 u_grid[6];     // light-image origin (x, y) and cell size (w, h)
 uniform vec2 u_margin;      // (image units, depth units) added to every region
-uniform vec4 u_grid;        // light-image origin (x, y) and cell size (w, h)
 uniform int u_grid_cells;   // per side
 
 void main() {
@@ -41,31 +44,34 @@ void main() {
   // comes from the same normal, resolve.frag); a little slack keeps the float tests apart.
   const vec3 to_light = u_light.xyz - p.xyz * u_light.w;
   if (dot(texelFetch(u_normal, pixel, 0).xyz, to_light) < -1e-3 * length(to_light)) return;
-  vec3 l;
-  if (u_orthographic != 0) {
-    l = vec3(dot(u_u, p.xyz), dot(u_v, p.xyz), dot(u_axis, p.xyz));
-  } else {
-    const vec3 d = p.xyz - u_origin;
-    l.z = dot(u_axis, d);
-    if (l.z <= 0.0) return;
-    l.xy = vec2(dot(u_u, d), dot(u_v, d)) / l.z;
-  }
-  // Points past the grid look in its border cells, where the casters reaching past it are.
-  const ivec2 cell =
-      ivec2(clamp(floor((l.xy - u_grid.xy) / u_grid.zw), vec2(0.0), vec2(u_grid_cells - 1)));
-  const uint c = uint(cell.y * u_grid_cells + cell.x);
   const vec2 ndc = (vec2(pixel) + 0.5) / vec2(u_view_size) * 2.0 - 1.0;
   const float s = (dot(u_direction, ndc) - u_s0) / u_ds;
   const int lo = clamp(int(floor(s - u_eps / u_ds)), 0, u_slices - 1);
   const int hi = clamp(int(floor(s + u_eps / u_ds)), 0, u_slices - 1);
-  for (uint k = cell_start[c]; k < cell_start[c + 1u]; ++k) {
-    const uint item = cell_items[k];
-    const vec4 rect = regions[2u * item];
-    const vec2 depths = regions[2u * item + 1u].xy;
-    if (any(lessThan(l.xy, rect.xy - u_margin.x)) || any(greaterThan(l.xy, rect.zw + u_margin.x)) ||
-        l.z < depths.x - u_margin.y || l.z > depths.y + u_margin.y) {
-      continue;
+  for (int v = 0; v < u_views; ++v) {
+    vec3 l;
+    if (u_orthographic != 0) {
+      l = vec3(dot(u_u[v], p.xyz), dot(u_v[v], p.xyz), dot(u_axis[v], p.xyz));
+    } else {
+      const vec3 d = p.xyz - u_origin[v];
+      l.z = dot(u_axis[v], d);
+      if (l.z <= 0.0) continue;  // behind this view: none of its casters shadows it
+      l.xy = vec2(dot(u_u[v], d), dot(u_v[v], d)) / l.z;
     }
-    for (int j = lo; j <= hi; ++j) flags[item * uint(u_slices) + uint(j)] = 1u;
+    // Points past the grid look in its border cells, where the casters reaching past it are.
+    const ivec2 cell = ivec2(
+        clamp(floor((l.xy - u_grid[v].xy) / u_grid[v].zw), vec2(0.0), vec2(u_grid_cells - 1)));
+    const uint c = uint((v * u_grid_cells + cell.y) * u_grid_cells + cell.x);
+    for (uint k = cell_start[c]; k < cell_start[c + 1u]; ++k) {
+      const uint item = cell_items[k];
+      const vec4 rect = regions[2u * item];
+      const vec2 depths = regions[2u * item + 1u].xy;
+      if (any(lessThan(l.xy, rect.xy - u_margin.x)) ||
+          any(greaterThan(l.xy, rect.zw + u_margin.x)) || l.z < depths.x - u_margin.y ||
+          l.z > depths.y + u_margin.y) {
+        continue;
+      }
+      for (int j = lo; j <= hi; ++j) flags[item * uint(u_slices) + uint(j)] = 1u;
+    }
   }
 }

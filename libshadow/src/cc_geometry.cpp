@@ -196,7 +196,10 @@ bool plane_end(const CcSubObject& so, const LightRays& rays, const CcVolumeInput
     const double slope = glm::dot(normal, rays.dir(p));
     if (near ? (at > 0.0 || slope <= 0.0) : (at < 0.0 || slope >= 0.0)) return false;
     const double lambda = -at / slope;
-    if (!(lambda <= rays.to_depth(rays.depth.z(p), in.receiver_depth))) return false;
+    const double beyond = in.blocker_receiver_depths.empty()
+                              ? in.receiver_depth
+                              : in.blocker_receiver_depths[so.blocker];
+    if (!(lambda <= rays.to_depth(rays.depth.z(p), beyond))) return false;
     if (out != nullptr) out->lambda[v] = lambda;
   }
   return true;

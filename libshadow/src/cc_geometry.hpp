@@ -91,6 +91,8 @@ struct CcVolumeInput {
   std::span<const CcWedge> wedges;
   std::span<const geom::DepthInterval> ranges;
   double receiver_depth = 0.0;     // light depth beyond every receiver (planes beyond: unused)
+  std::span<const double> blocker_receiver_depths;  // the same per blocker, in its depth
+
   bool planes_through_eye = true;  // ends on wedge planes need no caps
 };
 

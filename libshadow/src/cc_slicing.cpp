@@ -17,6 +17,7 @@ namespace {
 // faces are drawn, so the winding does not matter).
 // Cells per side of the light-image grid that lists the casters for the per-pixel queries.
 constexpr int kGridCells = 128;
+constexpr int kMaxViews = 6;  // cc_slices.comp's arrays
 
 // §3.2.3's enlarged bounds. A pixel within this many pixels of a slice boundary marks the
 // slices on both sides, so that a clamping plane keeps that far from every shadowed pixel
@@ -85,73 +86,89 @@ geom::Result<std::vector<uint8_t>> CcSliceQueries::occupied(FrameContext& ctx,
   std::vector<uint8_t> out(caster_count_ * k, 0);
   auto program = ctx.programs.get({{GL_COMPUTE_SHADER, "cc_slices.comp"}});
   if (!program) return program.error();
-  const geom::LightView& view = query.view;
-  const bool perspective = view.projection == geom::LightProjection::kPerspective;
-  const geom::Rect& w = view.window;
+  const int view_count = static_cast<int>(query.views.size());
+  if (view_count < 1 || view_count > kMaxViews) {
+    return geom::Error{.code = geom::ErrorCode::kUnsupported,
+                       .message = "cc: slice queries take 1 to 6 light views"};
+  }
+  const bool perspective = query.views[0].projection == geom::LightProjection::kPerspective;
+  // One margin for all views (their windows differ only for a spot's or a point's frusta).
+  const geom::Rect& w = query.views[0].window;
   const double rect_margin =
       kRectMargin * std::max(double(w.max_x) - w.min_x, double(w.max_y) - w.min_y);
-  // Each candidate's region: its light rectangle and depths zmin..far, and, grown by twice
-  // the shader's margins, the rectangle it is listed under in the grid.
+  // Each candidate's region: its light rectangle and depths zmin..far in its view, and,
+  // grown by twice the shader's margins, the rectangle it is listed under in that view's
+  // grid.
   std::vector<glm::vec4> regions(2 * caster_count_);
-  std::vector<uint32_t> items;
-  std::vector<geom::Rect> listed;
-  geom::Rect all{1e30f, 1e30f, -1e30f, -1e30f};
+  std::vector<std::vector<uint32_t>> items(view_count);
+  std::vector<std::vector<geom::Rect>> listed(view_count);
   for (uint32_t i = 0; i < caster_count_; ++i) {
     if (!query.candidates[i]) continue;
+    const int v = query.view_of.empty() ? 0 : query.view_of[i];
     const geom::LightSpaceBox& b = query.light_boxes[i];
-    const double far = query.far_depths.empty() ? query.zfar : query.far_depths[i];
+    const double far = std::max(query.far_depths[i], b.zmax);
     regions[2 * i] = glm::vec4(b.rect.min_x, b.rect.min_y, b.rect.max_x, b.rect.max_y);
-    regions[2 * i + 1] = glm::vec4(static_cast<float>(b.zmin),
-                                   static_cast<float>(std::max(far, b.zmax)), 0.0f, 0.0f);
-    const geom::Rect r{static_cast<float>(b.rect.min_x - 2.0 * rect_margin),
-                       static_cast<float>(b.rect.min_y - 2.0 * rect_margin),
-                       static_cast<float>(b.rect.max_x + 2.0 * rect_margin),
-                       static_cast<float>(b.rect.max_y + 2.0 * rect_margin)};
-    items.push_back(i);
-    listed.push_back(r);
-    all = {std::min(all.min_x, r.min_x), std::min(all.min_y, r.min_y), std::max(all.max_x, r.max_x),
-           std::max(all.max_y, r.max_y)};
+    regions[2 * i + 1] = glm::vec4(static_cast<float>(b.zmin), static_cast<float>(far), 0.0f, 0.0f);
+    items[v].push_back(i);
+    listed[v].push_back({static_cast<float>(b.rect.min_x - 2.0 * rect_margin),
+                         static_cast<float>(b.rect.min_y - 2.0 * rect_margin),
+                         static_cast<float>(b.rect.max_x + 2.0 * rect_margin),
+                         static_cast<float>(b.rect.max_y + 2.0 * rect_margin)});
   }
-  if (items.empty()) return out;
-  // The grid (CSR: cell_start, cell_items) over where most rectangles lie: from the 2nd
-  // percentile of their low sides to the 98th of their high ones. Rectangles reaching past
-  // it are listed in its border cells, and points past it look there (cc_slices.comp clamps
-  // the cell), so nothing is lost; a caster near the light's plane has a huge rectangle, and
-  // a grid over all of them would list every caster in a few cells.
-  auto quantile = [&](auto side, double q) {
-    std::vector<float> v;
-    v.reserve(listed.size());
-    for (const geom::Rect& r : listed) v.push_back(side(r));
-    const size_t at = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
-    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(at), v.end());
-    return v[at];
-  };
-  all = {quantile([](const geom::Rect& r) { return r.min_x; }, 0.02),
-         quantile([](const geom::Rect& r) { return r.min_y; }, 0.02),
-         quantile([](const geom::Rect& r) { return r.max_x; }, 0.98),
-         quantile([](const geom::Rect& r) { return r.max_y; }, 0.98)};
-  if (!(all.min_x < all.max_x) || !(all.min_y < all.max_y)) {
-    all = {all.min_x, all.min_y, all.min_x + 1.0f, all.min_y + 1.0f};
-  }
+  // Per view, a grid (CSR over view * cells + cell: cell_start, cell_items) over where most
+  // of its rectangles lie: from the 2nd percentile of their low sides to the 98th of their
+  // high ones. Rectangles reaching past it are listed in its border cells, and points past
+  // it look there (cc_slices.comp clamps the cell), so nothing is lost; a caster near the
+  // light's plane has a huge rectangle, and a grid over all of them would list every
+  // caster in a few cells.
   const int g = kGridCells;
-  const double cw = std::max(double(all.max_x) - all.min_x, 1e-9) / g;
-  const double ch = std::max(double(all.max_y) - all.min_y, 1e-9) / g;
+  const size_t cells = static_cast<size_t>(g) * g;
+  std::vector<uint32_t> start(cells * view_count + 1, 0);
+  std::vector<glm::vec4> grids(kMaxViews, glm::vec4(0.0f, 0.0f, 1.0f, 1.0f));
   auto cell = [g](double f) { return std::clamp(static_cast<int>(std::floor(f)), 0, g - 1); };
-  std::vector<uint32_t> start(static_cast<size_t>(g) * g + 1, 0);
-  auto for_cells = [&](const geom::Rect& r, auto&& visit) {
-    const int x0 = cell((r.min_x - all.min_x) / cw), x1 = cell((r.max_x - all.min_x) / cw);
-    const int y0 = cell((r.min_y - all.min_y) / ch), y1 = cell((r.max_y - all.min_y) / ch);
+  auto for_cells = [&](int v, const geom::Rect& r, auto&& visit) {
+    const glm::vec4& grid = grids[v];
+    const int x0 = cell((r.min_x - grid.x) / grid.z), x1 = cell((r.max_x - grid.x) / grid.z);
+    const int y0 = cell((r.min_y - grid.y) / grid.w), y1 = cell((r.max_y - grid.y) / grid.w);
     for (int y = y0; y <= y1; ++y) {
-      for (int x = x0; x <= x1; ++x) visit(static_cast<size_t>(y) * g + x);
+      for (int x = x0; x <= x1; ++x) visit(cells * v + static_cast<size_t>(y) * g + x);
     }
   };
-  for (const geom::Rect& r : listed) for_cells(r, [&](size_t c) { ++start[c + 1]; });
+  bool any = false;
+  for (int v = 0; v < view_count; ++v) {
+    if (listed[v].empty()) continue;
+    any = true;
+    auto quantile = [&](auto side, double q) {
+      std::vector<float> values;
+      values.reserve(listed[v].size());
+      for (const geom::Rect& r : listed[v]) values.push_back(side(r));
+      const size_t at =
+          std::min(values.size() - 1, static_cast<size_t>(q * (values.size() - 1) + 0.5));
+      std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(at),
+                       values.end());
+      return values[at];
+    };
+    geom::Rect all{quantile([](const geom::Rect& r) { return r.min_x; }, 0.02),
+                   quantile([](const geom::Rect& r) { return r.min_y; }, 0.02),
+                   quantile([](const geom::Rect& r) { return r.max_x; }, 0.98),
+                   quantile([](const geom::Rect& r) { return r.max_y; }, 0.98)};
+    if (!(all.min_x < all.max_x) || !(all.min_y < all.max_y)) {
+      all = {all.min_x, all.min_y, all.min_x + 1.0f, all.min_y + 1.0f};
+    }
+    grids[v] = glm::vec4(all.min_x, all.min_y,
+                         static_cast<float>(std::max(double(all.max_x) - all.min_x, 1e-9) / g),
+                         static_cast<float>(std::max(double(all.max_y) - all.min_y, 1e-9) / g));
+    for (const geom::Rect& r : listed[v]) for_cells(v, r, [&](size_t c) { ++start[c + 1]; });
+  }
+  if (!any) return out;
   for (size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
   std::vector<uint32_t> cell_items(start.back());
   {
     std::vector<uint32_t> fill(start.begin(), start.end() - 1);
-    for (size_t j = 0; j < items.size(); ++j) {
-      for_cells(listed[j], [&](size_t c) { cell_items[fill[c]++] = items[j]; });
+    for (int v = 0; v < view_count; ++v) {
+      for (size_t j = 0; j < items[v].size(); ++j) {
+        for_cells(v, listed[v][j], [&](size_t c) { cell_items[fill[c]++] = items[v][j]; });
+      }
     }
   }
   gl::Buffer cell_start = gl::make_buffer(start.data(), start.size() * sizeof(uint32_t));
@@ -168,8 +185,6 @@ geom::Result<std::vector<uint8_t>> CcSliceQueries::occupied(FrameContext& ctx,
               static_cast<float>(slicing.direction.y));
   glUniform2f(glGetUniformLocation(p.id(), "u_margin"), static_cast<float>(rect_margin),
               static_cast<float>(query.depth_margin));
-  glUniform4f(glGetUniformLocation(p.id(), "u_grid"), all.min_x, all.min_y, static_cast<float>(cw),
-              static_cast<float>(ch));
   gl::set_uniform(p, "u_grid_cells", g);
   gl::set_uniform(p, "u_s0", static_cast<float>(slicing.s0));
   gl::set_uniform(p, "u_ds", static_cast<float>(slicing.ds));
@@ -177,10 +192,19 @@ geom::Result<std::vector<uint8_t>> CcSliceQueries::occupied(FrameContext& ctx,
   gl::set_uniform(p, "u_eps", static_cast<float>(kSliceMarginPixels * pixel));
   gl::set_uniform(p, "u_slices", slices_);
   gl::set_uniform(p, "u_orthographic", perspective ? 0 : 1);
-  gl::set_uniform(p, "u_origin", glm::vec3(view.origin));
-  gl::set_uniform(p, "u_u", glm::vec3(view.u));
-  gl::set_uniform(p, "u_v", glm::vec3(view.v));
-  gl::set_uniform(p, "u_axis", glm::vec3(view.axis));
+  gl::set_uniform(p, "u_views", view_count);
+  std::vector<glm::vec3> origin(kMaxViews), u(kMaxViews), v(kMaxViews), axis(kMaxViews);
+  for (int i = 0; i < view_count; ++i) {
+    origin[i] = glm::vec3(query.views[i].origin);
+    u[i] = glm::vec3(query.views[i].u);
+    v[i] = glm::vec3(query.views[i].v);
+    axis[i] = glm::vec3(query.views[i].axis);
+  }
+  glUniform3fv(glGetUniformLocation(p.id(), "u_origin"), kMaxViews, &origin[0].x);
+  glUniform3fv(glGetUniformLocation(p.id(), "u_u"), kMaxViews, &u[0].x);
+  glUniform3fv(glGetUniformLocation(p.id(), "u_v"), kMaxViews, &v[0].x);
+  glUniform3fv(glGetUniformLocation(p.id(), "u_axis"), kMaxViews, &axis[0].x);
+  glUniform4fv(glGetUniformLocation(p.id(), "u_grid"), kMaxViews, &grids[0].x);
   glUniform4f(glGetUniformLocation(p.id(), "u_light"), static_cast<float>(ctx.light_world.x),
               static_cast<float>(ctx.light_world.y), static_cast<float>(ctx.light_world.z),
               static_cast<float>(ctx.light_world.w));

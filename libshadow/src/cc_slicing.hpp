@@ -39,12 +39,13 @@ struct CcSlicing {
 CcSlicing make_slicing(const glm::dmat4& clip_from_world, glm::dvec4 light_world, int count);
 
 struct CcSliceQuery {
-  geom::LightView view;
-  std::span<const geom::LightSpaceBox> light_boxes;  // per item, the casters first
+  // The light's views (1, or a point light's 6 cube faces) and each caster's view; empty
+  // view_of: view 0 for all.
+  std::span<const geom::LightView> views;
+  std::span<const int> view_of;
+  std::span<const geom::LightSpaceBox> light_boxes;  // per caster, in its own view
   std::span<const uint8_t> candidates;               // per caster
-  double zfar = 0.0;                                 // light depth beyond every receiver
-  // Per caster, a light depth beyond every receiver in its volume (the end of its
-  // continuous intervals), or empty: zfar for all.
+  // Per caster, a light depth (in its view) beyond every receiver in its volume.
   std::span<const double> far_depths;
   double depth_margin = 0.0;  // world units
 };

@@ -231,10 +231,8 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   overlaps_.update(view, shapes_, pad_, lit);
   const auto light_boxes = overlaps_.light_boxes();
   // A point light clamps every blocker in the cube face it lies deepest in front of (§3.4
-  // with six frusta): only blockers around the light keep standard volumes. Discrete
-  // clamping keeps the one view its slice queries use.
-  const bool faces = ctx.frame.light.kind == geom::LightKind::kPoint &&
-                     options_.clamping == CcClamping::kContinuous;
+  // with six frusta): only blockers around the light keep standard volumes.
+  const bool faces = ctx.frame.light.kind == geom::LightKind::kPoint;
   std::vector<int> face_of_blocker;
   std::vector<geom::LightDepth> face_depths;
   const std::array<geom::LightView, 6> face_views = geom::cube_face_views(ctx.frame.light);
@@ -351,8 +349,23 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   clamping_ms += clock.lap();
   // Discrete clamping (§3.2.2): the occupied slices of every clamped caster.
   const geom::LightDepth depth = view.depth();
-  double zfar = -1e300;
-  for (const glm::dvec3& c : corners(region_)) zfar = std::max(zfar, depth.z(c));
+  // The light depth beyond every receiver, per view (the one view, or each face).
+  auto far_in = [&](const geom::LightView& v) {
+    double out = -1e300;
+    for (const glm::dvec3& c : corners(region_)) out = std::max(out, v.depth().z(c));
+    return out;
+  };
+  const double zfar = far_in(view);
+  std::array<double, 6> face_far{};
+  if (faces) {
+    for (int f = 0; f < 6; ++f) face_far[f] = far_in(face_views[f]);
+  }
+  // Per caster: its view, its light box there, the depth beyond its receivers.
+  auto view_of = [&](size_t caster) { return faces ? std::max(face_of(caster), 0) : 0; };
+  auto box_of = [&](size_t caster) -> const geom::LightSpaceBox& {
+    return faces ? face_overlaps_[view_of(caster)].light_boxes()[caster] : light_boxes[caster];
+  };
+  auto far_of = [&](size_t caster) { return faces ? face_far[view_of(caster)] : zfar; };
   const double pad = kPadding * scene.bounds.diagonal();
   const bool discrete = options_.clamping != CcClamping::kContinuous;
   std::vector<CcWedge> wedges;
@@ -362,17 +375,24 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
     const CcSlicing slicing =
         make_slicing(clip_from_world(ctx.frame), ctx.light_world, options_.slices);
     std::vector<uint8_t> candidates(caster_count, 0);
-    std::vector<double> far_depths(caster_count, zfar);
+    std::vector<double> far_depths(caster_count);
+    std::vector<int> caster_views(caster_count);
+    std::vector<geom::LightSpaceBox> caster_boxes(caster_count);
     for (size_t i = 0; i < caster_count; ++i) {
       candidates[i] = roles.caster[i];
+      caster_views[i] = view_of(i);
+      caster_boxes[i] = box_of(i);
       const auto mine = intervals.of(static_cast<uint32_t>(i));
-      if (!mine.empty()) far_depths[i] = mine.back().z1;  // no receiver in the volume beyond
+      // No receiver in the volume beyond its last interval.
+      far_depths[i] = mine.empty() ? far_of(i) : mine.back().z1;
     }
+    const std::span<const geom::LightView> views =
+        faces ? std::span<const geom::LightView>(face_views) : std::span(&view, 1);
     geom::Result<std::vector<uint8_t>> flags = slice_queries_.occupied(ctx, slicing,
-                                                                       {.view = view,
-                                                                        .light_boxes = light_boxes,
+                                                                       {.views = views,
+                                                                        .view_of = caster_views,
+                                                                        .light_boxes = caster_boxes,
                                                                         .candidates = candidates,
-                                                                        .zfar = zfar,
                                                                         .far_depths = far_depths,
                                                                         .depth_margin = pad});
     if (!flags) return flags.error();
@@ -421,6 +441,10 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   clamping_ms += clock.lap();
 
   // The volumes (§3.3).
+  std::vector<double> receiver_depths;
+  if (faces) {
+    for (int f : face_of_blocker) receiver_depths.push_back(face_far[std::max(f, 0)] + 2.0 * pad);
+  }
   CcVolumeCounts counts;
   volumes_ = build_cc_volumes(casters_,
                               {.light_world = ctx.light_world,
@@ -432,6 +456,7 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
                                .wedges = wedges,
                                .ranges = ranges,
                                .receiver_depth = zfar + 2.0 * pad,
+                               .blocker_receiver_depths = receiver_depths,
                                .planes_through_eye = kSliceOffset == 0.0},
                               counts);
   stats.cpu_ms.emplace_back("cc_culling", culling_ms);
