@@ -34,4 +34,14 @@ function(shadowkit_add_test name)
   gtest_discover_tests(${name}
     PROPERTIES LABELS "${ARG_LABELS}"
     DISCOVERY_TIMEOUT 60)
+  # tests_<label> builds a label's tests and the CLI they run, nothing else: the sanitizer
+  # configuration (scripts/test.sh) builds only tests_parse.
+  if(label_count EQUAL 1)
+    set(group tests_${ARG_LABELS})
+    if(NOT TARGET ${group})
+      add_custom_target(${group})
+      add_dependencies(${group} shadowkit)
+    endif()
+    add_dependencies(${group} ${name})
+  endif()
 endfunction()

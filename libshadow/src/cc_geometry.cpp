@@ -84,7 +84,7 @@ struct Part {
 std::span<const geom::DepthInterval> spans(const CcVolumeInput& in, uint32_t caster) {
   switch (in.modes[caster]) {
     case CasterMode::kClamped:
-      if (in.intervals == nullptr) return {&in.ranges[caster], 1};
+      if (in.intervals == nullptr) return in.ranges->of(caster);
       return in.intervals->of(caster);
     case CasterMode::kStandard:
       return {&kWholeRay, 1};
@@ -234,11 +234,11 @@ struct EndChoice {
 };
 
 EndChoice choose_ends(const CcCasters& casters, std::span<const uint32_t> leaves,
-                      const CcVolumeInput& in, const LightRays& rays) {
+                      const CcVolumeInput& in, const LightRays& rays, size_t range) {
   EndChoice out;
   if (leaves.empty()) return out;
   const CcWedge& wedge = in.wedges[leaves[0]];
-  const geom::DepthInterval& iv = in.ranges[leaves[0]];
+  const geom::DepthInterval& iv = in.ranges->of(leaves[0])[range];
   for (int e = 0; e < 2; ++e) {
     const bool near = e == 0;
     double best = 0.0;
@@ -264,27 +264,30 @@ EndChoice choose_ends(const CcCasters& casters, std::span<const uint32_t> leaves
   return out;
 }
 
-// A discretely clamped caster (§3.2.2, §3.3) over its range: near and far ends as chosen;
-// sides are the silhouette edges' quads between the two ends' vertices (not the shared
-// edges whose other side is discretely clamped too: the same quads reversed); caps are
-// drawn only at ends off the slicing planes.
-Part discrete_part(const CcSubObject& so, const CcSilhouette& s, uint32_t caster,
-                   const CcVolumeInput& in, const LightRays& rays, EndChoice choice,
-                   CcVolumeCounts& counts) {
-  Part part;
+// A discretely clamped caster (§3.2.2, §3.3) over each of its ranges: near and far ends as
+// chosen per range; sides are the silhouette edges' quads between the two ends' vertices
+// (not the shared edges whose other side is discretely clamped too: the same quads
+// reversed); caps are drawn only at ends off the slicing planes. A range that the wedge
+// leaves empty along every ray draws nothing (its leaf's neighbours then meet it in
+// zero-length rays at their shared vertices, which get the same ends).
+void discrete_range(const CcSubObject& so, const CcSilhouette& s, const CcVolumeInput& in,
+                    const LightRays& rays, const CcWedge& wedge, const geom::DepthInterval& iv,
+                    EndChoice choice, Part& part, CcVolumeCounts& counts) {
   const uint32_t n = static_cast<uint32_t>(so.mesh.positions.size());
-  const CcWedge& wedge = in.wedges[caster];
-  const geom::DepthInterval& iv = in.ranges[caster];
   const uint32_t* idx = so.mesh.indices.data();
   End ends[2] = {make_end(so, rays, in, wedge, iv, true, choice.near),
                  make_end(so, rays, in, wedge, iv, false, choice.far)};
   // An empty stretch of a ray (its far end before its near end) stays empty; the far end
   // then leaves its plane, and its cap is drawn.
+  bool empty = true;
   for (uint32_t v = 0; v < n; ++v) {
+    if (ends[1].lambda[v] > ends[0].lambda[v]) empty = false;
     if (ends[1].lambda[v] >= ends[0].lambda[v]) continue;
     ends[1].lambda[v] = ends[0].lambda[v];
     ends[1].on_plane = false;
   }
+  if (empty) return;
+  const uint32_t base = static_cast<uint32_t>(part.positions.size());
   for (const End& end : ends) {
     for (uint32_t v = 0; v < n; ++v) {
       const glm::dvec3& p = so.mesh.positions[v];
@@ -297,7 +300,7 @@ Part discrete_part(const CcSubObject& so, const CcSilhouette& s, uint32_t caster
   }
   for (size_t f = 0; f < s.light_facing.size(); ++f) {
     if (!s.light_facing[f]) continue;
-    const uint32_t a = idx[3 * f], b = idx[3 * f + 1], c = idx[3 * f + 2];
+    const uint32_t a = base + idx[3 * f], b = base + idx[3 * f + 1], c = base + idx[3 * f + 2];
     if (!ends[0].on_plane) push_triangle(part.caps, a, b, c);
     if (!ends[1].on_plane) push_triangle(part.caps, a + n, c + n, b + n);
   }
@@ -308,9 +311,19 @@ Part discrete_part(const CcSubObject& so, const CcSilhouette& s, uint32_t caster
       ++part.merged_edges;
       continue;
     }
-    const uint32_t a = e.v0, b = e.v1;
+    const uint32_t a = base + e.v0, b = base + e.v1;
     push_triangle(part.sides, a, b, b + n);
     push_triangle(part.sides, a, b + n, a + n);
+  }
+}
+
+Part discrete_part(const CcSubObject& so, const CcSilhouette& s, uint32_t caster,
+                   const CcVolumeInput& in, const LightRays& rays,
+                   std::span<const EndChoice> choices, CcVolumeCounts& counts) {
+  Part part;
+  const std::span<const geom::DepthInterval> ranges = in.ranges->of(caster);
+  for (size_t r = 0; r < ranges.size(); ++r) {
+    discrete_range(so, s, in, rays, in.wedges[caster], ranges[r], choices[r], part, counts);
   }
   return part;
 }
@@ -417,7 +430,8 @@ VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& in
   std::vector<Part> parts(n);
   std::vector<CcVolumeCounts> discrete_counts(n);
   const bool discrete = !input.wedges.empty();
-  std::vector<EndChoice> choices(casters.splits.size());
+  // Per blocker, the end choices of each of its ranges (shared by all its leaves).
+  std::vector<std::vector<EndChoice>> choices(casters.splits.size());
   if (discrete) {
     std::vector<std::vector<uint32_t>> leaves(casters.splits.size());
     for (uint32_t i = 0; i < n; ++i) {
@@ -425,7 +439,10 @@ VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& in
         leaves[casters.sub_objects[i].blocker].push_back(i);
     }
     tbb::parallel_for(size_t{0}, leaves.size(), [&](size_t b) {
-      choices[b] = choose_ends(casters, leaves[b], input, blocker_rays[b]);
+      if (leaves[b].empty()) return;
+      const size_t ranges = input.ranges->of(leaves[b][0]).size();
+      for (size_t r = 0; r < ranges; ++r)
+        choices[b].push_back(choose_ends(casters, leaves[b], input, blocker_rays[b], r));
     });
   }
   tbb::parallel_for(size_t{0}, n, [&](size_t i) {

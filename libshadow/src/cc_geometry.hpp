@@ -86,11 +86,13 @@ struct CcVolumeInput {
   std::span<const CcSilhouette> silhouettes;
   const geom::OccupiedIntervals* intervals = nullptr;  // indexed by caster (clamped ones)
   // Discrete clamping: per caster, or empty (continuous only); then `intervals` is null and
-  // every clamped caster spans the one interval ranges[caster]. All leaves of a blocker
-  // must have the same wedge and range (their shared edges merge).
+  // every clamped caster spans the depth ranges ranges->of(caster), each further clamped to
+  // its wedge (kBoth: the continuous intervals of its blocker's leaves, merged; kDiscrete:
+  // the whole ray). All leaves of a blocker must have the same wedge and ranges (their
+  // shared edges merge).
   std::span<const CcWedge> wedges;
-  std::span<const geom::DepthInterval> ranges;
-  double receiver_depth = 0.0;     // light depth beyond every receiver (planes beyond: unused)
+  const geom::OccupiedIntervals* ranges = nullptr;
+  double receiver_depth = 0.0;  // light depth beyond every receiver (planes beyond: unused)
   std::span<const double> blocker_receiver_depths;  // the same per blocker, in its depth
 
   bool planes_through_eye = true;  // ends on wedge planes need no caps

@@ -369,7 +369,7 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   const double pad = kPadding * scene.bounds.diagonal();
   const bool discrete = options_.clamping != CcClamping::kContinuous;
   std::vector<CcWedge> wedges;
-  std::vector<geom::DepthInterval> ranges;
+  geom::OccupiedIntervals ranges;
   uint64_t culled_slices = 0, occupied_slices = 0, sliced_casters = 0;
   if (discrete) {
     const CcSlicing slicing =
@@ -397,14 +397,14 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
                                                                         .depth_margin = pad});
     if (!flags) return flags.error();
     clock.lap();  // GPU time, booked by the pass timer
-    // Per blocker, the union of its leaves' occupied slices and (kBoth) the hull of their
-    // continuous intervals: one wedge and one range for all its leaves, so that their
-    // shared edges merge (cc_geometry.hpp). kDiscrete: the whole ray, as sv-zfail's.
+    // Per blocker, the union of its leaves' occupied slices and (kBoth) of their continuous
+    // intervals: one wedge and one list of ranges for all its leaves, so that their shared
+    // edges merge (cc_geometry.hpp). kDiscrete: the whole ray, as sv-zfail's.
     const size_t k = static_cast<size_t>(slicing.count);
     const size_t blocker_count = casters_.splits.size();
     std::vector<uint8_t> blocker_flags(blocker_count * k, 0);
     constexpr double kInf = std::numeric_limits<double>::infinity();
-    std::vector<geom::DepthInterval> hull(blocker_count, {kInf, -kInf});
+    std::vector<std::vector<geom::DepthInterval>> unions(blocker_count);
     for (size_t i = 0; i < caster_count; ++i) {
       if (!candidates[i]) continue;
       const std::span<const uint8_t> mine = std::span(*flags).subspan(i * k, k);
@@ -422,20 +422,37 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
       const uint32_t b = casters_.sub_objects[i].blocker;
       for (size_t s = 0; s < k; ++s) blocker_flags[b * k + s] |= mine[s];
       if (options_.clamping == CcClamping::kBoth) {
-        for (const geom::DepthInterval& iv : intervals.of(static_cast<uint32_t>(i))) {
-          hull[b].z0 = std::min(hull[b].z0, iv.z0);
-          hull[b].z1 = std::max(hull[b].z1, iv.z1);
-        }
+        const auto mine = intervals.of(static_cast<uint32_t>(i));
+        unions[b].insert(unions[b].end(), mine.begin(), mine.end());
       }
     }
+    for (std::vector<geom::DepthInterval>& u : unions) {
+      std::sort(u.begin(), u.end(), [](const auto& a, const auto& b) { return a.z0 < b.z0; });
+      std::vector<geom::DepthInterval> merged;
+      for (const geom::DepthInterval& iv : u) {
+        if (!merged.empty() && iv.z0 <= merged.back().z1) {
+          merged.back().z1 = std::max(merged.back().z1, iv.z1);
+        } else {
+          merged.push_back(iv);
+        }
+      }
+      u = std::move(merged);
+    }
     wedges.resize(caster_count);
-    ranges.assign(caster_count, {-kInf, kInf});
+    ranges.offsets.assign(1, 0);
+    const geom::DepthInterval whole_ray{-kInf, kInf};
     for (size_t i = 0; i < caster_count; ++i) {
-      if (modes[i] != CasterMode::kClamped) continue;
-      const uint32_t b = casters_.sub_objects[i].blocker;
-      wedges[i] = occupied_wedge(slicing, std::span(blocker_flags).subspan(b * k, k));
-      for (int j = 0; j < wedges[i].count; ++j) wedges[i].planes[j].w += kSliceOffset * pad;
-      if (options_.clamping == CcClamping::kBoth && hull[b].z0 <= hull[b].z1) ranges[i] = hull[b];
+      if (modes[i] == CasterMode::kClamped) {
+        const uint32_t b = casters_.sub_objects[i].blocker;
+        wedges[i] = occupied_wedge(slicing, std::span(blocker_flags).subspan(b * k, k));
+        for (int j = 0; j < wedges[i].count; ++j) wedges[i].planes[j].w += kSliceOffset * pad;
+        if (options_.clamping == CcClamping::kBoth && !unions[b].empty()) {
+          ranges.intervals.insert(ranges.intervals.end(), unions[b].begin(), unions[b].end());
+        } else {
+          ranges.intervals.push_back(whole_ray);
+        }
+      }
+      ranges.offsets.push_back(static_cast<uint32_t>(ranges.intervals.size()));
     }
   }
   clamping_ms += clock.lap();
@@ -454,7 +471,7 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
                                .silhouettes = silhouettes,
                                .intervals = discrete ? nullptr : &intervals,
                                .wedges = wedges,
-                               .ranges = ranges,
+                               .ranges = &ranges,
                                .receiver_depth = zfar + 2.0 * pad,
                                .blocker_receiver_depths = receiver_depths,
                                .planes_through_eye = kSliceOffset == 0.0},
