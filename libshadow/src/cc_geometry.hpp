@@ -2,7 +2,7 @@
 // The geometry of CC shadow volumes (Lloyd et al. 2004 §3.3): k-d sub-objects of the
 // blockers as casters of their own, their silhouettes, and their volumes, either clamped to
 // occupied depth intervals (sides between interval planes, caps at interval ends) or standard
-// (extruded to infinity, for casters outside the light's CC frustum, §3.4). The output is
+// (extruded to infinity, for casters no CC frustum holds, §3.4). The output is
 // the VolumeBuffers layout [sides | caps] every volume method draws.
 #pragma once
 

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // CC shadow volumes per frame (Lloyd et al. 2004 §3): cull the casters (§3.1), clamp the
 // rest to the depth intervals that hold visible receivers (§3.2.1), build the clamped
-// volumes (§3.3), standard volumes outside the light's CC frustum (§3.4). The result is a
+// volumes (§3.3), a point light's blockers in the cube face they lie in front of and standard
+// volumes for those around the light (§3.4 with six frusta). The result is a
 // VolumeBuffers [sides | caps] that any volume method can draw (cc's z-fail passes, or the
 // hybrid's silhouette-pixel passes). The object persists across frames: the sweep-and-prune
 // inside keeps its sorted endpoints from one frame to the next (temporal coherence).

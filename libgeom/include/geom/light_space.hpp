@@ -58,9 +58,8 @@ struct LightSpaceBox {
 // The view of `light` for the world region `region` (usually the scene's bounds).
 // Spot light: axis = direction, window = ±tan(outer_cone) (capped at 89 degrees).
 // Directional light: axis = direction, window = the region's projection.
-// Point light (CC §3.4: CC volumes in one frustum, standard volumes elsewhere; we take one
-// frustum rather than six cube faces, since the paper's case for CC with omnidirectional
-// lights is a light near the edge of the scene whose big volumes go one way): axis from the
+// Point light (one frustum, for the light-view culling queries; CC's clamping uses the six
+// cube_face_views, §3.4 with six frusta): axis from the
 // light to the region's centre, window = the smallest square holding the projected region,
 // capped at ±tan 60 degrees; when the light is inside the region, or the region's corners
 // do not all lie in front, the window is that cap and boxes outside it report inside=false.

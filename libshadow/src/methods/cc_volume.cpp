@@ -7,7 +7,8 @@
 // intervals (light-space boxes, incremental sweep-and-prune, the V > R merge heuristic with
 // costs measured on this machine), §3.2.2-3.2.3 discrete clamping (--cc discrete|both:
 // slicing planes through the eye, conservative, cc_slicing.cpp), §3.3 clamped volumes with shared
-// sub-object edges merged, §3.4 standard volumes outside the light's CC frustum. The volumes are
+// sub-object edges merged, §3.4 a point light's six cube faces as CC frusta (standard volumes
+// only for blockers around the light). The volumes are
 // drawn with Everitt-Kilgard z-fail (methods/stencil_volume.cpp), so the mask is sv-zfail's. The
 // per-frame pipeline lives in cc_volumes.cpp (culling: cc_culling.cpp, clamping: cc_clamping.cpp,
 // geometry: cc_geometry.cpp), so that other volume methods can reuse it.
