@@ -2,11 +2,13 @@
 #include "depth_map.hpp"
 
 #include <algorithm>
+#include <string>
+#include <vector>
 
 namespace shadow {
 
-void DepthMap::create(int size, bool linear, bool conservative) {
-  conservative_ = conservative;
+void DepthMap::create(int size, bool linear, Coverage coverage) {
+  coverage_ = coverage;
   const int n = std::clamp(size, 16, 16384);
   const GLenum filter = linear ? GL_LINEAR : GL_NEAREST;
   for (GLenum target : {GL_TEXTURE_2D, GL_TEXTURE_CUBE_MAP}) {
@@ -29,14 +31,18 @@ void DepthMap::create(int size, bool linear, bool conservative) {
 
 geom::Result<ResolveInputs> DepthMap::draw(FrameContext& ctx, float bias_slope, float bias_units,
                                            const char* pass) {
-  auto program = conservative_
-                     ? ctx.programs.get({{GL_VERTEX_SHADER, "shadow_map.vert"},
-                                         {GL_GEOMETRY_SHADER, "shadow_map_conservative.geom"},
-                                         {GL_FRAGMENT_SHADER, "shadow_map.frag"}})
-                     : ctx.programs.get({{GL_VERTEX_SHADER, "shadow_map.vert"},
-                                         {GL_FRAGMENT_SHADER, "shadow_map.frag"}});
+  const bool geometry = coverage_ != Coverage::kCentres;
+  const std::vector<std::string> defines = coverage_ == Coverage::kWhole
+                                               ? std::vector<std::string>{"INNER"}
+                                               : std::vector<std::string>{};
+  auto program = geometry ? ctx.programs.get({{GL_VERTEX_SHADER, "shadow_map.vert"},
+                                              {GL_GEOMETRY_SHADER, "shadow_map_conservative.geom"},
+                                              {GL_FRAGMENT_SHADER, "shadow_map.frag"}},
+                                             defines)
+                          : ctx.programs.get({{GL_VERTEX_SHADER, "shadow_map.vert"},
+                                              {GL_FRAGMENT_SHADER, "shadow_map.frag"}});
   if (!program) return program.error();
-  if (conservative_) gl::set_uniform(**program, "u_half_texel", 1.0f / static_cast<float>(size_));
+  if (geometry) gl::set_uniform(**program, "u_half_texel", 1.0f / static_cast<float>(size_));
   const GpuScene& scene = ctx.scene;
   const LightViews views = light_views(ctx.frame.light, scene.bounds, scene.blocker_bounds);
   glUseProgram((*program)->id());

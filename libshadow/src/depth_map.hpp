@@ -13,9 +13,12 @@ namespace shadow {
 
 class DepthMap {
  public:
-  // Texels per side (per cube face); `linear` gives the hardware 2x2 compare filtering;
-  // `conservative` rasterizes every texel a triangle touches (shadow_map_conservative.geom).
-  void create(int size, bool linear, bool conservative = false);
+  // How blocker triangles cover texels: the GL rule (texel centres), every texel a triangle
+  // touches, or only the texels it covers wholly (shadow_map_conservative.geom).
+  enum class Coverage { kCentres, kTouched, kWhole };
+
+  // Texels per side (per cube face); `linear` gives the hardware 2x2 compare filtering.
+  void create(int size, bool linear, Coverage coverage = Coverage::kCentres);
   int size() const { return size_; }
 
   // Draws the map for the frame's light with slope-scaled polygon offset, timed as `pass`.
@@ -26,7 +29,7 @@ class DepthMap {
 
  private:
   int size_ = 0;
-  bool conservative_ = false;
+  Coverage coverage_ = Coverage::kCentres;
   gl::Texture map_;
   gl::Texture cube_;
   gl::Framebuffer framebuffer_;

@@ -14,15 +14,20 @@ glm::dvec3 any_perpendicular_up(const glm::dvec3& d) {
   return std::abs(d.y) < 0.99 ? glm::dvec3(0.0, 1.0, 0.0) : glm::dvec3(1.0, 0.0, 0.0);
 }
 
-// Near and far distances that hold every blocker and receiver seen from a point light.
+// Near and far planes that hold every blocker and receiver seen from a light position, for
+// a frustum whose rays make at most `half_angle` with its axis. The planes cut planar
+// depth, not distance: a blocker at distance d off the axis lies only d cos(angle) deep, so
+// the near plane sits at the nearest blocker's distance times the cosine of the widest ray
+// (measured: with the distance alone, a spot's near plane clipped the corridor's trusses at
+// the cone's side, and sm and the hybrid lost their shadows where sv-zfail and rt had them).
 void near_far(const geom::Light& light, const geom::Bounds& scene, const geom::Bounds& blockers,
-              double& znear, double& zfar) {
+              double half_angle, double& znear, double& zfar) {
   zfar = 0.0;
   for (const glm::dvec3& c : corners(scene)) zfar = std::max(zfar, glm::length(c - light.position));
   zfar = std::max(zfar * 1.01, 1e-3);
   const glm::dvec3 nearest = glm::clamp(light.position, blockers.min, blockers.max);
   const double d = blockers.empty() ? zfar * 0.5 : glm::length(nearest - light.position);
-  znear = std::max(zfar * 1e-4, d * 0.9);
+  znear = std::max(zfar * 1e-4, d * 0.9 * std::cos(std::min(half_angle, 1.5)));
 }
 
 }  // namespace
@@ -46,7 +51,8 @@ LightViews light_views(const geom::Light& light, const geom::Bounds& scene,
   LightViews views;
   const glm::dvec3 dir = glm::normalize(light.direction);
   if (light.kind == geom::LightKind::kPoint) {
-    near_far(light, scene, blockers, views.znear, views.zfar);
+    // A cube face's widest rays, to its corners, make acos(1 / sqrt 3) with its axis.
+    near_far(light, scene, blockers, std::acos(1.0 / std::sqrt(3.0)), views.znear, views.zfar);
     const glm::dmat4 projection =
         glm::perspective(glm::radians(90.0), 1.0, views.znear, views.zfar);
     // The GL cube-map face order and orientation (+X, -X, +Y, -Y, +Z, -Z).
@@ -59,8 +65,10 @@ LightViews light_views(const geom::Light& light, const geom::Bounds& scene,
           projection * glm::lookAt(light.position, light.position + axes[0], axes[1]));
     }
   } else if (light.kind == geom::LightKind::kSpot) {
-    near_far(light, scene, blockers, views.znear, views.zfar);
     const double fov = std::min(2.0 * light.outer_cone * 1.02 + 1e-3, glm::radians(170.0));
+    // The square frustum's corner rays are the widest: tan = sqrt 2 tan(fov / 2).
+    near_far(light, scene, blockers, std::atan(std::sqrt(2.0) * std::tan(0.5 * fov)), views.znear,
+             views.zfar);
     views.clip_from_world.push_back(
         glm::perspective(fov, 1.0, views.znear, views.zfar) *
         glm::lookAt(light.position, light.position + dir, any_perpendicular_up(dir)));

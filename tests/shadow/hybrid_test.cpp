@@ -95,15 +95,14 @@ INSTANTIATE_TEST_SUITE_P(AllKinds, HybridLights,
                                            geom::LightKind::kDirectional),
                          [](const auto& info) { return std::string(kind_name(info.param)); });
 
-// Every sample scene, light kind and camera. The volumes must decide their pixels as z-fail
-// does (up to 0.05%: ties where the compute test and the GL rasterizer part ways). The map decides
-// the rest, and a 512 map cannot see light gaps narrower than a texel (the corridor's lattice roof,
-// the tree's twigs from a directional light: the paper's Figure 9): the budget holds for
-// cubes, cage and tree with the default point light, every view stays within 1%, and the per-view
-// numbers are printed.
+// Every sample scene, light kind and camera: the budget (0.1% of the pixels against rt
+// and against sv-zfail) at a 512 map. The volumes must decide their pixels as z-fail does (up
+// to 0.05%: ties where the compute test and the GL rasterizer part ways). The map decides the
+// rest; a plain 512 map misses blockers and light gaps thinner than a texel (the corridor's
+// lattice roof, the tree's twigs: the paper's Figure 9), which the conservative classification
+// hands to the volumes (hybrid_classify.comp). Per-view numbers are printed.
 TEST(Hybrid, EverySampleSceneLightAndCameraMatchesReference) {
   SHADOWKIT_REQUIRE_GL();
-  const std::set<std::string> strict = {"cubes", "cage", "tree"};
   size_t within_budget = 0, views = 0;
   for (geom::LightKind kind :
        {geom::LightKind::kPoint, geom::LightKind::kSpot, geom::LightKind::kDirectional}) {
@@ -115,12 +114,9 @@ TEST(Hybrid, EverySampleSceneLightAndCameraMatchesReference) {
           render_or_die(renderer, frame, "hybrid", hybrid_options(kMapSize, Viz::kSilhouette));
       const size_t vs_rt = differing_pixels(viz.mask, rt.mask);
       const Differences vs_zfail = differences_by_class(viz, zfail.mask);
-      EXPECT_LE(vs_zfail.by_volumes, budget_pixels(0.0005));
-      EXPECT_LE(vs_rt, budget_pixels(0.01));
-      if (strict.count(scene_name) && kind == geom::LightKind::kPoint) {
-        EXPECT_LE(vs_rt, budget_pixels());
-        EXPECT_LE(vs_zfail.by_map + vs_zfail.by_volumes, budget_pixels());
-      }
+      EXPECT_LE(vs_zfail.by_volumes, budget_pixels(0.0005)) << scene_name;
+      EXPECT_LE(vs_rt, budget_pixels()) << scene_name;
+      EXPECT_LE(vs_zfail.by_map + vs_zfail.by_volumes, budget_pixels()) << scene_name;
       ++views;
       within_budget += vs_rt <= budget_pixels() ? 1 : 0;
       dump_masks("hybrid_" + view, viz.mask, rt.mask);

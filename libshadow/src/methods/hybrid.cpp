@@ -143,9 +143,14 @@ class Hybrid final : public Method {
                               std::clamp(options_.cc_leaf_triangles, 1, 1 << 20))});
     depth_bounds_ = epoxy_has_gl_extension("GL_EXT_depth_bounds_test");
     rasterized_mask_ = options_.hybrid_mask != HybridMask::kCompute;
-    map_.create(options_.shadow_map_size, false);
+    // Conservative classification: "shadowed" only from texels blockers cover wholly, "lit"
+    // only where no blocker touches a texel (hybrid_classify.comp); --hybrid-plain: the
+    // paper's one map.
+    map_.create(
+        options_.shadow_map_size, false,
+        options_.hybrid_conservative ? DepthMap::Coverage::kWhole : DepthMap::Coverage::kCentres);
     if (options_.hybrid_conservative) {
-      conservative_map_.create(options_.shadow_map_size, false, true);
+      conservative_map_.create(options_.shadow_map_size, false, DepthMap::Coverage::kTouched);
     }
     counters_ = gl::make_buffer(nullptr, sizeof(Counters));
     return {};
