@@ -5,7 +5,11 @@
 // in the edge's normal direction (h (|nx| + |ny|)), the new corners are the intersections of
 // neighbouring edges (limited to a few texels for slivers), and the depth continues the
 // triangle's plane. The hybrid uses it so that a blocker thinner than a texel still marks
-// the texels it crosses (the paper's Figure 9 misses them). Triangles reaching behind the
+// the texels it crosses (the paper's Figure 9 misses them). Depths are not clamped here:
+// a grown corner's plane depth may lie before the near plane, and clamping it per vertex
+// tilted the triangle's plane (a deeper depth over the texels beside it: "lit" where rt had
+// shadow, measured on a point light over the corridor); the map is drawn with
+// GL_DEPTH_CLAMP instead, which clamps per fragment, to the nearest. Triangles reaching behind the
 // light's plane (w <= 0) pass unchanged.
 // INNER: the underestimate instead, every edge pulled in by the half diagonal, so that only
 // texels the triangle covers wholly get its depth (a triangle too thin for any is dropped,
@@ -70,7 +74,7 @@ void main() {
   }
   for (int k = 0; k < 3; ++k) {
     float z = p[0].z + dot(slope, q[k] - p[0].xy);
-    gl_Position = vec4(q[k], clamp(z, -1.0, 1.0), 1.0);
+    gl_Position = vec4(q[k], z, 1.0);
     EmitVertex();
   }
   EndPrimitive();
@@ -89,7 +93,7 @@ void main() {
     // touches gets no deeper a depth than the triangle has inside it, so that "lit" read
     // from this map is never wrong (the polygon offset still keeps receivers off themselves).
     float z = p[0].z + dot(slope, xy - p[0].xy) - (abs(slope.x) + abs(slope.y)) * u_half_texel;
-    gl_Position = vec4(xy, clamp(z, -1.0, 1.0), 1.0);
+    gl_Position = vec4(xy, z, 1.0);
     EmitVertex();
   }
   EndPrimitive();

@@ -57,6 +57,9 @@ geom::Result<ResolveInputs> DepthMap::draw(FrameContext& ctx, float bias_slope, 
   // Slope-scaled bias: the offset grows with the depth slope of each shadow-map triangle.
   glEnable(GL_POLYGON_OFFSET_FILL);
   glPolygonOffset(bias_slope, bias_units);
+  // Grown triangles reach before the near plane: their depth is clamped per fragment rather
+  // than clipped (shadow_map_conservative.geom).
+  if (geometry) glEnable(GL_DEPTH_CLAMP);
   glClearDepth(1.0);
 
   ResolveInputs inputs;
@@ -74,6 +77,7 @@ geom::Result<ResolveInputs> DepthMap::draw(FrameContext& ctx, float bias_slope, 
   }
   ctx.timer.end();
   glDisable(GL_POLYGON_OFFSET_FILL);
+  glDisable(GL_DEPTH_CLAMP);
   if (views.cube) {
     inputs.visibility = Visibility::kShadowCube;
     inputs.texture = cube_.id();
