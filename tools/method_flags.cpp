@@ -8,6 +8,10 @@ void add_method_flags(CLI::App& app, MethodFlags& flags) {
   app.add_flag("--hybrid-plain", flags.hybrid_plain,
                "hybrid: classify with the plain shadow map only, as in the paper (fewer "
                "silhouette pixels; blockers thinner than a texel can be missed)");
+  app.add_flag("--hybrid-gaps", flags.hybrid_gaps,
+               "hybrid: also leave light gaps thinner than a texel to the volumes (\"shadowed\" "
+               "only where blockers cover a texel wholly): exact on lattices, but many more "
+               "silhouette pixels");
   app.add_option("--hybrid-mask", flags.hybrid_mask,
                  "hybrid: how the volumes are confined to silhouette pixels: compute (test "
                  "them there in compute passes), stencil (GL rasterizer under a stencil "
@@ -48,6 +52,7 @@ void add_method_flags(CLI::App& app, MethodFlags& flags) {
 void apply_method_flags(const MethodFlags& flags, shadow::MethodOptions& options) {
   options.pcf = flags.pcf;
   options.hybrid_conservative = !flags.hybrid_plain;
+  options.hybrid_gaps = flags.hybrid_gaps && !flags.hybrid_plain;
   options.hybrid_mask = flags.hybrid_mask == "compute"   ? shadow::HybridMask::kCompute
                         : flags.hybrid_mask == "stencil" ? shadow::HybridMask::kStencil
                                                          : shadow::HybridMask::kAuto;

@@ -14,6 +14,7 @@ namespace tools {
 struct MethodFlags {
   bool pcf = false;
   bool hybrid_plain = false;
+  bool hybrid_gaps = false;
   std::string hybrid_mask = "auto";
   std::string izb_backend = "cpu";  // MethodOptions' default (measured faster here)
   int izb_logical = 0;

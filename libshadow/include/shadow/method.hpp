@@ -48,6 +48,11 @@ struct MethodOptions {
   // hybrid: classify with a second, conservatively rasterized map too, so that blockers
   // thinner than a texel make silhouette pixels (more of them; see hybrid_classify.comp)
   bool hybrid_conservative = true;
+  // hybrid (with hybrid_conservative): also "shadowed" only from texels blockers cover
+  // wholly, so that light gaps thinner than a texel make silhouette pixels too. Exact to
+  // 0.1% on every sample view, but every texel on a triangle edge is left to the volumes:
+  // many more silhouette pixels (cage 7.6% -> 25%, corridor 1.1% -> 64% at 1024x768).
+  bool hybrid_gaps = false;
   // hybrid: where the volumes' stencil update is confined to silhouette pixels
   HybridMask hybrid_mask = HybridMask::kAuto;
   // irregular z-buffer (izb)

@@ -143,12 +143,13 @@ class Hybrid final : public Method {
                               std::clamp(options_.cc_leaf_triangles, 1, 1 << 20))});
     depth_bounds_ = epoxy_has_gl_extension("GL_EXT_depth_bounds_test");
     rasterized_mask_ = options_.hybrid_mask != HybridMask::kCompute;
-    // Conservative classification: "shadowed" only from texels blockers cover wholly, "lit"
-    // only where no blocker touches a texel (hybrid_classify.comp); --hybrid-plain: the
-    // paper's one map.
-    map_.create(
-        options_.shadow_map_size, false,
-        options_.hybrid_conservative ? DepthMap::Coverage::kWhole : DepthMap::Coverage::kCentres);
+    // Conservative classification: "lit" only where no blocker touches a texel, and with
+    // hybrid_gaps "shadowed" only from texels blockers cover wholly (hybrid_classify.comp);
+    // --hybrid-plain: the paper's one map.
+    map_.create(options_.shadow_map_size, false,
+                options_.hybrid_conservative && options_.hybrid_gaps
+                    ? DepthMap::Coverage::kWhole
+                    : DepthMap::Coverage::kCentres);
     if (options_.hybrid_conservative) {
       conservative_map_.create(options_.shadow_map_size, false, DepthMap::Coverage::kTouched);
     }
