@@ -18,13 +18,18 @@ geom::Bounds box(glm::dvec3 lo, glm::dvec3 hi) {
   return b;
 }
 
-TEST(LightSpace, SpotLightProjectsByTangentAndPlanarDepth) {
+// A spot light at (0, 10, 0) shining down, with the given outer cone.
+geom::LightView spot_down(double outer_cone) {
   geom::Light spot;
   spot.kind = geom::LightKind::kSpot;
   spot.position = {0, 10, 0};
   spot.direction = {0, -1, 0};
-  spot.outer_cone = 0.5;
-  const geom::LightView view = geom::make_light_view(spot, {});
+  spot.outer_cone = outer_cone;
+  return geom::make_light_view(spot, {});
+}
+
+TEST(LightSpace, SpotLightProjectsByTangentAndPlanarDepth) {
+  const geom::LightView view = spot_down(0.5);
   EXPECT_NEAR(view.window.max_x, std::tan(0.5), 1e-6);
   // A unit box centred on the axis at depths 4..6 (y from 6 down to 4).
   const geom::LightSpaceBox b = geom::project_bounds(view, box({-1, 4, -1}, {1, 6, 1}));
@@ -91,12 +96,7 @@ TEST(LightSpace, PointLightFrustumAroundTheRegion) {
 // own corners give a tighter rectangle than its world box, and the world box's corners give
 // exactly project_bounds.
 TEST(LightSpace, PointSetsProjectToTheirImagesRectangle) {
-  geom::Light spot;
-  spot.kind = geom::LightKind::kSpot;
-  spot.position = {0, 10, 0};
-  spot.direction = {0, -1, 0};
-  spot.outer_cone = 1.0;
-  const geom::LightView view = geom::make_light_view(spot, {});
+  const geom::LightView view = spot_down(1.0);
   // A thin diagonal bar from (-2, 5, -2) to (2, 5, 2).
   const std::vector<glm::dvec3> bar = {{-2, 5, -2}, {-1.9, 5, -2.1}, {2, 5, 2}, {2.1, 5, 1.9}};
   geom::Bounds world;
