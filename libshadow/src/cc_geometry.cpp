@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 #include <glm/geometric.hpp>
 
@@ -184,6 +185,8 @@ bool plane_end(const CcSubObject& so, const LightRays& rays, const CcVolumeInput
   const double light_side = glm::dot(plane, in.light_world);
   if (light_side == 0.0 || (light_side < 0.0) != near) return false;
   const glm::dvec3 normal(plane);
+  const double beyond = in.blocker_receiver_depths.empty() ? in.receiver_depth
+                                                           : in.blocker_receiver_depths[so.blocker];
   if (out != nullptr) {
     out->lambda.resize(so.mesh.positions.size());
     out->plane = true;
@@ -196,9 +199,6 @@ bool plane_end(const CcSubObject& so, const LightRays& rays, const CcVolumeInput
     const double slope = glm::dot(normal, rays.dir(p));
     if (near ? (at > 0.0 || slope <= 0.0) : (at < 0.0 || slope >= 0.0)) return false;
     const double lambda = -at / slope;
-    const double beyond = in.blocker_receiver_depths.empty()
-                              ? in.receiver_depth
-                              : in.blocker_receiver_depths[so.blocker];
     if (!(lambda <= rays.to_depth(rays.depth.z(p), beyond))) return false;
     if (out != nullptr) out->lambda[v] = lambda;
   }
@@ -218,9 +218,7 @@ End make_end(const CcSubObject& so, const LightRays& rays, const CcVolumeInput& 
 }
 
 double sum(const std::vector<double>& values) {
-  double total = 0.0;
-  for (double x : values) total += x;
-  return total;
+  return std::accumulate(values.begin(), values.end(), 0.0);
 }
 
 // Per blocker, the end choices of its discretely clamped leaves (which share one wedge and

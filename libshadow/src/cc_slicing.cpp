@@ -13,8 +13,6 @@
 namespace shadow {
 namespace {
 
-// The 12 triangles of a hexahedron over corners numbered bit 0 x, bit 1 y, bit 2 z (both
-// faces are drawn, so the winding does not matter).
 // Cells per side of the light-image grid that lists the casters for the per-pixel queries.
 constexpr int kGridCells = 128;
 constexpr int kMaxViews = 6;  // cc_slices.comp's arrays
@@ -125,7 +123,10 @@ geom::Result<std::vector<uint8_t>> CcSliceQueries::occupied(FrameContext& ctx,
   const size_t cells = static_cast<size_t>(g) * g;
   std::vector<uint32_t> start(cells * view_count + 1, 0);
   std::vector<glm::vec4> grids(kMaxViews, glm::vec4(0.0f, 0.0f, 1.0f, 1.0f));
-  auto cell = [g](double f) { return std::clamp(static_cast<int>(std::floor(f)), 0, g - 1); };
+  // In doubles first: a rectangle near the light's plane reaches far beyond int.
+  auto cell = [g](double f) {
+    return static_cast<int>(std::clamp(std::floor(f), 0.0, static_cast<double>(g - 1)));
+  };
   auto for_cells = [&](int v, const geom::Rect& r, auto&& visit) {
     const glm::vec4& grid = grids[v];
     const int x0 = cell((r.min_x - grid.x) / grid.z), x1 = cell((r.max_x - grid.x) / grid.z);

@@ -131,6 +131,14 @@ class Stopwatch {
 
 }  // namespace
 
+CcOptions cc_options(const MethodOptions& options) {
+  return {
+      .light_culling = options.cc_light_culling,
+      .leaf_triangles = static_cast<uint32_t>(std::clamp(options.cc_leaf_triangles, 1, 1 << 20)),
+      .clamping = options.cc_clamping,
+      .slices = std::clamp(options.cc_slices, 1, 64)};
+}
+
 void CcVolumes::prepare(const GpuScene& scene, const CcOptions& options) {
   options_ = options;
   casters_ = make_cc_casters(scene, {.max_leaf_triangles = options.leaf_triangles});
@@ -228,11 +236,12 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   // Light-space boxes and their overlaps (incremental).
   const geom::LightView view = geom::make_light_view(ctx.frame.light, region_);
   const std::vector<uint8_t> lit = in_spot_cone(ctx.frame.light, boxes_);
-  overlaps_.update(view, shapes_, pad_, lit);
-  const auto light_boxes = overlaps_.light_boxes();
   // A point light clamps every blocker in the cube face it lies deepest in front of (§3.4
-  // with six frusta): only blockers around the light keep standard volumes.
+  // with six frusta): only blockers around the light keep standard volumes. The one view
+  // then serves the light-view culling queries alone.
   const bool faces = ctx.frame.light.kind == geom::LightKind::kPoint;
+  if (!faces || options_.light_culling) overlaps_.update(view, shapes_, pad_, lit);
+  const auto light_boxes = overlaps_.light_boxes();
   std::vector<int> face_of_blocker;
   std::vector<geom::LightDepth> face_depths;
   const std::array<geom::LightView, 6> face_views = geom::cube_face_views(ctx.frame.light);
@@ -499,8 +508,13 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   }
   extra("receiver_tiles", static_cast<double>(item_count - caster_count));
   extra("receivers_visible", static_cast<double>(receivers_visible));
-  extra("sap_pairs", static_cast<double>(overlaps_.pairs().size()));
-  extra("sap_swaps", static_cast<double>(overlaps_.sweep_stats().swaps));
+  uint64_t sap_pairs = 0, sap_swaps = 0;
+  for (int v = 0; v < view_count; ++v) {
+    sap_pairs += view_overlaps(v).pairs().size();
+    sap_swaps += view_overlaps(v).sweep_stats().swaps;
+  }
+  extra("sap_pairs", static_cast<double>(sap_pairs));
+  extra("sap_swaps", static_cast<double>(sap_swaps));
   return &volumes_;
 }
 

@@ -20,6 +20,7 @@
 #include "geom/error.hpp"
 #include "gpu_scene.hpp"
 #include "methods/volume_geometry.hpp"
+#include "shadow/method.hpp"
 #include "shadow/stats.hpp"
 
 namespace shadow {
@@ -38,6 +39,10 @@ struct CcOptions {
   CcClamping clamping = CcClamping::kContinuous;
   int slices = 8;
 };
+
+// The CcOptions of a method's options (the flags cc and cc-hybrid share), values clamped to
+// their ranges.
+CcOptions cc_options(const MethodOptions& options);
 
 class CcVolumes {
  public:

@@ -18,8 +18,7 @@ namespace shadow {
 // ---- PassTimer ----
 
 PassTimer::PassTimer() {
-  const char* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-  const std::string name = renderer != nullptr ? renderer : "";
+  const std::string name = gl::renderer_name();
   software_ = name.find("llvmpipe") != std::string::npos ||
               name.find("softpipe") != std::string::npos ||
               name.find("swrast") != std::string::npos;

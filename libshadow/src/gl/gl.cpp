@@ -82,4 +82,9 @@ Texture make_texture_2d(GLenum internal_format, int width, int height) {
   return texture;
 }
 
+std::string renderer_name() {
+  const auto* name = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  return name != nullptr ? name : "";
+}
+
 }  // namespace shadow::gl

@@ -4,6 +4,7 @@
 
 #include <epoxy/gl.h>
 
+#include <string>
 #include <utility>
 
 namespace shadow::gl {
@@ -83,5 +84,8 @@ Buffer make_buffer(const void* data, size_t bytes);
 
 // A 2D texture with immutable storage of `format`, nearest filtering, clamped edges.
 Texture make_texture_2d(GLenum internal_format, int width, int height);
+
+// The current context's GL_RENDERER ("" when the driver gives none).
+std::string renderer_name();
 
 }  // namespace shadow::gl

@@ -139,12 +139,8 @@ class CcVolume final : public Method {
   explicit CcVolume(const MethodOptions& options) : options_(options) {}
 
   geom::Status prepare(const GpuScene& scene) override {
-    volumes_.prepare(scene, {.light_culling = options_.cc_light_culling,
-                             .leaf_triangles = static_cast<uint32_t>(
-                                 std::clamp(options_.cc_leaf_triangles, 1, 1 << 20)),
-                             .clamping = options_.cc_clamping,
-                             .slices = std::clamp(options_.cc_slices, 1, 64)});
-    if (const std::optional<VolumeCosts> stored = load_volume_costs(gl_renderer())) {
+    volumes_.prepare(scene, cc_options(options_));
+    if (const std::optional<VolumeCosts> stored = load_volume_costs(gl::renderer_name())) {
       costs_ = *stored;
       volumes_.set_costs(costs_.vertex_ms, costs_.pixel_ms);
       calibrated_ = true;
@@ -209,13 +205,9 @@ class CcVolume final : public Method {
     costs_ = calibrate(ctx, program, volumes, fragments);
     volumes_.set_costs(costs_.vertex_ms, costs_.pixel_ms);
     calibrated_ = true;
-    (void)store_volume_costs(gl_renderer(), costs_);  // best effort: else measured next run too
+    (void)store_volume_costs(gl::renderer_name(),
+                             costs_);  // best effort: else measured next run too
     return {};
-  }
-
-  static std::string gl_renderer() {
-    const auto* name = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-    return name != nullptr ? name : "unknown";
   }
 
   MethodOptions options_;

@@ -136,11 +136,14 @@ class Hybrid final : public Method {
   Hybrid(const MethodOptions& options, bool clamped) : options_(options), clamped_(clamped) {}
 
   geom::Status prepare(const GpuScene& scene) override {
-    // v and r stay 0 (no V > R merging): cc calibrates them on its full volume pass.
-    if (clamped_)
-      cc_.prepare(scene, {.light_culling = options_.cc_light_culling,
-                          .leaf_triangles = static_cast<uint32_t>(
-                              std::clamp(options_.cc_leaf_triangles, 1, 1 << 20))});
+    // Continuous clamping only (the slice queries would cost more than the few silhouette
+    // pixels save); v and r stay 0 (no V > R merging): cc calibrates them on its full
+    // volume pass.
+    if (clamped_) {
+      CcOptions cc = cc_options(options_);
+      cc.clamping = CcClamping::kContinuous;
+      cc_.prepare(scene, cc);
+    }
     depth_bounds_ = epoxy_has_gl_extension("GL_EXT_depth_bounds_test");
     rasterized_mask_ = options_.hybrid_mask != HybridMask::kCompute;
     // Conservative classification: "lit" only where no blocker touches a texel, and with
