@@ -24,6 +24,7 @@ add_library(geom STATIC
   src/gltf/prepared_io.cpp
   src/adjacency.cpp
   src/silhouette.cpp
+  src/convexity.cpp
   src/shadow_volume.cpp
   src/kd_split.cpp
   src/hierarchy.cpp

@@ -44,6 +44,12 @@ void add_method_flags(CLI::App& app, MethodFlags& flags) {
                  "(smaller: tighter boxes, more volumes)")
       ->check(CLI::Range(1, 1 << 20))
       ->capture_default_str();
+  app.add_flag("--cc-paper-bounds", flags.cc_paper_bounds,
+               "cc: receivers in a volume by light-view rectangles and depths alone, volumes "
+               "ending at constant light depths and slicing planes alone, as in the paper (by "
+               "default also: no receiver for the volumes of its own convex blocker, nor for a "
+               "small caster's when in front of all its light-facing planes; volumes may end "
+               "on a face of their receivers' box)");
   app.add_option("--slices", flags.cc_slices, "cc: slices of the discrete clamping")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
@@ -66,6 +72,7 @@ void apply_method_flags(const MethodFlags& flags, shadow::MethodOptions& options
                                                         : shadow::CcClamping::kContinuous;
   options.cc_slices = flags.cc_slices;
   options.cc_leaf_triangles = flags.cc_leaf_triangles;
+  options.cc_refined_bounds = !flags.cc_paper_bounds;
 }
 
 }  // namespace tools

@@ -23,6 +23,7 @@ struct MethodFlags {
   std::string cc_clamping = "continuous";
   int cc_slices = 8;
   int cc_leaf_triangles = 256;
+  bool cc_paper_bounds = false;
 };
 
 void add_method_flags(CLI::App& app, MethodFlags& flags);

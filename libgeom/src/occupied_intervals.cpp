@@ -49,6 +49,7 @@ OccupiedIntervals occupied_intervals(std::span<const DepthBox> boxes,
       const uint32_t t = neighbours[k];
       const DepthBox& caster = boxes[t];
       if (!caster.caster || t == s || !(receiver.zmax > caster.zmin)) continue;
+      if (options.may_hold && !options.may_hold(t, s)) continue;
       // The part of the receiver in front of the caster is outside its shadow volume.
       // Clipping keeps the zmin order per caster: max(zmin, T.zmin) is monotone in zmin.
       const double z0 = std::max(receiver.zmin, caster.zmin);

@@ -8,6 +8,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
@@ -114,15 +115,69 @@ std::vector<geom::DepthBox> depth_boxes(const CcOverlaps& overlaps, const CcRole
 geom::OccupiedIntervals cc_occupied_intervals(const CcOverlaps& overlaps, const CcRoles& roles,
                                               const geom::OccupiedIntervalOptions& options) {
   const std::vector<geom::DepthBox> boxes = depth_boxes(overlaps, roles);
-  return geom::occupied_intervals(boxes, overlaps.pairs(), options);
+  geom::OccupiedIntervalOptions finer = options;
+  finer.may_hold = [&roles](uint32_t t, uint32_t s) { return may_hold(roles, t, s); };
+  return geom::occupied_intervals(boxes, overlaps.pairs(), finer);
 }
 
-std::vector<uint8_t> casters_with_receivers(const CcOverlaps& overlaps, const CcRoles& roles) {
+bool may_hold(const CcRoles& roles, uint32_t t, uint32_t s) {
+  if (!roles.solid.empty() && roles.solid[t] != CcRoles::kNoSolid &&
+      roles.solid[t] == roles.solid[s])
+    return false;
+  if (roles.front_offsets.empty() || roles.world.empty()) return true;
+  const uint32_t first = roles.front_offsets[t], last = roles.front_offsets[t + 1];
+  if (first == last) return true;
+  const geom::Bounds& box = roles.world[s];
+  for (uint32_t k = first; k < last; ++k) {
+    const glm::dvec4& p = roles.front_planes[k];
+    // The box's least value of the plane, less the growth (the unpadded box's).
+    double least = p.w;
+    for (int axis = 0; axis < 3; ++axis) {
+      least += p[axis] * (p[axis] > 0.0 ? box.min[axis] : box.max[axis]) +
+               std::abs(p[axis]) * roles.world_pad;
+    }
+    if (least < -roles.plane_tolerance) return true;  // partly behind this face
+  }
+  return false;
+}
+
+std::vector<glm::dvec4> front_planes(const geom::Mesh& mesh, std::span<const uint8_t> light_facing,
+                                     size_t max_planes) {
+  std::vector<glm::dvec4> out;
+  for (size_t f = 0; f < light_facing.size(); ++f) {
+    if (!light_facing[f]) continue;
+    const glm::dvec3& a = mesh.positions[mesh.indices[3 * f]];
+    const glm::dvec3& b = mesh.positions[mesh.indices[3 * f + 1]];
+    const glm::dvec3& c = mesh.positions[mesh.indices[3 * f + 2]];
+    const glm::dvec3 normal = glm::cross(b - a, c - a);
+    const double length = glm::length(normal);
+    if (!(length > 0.0)) continue;  // a degenerate face lets no ray in
+    const glm::dvec3 n = normal / length;
+    // Through the corner nearest the light along n: the whole face lies on or behind it.
+    const glm::dvec4 plane(n, -std::max({glm::dot(n, a), glm::dot(n, b), glm::dot(n, c)}));
+    auto same = [&](const glm::dvec4& q) {
+      return glm::dot(glm::dvec3(q), n) > 1.0 - 1e-12 &&
+             std::abs(q.w - plane.w) <= 1e-9 * (1.0 + std::abs(plane.w));
+    };
+    if (std::any_of(out.begin(), out.end(), same)) continue;
+    if (out.size() == max_planes) return {};
+    out.push_back(plane);
+  }
+  return out;
+}
+
+std::vector<geom::Bounds> receivers_in_volumes(const CcOverlaps& overlaps, const CcRoles& roles,
+                                               std::span<const geom::Bounds> world) {
   const auto boxes = overlaps.light_boxes();
-  std::vector<uint8_t> out(boxes.size(), 0);
-  for (size_t i = 0; i < boxes.size(); ++i) out[i] = roles.caster[i] && roles.receiver[i];
+  std::vector<geom::Bounds> out(boxes.size());
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    if (roles.caster[i] && roles.receiver[i] && may_hold(roles, i, i)) out[i] = world[i];
+  }
   auto visit = [&](uint32_t t, uint32_t s) {
-    if (roles.caster[t] && roles.receiver[s] && boxes[s].zmax > boxes[t].zmin) out[t] = 1;
+    if (!roles.caster[t] || !roles.receiver[s] || !(boxes[s].zmax > boxes[t].zmin)) return;
+    if (!may_hold(roles, t, s)) return;
+    out[t].extend(world[s].min);
+    out[t].extend(world[s].max);
   };
   for (const geom::BoxPair& p : overlaps.pairs()) {
     visit(p.a, p.b);

@@ -68,21 +68,50 @@ class CcOverlaps {
 // Per item of CcOverlaps: whether it takes a clamped volume (caster) and whether its
 // surface may be seen (receiver), plus the heuristic's vertex counts (casters only).
 struct CcRoles {
+  static constexpr uint32_t kNoSolid = 0xffffffffu;
   std::vector<uint8_t> caster;
   std::vector<uint8_t> receiver;
   std::vector<uint32_t> cap_vertices;
   std::vector<uint32_t> silhouette_vertices;
+  // Per item (empty: kNoSolid for all): the convex solid it is part of (geom/convexity.hpp;
+  // the eye outside it), whose volumes need not reach its own surface: items of one solid
+  // are no receivers of each other's volumes, nor of their own.
+  std::vector<uint32_t> solid;
+  // Per item (empty, or an empty range: unknown): the planes of a caster's light-facing
+  // faces, {x : dot(plane, (x, 1)) >= 0} in front. Every ray of its volume enters through
+  // one of those faces, so the volume lies behind one of the planes.
+  std::vector<glm::dvec4> front_planes;
+  std::vector<uint32_t> front_offsets;
+  // The items' world boxes, each grown by world_pad (for the front-plane test); a receiver
+  // box within plane_tolerance of a plane's front counts as in front (objects resting on a
+  // face, up to rounding).
+  std::span<const geom::Bounds> world;
+  double world_pad = 0.0;
+  double plane_tolerance = 0.0;
 };
+
+// Whether receiver item s may lie in caster item t's volume, as far as more than the
+// light-view overlap and the depths tell: not when both are parts of one convex solid, nor
+// when s's box lies in front of every plane of t's light-facing faces.
+bool may_hold(const CcRoles& roles, uint32_t t, uint32_t s);
+
+// The distinct planes of the light-facing faces of `mesh` (`light_facing` per face), or none
+// when there are more than max_planes of them (the test would cost more than it saves).
+std::vector<glm::dvec4> front_planes(const geom::Mesh& mesh, std::span<const uint8_t> light_facing,
+                                     size_t max_planes);
 
 // The occupied intervals of every caster (geom::occupied_intervals on the light boxes and
 // the sweep-and-prune's pairs). `options` carries v, r and the gap-area estimate.
 geom::OccupiedIntervals cc_occupied_intervals(const CcOverlaps& overlaps, const CcRoles& roles,
                                               const geom::OccupiedIntervalOptions& options);
 
-// 1 for each caster whose volume may hold a receiver other than itself (a pair with a
-// receiver whose zmax exceeds the caster's zmin), or that is a receiver itself: the others
-// cast shadows that nobody sees (§3.1) and need no volume.
-std::vector<uint8_t> casters_with_receivers(const CcOverlaps& overlaps, const CcRoles& roles);
+// Per caster, the world box of every receiver its volume may hold (a pair with a receiver
+// whose zmax exceeds the caster's zmin, and the caster itself when it is a receiver), from
+// the items' world boxes `world`; empty for the others, which cast shadows that nobody sees
+// (§3.1) and need no volume. No receiver lies beyond a face of that box, so any face the
+// volume's rays leave through can end it (cc_geometry.hpp receiver_boxes).
+std::vector<geom::Bounds> receivers_in_volumes(const CcOverlaps& overlaps, const CcRoles& roles,
+                                               std::span<const geom::Bounds> world);
 
 // The boxes that stand for one object as a receiver. The paper localizes large objects by
 // k-d sub-objects (§3); a floor or a wall of a dozen triangles stays one sub-object, yet its

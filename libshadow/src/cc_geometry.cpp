@@ -17,6 +17,9 @@ namespace {
 constexpr double kFar = std::numeric_limits<double>::infinity();
 // A standard volume is the clamped volume of this one interval: from the caster to infinity.
 constexpr geom::DepthInterval kWholeRay = {-kFar, kFar};
+// The depth of an interval end on the blocker's end plane (LightRays::end_plane): past every
+// cut, so the interval logic (cuts, shared-edge cover) treats it as the ray's last end.
+constexpr double kOnPlane = std::numeric_limits<double>::max();
 
 // Where the light ray through p reaches light depth `target` (p itself when p already lies
 // at or beyond it): the vertex rule of geom::build_clamped_shadow_volume. Every end of every
@@ -29,6 +32,7 @@ struct LightRays {
   glm::dvec3 d{0.0};      // ray direction (directional)
   double rate = 0.0;      // depth per unit along d
   geom::LightDepth depth;
+  glm::dvec4 end_plane{0.0};  // where interval ends at kOnPlane lie
 
   LightRays(glm::dvec4 l, const geom::LightDepth& dep) : depth(dep) {
     directional = l.w == 0.0;
@@ -47,6 +51,7 @@ struct LightRays {
     if (target == kFar) {
       return directional ? glm::vec4(glm::vec3(d), 0.0f) : glm::vec4(glm::vec3(p - light), 0.0f);
     }
+    if (target == kOnPlane) return glm::vec4(glm::vec3(p + crossing(end_plane, p) * dir(p)), 1.0f);
     glm::dvec3 q = p;
     if (directional) {
       if (rate > 0.0 && z < target) q = p + d * ((target - z) / rate);
@@ -61,6 +66,11 @@ struct LightRays {
   // step(z) per unit of lambda.
   glm::dvec3 dir(const glm::dvec3& p) const { return directional ? d : p - light; }
   double step(double z) const { return directional ? rate : z - zl; }
+  // lambda where the ray meets `plane` (M = c (x) p - (p.c) I maps p to c (P.p) - (P.c) p:
+  // on the ray, at lambda = -P.p / P.dir); callers check that it crosses ahead.
+  double crossing(const glm::dvec4& plane, const glm::dvec3& p) const {
+    return -(glm::dot(glm::dvec3(plane), p) + plane.w) / glm::dot(glm::dvec3(plane), dir(p));
+  }
   // lambda where the ray reaches depth `target` (0 when p lies at or beyond it).
   double to_depth(double z, double target) const {
     const double s = step(z);
@@ -110,8 +120,13 @@ bool covers(std::span<const geom::DepthInterval> spans, double z0, double z1, do
 // without T-junctions (which crack at pixel centres: measured, isolated wrong pixels on the
 // knot), and a piece of a shared edge that both sides span is the other side's piece
 // reversed: neither draws it (§3.3).
+//
+// A blocker with no light-facing face at all holds the light inside: everything outside it is
+// in shadow. Its (standard) leaves then draw sv-zfail's volume, the far cap alone: every face
+// at infinity, which closes around the light (`encloses_light`).
 Part caster_part(const CcSubObject& so, const CcSilhouette& s, uint32_t caster,
-                 const CcVolumeInput& in, const LightRays& rays, std::span<const double> breaks) {
+                 const CcVolumeInput& in, const LightRays& rays, std::span<const double> breaks,
+                 bool encloses_light) {
   Part part;
   const std::span<const geom::DepthInterval> mine = spans(in, caster);
   const uint32_t n = static_cast<uint32_t>(so.mesh.positions.size());
@@ -129,6 +144,11 @@ Part caster_part(const CcSubObject& so, const CcSilhouette& s, uint32_t caster,
       const uint32_t a = base + idx[3 * f], b = base + idx[3 * f + 1], c = base + idx[3 * f + 2];
       push_triangle(part.caps, a, b, c);              // near end, as the lit face
       push_triangle(part.caps, a + n, c + n, b + n);  // far end, reversed
+    }
+    if (!encloses_light || iv.z1 != kFar) continue;
+    for (size_t f = 0; f < s.light_facing.size(); ++f) {
+      push_triangle(part.caps, base + n + idx[3 * f], base + n + idx[3 * f + 1],
+                    base + n + idx[3 * f + 2]);
     }
   }
   auto piece = [&](const geom::SilhouetteEdge& e, double z0, double z1) {
@@ -169,19 +189,45 @@ Part caster_part(const CcSubObject& so, const CcSilhouette& s, uint32_t caster,
 struct End {
   std::vector<double> lambda;
   bool plane = false;     // on a wedge plane
+  bool box = false;       // on a receiver-box face
   bool on_plane = false;  // on a wedge plane through the eye: no cap
 };
 
-// A wedge plane as a clamp of one end, when that is conservative for the whole caster: the
+// A candidate end of a blocker's discretely clamped ranges: {x : dot(plane, (x, 1)) >= 0}
+// bounds the kept part. A wedge plane (slicing) or a face of the receiver box, which keeps
+// the box inside.
+struct EndPlane {
+  glm::dvec4 plane{0.0};
+  bool slicing = true;
+};
+
+std::vector<EndPlane> end_planes(const CcWedge& wedge, const geom::Bounds& receivers) {
+  std::vector<EndPlane> out;
+  for (int k = 0; k < wedge.count; ++k) out.push_back({wedge.planes[k], true});
+  if (receivers.empty()) return out;
+  for (int axis = 0; axis < 3; ++axis) {
+    glm::dvec4 low(0.0), high(0.0);
+    low[axis] = 1.0;
+    low.w = -receivers.min[axis];
+    high[axis] = -1.0;
+    high.w = receivers.max[axis];
+    out.push_back({low, false});
+    out.push_back({high, false});
+  }
+  return out;
+}
+
+// An end plane as a clamp of one end, when that is conservative for the whole caster: the
 // light outside the half-space {dot(P, x) >= 0} makes it a near end (every vertex outside
 // too, every ray entering ahead of it), the light inside a far end (every vertex inside,
 // every ray leaving ahead). Anything else (a caster across the plane, a ray that never
-// crosses it, the light on it, a crossing beyond every receiver) keeps the depth ends: the
-// paper's projection is only valid where the ray meets the plane beyond the object
+// crosses it, the light on it, a wedge plane crossed beyond every receiver) keeps the depth
+// ends: the paper's projection is only valid where the ray meets the plane beyond the object
 // (§3.2.2); this is the conservative reading of its "extrude from the last plane onto
 // which the object can be projected". Returns false, or fills `out`.
 bool plane_end(const CcSubObject& so, const LightRays& rays, const CcVolumeInput& in,
-               const glm::dvec4& plane, bool near, End* out) {
+               const EndPlane& end, bool near, End* out) {
+  const glm::dvec4& plane = end.plane;
   const double light_side = glm::dot(plane, in.light_world);
   if (light_side == 0.0 || (light_side < 0.0) != near) return false;
   const glm::dvec3 normal(plane);
@@ -189,27 +235,28 @@ bool plane_end(const CcSubObject& so, const LightRays& rays, const CcVolumeInput
                                                            : in.blocker_receiver_depths[so.blocker];
   if (out != nullptr) {
     out->lambda.resize(so.mesh.positions.size());
-    out->plane = true;
-    out->on_plane = in.planes_through_eye;
+    out->plane = end.slicing;
+    out->box = !end.slicing;
+    out->on_plane = in.planes_through_eye && end.slicing;
   }
   for (size_t v = 0; v < so.mesh.positions.size(); ++v) {
     const glm::dvec3& p = so.mesh.positions[v];
-    // M = c (x) p - (p.c) I maps p to c (P.p) - (P.c) p: on the ray, at lambda = -P.p / P.dir.
     const double at = glm::dot(normal, p) + plane.w;
     const double slope = glm::dot(normal, rays.dir(p));
     if (near ? (at > 0.0 || slope <= 0.0) : (at < 0.0 || slope >= 0.0)) return false;
-    const double lambda = -at / slope;
-    if (!(lambda <= rays.to_depth(rays.depth.z(p), beyond))) return false;
+    const double lambda = rays.crossing(plane, p);
+    if (end.slicing && !(lambda <= rays.to_depth(rays.depth.z(p), beyond))) return false;
     if (out != nullptr) out->lambda[v] = lambda;
   }
   return true;
 }
 
-// The end's lambdas by `choice`: -1 the depth end of `iv`, else wedge plane `choice`.
+// The end's lambdas by `choice`: -1 the depth end of `iv`, else end plane `choice`.
 End make_end(const CcSubObject& so, const LightRays& rays, const CcVolumeInput& in,
-             const CcWedge& wedge, const geom::DepthInterval& iv, bool near, int choice) {
+             std::span<const EndPlane> planes, const geom::DepthInterval& iv, bool near,
+             int choice) {
   End end;
-  if (choice >= 0 && plane_end(so, rays, in, wedge.planes[choice], near, &end)) return end;
+  if (choice >= 0 && plane_end(so, rays, in, planes[choice], near, &end)) return end;
   end.lambda.resize(so.mesh.positions.size());
   for (size_t v = 0; v < so.mesh.positions.size(); ++v) {
     end.lambda[v] = rays.to_depth(rays.depth.z(so.mesh.positions[v]), near ? iv.z0 : iv.z1);
@@ -221,9 +268,10 @@ double sum(const std::vector<double>& values) {
   return std::accumulate(values.begin(), values.end(), 0.0);
 }
 
-// Per blocker, the end choices of its discretely clamped leaves (which share one wedge and
-// one range): per end, the depth end or the wedge plane that is valid for every such leaf
-// and clamps most (the largest total lambda at the near end, the smallest at the far end).
+// Per blocker, the end choices of its discretely clamped leaves (which share one wedge, one
+// receiver box and one range): per end, the depth end or the end plane that is valid for
+// every such leaf and clamps most (the largest total lambda at the near end, the smallest
+// at the far end).
 // One choice for the whole blocker puts every leaf's ends at the same points on a shared
 // vertex's ray, so that shared edges merge as in the continuous case (§3.3).
 struct EndChoice {
@@ -232,23 +280,23 @@ struct EndChoice {
 };
 
 EndChoice choose_ends(const CcCasters& casters, std::span<const uint32_t> leaves,
-                      const CcVolumeInput& in, const LightRays& rays, size_t range) {
+                      const CcVolumeInput& in, const LightRays& rays,
+                      std::span<const EndPlane> planes, size_t range) {
   EndChoice out;
   if (leaves.empty()) return out;
-  const CcWedge& wedge = in.wedges[leaves[0]];
   const geom::DepthInterval& iv = in.ranges->of(leaves[0])[range];
   for (int e = 0; e < 2; ++e) {
     const bool near = e == 0;
     double best = 0.0;
     for (uint32_t c : leaves)
-      best += sum(make_end(casters.sub_objects[c], rays, in, wedge, iv, near, -1).lambda);
+      best += sum(make_end(casters.sub_objects[c], rays, in, planes, iv, near, -1).lambda);
     int choice = -1;
-    for (int k = 0; k < wedge.count; ++k) {
+    for (int k = 0; k < static_cast<int>(planes.size()); ++k) {
       double total = 0.0;
       bool valid = true;
       for (uint32_t c : leaves) {
         End end;
-        valid = valid && plane_end(casters.sub_objects[c], rays, in, wedge.planes[k], near, &end);
+        valid = valid && plane_end(casters.sub_objects[c], rays, in, planes[k], near, &end);
         if (!valid) break;
         total += sum(end.lambda);
       }
@@ -262,6 +310,47 @@ EndChoice choose_ends(const CcCasters& casters, std::span<const uint32_t> leaves
   return out;
 }
 
+// Continuous clamping: the receiver-box face, if any, that ends the last interval of every
+// clamped leaf in `leaves` (one blocker) more tightly than their depth ends, in total lambda;
+// -1 for the depth ends. A face qualifies when it is a far end of every leaf (plane_end) and
+// every ray crosses it past every other cut of the blocker (its leaves' interval starts and
+// inner ends), so that no side piece turns inside out.
+int choose_last_end(const CcCasters& casters, std::span<const uint32_t> leaves,
+                    const CcVolumeInput& in, const LightRays& rays,
+                    std::span<const EndPlane> faces) {
+  double last_cut = -kFar;
+  double best = 0.0;
+  for (uint32_t c : leaves) {
+    const std::span<const geom::DepthInterval> mine = in.intervals->of(c);
+    if (mine.empty()) return -1;
+    for (size_t k = 0; k < mine.size(); ++k) {
+      last_cut = std::max(last_cut, mine[k].z0);
+      if (k + 1 < mine.size()) last_cut = std::max(last_cut, mine[k].z1);
+    }
+    for (const glm::dvec3& p : casters.sub_objects[c].mesh.positions)
+      best += rays.to_depth(rays.depth.z(p), mine.back().z1);
+  }
+  int choice = -1;
+  for (int k = 0; k < static_cast<int>(faces.size()); ++k) {
+    double total = 0.0;
+    bool valid = true;
+    for (size_t i = 0; valid && i < leaves.size(); ++i) {
+      const CcSubObject& so = casters.sub_objects[leaves[i]];
+      End end;
+      valid = plane_end(so, rays, in, faces[k], false, &end);
+      for (size_t v = 0; valid && v < end.lambda.size(); ++v) {
+        valid = end.lambda[v] > rays.to_depth(rays.depth.z(so.mesh.positions[v]), last_cut);
+        total += end.lambda[v];
+      }
+    }
+    if (valid && total < best) {
+      best = total;
+      choice = k;
+    }
+  }
+  return choice;
+}
+
 // A discretely clamped caster (§3.2.2, §3.3) over each of its ranges: near and far ends as
 // chosen per range; sides are the silhouette edges' quads between the two ends' vertices
 // (not the shared edges whose other side is discretely clamped too: the same quads
@@ -269,12 +358,13 @@ EndChoice choose_ends(const CcCasters& casters, std::span<const uint32_t> leaves
 // leaves empty along every ray draws nothing (its leaf's neighbours then meet it in
 // zero-length rays at their shared vertices, which get the same ends).
 void discrete_range(const CcSubObject& so, const CcSilhouette& s, const CcVolumeInput& in,
-                    const LightRays& rays, const CcWedge& wedge, const geom::DepthInterval& iv,
-                    EndChoice choice, Part& part, CcVolumeCounts& counts) {
+                    const LightRays& rays, std::span<const EndPlane> planes,
+                    const geom::DepthInterval& iv, EndChoice choice, Part& part,
+                    CcVolumeCounts& counts) {
   const uint32_t n = static_cast<uint32_t>(so.mesh.positions.size());
   const uint32_t* idx = so.mesh.indices.data();
-  End ends[2] = {make_end(so, rays, in, wedge, iv, true, choice.near),
-                 make_end(so, rays, in, wedge, iv, false, choice.far)};
+  End ends[2] = {make_end(so, rays, in, planes, iv, true, choice.near),
+                 make_end(so, rays, in, planes, iv, false, choice.far)};
   // An empty stretch of a ray (its far end before its near end) stays empty; the far end
   // then leaves its plane, and its cap is drawn.
   bool empty = true;
@@ -294,7 +384,7 @@ void discrete_range(const CcSubObject& so, const CcSilhouette& s, const CcVolume
                                    ? rays.at(p, rays.depth.z(p), kFar)
                                    : glm::vec4(glm::vec3(p + end.lambda[v] * rays.dir(p)), 1.0f));
     }
-    ++(end.plane ? counts.plane_ends : counts.depth_ends);
+    ++(end.plane ? counts.plane_ends : end.box ? counts.box_ends : counts.depth_ends);
   }
   for (size_t f = 0; f < s.light_facing.size(); ++f) {
     if (!s.light_facing[f]) continue;
@@ -316,12 +406,12 @@ void discrete_range(const CcSubObject& so, const CcSilhouette& s, const CcVolume
 }
 
 Part discrete_part(const CcSubObject& so, const CcSilhouette& s, uint32_t caster,
-                   const CcVolumeInput& in, const LightRays& rays,
+                   const CcVolumeInput& in, const LightRays& rays, std::span<const EndPlane> planes,
                    std::span<const EndChoice> choices, CcVolumeCounts& counts) {
   Part part;
   const std::span<const geom::DepthInterval> ranges = in.ranges->of(caster);
   for (size_t r = 0; r < ranges.size(); ++r) {
-    discrete_range(so, s, in, rays, in.wedges[caster], ranges[r], choices[r], part, counts);
+    discrete_range(so, s, in, rays, planes, ranges[r], choices[r], part, counts);
   }
   return part;
 }
@@ -412,12 +502,44 @@ VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& in
     blocker_rays.emplace_back(input.light_world,
                               input.blocker_depths.empty() ? input.depth : input.blocker_depths[b]);
   }
+  const bool discrete = !input.wedges.empty();
+  // Clamped leaves per blocker; blockers with a standard leaf keep depth ends (continuous).
+  std::vector<std::vector<uint32_t>> leaves(casters.splits.size());
+  std::vector<uint8_t> has_standard(casters.splits.size(), 0);
+  for (uint32_t i = 0; i < n; ++i) {
+    const uint32_t b = casters.sub_objects[i].blocker;
+    if (input.modes[i] == CasterMode::kClamped) leaves[b].push_back(i);
+    has_standard[b] |= input.modes[i] == CasterMode::kStandard;
+  }
+  // Blockers around the light: closed meshes without a single light-facing face.
+  std::vector<uint8_t> encloses_light(casters.splits.size(), 1);
+  for (uint32_t i = 0; i < n; ++i) {
+    if (input.silhouettes[i].lit_faces != 0) encloses_light[casters.sub_objects[i].blocker] = 0;
+  }
+  // Continuous: a blocker whose receiver box has a face that ends its leaves' last intervals
+  // more tightly gets those ends on it (kOnPlane), in a copy of the intervals.
+  geom::OccupiedIntervals on_faces;
+  CcVolumeInput in = input;
+  std::vector<uint8_t> on_face(casters.splits.size(), 0);
+  if (!discrete && input.intervals != nullptr && !input.receiver_boxes.empty()) {
+    on_faces = *input.intervals;
+    tbb::parallel_for(size_t{0}, leaves.size(), [&](size_t b) {
+      if (leaves[b].empty() || has_standard[b]) return;
+      const std::vector<EndPlane> faces = end_planes(CcWedge{}, input.receiver_boxes[b]);
+      const int k = choose_last_end(casters, leaves[b], input, blocker_rays[b], faces);
+      if (k < 0) return;
+      blocker_rays[b].end_plane = faces[static_cast<size_t>(k)].plane;
+      on_face[b] = 1;
+      for (uint32_t c : leaves[b]) on_faces.intervals[on_faces.offsets[c + 1] - 1].z1 = kOnPlane;
+    });
+    in.intervals = &on_faces;
+  }
   // Every interval end of every leaf with a volume, per blocker, where all its sides are cut.
   std::vector<std::vector<double>> breaks(casters.splits.size());
   for (size_t i = 0; i < n; ++i) {
-    for (const geom::DepthInterval& iv : spans(input, static_cast<uint32_t>(i))) {
+    for (const geom::DepthInterval& iv : spans(in, static_cast<uint32_t>(i))) {
       for (double d : {iv.z0, iv.z1}) {
-        if (std::isfinite(d)) breaks[casters.sub_objects[i].blocker].push_back(d);
+        if (std::isfinite(d) && d != kOnPlane) breaks[casters.sub_objects[i].blocker].push_back(d);
       }
     }
   }
@@ -427,20 +549,20 @@ VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& in
   }
   std::vector<Part> parts(n);
   std::vector<CcVolumeCounts> discrete_counts(n);
-  const bool discrete = !input.wedges.empty();
-  // Per blocker, the end choices of each of its ranges (shared by all its leaves).
+  // Per blocker, its candidate end planes and the end choices of each of its ranges (shared
+  // by all its leaves).
+  std::vector<std::vector<EndPlane>> planes(casters.splits.size());
   std::vector<std::vector<EndChoice>> choices(casters.splits.size());
   if (discrete) {
-    std::vector<std::vector<uint32_t>> leaves(casters.splits.size());
-    for (uint32_t i = 0; i < n; ++i) {
-      if (input.modes[i] == CasterMode::kClamped)
-        leaves[casters.sub_objects[i].blocker].push_back(i);
-    }
     tbb::parallel_for(size_t{0}, leaves.size(), [&](size_t b) {
       if (leaves[b].empty()) return;
+      planes[b] =
+          end_planes(input.wedges[leaves[b][0]],
+                     input.receiver_boxes.empty() ? geom::Bounds() : input.receiver_boxes[b]);
       const size_t ranges = input.ranges->of(leaves[b][0]).size();
-      for (size_t r = 0; r < ranges; ++r)
-        choices[b].push_back(choose_ends(casters, leaves[b], input, blocker_rays[b], r));
+      for (size_t r = 0; r < ranges; ++r) {
+        choices[b].push_back(choose_ends(casters, leaves[b], input, blocker_rays[b], planes[b], r));
+      }
     });
   }
   tbb::parallel_for(size_t{0}, n, [&](size_t i) {
@@ -448,13 +570,14 @@ VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& in
     const CcSubObject& so = casters.sub_objects[i];
     const LightRays& rays = blocker_rays[so.blocker];
     if (discrete && input.modes[i] == CasterMode::kClamped) {
-      parts[i] = discrete_part(so, input.silhouettes[i], c, input, rays, choices[so.blocker],
-                               discrete_counts[i]);
+      parts[i] = discrete_part(so, input.silhouettes[i], c, input, rays, planes[so.blocker],
+                               choices[so.blocker], discrete_counts[i]);
     } else if (input.modes[i] != CasterMode::kCulled) {
       // A leaf alone in its blocker shares no rays: its own interval ends are all the cuts.
       const bool alone = casters.splits[so.blocker].sub_objects.size() == 1;
-      parts[i] = caster_part(so, input.silhouettes[i], c, input, rays,
-                             alone ? std::span<const double>() : breaks[so.blocker]);
+      parts[i] = caster_part(so, input.silhouettes[i], c, in, rays,
+                             alone ? std::span<const double>() : breaks[so.blocker],
+                             encloses_light[so.blocker] != 0);
     }
   });
   std::vector<glm::vec4> positions;
@@ -466,6 +589,8 @@ VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& in
       counts.intervals += spans(input, static_cast<uint32_t>(i)).size();
       counts.plane_ends += discrete_counts[i].plane_ends;
       counts.depth_ends += discrete_counts[i].depth_ends;
+      counts.box_ends +=
+          discrete ? discrete_counts[i].box_ends : on_face[casters.sub_objects[i].blocker];
     } else if (input.modes[i] == CasterMode::kStandard) {
       ++counts.standard_casters;
     }

@@ -94,6 +94,12 @@ struct CcVolumeInput {
   const geom::OccupiedIntervals* ranges = nullptr;
   double receiver_depth = 0.0;  // light depth beyond every receiver (planes beyond: unused)
   std::span<const double> blocker_receiver_depths;  // the same per blocker, in its depth
+  // Per blocker, a world box that holds every receiver in its leaves' volumes (empty: none
+  // known). Past the face a ray leaves through, its volume holds no receiver, so the volume
+  // may end on that face (a cap there, the lit faces projected onto it from the light): a
+  // candidate end of each discretely clamped range, and of each continuous leaf's last
+  // interval (one face for all the blocker's leaves, so that their shared edges merge).
+  std::span<const geom::Bounds> receiver_boxes;
 
   bool planes_through_eye = true;  // ends on wedge planes need no caps
 };
@@ -106,6 +112,7 @@ struct CcVolumeCounts {
   uint64_t merged_edges = 0;  // shared silhouette edges whose other side has a volume too
   uint64_t plane_ends = 0;    // discrete: volume ends on a slicing plane
   uint64_t depth_ends = 0;    // discrete: ends at the caster, at a depth or at infinity
+  uint64_t box_ends = 0;      // ends on a receiver-box face (continuous: last intervals)
 };
 
 // Every caster's volume, uploaded as [sides | caps]: caps at both ends of each interval
@@ -117,8 +124,8 @@ struct CcVolumeCounts {
 // reversed, are drawn by neither (§3.3). With wedges (discrete clamping), a clamped caster's
 // range's ends are projected onto a wedge plane where that is conservative for all the
 // blocker's discrete leaves (no cap is drawn there when planes_through_eye: it has no area
-// on the screen) and are the depth ends otherwise; shared edges between discrete leaves
-// merge. Parallel over casters.
+// on the screen), or onto a face of its receiver box, and are the depth ends otherwise;
+// shared edges between discrete leaves merge. Parallel over casters.
 VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& input,
                                CcVolumeCounts& counts);
 

@@ -13,6 +13,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "geom/convexity.hpp"
 #include "geom/silhouette.hpp"
 #include "light_view.hpp"
 
@@ -36,6 +37,12 @@ constexpr double kTexelMargin = 1.5;
 // Receivers wider than this fraction of the scene's diagonal are tiled (receiver_tiles).
 constexpr double kReceiverCell = 1.0 / 32.0;
 constexpr int kMaxReceiverCells = 64;
+// Leaves of at most this many triangles, with at most kMaxFrontPlanes distinct light-facing
+// planes, get the front-plane test (CcRoles::front_planes); a receiver within this fraction
+// of the scene's diagonal in front of a plane is in front (objects standing on a floor).
+constexpr size_t kFrontPlaneFaces = 64;
+constexpr size_t kMaxFrontPlanes = 8;
+constexpr double kPlaneTolerance = 1e-7;
 
 geom::Bounds padded(geom::Bounds b, double pad) {
   if (b.empty()) return b;
@@ -136,7 +143,8 @@ CcOptions cc_options(const MethodOptions& options) {
       .light_culling = options.cc_light_culling,
       .leaf_triangles = static_cast<uint32_t>(std::clamp(options.cc_leaf_triangles, 1, 1 << 20)),
       .clamping = options.cc_clamping,
-      .slices = std::clamp(options.cc_slices, 1, 64)};
+      .slices = std::clamp(options.cc_slices, 1, 64),
+      .refined = options.cc_refined_bounds};
 }
 
 void CcVolumes::prepare(const GpuScene& scene, const CcOptions& options) {
@@ -147,27 +155,40 @@ void CcVolumes::prepare(const GpuScene& scene, const CcOptions& options) {
   const double cell = kReceiverCell * diagonal;
   boxes_.clear();
   receives_.clear();
+  item_blocker_.clear();
   shapes_ = CcPointSets();
   std::vector<ReceiverTile> tiles;
-  auto add_receiver = [&](const geom::Mesh& mesh, bool caster_item) {
+  std::vector<uint32_t> tile_blocker;
+  auto add_receiver = [&](const geom::Mesh& mesh, uint32_t blocker) {
     std::vector<ReceiverTile> t = receiver_tiles(mesh, cell, kMaxReceiverCells);
-    if (caster_item) {
+    if (blocker != CcRoles::kNoSolid) {
       receives_.push_back(t.size() == 1);  // a small caster receives as itself
       if (t.size() == 1) return;
     }
-    for (ReceiverTile& tile : t) tiles.push_back(std::move(tile));
+    for (ReceiverTile& tile : t) {
+      tiles.push_back(std::move(tile));
+      tile_blocker.push_back(blocker);
+    }
   };
   for (const CcSubObject& so : casters_.sub_objects) {
     boxes_.push_back(padded(so.bounds, pad));
     shapes_.add(so.mesh.positions);
-    add_receiver(so.mesh, true);
+    item_blocker_.push_back(so.blocker);
+    add_receiver(so.mesh, so.blocker);
   }
-  for (const geom::Mesh& mesh : scene.receiver_meshes) add_receiver(mesh, false);
-  for (const ReceiverTile& t : tiles) {
-    boxes_.push_back(padded(t.bounds, pad));
-    shapes_.add(t.points);
+  for (const geom::Mesh& mesh : scene.receiver_meshes) add_receiver(mesh, CcRoles::kNoSolid);
+  for (size_t i = 0; i < tiles.size(); ++i) {
+    boxes_.push_back(padded(tiles[i].bounds, pad));
+    shapes_.add(tiles[i].points);
     receives_.push_back(1);
+    item_blocker_.push_back(tile_blocker[i]);
   }
+  convex_.assign(scene.blockers.size(), geom::Bounds());
+  tbb::parallel_for(size_t{0}, scene.blockers.size(), [&](size_t b) {
+    const GpuScene::Blocker& blocker = scene.blockers[b];
+    if (geom::is_convex(blocker.mesh, blocker.adjacency))
+      convex_[b] = padded(geom::compute_bounds(blocker.mesh), pad);
+  });
   pad_ = pad;
   // Twice the padding, so every padded box lies inside the directional window.
   region_ = padded(scene.bounds, 2.0 * pad);
@@ -268,6 +289,24 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   }
   std::vector<uint8_t> psr(item_count, 1);
   double culling_ms = 0.0;
+  // Convex blockers never shadow their own visible surface while the eye, and the near
+  // plane with it, stays outside them (inside, the near plane would show their far side's
+  // inner face).
+  std::vector<uint32_t> solid(item_count, CcRoles::kNoSolid);
+  if (options_.refined) {
+    const geom::Camera& camera = ctx.frame.camera;
+    const glm::dvec3 eye(camera.world_from_camera[3]);
+    const double aspect =
+        std::max(camera.aspect.value_or(0.0), static_cast<double>(ctx.width()) / ctx.height());
+    const double reach = camera.znear * (1.0 + std::tan(0.5 * camera.yfov) * (1.0 + aspect));
+    std::vector<uint8_t> outside(convex_.size(), 0);
+    for (size_t b = 0; b < convex_.size(); ++b)
+      outside[b] = !convex_[b].empty() && !padded(convex_[b], reach).contains(eye);
+    for (size_t i = 0; i < item_count; ++i) {
+      const uint32_t b = item_blocker_[i];
+      if (b != CcRoles::kNoSolid && outside[b]) solid[i] = b;
+    }
+  }
   if (options_.culling) {
     std::vector<uint8_t> frustum = culling_.frustum_test(ctx.frame);
     for (size_t i = 0; i < item_count; ++i) {
@@ -295,6 +334,22 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   for (size_t i = 0; i < item_count; ++i) roles.receiver[i] = psr[i] && receives_[i] && lit[i];
   roles.cap_vertices.assign(item_count, 0);
   roles.silhouette_vertices.assign(item_count, 0);
+  roles.solid = std::move(solid);
+  // Small leaves (floors, walls, boxes) get their light-facing planes: the volume of a floor
+  // lies below it, whatever its light-view rectangle overlaps.
+  roles.front_offsets.assign(1, 0);
+  for (size_t i = 0; i < item_count; ++i) {
+    if (options_.refined && i < caster_count && modes[i] != CasterMode::kCulled &&
+        casters_.sub_objects[i].mesh.face_count() <= kFrontPlaneFaces) {
+      const std::vector<glm::dvec4> planes =
+          front_planes(casters_.sub_objects[i].mesh, silhouettes[i].light_facing, kMaxFrontPlanes);
+      roles.front_planes.insert(roles.front_planes.end(), planes.begin(), planes.end());
+    }
+    roles.front_offsets.push_back(static_cast<uint32_t>(roles.front_planes.size()));
+  }
+  roles.world = boxes_;
+  roles.world_pad = pad_;
+  roles.plane_tolerance = kPlaneTolerance * scene.bounds.diagonal();
   for (size_t i = 0; i < caster_count; ++i) {
     roles.caster[i] = modes[i] == CasterMode::kClamped;
     roles.cap_vertices[i] = 3 * silhouettes[i].lit_faces;
@@ -313,14 +368,22 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
     return faces ? face_overlaps_[v] : overlaps_;
   };
   // A clamped caster with no visible receiver in its volume casts a shadow nobody sees.
+  // Per blocker, the box of the receivers in its leaves' volumes (discrete end planes).
   uint64_t culled_unseen = 0;
+  std::vector<geom::Bounds> receiver_boxes(casters_.splits.size());
   for (int v = 0; v < view_count; ++v) {
-    const std::vector<uint8_t> seen = casters_with_receivers(view_overlaps(v), view_roles[v]);
+    const std::vector<geom::Bounds> seen =
+        receivers_in_volumes(view_overlaps(v), view_roles[v], boxes_);
     for (size_t i = 0; i < caster_count; ++i) {
-      if (view_roles[v].caster[i] && !seen[i]) {
+      if (!view_roles[v].caster[i]) continue;
+      if (seen[i].empty()) {
         modes[i] = CasterMode::kCulled;
         roles.caster[i] = view_roles[v].caster[i] = 0;
         ++culled_unseen;
+      } else {
+        geom::Bounds& box = receiver_boxes[casters_.sub_objects[i].blocker];
+        box.extend(seen[i].min);
+        box.extend(seen[i].max);
       }
     }
   }
@@ -472,19 +535,22 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
     for (int f : face_of_blocker) receiver_depths.push_back(face_far[std::max(f, 0)] + 2.0 * pad);
   }
   CcVolumeCounts counts;
-  volumes_ = build_cc_volumes(casters_,
-                              {.light_world = ctx.light_world,
-                               .depth = depth,
-                               .blocker_depths = face_depths,
-                               .modes = modes,
-                               .silhouettes = silhouettes,
-                               .intervals = discrete ? nullptr : &intervals,
-                               .wedges = wedges,
-                               .ranges = &ranges,
-                               .receiver_depth = zfar + 2.0 * pad,
-                               .blocker_receiver_depths = receiver_depths,
-                               .planes_through_eye = kSliceOffset == 0.0},
-                              counts);
+  volumes_ = build_cc_volumes(
+      casters_,
+      {.light_world = ctx.light_world,
+       .depth = depth,
+       .blocker_depths = face_depths,
+       .modes = modes,
+       .silhouettes = silhouettes,
+       .intervals = discrete ? nullptr : &intervals,
+       .wedges = wedges,
+       .ranges = &ranges,
+       .receiver_depth = zfar + 2.0 * pad,
+       .blocker_receiver_depths = receiver_depths,
+       .receiver_boxes = options_.refined ? std::span<const geom::Bounds>(receiver_boxes)
+                                          : std::span<const geom::Bounds>(),
+       .planes_through_eye = kSliceOffset == 0.0},
+      counts);
   stats.cpu_ms.emplace_back("cc_culling", culling_ms);
   stats.cpu_ms.emplace_back("cc_clamping", clamping_ms);
   stats.cpu_ms.emplace_back("cc_volume_geometry", clock.lap());
@@ -506,6 +572,7 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
     extra("plane_ends", static_cast<double>(counts.plane_ends));
     extra("depth_ends", static_cast<double>(counts.depth_ends));
   }
+  extra("box_ends", static_cast<double>(counts.box_ends));
   extra("receiver_tiles", static_cast<double>(item_count - caster_count));
   extra("receivers_visible", static_cast<double>(receivers_visible));
   uint64_t sap_pairs = 0, sap_swaps = 0;

@@ -38,6 +38,7 @@ struct CcOptions {
   // intervals (kBoth), over `slices` slicing planes.
   CcClamping clamping = CcClamping::kContinuous;
   int slices = 8;
+  bool refined = true;  // MethodOptions::cc_refined_bounds
 };
 
 // The CcOptions of a method's options (the flags cc and cc-hybrid share), values clamped to
@@ -72,10 +73,12 @@ class CcVolumes {
   CcCasters casters_;
   // Items: the casters, then receiver tiles (of large casters and of receiver-only objects).
   std::vector<geom::Bounds> boxes_;
-  CcPointSets shapes_;             // per item: what the light sees of it
-  double pad_ = 0.0;               // world units every item's light-space box grows by
-  std::vector<uint8_t> receives_;  // per item: it stands for a receiver surface
-  geom::Bounds region_;            // the light view's region (the scene, padded)
+  CcPointSets shapes_;                  // per item: what the light sees of it
+  double pad_ = 0.0;                    // world units every item's light-space box grows by
+  std::vector<uint8_t> receives_;       // per item: it stands for a receiver surface
+  std::vector<uint32_t> item_blocker_;  // per item: the blocker it is part of, or kNoSolid
+  std::vector<geom::Bounds> convex_;    // per blocker: its padded box if convex, else empty
+  geom::Bounds region_;                 // the light view's region (the scene, padded)
   CcCulling culling_;
   CcOverlaps overlaps_;
   std::array<CcOverlaps, 6> face_overlaps_;  // a point light's cube faces

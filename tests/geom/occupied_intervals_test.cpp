@@ -50,6 +50,23 @@ TEST(OccupiedIntervals, TheThreeCasesOfThePaper) {
   for (uint32_t i = 1; i < boxes.size(); ++i) EXPECT_TRUE(o.of(i).empty()) << i;
 }
 
+TEST(OccupiedIntervals, MayHoldRefusesReceiversTheFinerTestRulesOut) {
+  // The same overlaps as above; receiver 3 (the one beyond) is ruled out by the finer test,
+  // so the caster keeps one interval.
+  const std::vector<DepthBox> boxes = {caster(1, 2), receiver(1.2, 1.8), receiver(1.5, 3),
+                                       receiver(5, 6)};
+  const std::vector<BoxPair> pairs = {{0, 1}, {0, 2}, {0, 3}};
+  geom::OccupiedIntervalOptions options;
+  std::vector<std::pair<uint32_t, uint32_t>> asked;
+  options.may_hold = [&](uint32_t t, uint32_t s) {
+    asked.emplace_back(t, s);
+    return s != 3;
+  };
+  const auto o = geom::occupied_intervals(boxes, pairs, options);
+  EXPECT_EQ(intervals_of(o, 0), (std::vector<DepthInterval>{{1, 3}}));
+  EXPECT_EQ(asked.size(), 3u);  // once per (caster, receiver) candidate
+}
+
 TEST(OccupiedIntervals, ReceiverStartingInFrontIsClippedToTheCaster) {
   // A ground plane spanning depths [0, 10] under a caster at [4, 5]: only [4, 10] can be
   // in the caster's shadow.

@@ -258,6 +258,57 @@ TEST(CcVolume, PointLightInsideTheSceneClampsInCubeFaces) {
       static_cast<unsigned long long>(c.zfail.sv_fragments));
 }
 
+// A point light inside a cube of the lattice: that blocker has no light-facing face, so it
+// keeps the light in and everything outside it is in shadow. Its volume is sv-zfail's far
+// cap alone (every face at infinity); a volume built from light-facing faces would be empty.
+TEST(CcVolume, PointLightInsideABlockerShadowsEverythingOutside) {
+  SHADOWKIT_REQUIRE_GL();
+  geom::Scene scene = samples::find_scene("cubes")->make(geom::LightKind::kPoint);
+  const auto cube =
+      std::find_if(scene.instances.begin(), scene.instances.end(),
+                   [](const geom::Instance& i) { return i.name.starts_with("cube"); });
+  ASSERT_NE(cube, scene.instances.end());
+  // Off the centre (a corner of the lattice cell would be outside the rotated cube).
+  scene.lights.front().position =
+      glm::dvec3(cube->world_from_object[3]) + glm::dvec3(0.03, 0.05, -0.02);
+  auto renderer = Renderer::create(*shared_context(), scene);
+  ASSERT_TRUE(renderer.ok());
+  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
+  ASSERT_TRUE(frame.ok());
+  for (CcClamping clamping : {CcClamping::kContinuous, CcClamping::kDiscrete, CcClamping::kBoth}) {
+    const Comparison c = compare_with_zfail(*renderer, *frame, "light_in_cube", false, clamping);
+    EXPECT_EQ(c.differing, 0u) << static_cast<int>(clamping);
+    EXPECT_EQ(c.zfail.counts.lit, 0u);
+    EXPECT_GE(stats_extra(c.cc, "casters_standard"), 1.0);
+  }
+}
+
+// The refined bounds (receiver-box ends, front planes, convex blockers) against the paper's
+// alone (--cc-paper-bounds): the same masks, less fill on the room scene (its floor's volume
+// reaches no receiver: everything stands on the floor).
+TEST(CcVolume, RefinedBoundsCutFill) {
+  SHADOWKIT_REQUIRE_GL();
+  const geom::Scene scene = samples::find_scene("robots")->make(std::nullopt);
+  auto renderer = Renderer::create(*shared_context(), scene);
+  ASSERT_TRUE(renderer.ok());
+  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
+  ASSERT_TRUE(frame.ok());
+  for (CcClamping clamping : {CcClamping::kContinuous, CcClamping::kDiscrete, CcClamping::kBoth}) {
+    MethodOptions paper = cc_options(false, clamping);
+    paper.cc_refined_bounds = false;
+    const RenderResult ends = render_or_die(*renderer, *frame, "cc", cc_options(false, clamping));
+    const RenderResult plain = render_or_die(*renderer, *frame, "cc", paper);
+    std::printf("  robots %d: fill %llu with box ends (%g of them), %llu without\n",
+                static_cast<int>(clamping), static_cast<unsigned long long>(ends.stats.fill_pixels),
+                stats_extra(ends.stats, "box_ends"),
+                static_cast<unsigned long long>(plain.stats.fill_pixels));
+    EXPECT_EQ(differing_pixels(ends.mask, plain.mask), 0u) << static_cast<int>(clamping);
+    EXPECT_GT(stats_extra(ends.stats, "box_ends"), 0.0);
+    EXPECT_EQ(stats_extra(plain.stats, "box_ends"), 0.0);
+    EXPECT_LT(ends.stats.fill_pixels, 0.9 * plain.stats.fill_pixels);
+  }
+}
+
 // A cube under a roof slab (in the roof's shadow, so invisible from the light) and a cube
 // whose shadow falls where the camera cannot see: both culled, the mask still exact.
 TEST(CcVolume, CullsHiddenAndUnseenCastersExactly) {
@@ -440,4 +491,52 @@ TEST(CcReceiverTiles, TilesCoverTheSurfaceAndOnlyIt) {
 }
 
 }  // namespace
+
+// The front-plane test: a floor slab lit from above has one light-facing plane, its top; a
+// box standing on it lies in front (no receiver of the floor's volume), one sunk into it does
+// not; items of one convex solid never hold each other.
+TEST(CcRoles, FrontPlanesAndConvexSolids) {
+  const geom::Mesh floor = box_mesh("floor", {-6, -0.2, -6}, {6, 0, 6});
+  std::vector<uint8_t> lit(floor.face_count());
+  const glm::dvec3 light(1.0, 5.0, 2.0);
+  for (size_t f = 0; f < floor.face_count(); ++f) {
+    const glm::dvec3& a = floor.positions[floor.indices[3 * f]];
+    const glm::dvec3& b = floor.positions[floor.indices[3 * f + 1]];
+    const glm::dvec3& c = floor.positions[floor.indices[3 * f + 2]];
+    lit[f] = glm::dot(glm::cross(b - a, c - a), light - a) > 0.0;
+  }
+  const std::vector<glm::dvec4> planes = front_planes(floor, lit, 8);
+  ASSERT_EQ(planes.size(), 1u);  // two coplanar top triangles, one plane
+  EXPECT_NEAR(planes[0].y, 1.0, 1e-12);
+  EXPECT_NEAR(planes[0].w, 0.0, 1e-12);
+  EXPECT_TRUE(front_planes(floor, lit, 0).empty());  // more planes than allowed: none
+
+  const double pad = 0.01;
+  auto grown = [&](glm::dvec3 lo, glm::dvec3 hi) {
+    geom::Bounds b;
+    b.extend(lo - glm::dvec3(pad));
+    b.extend(hi + glm::dvec3(pad));
+    return b;
+  };
+  const std::vector<geom::Bounds> world = {
+      grown({-6, -0.2, -6}, {6, 0, 6}),    // 0: the floor (caster)
+      grown({0, 0, 0}, {1, 1, 1}),         // 1: a box standing on it
+      grown({2, -0.1, 2}, {3, 1, 3}),      // 2: a box sunk into it
+      grown({-6, -0.2, -6}, {0, -0.2, 0})  // 3: a tile of the floor's own underside
+  };
+  CcRoles roles;
+  roles.front_planes = planes;
+  roles.front_offsets = {0, 1, 1, 1, 1};
+  roles.world = world;
+  roles.world_pad = pad;
+  roles.plane_tolerance = 1e-9;
+  EXPECT_FALSE(may_hold(roles, 0, 1));
+  EXPECT_TRUE(may_hold(roles, 0, 2));
+  EXPECT_TRUE(may_hold(roles, 0, 3));  // behind the top: only convexity rules it out
+  roles.solid = {7, CcRoles::kNoSolid, CcRoles::kNoSolid, 7};
+  EXPECT_FALSE(may_hold(roles, 0, 3));
+  EXPECT_TRUE(may_hold(roles, 0, 2));
+  EXPECT_TRUE(may_hold(roles, 1, 0));  // no planes known for item 1: no test
+}
+
 }  // namespace shadow

@@ -34,6 +34,10 @@ struct Bounds {
   bool empty() const { return min.x > max.x; }
   void extend(const glm::dvec3& p);
   glm::dvec3 center() const { return (min + max) * 0.5; }
+  bool contains(const glm::dvec3& p) const {
+    return p.x >= min.x && p.x <= max.x && p.y >= min.y && p.y <= max.y && p.z >= min.z &&
+           p.z <= max.z;
+  }
   double diagonal() const;
 };
 

@@ -38,6 +38,9 @@ struct OccupiedIntervalOptions {
   // gap a new interval would skip). Empty: the heuristic is off and every gap starts a new
   // interval (as if R were infinite).
   std::function<double(uint32_t caster, double z0, double z1)> gap_area;
+  // A finer test than the rectangles' overlap and the depths: when set, receiver s counts
+  // for caster t only if may_hold(t, s) (it may lie in t's volume).
+  std::function<bool(uint32_t caster, uint32_t receiver)> may_hold;
 };
 
 // Caster i's intervals are intervals[offsets[i], offsets[i + 1]), increasing and disjoint;

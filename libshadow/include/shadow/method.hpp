@@ -72,6 +72,11 @@ struct MethodOptions {
   int cc_slices = 8;
   // Triangles per k-d sub-object (the casters CC culls and clamps one by one).
   int cc_leaf_triangles = 256;
+  // Bounds finer than the paper's (false: its rectangles, depths and ends alone): a receiver
+  // counts for no volume of its own convex blocker, nor for a small caster's volume when it
+  // lies in front of every light-facing plane of that caster; and volumes may also end on a
+  // face of the box of the receivers they hold, where that clamps more.
+  bool cc_refined_bounds = true;
 };
 
 // The options a method is created with, as text: methods built with equal keys are
