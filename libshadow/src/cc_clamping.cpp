@@ -141,29 +141,40 @@ bool may_hold(const CcRoles& roles, uint32_t t, uint32_t s) {
   return false;
 }
 
-std::vector<glm::dvec4> front_planes(const geom::Mesh& mesh, std::span<const uint8_t> light_facing,
-                                     size_t max_planes) {
-  std::vector<glm::dvec4> out;
-  for (size_t f = 0; f < light_facing.size(); ++f) {
-    if (!light_facing[f]) continue;
+std::optional<FacePlanes> face_planes(const geom::Mesh& mesh, std::span<const uint8_t> included,
+                                      size_t max_planes) {
+  FacePlanes out;
+  out.of_face.assign(mesh.face_count(), kNoPlane);
+  for (size_t f = 0; f < mesh.face_count(); ++f) {
+    if (!included.empty() && !included[f]) continue;
     const glm::dvec3& a = mesh.positions[mesh.indices[3 * f]];
     const glm::dvec3& b = mesh.positions[mesh.indices[3 * f + 1]];
     const glm::dvec3& c = mesh.positions[mesh.indices[3 * f + 2]];
     const glm::dvec3 normal = glm::cross(b - a, c - a);
     const double length = glm::length(normal);
-    if (!(length > 0.0)) continue;  // a degenerate face lets no ray in
+    if (!(length > 0.0)) continue;  // a degenerate face: no plane, no ray through it
     const glm::dvec3 n = normal / length;
-    // Through the corner nearest the light along n: the whole face lies on or behind it.
     const glm::dvec4 plane(n, -std::max({glm::dot(n, a), glm::dot(n, b), glm::dot(n, c)}));
     auto same = [&](const glm::dvec4& q) {
       return glm::dot(glm::dvec3(q), n) > 1.0 - 1e-12 &&
              std::abs(q.w - plane.w) <= 1e-9 * (1.0 + std::abs(plane.w));
     };
-    if (std::any_of(out.begin(), out.end(), same)) continue;
-    if (out.size() == max_planes) return {};
-    out.push_back(plane);
+    const auto found = std::find_if(out.planes.begin(), out.planes.end(), same);
+    if (found != out.planes.end()) {
+      out.of_face[f] = static_cast<uint32_t>(found - out.planes.begin());
+      continue;
+    }
+    if (out.planes.size() == max_planes) return std::nullopt;
+    out.of_face[f] = static_cast<uint32_t>(out.planes.size());
+    out.planes.push_back(plane);
   }
   return out;
+}
+
+std::vector<glm::dvec4> front_planes(const geom::Mesh& mesh, std::span<const uint8_t> light_facing,
+                                     size_t max_planes) {
+  std::optional<FacePlanes> planes = face_planes(mesh, light_facing, max_planes);
+  return planes ? std::move(planes->planes) : std::vector<glm::dvec4>();
 }
 
 std::vector<geom::Bounds> receivers_in_volumes(const CcOverlaps& overlaps, const CcRoles& roles,
@@ -188,28 +199,92 @@ std::vector<geom::Bounds> receivers_in_volumes(const CcOverlaps& overlaps, const
 
 namespace {
 
-// Sutherland-Hodgman: the part of a convex polygon with p[axis] >= value (side > 0) or
-// <= value (side < 0).
-std::vector<glm::dvec3> clip(const std::vector<glm::dvec3>& polygon, int axis, double value,
-                             double side) {
+// Meshes of at most this many face planes are tiled per plane (ReceiverTile::plane).
+constexpr size_t kMaxTilePlanes = 32;
+
+// Sutherland-Hodgman: the part of a convex polygon where side(p) >= 0; `pin` puts each new
+// crossing point exactly on the cut.
+template <class Side, class Pin>
+std::vector<glm::dvec3> clip_where(const std::vector<glm::dvec3>& polygon, Side side, Pin pin) {
   std::vector<glm::dvec3> out;
   for (size_t i = 0; i < polygon.size(); ++i) {
     const glm::dvec3& a = polygon[i];
     const glm::dvec3& b = polygon[(i + 1) % polygon.size()];
-    const double da = side * (a[axis] - value), db = side * (b[axis] - value);
+    const double da = side(a), db = side(b);
     if (da >= 0.0) out.push_back(a);
     if ((da < 0.0) != (db < 0.0)) {
       glm::dvec3 p = a + (b - a) * (da / (da - db));
-      p[axis] = value;  // exactly on the plane, whatever the rounding
+      pin(p);
       out.push_back(p);
     }
   }
   return out;
 }
 
+// The part with p[axis] >= value (side > 0) or <= value (side < 0), crossings exactly on it
+// whatever the rounding.
+std::vector<glm::dvec3> clip(const std::vector<glm::dvec3>& polygon, int axis, double value,
+                             double side) {
+  return clip_where(
+      polygon, [&](const glm::dvec3& p) { return side * (p[axis] - value); },
+      [&](glm::dvec3& p) { p[axis] = value; });
+}
+
+// The part with dot(plane, (p, 1)) >= offset (front) or <= offset.
+std::vector<glm::dvec3> clip(const std::vector<glm::dvec3>& polygon, const glm::dvec4& plane,
+                             double offset, bool front) {
+  const double sign = front ? 1.0 : -1.0;
+  return clip_where(
+      polygon,
+      [&](const glm::dvec3& p) {
+        return sign * (glm::dot(glm::dvec3(plane), p) + plane.w - offset);
+      },
+      [](glm::dvec3&) {});
+}
+
+// The pieces of `polygon` outside `solid` grown by `tolerance` (one per face plane crossed).
+void outside_pieces(std::vector<glm::dvec3> polygon, const ConvexSolid& solid, double tolerance,
+                    std::vector<std::vector<glm::dvec3>>& out) {
+  for (const glm::dvec4& plane : solid.planes) {
+    std::vector<glm::dvec3> outside = clip(polygon, plane, tolerance, true);
+    if (outside.size() >= 3) out.push_back(std::move(outside));
+    polygon = clip(polygon, plane, tolerance, false);
+    if (polygon.size() < 3) return;
+  }
+}
+
+bool overlap(const geom::Bounds& a, const geom::Bounds& b) {
+  return a.min.x <= b.max.x && b.min.x <= a.max.x && a.min.y <= b.max.y && b.min.y <= a.max.y &&
+         a.min.z <= b.max.z && b.min.z <= a.max.z;
+}
+
+// `piece` less every solid of `covers` that its box meets.
+std::vector<std::vector<glm::dvec3>> uncovered(std::vector<glm::dvec3> piece,
+                                               std::span<const ConvexSolid> covers,
+                                               double tolerance, uint32_t own) {
+  std::vector<std::vector<glm::dvec3>> pieces{std::move(piece)};
+  for (const ConvexSolid& solid : covers) {
+    if (solid.blocker == own) continue;
+    std::vector<std::vector<glm::dvec3>> next;
+    for (std::vector<glm::dvec3>& p : pieces) {
+      geom::Bounds box;
+      for (const glm::dvec3& q : p) box.extend(q);
+      if (overlap(box, solid.bounds)) {
+        outside_pieces(std::move(p), solid, tolerance, next);
+      } else {
+        next.push_back(std::move(p));
+      }
+    }
+    pieces = std::move(next);
+  }
+  return pieces;
+}
+
 }  // namespace
 
-std::vector<ReceiverTile> receiver_tiles(const geom::Mesh& mesh, double cell, int max_cells) {
+std::vector<ReceiverTile> receiver_tiles(const geom::Mesh& mesh, double cell, int max_cells,
+                                         std::span<const ConvexSolid> covers, double tolerance,
+                                         uint32_t own) {
   const geom::Bounds box = geom::compute_bounds(mesh);
   if (box.empty()) return {};
   auto unique = [](std::vector<glm::dvec3> points) {
@@ -226,7 +301,9 @@ std::vector<ReceiverTile> receiver_tiles(const geom::Mesh& mesh, double cell, in
   }
   if (n == glm::ivec3(1)) return {{box, unique(mesh.positions)}};
   const glm::dvec3 size = (box.max - box.min) / glm::dvec3(n);
-  std::vector<ReceiverTile> cells(static_cast<size_t>(n.x) * n.y * n.z);
+  const std::optional<FacePlanes> planes = face_planes(mesh, {}, kMaxTilePlanes);
+  const size_t per_cell = planes ? std::max<size_t>(planes->planes.size(), 1) : 1;
+  std::vector<ReceiverTile> cells(static_cast<size_t>(n.x) * n.y * n.z * per_cell);
   auto cell_of = [&](double x, int k) {
     return std::clamp(static_cast<int>(std::floor((x - box.min[k]) / size[k])), 0, n[k] - 1);
   };
@@ -250,9 +327,18 @@ std::vector<ReceiverTile> receiver_tiles(const geom::Mesh& mesh, double cell, in
             piece = clip(piece, k, lo_k, 1.0);
             if (!piece.empty()) piece = clip(piece, k, hi_k, -1.0);
           }
-          ReceiverTile& tile = cells[(static_cast<size_t>(z) * n.y + y) * n.x + x];
-          for (const glm::dvec3& p : piece) tile.bounds.extend(p);
-          tile.points.insert(tile.points.end(), piece.begin(), piece.end());
+          const uint32_t plane = planes ? planes->of_face[t] : kNoPlane;
+          if (piece.empty() || (planes && plane == kNoPlane)) continue;  // degenerate face
+          ReceiverTile& tile = cells[((static_cast<size_t>(z) * n.y + y) * n.x + x) * per_cell +
+                                     (planes ? plane : 0)];
+          if (planes) {
+            tile.plane = planes->planes[plane];
+            tile.has_plane = true;
+          }
+          for (const std::vector<glm::dvec3>& part : uncovered(piece, covers, tolerance, own)) {
+            for (const glm::dvec3& p : part) tile.bounds.extend(p);
+            tile.points.insert(tile.points.end(), part.begin(), part.end());
+          }
         }
       }
     }

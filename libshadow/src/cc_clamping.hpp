@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -95,8 +96,20 @@ struct CcRoles {
 // when s's box lies in front of every plane of t's light-facing faces.
 bool may_hold(const CcRoles& roles, uint32_t t, uint32_t s);
 
+// The distinct planes of the faces of `mesh` that `included` flags (every face when empty),
+// each through the face's corner farthest along its normal (the face lies on or behind it),
+// and each face's plane index (kNoPlane when not included); nullopt when there are more than
+// max_planes of them (a test would cost more than it saves).
+inline constexpr uint32_t kNoPlane = 0xffffffffu;
+struct FacePlanes {
+  std::vector<glm::dvec4> planes;
+  std::vector<uint32_t> of_face;
+};
+std::optional<FacePlanes> face_planes(const geom::Mesh& mesh, std::span<const uint8_t> included,
+                                      size_t max_planes);
+
 // The distinct planes of the light-facing faces of `mesh` (`light_facing` per face), or none
-// when there are more than max_planes of them (the test would cost more than it saves).
+// when there are more than max_planes of them.
 std::vector<glm::dvec4> front_planes(const geom::Mesh& mesh, std::span<const uint8_t> light_facing,
                                      size_t max_planes);
 
@@ -120,11 +133,28 @@ std::vector<geom::Bounds> receivers_in_volumes(const CcOverlaps& overlaps, const
 // `cell` world units, at most max_cells per axis; empty cells dropped), each holding
 // exactly the object's surface inside that cell. A smaller object gives its bounds.
 // Each tile keeps its clipped surface's corners (deduplicated) for CcOverlaps.
+//
+// A mesh of few distinct face planes (a floor, a wall) is tiled per plane as well: each tile
+// then holds one plane's part of the cell (`plane`, outward), and a frame can drop the tiles
+// that face away from the light or the eye (cc_volumes.cpp).
 struct ReceiverTile {
   geom::Bounds bounds;
   std::vector<glm::dvec3> points;
+  glm::dvec4 plane{0.0};
+  bool has_plane = false;
 };
-std::vector<ReceiverTile> receiver_tiles(const geom::Mesh& mesh, double cell, int max_cells);
+// A convex blocker as the intersection of {x : dot(plane, (x, 1)) <= 0} over its face planes.
+struct ConvexSolid {
+  geom::Bounds bounds;
+  std::vector<glm::dvec4> planes;
+  uint32_t blocker = 0;
+};
+// `covers`: convex blockers (but blocker `own`) whose inside and boundary, within
+// `tolerance`, are cut out of the tiles: a floor under a wall standing on it is seen by nobody
+// outside the wall.
+std::vector<ReceiverTile> receiver_tiles(const geom::Mesh& mesh, double cell, int max_cells,
+                                         std::span<const ConvexSolid> covers = {},
+                                         double tolerance = 0.0, uint32_t own = 0xffffffffu);
 
 // A: the eye-image area in pixels that a caster's volume covers between light depths z0 <
 // z1, estimated as the screen rectangle of the light-view frustum piece over the caster's

@@ -43,6 +43,8 @@ constexpr int kMaxReceiverCells = 64;
 constexpr size_t kFrontPlaneFaces = 64;
 constexpr size_t kMaxFrontPlanes = 8;
 constexpr double kPlaneTolerance = 1e-7;
+// Convex blockers of at most this many face planes cut what they cover out of receiver tiles.
+constexpr size_t kMaxSolidPlanes = 32;
 
 geom::Bounds padded(geom::Bounds b, double pad) {
   if (b.empty()) return b;
@@ -156,11 +158,30 @@ void CcVolumes::prepare(const GpuScene& scene, const CcOptions& options) {
   boxes_.clear();
   receives_.clear();
   item_blocker_.clear();
+  item_plane_.clear();
   shapes_ = CcPointSets();
+  convex_.assign(scene.blockers.size(), 0);
+  blocker_boxes_.assign(scene.blockers.size(), geom::Bounds());
+  tbb::parallel_for(size_t{0}, scene.blockers.size(), [&](size_t b) {
+    const GpuScene::Blocker& blocker = scene.blockers[b];
+    convex_[b] = geom::is_convex(blocker.mesh, blocker.adjacency);
+    blocker_boxes_[b] = padded(geom::compute_bounds(blocker.mesh), pad);
+  });
+  // Convex blockers of few faces cut what they cover out of the receiver tiles.
+  std::vector<ConvexSolid> covers;
+  for (uint32_t b = 0; b < scene.blockers.size(); ++b) {
+    if (!convex_[b] || !options.refined) continue;
+    const geom::Mesh& mesh = scene.blockers[b].mesh;
+    std::vector<glm::dvec4> planes =
+        front_planes(mesh, std::vector<uint8_t>(mesh.face_count(), 1), kMaxSolidPlanes);
+    if (!planes.empty()) covers.push_back({geom::compute_bounds(mesh), std::move(planes), b});
+  }
+  const double tolerance = kPlaneTolerance * diagonal;
   std::vector<ReceiverTile> tiles;
-  std::vector<uint32_t> tile_blocker;
+  std::vector<uint32_t> tile_blocker;  // per tile: its blocker, or kNoSolid
   auto add_receiver = [&](const geom::Mesh& mesh, uint32_t blocker) {
-    std::vector<ReceiverTile> t = receiver_tiles(mesh, cell, kMaxReceiverCells);
+    std::vector<ReceiverTile> t =
+        receiver_tiles(mesh, cell, kMaxReceiverCells, covers, tolerance, blocker);
     if (blocker != CcRoles::kNoSolid) {
       receives_.push_back(t.size() == 1);  // a small caster receives as itself
       if (t.size() == 1) return;
@@ -174,6 +195,7 @@ void CcVolumes::prepare(const GpuScene& scene, const CcOptions& options) {
     boxes_.push_back(padded(so.bounds, pad));
     shapes_.add(so.mesh.positions);
     item_blocker_.push_back(so.blocker);
+    item_plane_.push_back(glm::dvec4(0.0));
     add_receiver(so.mesh, so.blocker);
   }
   for (const geom::Mesh& mesh : scene.receiver_meshes) add_receiver(mesh, CcRoles::kNoSolid);
@@ -182,13 +204,8 @@ void CcVolumes::prepare(const GpuScene& scene, const CcOptions& options) {
     shapes_.add(tiles[i].points);
     receives_.push_back(1);
     item_blocker_.push_back(tile_blocker[i]);
+    item_plane_.push_back(options.refined && tiles[i].has_plane ? tiles[i].plane : glm::dvec4(0.0));
   }
-  convex_.assign(scene.blockers.size(), geom::Bounds());
-  tbb::parallel_for(size_t{0}, scene.blockers.size(), [&](size_t b) {
-    const GpuScene::Blocker& blocker = scene.blockers[b];
-    if (geom::is_convex(blocker.mesh, blocker.adjacency))
-      convex_[b] = padded(geom::compute_bounds(blocker.mesh), pad);
-  });
   pad_ = pad;
   // Twice the padding, so every padded box lies inside the directional window.
   region_ = padded(scene.bounds, 2.0 * pad);
@@ -289,22 +306,38 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   }
   std::vector<uint8_t> psr(item_count, 1);
   double culling_ms = 0.0;
-  // Convex blockers never shadow their own visible surface while the eye, and the near
-  // plane with it, stays outside them (inside, the near plane would show their far side's
-  // inner face).
+  // While the eye, and the near plane with it, stays outside a blocker (inside, the near
+  // plane would show its faces from behind), a convex one never shadows its own visible
+  // surface, and its faces seen from behind are hidden. A planar tile counts as a receiver
+  // only where its plane could be both seen and lit: the eye and the light on its front (a
+  // blocker's, the eye outside it), or on one side (seen from behind, the G-buffer normal
+  // turns to the eye; the mask calls it facing away unless the light is on that side too).
   std::vector<uint32_t> solid(item_count, CcRoles::kNoSolid);
+  std::vector<uint8_t> facing(item_count, 1);
+  const double plane_tolerance = kPlaneTolerance * scene.bounds.diagonal();
   if (options_.refined) {
     const geom::Camera& camera = ctx.frame.camera;
     const glm::dvec3 eye(camera.world_from_camera[3]);
     const double aspect =
         std::max(camera.aspect.value_or(0.0), static_cast<double>(ctx.width()) / ctx.height());
     const double reach = camera.znear * (1.0 + std::tan(0.5 * camera.yfov) * (1.0 + aspect));
-    std::vector<uint8_t> outside(convex_.size(), 0);
-    for (size_t b = 0; b < convex_.size(); ++b)
-      outside[b] = !convex_[b].empty() && !padded(convex_[b], reach).contains(eye);
+    std::vector<uint8_t> outside(blocker_boxes_.size(), 0);
+    for (size_t b = 0; b < blocker_boxes_.size(); ++b)
+      outside[b] = !padded(blocker_boxes_[b], reach).contains(eye);
     for (size_t i = 0; i < item_count; ++i) {
       const uint32_t b = item_blocker_[i];
-      if (b != CcRoles::kNoSolid && outside[b]) solid[i] = b;
+      const bool eye_outside = b != CcRoles::kNoSolid && outside[b];
+      if (eye_outside && convex_[b]) solid[i] = b;
+      const glm::dvec4& plane = item_plane_[i];
+      if (plane == glm::dvec4(0.0)) continue;
+      // Clearly behind, by more than rounding (the mask's own test runs in floats).
+      const double seen = glm::dot(plane, glm::dvec4(eye, 1.0));
+      const double lit = glm::dot(plane, ctx.light_world) /
+                         (ctx.light_world.w == 0.0 ? 1.0 : std::abs(ctx.light_world.w));
+      const double tol = ctx.light_world.w == 0.0 ? 1e-9 : plane_tolerance;
+      facing[i] = eye_outside ? seen > -plane_tolerance && lit > -tol
+                              : !((seen < -plane_tolerance && lit > tol) ||
+                                  (seen > plane_tolerance && lit < -tol));
     }
   }
   if (options_.culling) {
@@ -331,7 +364,8 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   CcRoles roles;
   roles.caster.assign(item_count, 0);
   roles.receiver.resize(item_count);
-  for (size_t i = 0; i < item_count; ++i) roles.receiver[i] = psr[i] && receives_[i] && lit[i];
+  for (size_t i = 0; i < item_count; ++i)
+    roles.receiver[i] = psr[i] && receives_[i] && lit[i] && facing[i];
   roles.cap_vertices.assign(item_count, 0);
   roles.silhouette_vertices.assign(item_count, 0);
   roles.solid = std::move(solid);
@@ -349,7 +383,7 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   }
   roles.world = boxes_;
   roles.world_pad = pad_;
-  roles.plane_tolerance = kPlaneTolerance * scene.bounds.diagonal();
+  roles.plane_tolerance = plane_tolerance;
   for (size_t i = 0; i < caster_count; ++i) {
     roles.caster[i] = modes[i] == CasterMode::kClamped;
     roles.cap_vertices[i] = 3 * silhouettes[i].lit_faces;

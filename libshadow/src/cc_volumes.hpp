@@ -10,6 +10,8 @@
 
 #include <array>
 #include <cstdint>
+
+#include <glm/vec4.hpp>
 #include <vector>
 
 #include "cc_clamping.hpp"
@@ -73,12 +75,14 @@ class CcVolumes {
   CcCasters casters_;
   // Items: the casters, then receiver tiles (of large casters and of receiver-only objects).
   std::vector<geom::Bounds> boxes_;
-  CcPointSets shapes_;                  // per item: what the light sees of it
-  double pad_ = 0.0;                    // world units every item's light-space box grows by
-  std::vector<uint8_t> receives_;       // per item: it stands for a receiver surface
-  std::vector<uint32_t> item_blocker_;  // per item: the blocker it is part of, or kNoSolid
-  std::vector<geom::Bounds> convex_;    // per blocker: its padded box if convex, else empty
-  geom::Bounds region_;                 // the light view's region (the scene, padded)
+  CcPointSets shapes_;                       // per item: what the light sees of it
+  double pad_ = 0.0;                         // world units every item's light-space box grows by
+  std::vector<uint8_t> receives_;            // per item: it stands for a receiver surface
+  std::vector<uint32_t> item_blocker_;       // per item: the blocker it is part of, or kNoSolid
+  std::vector<glm::dvec4> item_plane_;       // per item: a planar tile's plane (outward), or 0
+  std::vector<geom::Bounds> blocker_boxes_;  // per blocker, padded
+  std::vector<uint8_t> convex_;              // per blocker: geom::is_convex
+  geom::Bounds region_;                      // the light view's region (the scene, padded)
   CcCulling culling_;
   CcOverlaps overlaps_;
   std::array<CcOverlaps, 6> face_overlaps_;  // a point light's cube faces

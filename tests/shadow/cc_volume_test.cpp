@@ -101,11 +101,9 @@ struct Comparison {
 
 // cc and sv-zfail on one frame (masks dumped with SHADOWKIT_TEST_OUTPUT when they differ).
 Comparison compare_with_zfail(Renderer& renderer, const Frame& frame, const std::string& name,
-                              bool light_culling = false,
-                              CcClamping clamping = CcClamping::kContinuous, int slices = 8) {
+                              const MethodOptions& options) {
   const RenderResult zfail = render_or_die(renderer, frame, "sv-zfail");
-  const RenderResult cc =
-      render_or_die(renderer, frame, "cc", cc_options(light_culling, clamping, slices));
+  const RenderResult cc = render_or_die(renderer, frame, "cc", options);
   Comparison out;
   out.differing = differing_pixels(cc.mask, zfail.mask);
   if (out.differing != 0) {
@@ -118,6 +116,12 @@ Comparison compare_with_zfail(Renderer& renderer, const Frame& frame, const std:
   out.cc = cc.stats;
   out.zfail = zfail.stats;
   return out;
+}
+
+Comparison compare_with_zfail(Renderer& renderer, const Frame& frame, const std::string& name,
+                              bool light_culling = false,
+                              CcClamping clamping = CcClamping::kContinuous, int slices = 8) {
+  return compare_with_zfail(renderer, frame, name, cc_options(light_culling, clamping, slices));
 }
 
 // The conservative default must stay within the rasterization budget.
@@ -283,9 +287,10 @@ TEST(CcVolume, PointLightInsideABlockerShadowsEverythingOutside) {
   }
 }
 
-// The refined bounds (receiver-box ends, front planes, convex blockers) against the paper's
-// alone (--cc-paper-bounds): the same masks, less fill on the room scene (its floor's volume
-// reaches no receiver: everything stands on the floor).
+// The refined bounds (receiver-box ends, front planes, convex blockers, planar tiles facing
+// away) against the paper's alone (--cc-paper-bounds): both within the budget of sv-zfail
+// (ties judged by rt), less fill on the room scene (its floor's volume reaches no receiver:
+// everything stands on it; its walls' only the floor under them).
 TEST(CcVolume, RefinedBoundsCutFill) {
   SHADOWKIT_REQUIRE_GL();
   const geom::Scene scene = samples::find_scene("robots")->make(std::nullopt);
@@ -296,16 +301,21 @@ TEST(CcVolume, RefinedBoundsCutFill) {
   for (CcClamping clamping : {CcClamping::kContinuous, CcClamping::kDiscrete, CcClamping::kBoth}) {
     MethodOptions paper = cc_options(false, clamping);
     paper.cc_refined_bounds = false;
-    const RenderResult ends = render_or_die(*renderer, *frame, "cc", cc_options(false, clamping));
-    const RenderResult plain = render_or_die(*renderer, *frame, "cc", paper);
-    std::printf("  robots %d: fill %llu with box ends (%g of them), %llu without\n",
-                static_cast<int>(clamping), static_cast<unsigned long long>(ends.stats.fill_pixels),
-                stats_extra(ends.stats, "box_ends"),
-                static_cast<unsigned long long>(plain.stats.fill_pixels));
-    EXPECT_EQ(differing_pixels(ends.mask, plain.mask), 0u) << static_cast<int>(clamping);
-    EXPECT_GT(stats_extra(ends.stats, "box_ends"), 0.0);
-    EXPECT_EQ(stats_extra(plain.stats, "box_ends"), 0.0);
-    EXPECT_LT(ends.stats.fill_pixels, 0.9 * plain.stats.fill_pixels);
+    const std::string name = "robots_refined_" + std::to_string(static_cast<int>(clamping));
+    const Comparison ends =
+        compare_with_zfail(*renderer, *frame, name, cc_options(false, clamping));
+    const Comparison plain = compare_with_zfail(*renderer, *frame, name + "_paper", paper);
+    std::printf(
+        "  robots %d: fill %llu refined (%g box ends, %g casters culled unseen), %llu paper's; "
+        "differing from sv-zfail %zu / %zu\n",
+        static_cast<int>(clamping), static_cast<unsigned long long>(ends.cc.fill_pixels),
+        stats_extra(ends.cc, "box_ends"), stats_extra(ends.cc, "casters_culled_unseen"),
+        static_cast<unsigned long long>(plain.cc.fill_pixels), ends.differing, plain.differing);
+    expect_close(ends, name);
+    expect_close(plain, name + "_paper");
+    EXPECT_GT(stats_extra(ends.cc, "box_ends"), 0.0);
+    EXPECT_EQ(stats_extra(plain.cc, "box_ends"), 0.0);
+    EXPECT_LT(ends.cc.fill_pixels, 0.9 * plain.cc.fill_pixels);
   }
 }
 
@@ -457,10 +467,15 @@ TEST(CcSlicing, PlanesThroughTheEyeFacingTheLight) {
 TEST(CcReceiverTiles, TilesCoverTheSurfaceAndOnlyIt) {
   const geom::Mesh floor = box_mesh("floor", {-6, -0.2, -6}, {6, 0, 6});
   const std::vector<ReceiverTile> tiles = receiver_tiles(floor, 1.0, 64);
-  EXPECT_EQ(tiles.size(), 144u);  // 12 x 1 x 12 cells, all holding surface
+  // 12 x 1 x 12 cells, one tile per plane in each: top and bottom in every cell, a side in
+  // each border cell.
+  EXPECT_EQ(tiles.size(), 144u + 144u + 4u * 12u);
   geom::Bounds all;
   for (const ReceiverTile& tile : tiles) {
     const geom::Bounds& t = tile.bounds;
+    ASSERT_TRUE(tile.has_plane);
+    for (const glm::dvec3& p : tile.points)
+      EXPECT_NEAR(glm::dot(glm::dvec3(tile.plane), p) + tile.plane.w, 0.0, 1e-12);
     // The tile's points are its clipped surface: they span exactly its bounds.
     geom::Bounds spanned;
     for (const glm::dvec3& p : tile.points) spanned.extend(p);
@@ -491,6 +506,31 @@ TEST(CcReceiverTiles, TilesCoverTheSurfaceAndOnlyIt) {
 }
 
 }  // namespace
+
+// A wall standing on the floor's edge cuts the floor's top out of the tiles under it (nobody
+// outside the wall sees it); the floor's own solid cuts nothing of itself.
+TEST(CcReceiverTiles, ConvexBlockersCutWhatTheyCover) {
+  const geom::Mesh floor = box_mesh("floor", {-6, -0.2, -6}, {6, 0, 6});
+  const geom::Mesh wall = box_mesh("wall", {-6, 0, -6}, {6, 3, -5.5});
+  const ConvexSolid solid{geom::compute_bounds(wall),
+                          front_planes(wall, std::vector<uint8_t>(wall.face_count(), 1), 32), 1};
+  ASSERT_EQ(solid.planes.size(), 6u);
+  const std::vector<ReceiverTile> tiles =
+      receiver_tiles(floor, 1.0, 64, std::span(&solid, 1), 1e-9, 0);
+  EXPECT_EQ(tiles.size(), 336u);  // the first row's top tiles keep their part beyond the wall
+  size_t top = 0;
+  for (const ReceiverTile& tile : tiles) {
+    if (tile.plane.y < 0.5) continue;  // bottom and sides: not covered
+    ++top;
+    EXPECT_GE(tile.bounds.min.z, -5.5) << "a top tile reaches under the wall";
+  }
+  EXPECT_EQ(top, 144u);
+  const std::vector<ReceiverTile> own =
+      receiver_tiles(floor, 1.0, 64, std::span(&solid, 1), 1e-9, 1);
+  size_t under = 0;
+  for (const ReceiverTile& tile : own) under += tile.plane.y > 0.5 && tile.bounds.min.z < -5.5;
+  EXPECT_EQ(under, 12u);  // the wall's own tiles are not cut by the wall
+}
 
 // The front-plane test: a floor slab lit from above has one light-facing plane, its top; a
 // box standing on it lies in front (no receiver of the floor's volume), one sunk into it does
