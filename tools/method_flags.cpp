@@ -48,8 +48,9 @@ void add_method_flags(CLI::App& app, MethodFlags& flags) {
                "cc: receivers in a volume by light-view rectangles and depths alone, volumes "
                "ending at constant light depths and slicing planes alone, as in the paper (by "
                "default also: no receiver for the volumes of its own convex blocker, nor for a "
-               "small caster's when in front of all its light-facing planes; volumes may end "
-               "on a face of their receivers' box)");
+               "small caster's when in front of all its light-facing planes; planar receivers "
+               "count only where their plane can be seen and lit, less what convex blockers "
+               "cover; volumes may end on a face of their receivers' box)");
   app.add_option("--slices", flags.cc_slices, "cc: slices of the discrete clamping")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();

@@ -74,8 +74,9 @@ struct MethodOptions {
   int cc_leaf_triangles = 256;
   // Bounds finer than the paper's (false: its rectangles, depths and ends alone): a receiver
   // counts for no volume of its own convex blocker, nor for a small caster's volume when it
-  // lies in front of every light-facing plane of that caster; and volumes may also end on a
-  // face of the box of the receivers they hold, where that clamps more.
+  // lies in front of every light-facing plane of that caster; planar receivers are tiled per
+  // plane, count only where the plane can be both seen and lit, and lose what convex blockers
+  // cover; and volumes may also end on a face of the box of the receivers they hold.
   bool cc_refined_bounds = true;
 };
 
