@@ -284,7 +284,7 @@ std::vector<std::vector<glm::dvec3>> uncovered(std::vector<glm::dvec3> piece,
 
 std::vector<ReceiverTile> receiver_tiles(const geom::Mesh& mesh, double cell, int max_cells,
                                          std::span<const ConvexSolid> covers, double tolerance,
-                                         uint32_t own) {
+                                         uint32_t own, bool per_plane) {
   const geom::Bounds box = geom::compute_bounds(mesh);
   if (box.empty()) return {};
   auto unique = [](std::vector<glm::dvec3> points) {
@@ -301,7 +301,8 @@ std::vector<ReceiverTile> receiver_tiles(const geom::Mesh& mesh, double cell, in
   }
   if (n == glm::ivec3(1)) return {{box, unique(mesh.positions)}};
   const glm::dvec3 size = (box.max - box.min) / glm::dvec3(n);
-  const std::optional<FacePlanes> planes = face_planes(mesh, {}, kMaxTilePlanes);
+  const std::optional<FacePlanes> planes =
+      per_plane ? face_planes(mesh, {}, kMaxTilePlanes) : std::nullopt;
   const size_t per_cell = planes ? std::max<size_t>(planes->planes.size(), 1) : 1;
   std::vector<ReceiverTile> cells(static_cast<size_t>(n.x) * n.y * n.z * per_cell);
   auto cell_of = [&](double x, int k) {

@@ -159,6 +159,8 @@ void CcVolumes::prepare(const GpuScene& scene, const CcOptions& options) {
   receives_.clear();
   item_blocker_.clear();
   item_plane_.clear();
+  item_uncut_.clear();
+  cover_boxes_.clear();
   shapes_ = CcPointSets();
   convex_.assign(scene.blockers.size(), 0);
   blocker_boxes_.assign(scene.blockers.size(), geom::Bounds());
@@ -174,28 +176,47 @@ void CcVolumes::prepare(const GpuScene& scene, const CcOptions& options) {
     const geom::Mesh& mesh = scene.blockers[b].mesh;
     std::vector<glm::dvec4> planes =
         front_planes(mesh, std::vector<uint8_t>(mesh.face_count(), 1), kMaxSolidPlanes);
-    if (!planes.empty()) covers.push_back({geom::compute_bounds(mesh), std::move(planes), b});
+    if (planes.empty()) continue;
+    covers.push_back({geom::compute_bounds(mesh), std::move(planes), b});
+    cover_boxes_.push_back(blocker_boxes_[b]);
   }
   const double tolerance = kPlaneTolerance * diagonal;
   std::vector<ReceiverTile> tiles;
   std::vector<uint32_t> tile_blocker;  // per tile: its blocker, or kNoSolid
+  std::vector<uint8_t> tile_uncut;
   auto add_receiver = [&](const geom::Mesh& mesh, uint32_t blocker) {
-    std::vector<ReceiverTile> t =
-        receiver_tiles(mesh, cell, kMaxReceiverCells, covers, tolerance, blocker);
+    std::vector<ReceiverTile> whole =
+        receiver_tiles(mesh, cell, kMaxReceiverCells, {}, 0.0, blocker, options.refined);
     if (blocker != CcRoles::kNoSolid) {
-      receives_.push_back(t.size() == 1);  // a small caster receives as itself
-      if (t.size() == 1) return;
+      receives_.push_back(whole.size() == 1);  // a small caster receives as itself
+      if (whole.size() == 1) return;
     }
-    for (ReceiverTile& tile : t) {
-      tiles.push_back(std::move(tile));
-      tile_blocker.push_back(blocker);
-    }
+    std::vector<ReceiverTile> cut;
+    if (!covers.empty())
+      cut = receiver_tiles(mesh, cell, kMaxReceiverCells, covers, tolerance, blocker, true);
+    auto points = [](const std::vector<ReceiverTile>& t) {
+      size_t n = 0;
+      for (const ReceiverTile& tile : t) n += tile.points.size();
+      return n;
+    };
+    const bool was_cut =
+        !covers.empty() && (cut.size() != whole.size() || points(cut) != points(whole));
+    auto push = [&](std::vector<ReceiverTile>& from, bool uncut) {
+      for (ReceiverTile& tile : from) {
+        tiles.push_back(std::move(tile));
+        tile_blocker.push_back(blocker);
+        tile_uncut.push_back(uncut);
+      }
+    };
+    push(was_cut ? cut : whole, false);
+    if (was_cut) push(whole, true);
   };
   for (const CcSubObject& so : casters_.sub_objects) {
     boxes_.push_back(padded(so.bounds, pad));
     shapes_.add(so.mesh.positions);
     item_blocker_.push_back(so.blocker);
     item_plane_.push_back(glm::dvec4(0.0));
+    item_uncut_.push_back(0);
     add_receiver(so.mesh, so.blocker);
   }
   for (const geom::Mesh& mesh : scene.receiver_meshes) add_receiver(mesh, CcRoles::kNoSolid);
@@ -205,6 +226,7 @@ void CcVolumes::prepare(const GpuScene& scene, const CcOptions& options) {
     receives_.push_back(1);
     item_blocker_.push_back(tile_blocker[i]);
     item_plane_.push_back(options.refined && tiles[i].has_plane ? tiles[i].plane : glm::dvec4(0.0));
+    item_uncut_.push_back(tile_uncut[i]);
   }
   pad_ = pad;
   // Twice the padding, so every padded box lies inside the directional window.
@@ -273,7 +295,21 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
 
   // Light-space boxes and their overlaps (incremental).
   const geom::LightView view = geom::make_light_view(ctx.frame.light, region_);
-  const std::vector<uint8_t> lit = in_spot_cone(ctx.frame.light, boxes_);
+  std::vector<uint8_t> lit = in_spot_cone(ctx.frame.light, boxes_);
+  // The eye, and how far the near plane reaches from it.
+  const geom::Camera& camera = ctx.frame.camera;
+  const glm::dvec3 eye(camera.world_from_camera[3]);
+  const double aspect =
+      std::max(camera.aspect.value_or(0.0), static_cast<double>(ctx.width()) / ctx.height());
+  const double reach = camera.znear * (1.0 + std::tan(0.5 * camera.yfov) * (1.0 + aspect));
+  // Tiles as no convex blocker cut them stand in for the cut ones while the eye is inside
+  // one of the cutting blockers.
+  const bool eye_in_cover =
+      std::any_of(cover_boxes_.begin(), cover_boxes_.end(),
+                  [&](const geom::Bounds& b) { return padded(b, reach).contains(eye); });
+  for (size_t i = 0; i < item_count; ++i) {
+    if (item_uncut_[i] && !eye_in_cover) lit[i] = 0;
+  }
   // A point light clamps every blocker in the cube face it lies deepest in front of (§3.4
   // with six frusta): only blockers around the light keep standard volumes. The one view
   // then serves the light-view culling queries alone.
@@ -316,11 +352,6 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   std::vector<uint8_t> facing(item_count, 1);
   const double plane_tolerance = kPlaneTolerance * scene.bounds.diagonal();
   if (options_.refined) {
-    const geom::Camera& camera = ctx.frame.camera;
-    const glm::dvec3 eye(camera.world_from_camera[3]);
-    const double aspect =
-        std::max(camera.aspect.value_or(0.0), static_cast<double>(ctx.width()) / ctx.height());
-    const double reach = camera.znear * (1.0 + std::tan(0.5 * camera.yfov) * (1.0 + aspect));
     std::vector<uint8_t> outside(blocker_boxes_.size(), 0);
     for (size_t b = 0; b < blocker_boxes_.size(); ++b)
       outside[b] = !padded(blocker_boxes_[b], reach).contains(eye);
