@@ -253,23 +253,17 @@ void outside_pieces(std::vector<glm::dvec3> polygon, const ConvexSolid& solid, d
   }
 }
 
-bool overlap(const geom::Bounds& a, const geom::Bounds& b) {
-  return a.min.x <= b.max.x && b.min.x <= a.max.x && a.min.y <= b.max.y && b.min.y <= a.max.y &&
-         a.min.z <= b.max.z && b.min.z <= a.max.z;
-}
-
 // `piece` less every solid of `covers` that its box meets.
 std::vector<std::vector<glm::dvec3>> uncovered(std::vector<glm::dvec3> piece,
                                                std::span<const ConvexSolid> covers,
-                                               double tolerance, uint32_t own) {
+                                               double tolerance) {
   std::vector<std::vector<glm::dvec3>> pieces{std::move(piece)};
   for (const ConvexSolid& solid : covers) {
-    if (solid.blocker == own) continue;
     std::vector<std::vector<glm::dvec3>> next;
     for (std::vector<glm::dvec3>& p : pieces) {
       geom::Bounds box;
       for (const glm::dvec3& q : p) box.extend(q);
-      if (overlap(box, solid.bounds)) {
+      if (box.overlaps(solid.bounds)) {
         outside_pieces(std::move(p), solid, tolerance, next);
       } else {
         next.push_back(std::move(p));
@@ -284,7 +278,7 @@ std::vector<std::vector<glm::dvec3>> uncovered(std::vector<glm::dvec3> piece,
 
 std::vector<ReceiverTile> receiver_tiles(const geom::Mesh& mesh, double cell, int max_cells,
                                          std::span<const ConvexSolid> covers, double tolerance,
-                                         uint32_t own, bool per_plane) {
+                                         bool per_plane) {
   const geom::Bounds box = geom::compute_bounds(mesh);
   if (box.empty()) return {};
   auto unique = [](std::vector<glm::dvec3> points) {
@@ -336,7 +330,7 @@ std::vector<ReceiverTile> receiver_tiles(const geom::Mesh& mesh, double cell, in
             tile.plane = planes->planes[plane];
             tile.has_plane = true;
           }
-          for (const std::vector<glm::dvec3>& part : uncovered(piece, covers, tolerance, own)) {
+          for (const std::vector<glm::dvec3>& part : uncovered(piece, covers, tolerance)) {
             for (const glm::dvec3& p : part) tile.bounds.extend(p);
             tile.points.insert(tile.points.end(), part.begin(), part.end());
           }

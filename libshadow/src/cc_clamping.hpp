@@ -147,16 +147,13 @@ struct ReceiverTile {
 struct ConvexSolid {
   geom::Bounds bounds;
   std::vector<glm::dvec4> planes;
-  uint32_t blocker = 0;
 };
-// `covers`: convex blockers (but blocker `own`) whose inside and boundary, within
-// `tolerance`, are cut out of the tiles: a floor under a wall standing on it is seen by nobody
-// outside the wall.
+// `covers`: convex blockers whose inside and boundary, within `tolerance`, are cut out of the
+// tiles: a floor under a wall standing on it is seen by nobody outside the wall.
 // `per_plane`: tile a mesh of few planes per plane as well.
 std::vector<ReceiverTile> receiver_tiles(const geom::Mesh& mesh, double cell, int max_cells,
                                          std::span<const ConvexSolid> covers = {},
-                                         double tolerance = 0.0, uint32_t own = 0xffffffffu,
-                                         bool per_plane = true);
+                                         double tolerance = 0.0, bool per_plane = true);
 
 // A: the eye-image area in pixels that a caster's volume covers between light depths z0 <
 // z1, estimated as the screen rectangle of the light-view frustum piece over the caster's

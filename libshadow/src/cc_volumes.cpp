@@ -125,6 +125,18 @@ std::vector<int> choose_faces(const CcCasters& casters, std::span<const CcOverla
   return out;
 }
 
+// Per box: 1 when the eye, and every point of the near plane with it, lies outside it.
+std::vector<uint8_t> outside_of(std::span<const geom::Bounds> boxes, const FrameContext& ctx) {
+  const geom::Camera& camera = ctx.frame.camera;
+  const glm::dvec3 eye(camera.world_from_camera[3]);
+  const double aspect =
+      std::max(camera.aspect.value_or(0.0), static_cast<double>(ctx.width()) / ctx.height());
+  const double reach = camera.znear * (1.0 + std::tan(0.5 * camera.yfov) * (1.0 + aspect));
+  std::vector<uint8_t> out(boxes.size());
+  for (size_t b = 0; b < boxes.size(); ++b) out[b] = !padded(boxes[b], reach).contains(eye);
+  return out;
+}
+
 class Stopwatch {
  public:
   double lap() {
@@ -160,7 +172,7 @@ void CcVolumes::prepare(const GpuScene& scene, const CcOptions& options) {
   item_blocker_.clear();
   item_plane_.clear();
   item_uncut_.clear();
-  cover_boxes_.clear();
+  cutters_.clear();
   shapes_ = CcPointSets();
   convex_.assign(scene.blockers.size(), 0);
   blocker_boxes_.assign(scene.blockers.size(), geom::Bounds());
@@ -170,6 +182,7 @@ void CcVolumes::prepare(const GpuScene& scene, const CcOptions& options) {
     blocker_boxes_[b] = padded(geom::compute_bounds(blocker.mesh), pad);
   });
   // Convex blockers of few faces cut what they cover out of the receiver tiles.
+  plane_tolerance_ = kPlaneTolerance * diagonal;
   std::vector<ConvexSolid> covers;
   for (uint32_t b = 0; b < scene.blockers.size(); ++b) {
     if (!convex_[b] || !options.refined) continue;
@@ -177,30 +190,26 @@ void CcVolumes::prepare(const GpuScene& scene, const CcOptions& options) {
     std::vector<glm::dvec4> planes =
         front_planes(mesh, std::vector<uint8_t>(mesh.face_count(), 1), kMaxSolidPlanes);
     if (planes.empty()) continue;
-    covers.push_back({geom::compute_bounds(mesh), std::move(planes), b});
-    cover_boxes_.push_back(blocker_boxes_[b]);
+    covers.push_back({geom::compute_bounds(mesh), std::move(planes)});
+    cutters_.push_back(b);
   }
-  const double tolerance = kPlaneTolerance * diagonal;
   std::vector<ReceiverTile> tiles;
   std::vector<uint32_t> tile_blocker;  // per tile: its blocker, or kNoSolid
   std::vector<uint8_t> tile_uncut;
   auto add_receiver = [&](const geom::Mesh& mesh, uint32_t blocker) {
     std::vector<ReceiverTile> whole =
-        receiver_tiles(mesh, cell, kMaxReceiverCells, {}, 0.0, blocker, options.refined);
+        receiver_tiles(mesh, cell, kMaxReceiverCells, {}, 0.0, options.refined);
     if (blocker != CcRoles::kNoSolid) {
       receives_.push_back(whole.size() == 1);  // a small caster receives as itself
       if (whole.size() == 1) return;
     }
-    std::vector<ReceiverTile> cut;
-    if (!covers.empty())
-      cut = receiver_tiles(mesh, cell, kMaxReceiverCells, covers, tolerance, blocker, true);
-    auto points = [](const std::vector<ReceiverTile>& t) {
-      size_t n = 0;
-      for (const ReceiverTile& tile : t) n += tile.points.size();
-      return n;
-    };
-    const bool was_cut =
-        !covers.empty() && (cut.size() != whole.size() || points(cut) != points(whole));
+    // The other blockers that may cover part of it.
+    const geom::Bounds bounds = geom::compute_bounds(mesh);
+    std::vector<ConvexSolid> near;
+    for (size_t k = 0; k < covers.size(); ++k) {
+      if (cutters_[k] != blocker && covers[k].bounds.overlaps(bounds)) near.push_back(covers[k]);
+    }
+    const bool cut = !near.empty();
     auto push = [&](std::vector<ReceiverTile>& from, bool uncut) {
       for (ReceiverTile& tile : from) {
         tiles.push_back(std::move(tile));
@@ -208,8 +217,12 @@ void CcVolumes::prepare(const GpuScene& scene, const CcOptions& options) {
         tile_uncut.push_back(uncut);
       }
     };
-    push(was_cut ? cut : whole, false);
-    if (was_cut) push(whole, true);
+    if (cut) {
+      std::vector<ReceiverTile> rest =
+          receiver_tiles(mesh, cell, kMaxReceiverCells, near, plane_tolerance_, true);
+      push(rest, false);
+    }
+    push(whole, cut);
   };
   for (const CcSubObject& so : casters_.sub_objects) {
     boxes_.push_back(padded(so.bounds, pad));
@@ -296,19 +309,15 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   // Light-space boxes and their overlaps (incremental).
   const geom::LightView view = geom::make_light_view(ctx.frame.light, region_);
   std::vector<uint8_t> lit = in_spot_cone(ctx.frame.light, boxes_);
-  // The eye, and how far the near plane reaches from it.
-  const geom::Camera& camera = ctx.frame.camera;
-  const glm::dvec3 eye(camera.world_from_camera[3]);
-  const double aspect =
-      std::max(camera.aspect.value_or(0.0), static_cast<double>(ctx.width()) / ctx.height());
-  const double reach = camera.znear * (1.0 + std::tan(0.5 * camera.yfov) * (1.0 + aspect));
+  // Per blocker: the eye, and the near plane with it, stays outside its box.
+  const glm::dvec3 eye(ctx.frame.camera.world_from_camera[3]);
+  const std::vector<uint8_t> eye_outside = outside_of(blocker_boxes_, ctx);
   // Tiles as no convex blocker cut them stand in for the cut ones while the eye is inside
   // one of the cutting blockers.
-  const bool eye_in_cover =
-      std::any_of(cover_boxes_.begin(), cover_boxes_.end(),
-                  [&](const geom::Bounds& b) { return padded(b, reach).contains(eye); });
+  const bool eye_in_cutter =
+      std::any_of(cutters_.begin(), cutters_.end(), [&](uint32_t b) { return !eye_outside[b]; });
   for (size_t i = 0; i < item_count; ++i) {
-    if (item_uncut_[i] && !eye_in_cover) lit[i] = 0;
+    if (item_uncut_[i] && !eye_in_cutter) lit[i] = 0;
   }
   // A point light clamps every blocker in the cube face it lies deepest in front of (§3.4
   // with six frusta): only blockers around the light keep standard volumes. The one view
@@ -350,25 +359,22 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   // turns to the eye; the mask calls it facing away unless the light is on that side too).
   std::vector<uint32_t> solid(item_count, CcRoles::kNoSolid);
   std::vector<uint8_t> facing(item_count, 1);
-  const double plane_tolerance = kPlaneTolerance * scene.bounds.diagonal();
   if (options_.refined) {
-    std::vector<uint8_t> outside(blocker_boxes_.size(), 0);
-    for (size_t b = 0; b < blocker_boxes_.size(); ++b)
-      outside[b] = !padded(blocker_boxes_[b], reach).contains(eye);
+    // Clearly behind, by more than rounding (the mask's own test runs in floats); a
+    // directional light's side is a cosine.
+    const double eye_tol = plane_tolerance_;
+    const double light_tol = ctx.light_world.w == 0.0 ? 1e-9 : plane_tolerance_;
     for (size_t i = 0; i < item_count; ++i) {
       const uint32_t b = item_blocker_[i];
-      const bool eye_outside = b != CcRoles::kNoSolid && outside[b];
-      if (eye_outside && convex_[b]) solid[i] = b;
+      const bool outside = b != CcRoles::kNoSolid && eye_outside[b];
+      if (outside && convex_[b]) solid[i] = b;
       const glm::dvec4& plane = item_plane_[i];
       if (plane == glm::dvec4(0.0)) continue;
-      // Clearly behind, by more than rounding (the mask's own test runs in floats).
       const double seen = glm::dot(plane, glm::dvec4(eye, 1.0));
-      const double lit = glm::dot(plane, ctx.light_world) /
-                         (ctx.light_world.w == 0.0 ? 1.0 : std::abs(ctx.light_world.w));
-      const double tol = ctx.light_world.w == 0.0 ? 1e-9 : plane_tolerance;
-      facing[i] = eye_outside ? seen > -plane_tolerance && lit > -tol
-                              : !((seen < -plane_tolerance && lit > tol) ||
-                                  (seen > plane_tolerance && lit < -tol));
+      const double lit_side = glm::dot(plane, ctx.light_world);  // light_world.w is 0 or 1
+      facing[i] = outside ? seen > -eye_tol && lit_side > -light_tol
+                          : !((seen < -eye_tol && lit_side > light_tol) ||
+                              (seen > eye_tol && lit_side < -light_tol));
     }
   }
   if (options_.culling) {
@@ -414,7 +420,7 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   }
   roles.world = boxes_;
   roles.world_pad = pad_;
-  roles.plane_tolerance = plane_tolerance;
+  roles.plane_tolerance = plane_tolerance_;
   for (size_t i = 0; i < caster_count; ++i) {
     roles.caster[i] = modes[i] == CasterMode::kClamped;
     roles.cap_vertices[i] = 3 * silhouettes[i].lit_faces;

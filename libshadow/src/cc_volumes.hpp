@@ -10,9 +10,9 @@
 
 #include <array>
 #include <cstdint>
+#include <vector>
 
 #include <glm/vec4.hpp>
-#include <vector>
 
 #include "cc_clamping.hpp"
 #include "cc_culling.hpp"
@@ -77,13 +77,14 @@ class CcVolumes {
   std::vector<geom::Bounds> boxes_;
   CcPointSets shapes_;                  // per item: what the light sees of it
   double pad_ = 0.0;                    // world units every item's light-space box grows by
+  double plane_tolerance_ = 0.0;        // world units: "on a plane" (kPlaneTolerance)
   std::vector<uint8_t> receives_;       // per item: it stands for a receiver surface
   std::vector<uint32_t> item_blocker_;  // per item: the blocker it is part of, or kNoSolid
   std::vector<glm::dvec4> item_plane_;  // per item: a planar tile's plane (outward), or 0
   // Per item: 1 for a tile as no convex blocker cut it, kept for frames whose eye is inside
   // one of those blockers (their cut parts may then be seen); only such frames use it.
   std::vector<uint8_t> item_uncut_;
-  std::vector<geom::Bounds> cover_boxes_;    // the cutting blockers, padded
+  std::vector<uint32_t> cutters_;            // the blockers that cut receiver tiles
   std::vector<geom::Bounds> blocker_boxes_;  // per blocker, padded
   std::vector<uint8_t> convex_;              // per blocker: geom::is_convex
   geom::Bounds region_;                      // the light view's region (the scene, padded)

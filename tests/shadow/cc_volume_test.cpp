@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 
 #include <glm/geometric.hpp>
@@ -98,6 +99,21 @@ struct Comparison {
   Stats cc;
   Stats zfail;
 };
+
+// A renderer for `scene` and its first camera and light at the test size; nullopt, with a
+// test failure, when either cannot be made.
+struct SceneView {
+  Renderer renderer;
+  Frame frame;
+};
+std::optional<SceneView> open_view(const geom::Scene& scene) {
+  geom::Result<Renderer> renderer = Renderer::create(*shared_context(), scene);
+  EXPECT_TRUE(renderer.ok());
+  geom::Result<Frame> frame = make_frame(scene, {.width = kWidth, .height = kHeight});
+  EXPECT_TRUE(frame.ok());
+  if (!renderer.ok() || !frame.ok()) return std::nullopt;
+  return SceneView{std::move(renderer.value()), std::move(frame.value())};
+}
 
 // cc and sv-zfail on one frame (masks dumped with SHADOWKIT_TEST_OUTPUT when they differ).
 Comparison compare_with_zfail(Renderer& renderer, const Frame& frame, const std::string& name,
@@ -246,11 +262,9 @@ TEST(CcVolume, PointLightInsideTheSceneClampsInCubeFaces) {
   const geom::Bounds bounds = geom::world_bounds(scene);
   ASSERT_GT(scene.lights.front().position.y, bounds.min.y);
   ASSERT_LT(scene.lights.front().position.y, bounds.max.y);  // inside the region
-  auto renderer = Renderer::create(*shared_context(), scene);
-  ASSERT_TRUE(renderer.ok());
-  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
-  ASSERT_TRUE(frame.ok());
-  const Comparison c = compare_with_zfail(*renderer, *frame, "robots_faces");
+  auto view = open_view(scene);
+  ASSERT_TRUE(view);
+  const Comparison c = compare_with_zfail(view->renderer, view->frame, "robots_faces");
   expect_close(c, "robots_faces");
   EXPECT_EQ(stats_extra(c.cc, "casters_standard"), 0.0);
   EXPECT_GT(stats_extra(c.cc, "casters_clamped"), 0.0);
@@ -275,12 +289,11 @@ TEST(CcVolume, PointLightInsideABlockerShadowsEverythingOutside) {
   // Off the centre (a corner of the lattice cell would be outside the rotated cube).
   scene.lights.front().position =
       glm::dvec3(cube->world_from_object[3]) + glm::dvec3(0.03, 0.05, -0.02);
-  auto renderer = Renderer::create(*shared_context(), scene);
-  ASSERT_TRUE(renderer.ok());
-  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
-  ASSERT_TRUE(frame.ok());
+  auto view = open_view(scene);
+  ASSERT_TRUE(view);
   for (CcClamping clamping : {CcClamping::kContinuous, CcClamping::kDiscrete, CcClamping::kBoth}) {
-    const Comparison c = compare_with_zfail(*renderer, *frame, "light_in_cube", false, clamping);
+    const Comparison c =
+        compare_with_zfail(view->renderer, view->frame, "light_in_cube", false, clamping);
     EXPECT_EQ(c.differing, 0u) << static_cast<int>(clamping);
     EXPECT_EQ(c.zfail.counts.lit, 0u);
     EXPECT_GE(stats_extra(c.cc, "casters_standard"), 1.0);
@@ -294,17 +307,16 @@ TEST(CcVolume, PointLightInsideABlockerShadowsEverythingOutside) {
 TEST(CcVolume, RefinedBoundsCutFill) {
   SHADOWKIT_REQUIRE_GL();
   const geom::Scene scene = samples::find_scene("robots")->make(std::nullopt);
-  auto renderer = Renderer::create(*shared_context(), scene);
-  ASSERT_TRUE(renderer.ok());
-  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
-  ASSERT_TRUE(frame.ok());
+  auto view = open_view(scene);
+  ASSERT_TRUE(view);
   for (CcClamping clamping : {CcClamping::kContinuous, CcClamping::kDiscrete, CcClamping::kBoth}) {
     MethodOptions paper = cc_options(false, clamping);
     paper.cc_refined_bounds = false;
     const std::string name = "robots_refined_" + std::to_string(static_cast<int>(clamping));
     const Comparison ends =
-        compare_with_zfail(*renderer, *frame, name, cc_options(false, clamping));
-    const Comparison plain = compare_with_zfail(*renderer, *frame, name + "_paper", paper);
+        compare_with_zfail(view->renderer, view->frame, name, cc_options(false, clamping));
+    const Comparison plain =
+        compare_with_zfail(view->renderer, view->frame, name + "_paper", paper);
     std::printf(
         "  robots %d: fill %llu refined (%g box ends, %g casters culled unseen), %llu paper's; "
         "differing from sv-zfail %zu / %zu\n",
@@ -334,17 +346,15 @@ TEST(CcVolume, CullsHiddenAndUnseenCastersExactly) {
   light.direction = glm::normalize(glm::dvec3(0.1, -1.0, 0.05));
   scene.lights.push_back(light);
   scene.cameras.push_back(look_at("front", {0.0, 6.0, 9.0}, {0.0, 0.0, 0.0}));
-  auto renderer = Renderer::create(*shared_context(), scene);
-  ASSERT_TRUE(renderer.ok());
-  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
-  ASSERT_TRUE(frame.ok());
+  auto view = open_view(scene);
+  ASSERT_TRUE(view);
   // Default: the caster behind the camera shadows only floor the eye cannot see.
-  const Comparison c = compare_with_zfail(*renderer, *frame, "culling");
+  const Comparison c = compare_with_zfail(view->renderer, view->frame, "culling");
   ASSERT_GT(c.zfail.counts.shadowed, 100u);  // the roof's shadow is in view
   EXPECT_EQ(c.differing, 0u);
   EXPECT_GE(stats_extra(c.cc, "casters_culled_unseen"), 1.0);
   // With light-view culling the cube under the roof, hidden from the light, goes too.
-  const Comparison l = compare_with_zfail(*renderer, *frame, "culling_light", true);
+  const Comparison l = compare_with_zfail(view->renderer, view->frame, "culling_light", true);
   EXPECT_EQ(l.differing, 0u);
   EXPECT_GE(stats_extra(l.cc, "casters_culled"), 2.0);
   EXPECT_GE(stats_extra(l.cc, "casters_culled_light"), 1.0);
@@ -356,11 +366,9 @@ TEST(CcVolume, CullsHiddenAndUnseenCastersExactly) {
 TEST(CcVolume, CorridorFillBelowZFail) {
   SHADOWKIT_REQUIRE_GL();
   const geom::Scene scene = samples::find_scene("corridor")->make(std::nullopt);
-  auto renderer = Renderer::create(*shared_context(), scene);
-  ASSERT_TRUE(renderer.ok());
-  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
-  ASSERT_TRUE(frame.ok());
-  const Comparison c = compare_with_zfail(*renderer, *frame, "corridor_fill");
+  auto view = open_view(scene);
+  ASSERT_TRUE(view);
+  const Comparison c = compare_with_zfail(view->renderer, view->frame, "corridor_fill");
   expect_close(c, "corridor_fill");
   std::printf("  corridor: fill %llu vs %llu, covering %llu vs %llu pixels (cc vs sv-zfail)\n",
               static_cast<unsigned long long>(c.cc.fill_pixels),
@@ -422,11 +430,9 @@ TEST(CcVolume, CostsAreMeasuredOnceAndStored) {
 TEST(CcVolume, StatsJsonHasTheCcKeys) {
   SHADOWKIT_REQUIRE_GL();
   const geom::Scene scene = cube_over_floor(geom::LightKind::kSpot);
-  auto renderer = Renderer::create(*shared_context(), scene);
-  ASSERT_TRUE(renderer.ok());
-  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
-  ASSERT_TRUE(frame.ok());
-  const RenderResult cc = render_or_die(*renderer, *frame, "cc");
+  auto view = open_view(scene);
+  ASSERT_TRUE(view);
+  const RenderResult cc = render_or_die(view->renderer, view->frame, "cc");
   const std::string json = to_json(cc.stats);
   expect_json_keys(json, {"\"fill_pixels\"", "\"stencil_updates\"", "\"casters_culled\"",
                           "\"intervals_per_caster\"", "\"cc_culling\"", "\"cc_clamping\"",
@@ -508,28 +514,27 @@ TEST(CcReceiverTiles, TilesCoverTheSurfaceAndOnlyIt) {
 }  // namespace
 
 // A wall standing on the floor's edge cuts the floor's top out of the tiles under it (nobody
-// outside the wall sees it); the floor's own solid cuts nothing of itself.
+// outside the wall sees it); without it, those tiles reach under the wall.
 TEST(CcReceiverTiles, ConvexBlockersCutWhatTheyCover) {
   const geom::Mesh floor = box_mesh("floor", {-6, -0.2, -6}, {6, 0, 6});
   const geom::Mesh wall = box_mesh("wall", {-6, 0, -6}, {6, 3, -5.5});
   const ConvexSolid solid{geom::compute_bounds(wall),
-                          front_planes(wall, std::vector<uint8_t>(wall.face_count(), 1), 32), 1};
+                          front_planes(wall, std::vector<uint8_t>(wall.face_count(), 1), 32)};
   ASSERT_EQ(solid.planes.size(), 6u);
-  const std::vector<ReceiverTile> tiles =
-      receiver_tiles(floor, 1.0, 64, std::span(&solid, 1), 1e-9, 0);
-  EXPECT_EQ(tiles.size(), 336u);  // the first row's top tiles keep their part beyond the wall
-  size_t top = 0;
-  for (const ReceiverTile& tile : tiles) {
-    if (tile.plane.y < 0.5) continue;  // bottom and sides: not covered
-    ++top;
-    EXPECT_GE(tile.bounds.min.z, -5.5) << "a top tile reaches under the wall";
-  }
-  EXPECT_EQ(top, 144u);
-  const std::vector<ReceiverTile> own =
-      receiver_tiles(floor, 1.0, 64, std::span(&solid, 1), 1e-9, 1);
-  size_t under = 0;
-  for (const ReceiverTile& tile : own) under += tile.plane.y > 0.5 && tile.bounds.min.z < -5.5;
-  EXPECT_EQ(under, 12u);  // the wall's own tiles are not cut by the wall
+  auto top_tiles_under_wall = [](const std::vector<ReceiverTile>& tiles) {
+    size_t top = 0, under = 0;
+    for (const ReceiverTile& tile : tiles) {
+      if (tile.plane.y < 0.5) continue;  // bottom and sides: not covered
+      ++top;
+      under += tile.bounds.min.z < -5.5;
+    }
+    return std::pair(top, under);
+  };
+  const std::vector<ReceiverTile> cut = receiver_tiles(floor, 1.0, 64, std::span(&solid, 1), 1e-9);
+  EXPECT_EQ(cut.size(), 336u);  // the first row's top tiles keep their part beyond the wall
+  EXPECT_EQ(top_tiles_under_wall(cut), (std::pair<size_t, size_t>(144u, 0u)));
+  EXPECT_EQ(top_tiles_under_wall(receiver_tiles(floor, 1.0, 64)),
+            (std::pair<size_t, size_t>(144u, 12u)));
 }
 
 // The front-plane test: a floor slab lit from above has one light-facing plane, its top; a
