@@ -51,6 +51,11 @@ void add_method_flags(CLI::App& app, MethodFlags& flags) {
                "small caster's when in front of all its light-facing planes; planar receivers "
                "count only where their plane can be seen and lit, less what convex blockers "
                "cover; volumes may end on a face of their receivers' box)");
+  app.add_flag("--cc-zfail", flags.cc_zfail,
+               "cc: count every volume z-fail (by default the volumes of blockers that neither "
+               "the eye nor its near plane can lie in are counted z-pass, without their near "
+               "caps on the casters' lit faces and their caps at infinity: fewer triangles, "
+               "the same mask)");
   app.add_option("--slices", flags.cc_slices, "cc: slices of the discrete clamping")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
@@ -74,6 +79,7 @@ void apply_method_flags(const MethodFlags& flags, shadow::MethodOptions& options
   options.cc_slices = flags.cc_slices;
   options.cc_leaf_triangles = flags.cc_leaf_triangles;
   options.cc_refined_bounds = !flags.cc_paper_bounds;
+  options.cc_zfail = flags.cc_zfail;
 }
 
 }  // namespace tools

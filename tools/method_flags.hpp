@@ -24,6 +24,7 @@ struct MethodFlags {
   int cc_slices = 8;
   int cc_leaf_triangles = 256;
   bool cc_paper_bounds = false;
+  bool cc_zfail = false;
 };
 
 void add_method_flags(CLI::App& app, MethodFlags& flags);

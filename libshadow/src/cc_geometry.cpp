@@ -88,8 +88,22 @@ struct Part {
   std::vector<glm::vec4> positions;
   std::vector<uint32_t> sides;
   std::vector<uint32_t> caps;
+  // Caps that z-pass never crosses on the way to a visible point: near caps on the lit
+  // faces themselves, caps at infinity (build_cc_volumes).
+  std::vector<uint32_t> zfail_caps;
   uint64_t merged_edges = 0;
 };
+
+// Whether every volume of `part` stays clear of `eye`: its vertices are finite and their
+// box misses it.
+bool clear_of(const Part& part, const geom::Bounds& eye) {
+  geom::Bounds box;
+  for (const glm::vec4& p : part.positions) {
+    if (p.w == 0.0f) return false;
+    box.extend(glm::dvec3(p) / static_cast<double>(p.w));
+  }
+  return !box.overlaps(eye);
+}
 
 // The intervals a caster's volume spans (none when culled).
 std::span<const geom::DepthInterval> spans(const CcVolumeInput& in, uint32_t caster) {
@@ -139,15 +153,19 @@ Part caster_part(const CcSubObject& so, const CcSilhouette& s, uint32_t caster,
       part.positions.push_back(rays.at(so.mesh.positions[v], z[v], iv.z0));
     for (uint32_t v = 0; v < n; ++v)
       part.positions.push_back(rays.at(so.mesh.positions[v], z[v], iv.z1));
+    // The far caps at infinity; the near caps that are the lit faces themselves.
+    std::vector<uint32_t>& far_caps = iv.z1 == kFar ? part.zfail_caps : part.caps;
     for (size_t f = 0; f < s.light_facing.size(); ++f) {
       if (!s.light_facing[f]) continue;
-      const uint32_t a = base + idx[3 * f], b = base + idx[3 * f + 1], c = base + idx[3 * f + 2];
-      push_triangle(part.caps, a, b, c);              // near end, as the lit face
-      push_triangle(part.caps, a + n, c + n, b + n);  // far end, reversed
+      const uint32_t i0 = idx[3 * f], i1 = idx[3 * f + 1], i2 = idx[3 * f + 2];
+      const bool on_face = z[i0] >= iv.z0 && z[i1] >= iv.z0 && z[i2] >= iv.z0;
+      const uint32_t a = base + i0, b = base + i1, c = base + i2;
+      push_triangle(on_face ? part.zfail_caps : part.caps, a, b, c);  // near end, as the lit face
+      push_triangle(far_caps, a + n, c + n, b + n);                   // far end, reversed
     }
     if (!encloses_light || iv.z1 != kFar) continue;
     for (size_t f = 0; f < s.light_facing.size(); ++f) {
-      push_triangle(part.caps, base + n + idx[3 * f], base + n + idx[3 * f + 1],
+      push_triangle(part.zfail_caps, base + n + idx[3 * f], base + n + idx[3 * f + 1],
                     base + n + idx[3 * f + 2]);
     }
   }
@@ -386,11 +404,19 @@ void discrete_range(const CcSubObject& so, const CcSilhouette& s, const CcVolume
     }
     ++(end.plane ? counts.plane_ends : end.box ? counts.box_ends : counts.depth_ends);
   }
-  for (size_t f = 0; f < s.light_facing.size(); ++f) {
+  // Which caps z-pass needs: not the near ones on the lit faces (lambda 0 at every vertex),
+  // nor the far ones at infinity.
+  auto caps_for = [&](const End& end, uint32_t f, double zfail_lambda) -> std::vector<uint32_t>& {
+    bool zfail_only = true;
+    for (int k = 0; k < 3; ++k)
+      zfail_only = zfail_only && end.lambda[idx[3 * f + k]] == zfail_lambda;
+    return zfail_only ? part.zfail_caps : part.caps;
+  };
+  for (uint32_t f = 0; f < s.light_facing.size(); ++f) {
     if (!s.light_facing[f]) continue;
     const uint32_t a = base + idx[3 * f], b = base + idx[3 * f + 1], c = base + idx[3 * f + 2];
-    if (!ends[0].on_plane) push_triangle(part.caps, a, b, c);
-    if (!ends[1].on_plane) push_triangle(part.caps, a + n, c + n, b + n);
+    if (!ends[0].on_plane) push_triangle(caps_for(ends[0], f, 0.0), a, b, c);
+    if (!ends[1].on_plane) push_triangle(caps_for(ends[1], f, kFar), a + n, c + n, b + n);
   }
   for (size_t k = 0; k < s.edges.size(); ++k) {
     const geom::SilhouetteEdge& e = s.edges[k];
@@ -580,8 +606,24 @@ VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& in
                              encloses_light[so.blocker] != 0);
     }
   });
+  // The blockers whose volumes all stay clear of the eye: the z-pass group.
+  std::vector<uint8_t> zpass(casters.splits.size(), input.eye.empty() ? 0 : 1);
+  for (size_t i = 0; i < n && !input.eye.empty(); ++i) {
+    const uint32_t b = casters.sub_objects[i].blocker;
+    switch (input.modes[i]) {
+      case CasterMode::kCulled:
+        break;
+      case CasterMode::kStandard:
+        zpass[b] = 0;
+        break;
+      case CasterMode::kClamped:
+        if (encloses_light[b] || !(input.eye_off_rays[i] || clear_of(parts[i], input.eye)))
+          zpass[b] = 0;
+        break;
+    }
+  }
   std::vector<glm::vec4> positions;
-  std::vector<uint32_t> sides, caps;
+  std::vector<uint32_t> sides, caps, zpass_triangles;
   for (size_t i = 0; i < n; ++i) {
     const Part& part = parts[i];
     if (input.modes[i] == CasterMode::kClamped) {
@@ -597,10 +639,20 @@ VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& in
     counts.merged_edges += part.merged_edges;
     const uint32_t base = static_cast<uint32_t>(positions.size());
     positions.insert(positions.end(), part.positions.begin(), part.positions.end());
-    for (uint32_t k : part.sides) sides.push_back(base + k);
-    for (uint32_t k : part.caps) caps.push_back(base + k);
+    auto append = [base](std::vector<uint32_t>& to, const std::vector<uint32_t>& from) {
+      for (uint32_t k : from) to.push_back(base + k);
+    };
+    if (zpass[casters.sub_objects[i].blocker] && input.modes[i] != CasterMode::kCulled) {
+      ++counts.zpass_casters;
+      append(zpass_triangles, part.sides);
+      append(zpass_triangles, part.caps);
+    } else {
+      append(sides, part.sides);
+      append(caps, part.caps);
+      append(caps, part.zfail_caps);
+    }
   }
-  return upload_volume_buffers(positions, std::move(sides), caps);
+  return upload_volume_buffers(positions, std::move(sides), caps, zpass_triangles);
 }
 
 }  // namespace shadow

@@ -102,6 +102,13 @@ struct CcVolumeInput {
   std::span<const geom::Bounds> receiver_boxes;
 
   bool planes_through_eye = true;  // ends on wedge planes need no caps
+
+  // The z-pass group (VolumeBuffers): `eye` is a world box around the eye that holds its
+  // near plane (empty: every volume is counted z-fail), and eye_off_rays per caster says
+  // that box lies off the light rays through the caster (beside its light-view rectangle, or
+  // nearer the light than it), so that no volume of the caster reaches it.
+  geom::Bounds eye;
+  std::span<const uint8_t> eye_off_rays;
 };
 
 // What was built, for the stats.
@@ -113,6 +120,7 @@ struct CcVolumeCounts {
   uint64_t plane_ends = 0;    // discrete: volume ends on a slicing plane
   uint64_t depth_ends = 0;    // discrete: ends at the caster, at a depth or at infinity
   uint64_t box_ends = 0;      // ends on a receiver-box face (continuous: last intervals)
+  uint64_t zpass_casters = 0;  // casters with a volume in the z-pass group
 };
 
 // Every caster's volume, uploaded as [sides | caps]: caps at both ends of each interval
@@ -125,7 +133,16 @@ struct CcVolumeCounts {
 // range's ends are projected onto a wedge plane where that is conservative for all the
 // blocker's discrete leaves (no cap is drawn there when planes_through_eye: it has no area
 // on the screen), or onto a face of its receiver box, and are the depth ends otherwise;
-// shared edges between discrete leaves merge. Parallel over casters.
+// shared edges between discrete leaves merge.
+//
+// A blocker all of whose volumes are clamped (none standard, none around the light) and
+// stay clear of input.eye (off the light rays through each leaf, or each leaf's volume
+// vertices' box misses it) goes into the z-pass group: a closed surface has winding number 0
+// outside the hull of its vertices, so every near-plane point is outside its volumes. Its
+// near caps lying on the leaves' own lit faces (every vertex at its place) are left out, as
+// no eye ray reaches a visible point through the opaque face they lie on (the G-buffer draws
+// both sides of every face), and so are caps at infinity, which lie behind every visible
+// point. Parallel over casters.
 VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& input,
                                CcVolumeCounts& counts);
 

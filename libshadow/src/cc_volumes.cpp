@@ -125,16 +125,34 @@ std::vector<int> choose_faces(const CcCasters& casters, std::span<const CcOverla
   return out;
 }
 
-// Per box: 1 when the eye, and every point of the near plane with it, lies outside it.
-std::vector<uint8_t> outside_of(std::span<const geom::Bounds> boxes, const FrameContext& ctx) {
+// A world box around the eye that holds every point of its near plane in the frame.
+geom::Bounds eye_box(const FrameContext& ctx) {
   const geom::Camera& camera = ctx.frame.camera;
   const glm::dvec3 eye(camera.world_from_camera[3]);
   const double aspect =
       std::max(camera.aspect.value_or(0.0), static_cast<double>(ctx.width()) / ctx.height());
   const double reach = camera.znear * (1.0 + std::tan(0.5 * camera.yfov) * (1.0 + aspect));
+  geom::Bounds out;
+  out.extend(eye);
+  return padded(out, reach);
+}
+
+// Per box: 1 when the eye, and every point of the near plane with it, lies outside it.
+std::vector<uint8_t> outside_of(std::span<const geom::Bounds> boxes, const geom::Bounds& eye) {
   std::vector<uint8_t> out(boxes.size());
-  for (size_t b = 0; b < boxes.size(); ++b) out[b] = !padded(boxes[b], reach).contains(eye);
+  for (size_t b = 0; b < boxes.size(); ++b) out[b] = !boxes[b].overlaps(eye);
   return out;
+}
+
+// Whether the world box `eye` lies off every light ray through a caster (light-space box
+// `caster`) beyond it: a volume lies on those rays, no nearer the light than the caster,
+// and its light-view image is the caster's.
+bool off_rays(const geom::LightSpaceBox& caster, const geom::LightSpaceBox& eye) {
+  if (!caster.in_front) return false;
+  if (eye.zmax < caster.zmin) return true;
+  const geom::Rect &a = caster.rect, &b = eye.rect;
+  return eye.in_front &&
+         (b.max_x < a.min_x || a.max_x < b.min_x || b.max_y < a.min_y || a.max_y < b.min_y);
 }
 
 class Stopwatch {
@@ -311,7 +329,8 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   std::vector<uint8_t> lit = in_spot_cone(ctx.frame.light, boxes_);
   // Per blocker: the eye, and the near plane with it, stays outside its box.
   const glm::dvec3 eye(ctx.frame.camera.world_from_camera[3]);
-  const std::vector<uint8_t> eye_outside = outside_of(blocker_boxes_, ctx);
+  const geom::Bounds eye_reach = eye_box(ctx);
+  const std::vector<uint8_t> eye_outside = outside_of(blocker_boxes_, eye_reach);
   // Tiles as no convex blocker cut them stand in for the cut ones while the eye is inside
   // one of the cutting blockers.
   const bool eye_in_cutter =
@@ -605,6 +624,16 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   if (faces) {
     for (int f : face_of_blocker) receiver_depths.push_back(face_far[std::max(f, 0)] + 2.0 * pad);
   }
+  // The z-pass group: casters whose light rays miss the eye and its near plane.
+  std::vector<uint8_t> eye_off_rays;
+  if (options_.zpass_outside) {
+    std::array<geom::LightSpaceBox, 6> eye_in_view;
+    for (int v = 0; v < view_count; ++v)
+      eye_in_view[v] = geom::project_bounds(faces ? face_views[v] : view, eye_reach);
+    eye_off_rays.resize(caster_count);
+    for (size_t i = 0; i < caster_count; ++i)
+      eye_off_rays[i] = off_rays(box_of(i), eye_in_view[view_of(i)]);
+  }
   CcVolumeCounts counts;
   volumes_ = build_cc_volumes(
       casters_,
@@ -620,7 +649,9 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
        .blocker_receiver_depths = receiver_depths,
        .receiver_boxes = options_.refined ? std::span<const geom::Bounds>(receiver_boxes)
                                           : std::span<const geom::Bounds>(),
-       .planes_through_eye = kSliceOffset == 0.0},
+       .planes_through_eye = kSliceOffset == 0.0,
+       .eye = options_.zpass_outside ? eye_reach : geom::Bounds(),
+       .eye_off_rays = eye_off_rays},
       counts);
   stats.cpu_ms.emplace_back("cc_culling", culling_ms);
   stats.cpu_ms.emplace_back("cc_clamping", clamping_ms);
@@ -644,6 +675,7 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
     extra("depth_ends", static_cast<double>(counts.depth_ends));
   }
   extra("box_ends", static_cast<double>(counts.box_ends));
+  extra("casters_zpass", static_cast<double>(counts.zpass_casters));
   extra("receiver_tiles", static_cast<double>(item_count - caster_count));
   extra("receivers_visible", static_cast<double>(receivers_visible));
   uint64_t sap_pairs = 0, sap_swaps = 0;

@@ -41,6 +41,9 @@ struct CcOptions {
   CcClamping clamping = CcClamping::kContinuous;
   int slices = 8;
   bool refined = true;  // MethodOptions::cc_refined_bounds
+  // Volumes the eye and its near plane are outside of go into the z-pass group
+  // (VolumeBuffers); false: every volume is counted z-fail (the hybrid draws z-fail alone).
+  bool zpass_outside = false;
 };
 
 // The CcOptions of a method's options (the flags cc and cc-hybrid share), values clamped to
@@ -58,6 +61,7 @@ class CcVolumes {
   // the extras casters, casters_culled (_light: spot cone and PSC queries, _unseen: no
   // visible receiver in the volume), casters_clamped, casters_standard, intervals,
   // intervals_per_caster, shared_edges_lit_both_sides, receiver_tiles, receivers_visible,
+  // casters_zpass (with zpass_outside: casters whose volumes are counted z-pass),
   // sap_pairs, sap_swaps; with discrete clamping also "cc_slice_queries" and slices,
   // slices_occupied_per_caster, casters_culled_slices (no occupied slice), plane_ends,
   // depth_ends.

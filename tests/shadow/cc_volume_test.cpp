@@ -211,6 +211,62 @@ TEST_P(CcVolumeLights, DiscreteClampingMatchesZFail) {
   RecordProperty("differing_pixels_both", std::to_string(total[1]));
 }
 
+// The z-pass group (volumes the eye and its near plane are outside of, counted in front of
+// the surface, without their near caps on the lit faces and their caps at infinity) against
+// every volume counted z-fail: the same winding numbers, so the same masks, with fewer
+// triangles wherever a volume went z-pass. The sample cameras include views from inside
+// shadows, whose volumes must stay z-fail (else the masks would differ there).
+TEST_P(CcVolumeLights, ZPassGroupCountsAsZFail) {
+  SHADOWKIT_REQUIRE_GL();
+  size_t differing = 0;
+  double zpass_casters = 0.0, views_all_zpass = 0.0, views_mixed = 0.0;
+  uint64_t triangles[2] = {0, 0};  // mixed, all z-fail
+  for_each_sample_view(GetParam(), [&](const std::string&, Renderer& renderer, const Frame& frame,
+                                       const std::string& name) {
+    for (CcClamping clamping : {CcClamping::kContinuous, CcClamping::kDiscrete}) {
+      MethodOptions zfail = cc_options(false, clamping);
+      zfail.cc_zfail = true;
+      const RenderResult mixed = render_or_die(renderer, frame, "cc", cc_options(false, clamping));
+      const RenderResult plain = render_or_die(renderer, frame, "cc", zfail);
+      const size_t d = differing_pixels(mixed.mask, plain.mask);
+      if (d != 0) dump_masks(name + "_zpass_vs_zfail", mixed.mask, plain.mask);
+      const double casters = stats_extra(mixed.stats, "casters_zpass");
+      const double clamped = stats_extra(mixed.stats, "casters_clamped");
+      std::printf(
+          "  %-34s %d: z-pass casters %g of %g clamped, triangles %llu vs %llu, "
+          "differing %zu\n",
+          name.c_str(), static_cast<int>(clamping), casters, clamped,
+          static_cast<unsigned long long>(mixed.stats.volume_triangles),
+          static_cast<unsigned long long>(plain.stats.volume_triangles), d);
+      EXPECT_LE(d, kIsolatedTies) << name;
+      EXPECT_EQ(stats_extra(plain.stats, "casters_zpass"), 0.0);
+      // Never more; fewer when a z-pass volume had a cap on its lit faces or at infinity
+      // (not when both its ends lie on planes).
+      EXPECT_LE(mixed.stats.volume_triangles, plain.stats.volume_triangles) << name;
+      EXPECT_LE(mixed.stats.fill_pixels, plain.stats.fill_pixels) << name;
+      if (casters == 0.0) {
+        EXPECT_EQ(mixed.stats.volume_triangles, plain.stats.volume_triangles) << name;
+      }
+      triangles[0] += mixed.stats.volume_triangles;
+      triangles[1] += plain.stats.volume_triangles;
+      differing += d;
+      zpass_casters += casters;
+      views_all_zpass += casters > 0.0 && casters == clamped;
+      views_mixed += casters > 0.0 && casters < clamped;
+    }
+  });
+  std::printf(
+      "  z-pass casters %g; views all z-pass %g, mixed %g; triangles %llu vs %llu; differing "
+      "pixels %zu\n",
+      zpass_casters, views_all_zpass, views_mixed, static_cast<unsigned long long>(triangles[0]),
+      static_cast<unsigned long long>(triangles[1]), differing);
+  // Some views draw z-pass volumes, some with z-fail ones beside them, and they save.
+  EXPECT_GT(views_all_zpass, 0.0);
+  EXPECT_GT(views_mixed, 0.0);
+  EXPECT_LT(triangles[0], 0.9 * triangles[1]);
+  RecordProperty("differing_pixels_zpass", std::to_string(differing));
+}
+
 INSTANTIATE_TEST_SUITE_P(AllKinds, CcVolumeLights,
                          ::testing::Values(geom::LightKind::kPoint, geom::LightKind::kSpot,
                                            geom::LightKind::kDirectional),

@@ -78,6 +78,10 @@ struct MethodOptions {
   // plane, count only where the plane can be both seen and lit, and lose what convex blockers
   // cover; and volumes may also end on a face of the box of the receivers they hold.
   bool cc_refined_bounds = true;
+  // Draw every volume with z-fail (cc). False: the volumes of blockers that neither the eye
+  // nor its near plane can lie in are counted z-pass, without the caps z-pass never crosses
+  // (their near caps on the casters' lit faces, their far caps at infinity).
+  bool cc_zfail = false;
 };
 
 // The options a method is created with, as text: methods built with equal keys are

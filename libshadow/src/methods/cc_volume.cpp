@@ -29,10 +29,16 @@ struct StencilFace {
   GLenum stencil_fail, depth_fail, depth_pass;  // glStencilOpSeparate's three ops
 };
 
+enum class Group {
+  kNone,   // the renderer's G-buffer or shading pass
+  kZFail,  // the volumes the eye may be in: sides and caps
+  kZPass,  // the volumes the eye and its near plane are outside of (VolumeBuffers)
+};
+
 // One GPU pass, all its state in one row (STYLE.md point 5).
 struct Pass {
   const char* name = "";
-  bool drawn_here = false;  // false: the renderer's G-buffer or shading pass
+  Group group = Group::kNone;
   GLenum depth_func = GL_LESS;
   bool depth_write = false;
   bool stencil_test = false;
@@ -45,17 +51,27 @@ struct Pass {
 // clamping, the slice queries (cc_slice_queries) run first, inside
 // CcVolumes::build (§4: occlusion queries make the CPU wait, so they go before the volumes).
 // Then z-fail exactly as sv-zfail: the clamped volumes are closed, so counting the faces
-// behind the visible surface still gives the winding number of the surface point.
+// behind the visible surface still gives the winding number of the surface point. The
+// volumes that neither the eye nor its near plane lies in are counted z-pass, in front of
+// the surface, into the same stencil (the paper ran z-pass where it was faster, §4): their
+// near caps on the casters' own lit faces and their caps at infinity are then never crossed
+// on the way to a visible point, and are not drawn (cc_geometry.hpp). Both draws are one
+// timed pass.
 constexpr Pass kPasses[] = {
-    {.name = "gbuffer", .drawn_here = false, .depth_func = GL_LESS, .depth_write = true},
-    {.name = "stencil_volumes", .drawn_here = true, .depth_func = GL_LESS, .depth_write = false,
-     .stencil_test = true,
+    {.name = "gbuffer", .group = Group::kNone, .depth_func = GL_LESS, .depth_write = true},
+    {.name = "stencil_volumes", .group = Group::kZFail, .depth_func = GL_LESS,
+     .depth_write = false, .stencil_test = true,
      .front = {GL_KEEP, GL_DECR_WRAP, GL_KEEP},   // depth fail: -1
      .back = {GL_KEEP, GL_INCR_WRAP, GL_KEEP}},   // depth fail: +1
-    {.name = "shade", .drawn_here = false},  // stencil EQUAL 0 lit, NOTEQUAL 0 shadowed
+    {.name = "stencil_volumes", .group = Group::kZPass, .depth_func = GL_LESS,
+     .depth_write = false, .stencil_test = true,
+     .front = {GL_KEEP, GL_KEEP, GL_INCR_WRAP},   // depth pass: +1
+     .back = {GL_KEEP, GL_KEEP, GL_DECR_WRAP}},   // depth pass: -1
+    {.name = "shade", .group = Group::kNone},  // stencil EQUAL 0 lit, NOTEQUAL 0 shadowed
 };
 // clang-format on
-constexpr const Pass& kVolumePass = kPasses[1];
+constexpr const Pass& kZFailPass = kPasses[1];
+constexpr const Pass& kZPassPass = kPasses[2];
 
 void apply(const Pass& pass) {
   glEnable(GL_DEPTH_TEST);
@@ -71,6 +87,14 @@ void apply(const Pass& pass) {
   glDisable(GL_POLYGON_OFFSET_FILL);
   glDisable(GL_CULL_FACE);  // two-sided stencil needs both faces
   glFrontFace(GL_CCW);
+}
+
+// Both groups, each in its pass's state.
+void draw_counted(const VolumeBuffers& volumes) {
+  apply(kZFailPass);
+  draw_volume_buffers(volumes, true);
+  apply(kZPassPass);
+  draw_zpass_volume_buffers(volumes);
 }
 
 // The V > R heuristic's costs, measured as §3.2.1 says: "rendering at a low resolution, e.g.
@@ -102,10 +126,9 @@ double time_volumes(const gl::Program& program, const glm::mat4& clip_from_world
     glDepthMask(GL_TRUE);
     glStencilMask(0xFF);
     glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-    apply(kVolumePass);
     glFinish();
     const auto start = std::chrono::steady_clock::now();
-    draw_volume_buffers(volumes, true);
+    draw_counted(volumes);
     glFinish();
     best = std::min(
         best, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
@@ -126,7 +149,8 @@ VolumeCosts calibrate(FrameContext& ctx, const gl::Program& program, const Volum
       time_volumes(program, ctx.clip_from_world, volumes, kCalibrationWidth, kCalibrationHeight);
   fragments = static_cast<uint64_t>(static_cast<double>(fragments) * kCalibrationWidth *
                                     kCalibrationHeight / ctx.pixels());
-  const double vertices = static_cast<double>(volumes.side_index_count + volumes.cap_index_count);
+  const double vertices = static_cast<double>(volumes.side_index_count + volumes.cap_index_count +
+                                              volumes.zpass_index_count);
   VolumeCosts costs;
   costs.vertex_ms = vertices > 0.0 ? small / vertices : 0.0;
   costs.pixel_ms =
@@ -139,7 +163,9 @@ class CcVolume final : public Method {
   explicit CcVolume(const MethodOptions& options) : options_(options) {}
 
   geom::Status prepare(const GpuScene& scene) override {
-    volumes_.prepare(scene, cc_options(options_));
+    CcOptions cc = cc_options(options_);
+    cc.zpass_outside = !options_.cc_zfail;
+    volumes_.prepare(scene, cc);
     if (const std::optional<VolumeCosts> stored = load_volume_costs(gl::renderer_name())) {
       costs_ = *stored;
       volumes_.set_costs(costs_.vertex_ms, costs_.pixel_ms);
@@ -156,16 +182,12 @@ class CcVolume final : public Method {
     geom::Result<const VolumeBuffers*> built = volumes_.build(ctx, stats);
     if (!built) return built.error();
     const VolumeBuffers& volumes = **built;
-    for (const Pass& pass : kPasses) {
-      if (!pass.drawn_here) continue;
-      ctx.bind_gbuffer_for_stencil();
-      apply(pass);
-      glUseProgram((*program)->id());
-      gl::set_uniform(**program, "u_clip_from_world", ctx.clip_from_world);
-      ctx.timer.begin(pass.name);
-      draw_volume_buffers(volumes, true);
-      ctx.timer.end();
-    }
+    ctx.bind_gbuffer_for_stencil();
+    glUseProgram((*program)->id());
+    gl::set_uniform(**program, "u_clip_from_world", ctx.clip_from_world);
+    ctx.timer.begin(kZFailPass.name);
+    draw_counted(volumes);
+    ctx.timer.end();
     glDisable(GL_STENCIL_TEST);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     stats.volume_triangles = volumes.triangle_count(true);
@@ -177,7 +199,7 @@ class CcVolume final : public Method {
       stats.sv_fragments = counts->fragments;
       stats.fill_pixels = counts->fragments;
       stats.covered_pixels = counts->pixels;
-      stats.stencil_updates = counts->fragments - counts->depth_pass;  // z-fail: depth fails
+      stats.stencil_updates = counts->stencil_updates(true);
       ctx.overdraw_counts = std::move(counts->per_pixel);
     }
     if (!calibrated_) {
@@ -187,7 +209,10 @@ class CcVolume final : public Method {
     stats.extra.emplace_back("cc_vertex_cost_ns", costs_.vertex_ms * 1e6);
     stats.extra.emplace_back("cc_raster_cost_ns", costs_.pixel_ms * 1e6);
     stats.extra.emplace_back("cc_costs_stored", stored_ ? 1.0 : 0.0);
-    ctx.draw_volumes = [&volumes] { draw_volume_buffers(volumes, true); };
+    ctx.draw_volumes = [&volumes] {
+      draw_volume_buffers(volumes, true);
+      draw_zpass_volume_buffers(volumes);
+    };
     return {};
   }
 

@@ -455,7 +455,7 @@ class Hybrid final : public Method {
     stats.extra.emplace_back("zfail_fill_pixels", static_cast<double>(zfail->fragments));
     stats.extra.emplace_back("zfail_covered_pixels", static_cast<double>(zfail->pixels));
     stats.extra.emplace_back("zfail_stencil_updates",
-                             static_cast<double>(zfail->fragments - zfail->depth_pass));
+                             static_cast<double>(zfail->stencil_updates(true)));
     if (rasterized_mask_) {
       // The GL rasterizer produced every volume fragment; the mask passed only those above.
       stats.extra.emplace_back("mask_passed_fragments", static_cast<double>(counted.fragments));

@@ -48,7 +48,7 @@ std::string creation_key(const MethodOptions& o) {
         double(static_cast<int>(o.hybrid_mask)), double(static_cast<int>(o.izb_backend)),
         double(o.izb_logical), double(o.izb_physical), double(o.cc_light_culling),
         double(static_cast<int>(o.cc_clamping)), double(o.cc_slices), double(o.cc_leaf_triangles),
-        double(o.cc_refined_bounds)}) {
+        double(o.cc_refined_bounds), double(o.cc_zfail)}) {
     key += std::to_string(value) + "/";
   }
   return key;

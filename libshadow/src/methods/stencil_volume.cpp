@@ -160,7 +160,7 @@ class StencilVolume final : public Method {
       stats.fill_pixels = counts->fragments;
       stats.covered_pixels = counts->pixels;
       // z-pass updates where the depth test passes, z-fail where it fails.
-      stats.stencil_updates = caps ? counts->fragments - counts->depth_pass : counts->depth_pass;
+      stats.stencil_updates = counts->stencil_updates(caps);
       ctx.overdraw_counts = std::move(counts->per_pixel);
     }
     ctx.draw_volumes = [this, caps] { draw_volume_buffers(volumes_, caps); };

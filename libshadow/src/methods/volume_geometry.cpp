@@ -34,12 +34,14 @@ VolumeBuffers build_volume_buffers(const GpuScene& scene, glm::dvec4 light_world
 }
 
 VolumeBuffers upload_volume_buffers(const std::vector<glm::vec4>& positions,
-                                    std::vector<uint32_t> sides,
-                                    const std::vector<uint32_t>& caps) {
+                                    std::vector<uint32_t> sides, const std::vector<uint32_t>& caps,
+                                    const std::vector<uint32_t>& zpass) {
   VolumeBuffers out;
   out.side_index_count = static_cast<GLsizei>(sides.size());
   out.cap_index_count = static_cast<GLsizei>(caps.size());
+  out.zpass_index_count = static_cast<GLsizei>(zpass.size());
   sides.insert(sides.end(), caps.begin(), caps.end());
+  sides.insert(sides.end(), zpass.begin(), zpass.end());
   out.positions = gl::make_buffer(positions.data(), positions.size() * sizeof(glm::vec4));
   out.indices = gl::make_buffer(sides.data(), sides.size() * sizeof(uint32_t));
   out.vao = make_position_vao(out.positions, &out.indices);
@@ -53,12 +55,25 @@ void draw_volume_buffers(const VolumeBuffers& volumes, bool caps) {
   glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT, nullptr);
 }
 
+void draw_zpass_volume_buffers(const VolumeBuffers& volumes) {
+  if (volumes.zpass_index_count == 0) return;
+  const size_t first = static_cast<size_t>(volumes.side_index_count + volumes.cap_index_count);
+  glBindVertexArray(volumes.vao.id());
+  glDrawElements(GL_TRIANGLES, volumes.zpass_index_count, GL_UNSIGNED_INT,
+                 reinterpret_cast<const void*>(first * sizeof(uint32_t)));
+}
+
 geom::Result<VolumeCounts> count_volume_fragments(FrameContext& ctx, const VolumeBuffers& volumes,
                                                   bool caps) {
   VolumeCounts counts;
-  for (int pass = 0; pass < 2; ++pass) {
+  // Every fragment, then those in front of the visible surface; the same two for the
+  // z-pass group alone, when it has any.
+  const bool zpass = volumes.zpass_index_count > 0;
+  for (int pass = 0; pass < (zpass ? 4 : 2); ++pass) {
+    const bool depth_test = pass % 2 == 1;
+    const bool zpass_only = pass >= 2;
     std::vector<std::string> defines = {"COUNT"};
-    if (pass == 1) defines.push_back("COUNT_EARLY_DEPTH");
+    if (depth_test) defines.push_back("COUNT_EARLY_DEPTH");
     auto program = ctx.programs.get(
         {{GL_VERTEX_SHADER, "scene.vert"}, {GL_FRAGMENT_SHADER, "stencil_volume.frag"}}, defines);
     if (!program) return program.error();
@@ -67,27 +82,37 @@ geom::Result<VolumeCounts> count_volume_fragments(FrameContext& ctx, const Volum
     glDisable(GL_STENCIL_TEST);
     glDisable(GL_CULL_FACE);
     glDepthMask(GL_FALSE);
-    if (pass == 0) {
-      glDisable(GL_DEPTH_TEST);
-    } else {
+    if (depth_test) {
       glEnable(GL_DEPTH_TEST);
       glDepthFunc(GL_LESS);
+    } else {
+      glDisable(GL_DEPTH_TEST);
     }
     glUseProgram((*program)->id());
     gl::set_uniform(**program, "u_clip_from_world", ctx.clip_from_world);
-    draw_volume_buffers(volumes, caps);
+    if (!zpass_only) draw_volume_buffers(volumes, caps);
+    draw_zpass_volume_buffers(volumes);
     std::vector<uint32_t> per_pixel = ctx.read_counts();
     uint64_t sum = 0, covered = 0;
     for (uint32_t c : per_pixel) {
       sum += c;
       covered += c != 0 ? 1 : 0;
     }
-    if (pass == 0) {
-      counts.fragments = sum;
-      counts.pixels = covered;
-      counts.per_pixel = std::move(per_pixel);
-    } else {
-      counts.depth_pass = sum;
+    switch (pass) {
+      case 0:
+        counts.fragments = sum;
+        counts.pixels = covered;
+        counts.per_pixel = std::move(per_pixel);
+        break;
+      case 1:
+        counts.depth_pass = sum;
+        break;
+      case 2:
+        counts.zpass_fragments = sum;
+        break;
+      default:
+        counts.zpass_depth_pass = sum;
+        break;
     }
   }
   glEnable(GL_DEPTH_TEST);
