@@ -607,26 +607,37 @@ shadow::RenderOptions orbit_options(const OrbitMethod& method, const MethodFlags
   return options;
 }
 
-// One untimed warm-up on the first view, then every view once, on the same renderer (cc keeps
-// its sweep-and-prune state between them).
+// One untimed warm-up on the first view, then every view `frames` times, on the same
+// renderer (cc keeps its sweep-and-prune state between them): GPU times are the median of a
+// view's frames (one frame of llvmpipe swings by up to 1.5x), the CPU time is its first
+// frame's (the one that moved, where temporal coherence is measured), the fill its last's
+// (counted; it does not change between frames of one view).
 geom::Result<OrbitRun> measure_orbit(shadow::Renderer& renderer,
                                      const std::vector<shadow::Frame>& views,
-                                     const OrbitMethod& method, const MethodFlags& flags) {
+                                     const OrbitMethod& method, const MethodFlags& flags,
+                                     int frames) {
   geom::Result<shadow::RenderResult> warmup =
       renderer.render(views.front(), orbit_options(method, flags, false));
   if (!warmup) return warmup.error();
   OrbitRun run{.label = method.label};
   for (const shadow::Frame& view : views) {
-    geom::Result<shadow::RenderResult> result =
-        renderer.render(view, orbit_options(method, flags, true));
-    if (!result) return result.error();
-    const shadow::Stats& s = result->stats;
-    run.frames.push_back({.fill_pixels = s.fill_pixels,
-                          .sv_ms = sum_of(s.gpu_ms, {"stencil_volumes"}),
-                          .total_ms = s.gpu_total_ms(),
-                          .cpu_ms = sum_of(s.cpu_ms, {})});
-    run.mean_fill_pixels += static_cast<double>(s.fill_pixels) / views.size();
-    run.mean_sv_ms += run.frames.back().sv_ms / views.size();
+    std::vector<double> sv, total;
+    OrbitSample sample;
+    for (int i = 0; i < frames; ++i) {
+      geom::Result<shadow::RenderResult> result =
+          renderer.render(view, orbit_options(method, flags, i + 1 == frames));
+      if (!result) return result.error();
+      const shadow::Stats& s = result->stats;
+      sv.push_back(sum_of(s.gpu_ms, {"stencil_volumes"}));
+      total.push_back(s.gpu_total_ms());
+      if (i == 0) sample.cpu_ms = sum_of(s.cpu_ms, {});
+      sample.fill_pixels = s.fill_pixels;
+    }
+    sample.sv_ms = median(std::move(sv));
+    sample.total_ms = median(std::move(total));
+    run.frames.push_back(sample);
+    run.mean_fill_pixels += static_cast<double>(sample.fill_pixels) / views.size();
+    run.mean_sv_ms += sample.sv_ms / views.size();
   }
   return run;
 }
@@ -683,8 +694,9 @@ std::string ratio_text(double value, double reference) {
 void print_orbit_table(const BenchResult& bench, const OrbitResult& orbit, int views) {
   const auto zfail = std::find_if(orbit.runs.begin(), orbit.runs.end(),
                                   [](const OrbitRun& run) { return run.label == "sv-zfail"; });
-  std::printf("%s  %dx%d  %s  orbit of %s, mean per frame, GPU ms\n", bench.scene.c_str(),
-              bench.width, bench.height, bench.renderer.c_str(), frames_text(views).c_str());
+  std::printf("%s  %dx%d  %s  orbit of %s, mean per view of the median of %s, GPU ms\n",
+              bench.scene.c_str(), bench.width, bench.height, bench.renderer.c_str(),
+              frames_text(views).c_str(), frames_text(bench.frames).c_str());
   std::vector<std::vector<std::string>> rows = {
       {"method", "fill", "sv ms", "fill / sv-zfail", "sv ms / sv-zfail"}};
   for (const OrbitRun& run : orbit.runs) {
@@ -755,7 +767,8 @@ int run_orbit(const BenchArgs& args, shadow::Context& context, shadow::Renderer&
   OrbitResult orbit;
   for (const OrbitMethod& method : orbit_methods()) {
     print_progress(orbit.runs.size(), steps, method.label);
-    geom::Result<OrbitRun> run = measure_orbit(renderer, views, method, args.method_flags);
+    geom::Result<OrbitRun> run =
+        measure_orbit(renderer, views, method, args.method_flags, args.frames);
     print_log(context);
     if (!run) return fail(method.label + ": " + run.error().to_string());
     orbit.runs.push_back(std::move(run.value()));
@@ -886,7 +899,8 @@ std::function<int()> setup_bench(CLI::App& app) {
   app.add_option("--size", args->size, "Image size WxH")->capture_default_str();
   app.add_option("--camera", args->camera, "Camera name or index (default: the first)");
   app.add_option("--light", args->light, "Light name or index (default: the first)");
-  app.add_option("--frames", args->frames, "Timed frames per configuration")
+  app.add_option("--frames", args->frames,
+                 "Timed frames per configuration (--orbit: per view), their median reported")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   app.add_option("--out", args->out,
