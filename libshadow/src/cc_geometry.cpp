@@ -128,18 +128,22 @@ bool covers(std::span<const geom::DepthInterval> spans, double z0, double z1, do
   return false;
 }
 
-// Caps at every interval end; sides per silhouette edge and interval, cut at every depth in
-// `breaks` (all interval ends of the blocker's leaves). The cuts make every leaf put the
-// same vertices on the light ray of a vertex they share, so the leaves' volumes meet
+// Caps at every interval end; sides per silhouette edge and interval. On the light ray of
+// each vertex, every side puts a vertex at every interval end of every leaf holding that
+// vertex (`vertex_leaves`), where those leaves' caps and sides have theirs: leaves then meet
 // without T-junctions (which crack at pixel centres: measured, isolated wrong pixels on the
-// knot), and a piece of a shared edge that both sides span is the other side's piece
-// reversed: neither draws it (§3.3).
+// knot). A side is split across at the interval ends of the leaf on its edge's other side,
+// so that a piece of a shared edge that both sides span is the other side's piece
+// reversed: neither draws it (§3.3). Within a piece the two rays' vertices are zipped into a
+// strip: a cut that only one ray needs costs one triangle, not two, and never reaches the
+// rest of the silhouette (cutting every side at every end of the blocker's leaves drew 2.5
+// times the triangles on the robots).
 //
 // A blocker with no light-facing face at all holds the light inside: everything outside it is
 // in shadow. Its (standard) leaves then draw sv-zfail's volume, the far cap alone: every face
 // at infinity, which closes around the light (`encloses_light`).
 Part caster_part(const CcSubObject& so, const CcSilhouette& s, uint32_t caster,
-                 const CcVolumeInput& in, const LightRays& rays, std::span<const double> breaks,
+                 const CcVolumeInput& in, const LightRays& rays, const VertexLeaves& vertex_leaves,
                  bool encloses_light) {
   Part part;
   const std::span<const geom::DepthInterval> mine = spans(in, caster);
@@ -169,16 +173,47 @@ Part caster_part(const CcSubObject& so, const CcSilhouette& s, uint32_t caster,
                     base + n + idx[3 * f + 2]);
     }
   }
+  // The depths of a side's vertices on the ray of local vertex v within [z0, z1]: both ends,
+  // and every interval end in between of the leaves holding v (ends at or before v's own
+  // depth all lie at v).
+  auto ray_depths = [&](uint32_t v, double z0, double z1, std::vector<double>& out) {
+    out.assign(1, z0);
+    const double after = std::max(z0, z[v]);
+    for (uint32_t leaf : vertex_leaves.of(so.global_vertices[v])) {
+      for (const geom::DepthInterval& iv : spans(in, leaf)) {
+        for (double d : {iv.z0, iv.z1}) {
+          if (d > after && d < z1 && d != kOnPlane) out.push_back(d);
+        }
+      }
+    }
+    std::sort(out.begin() + 1, out.end());
+    out.erase(std::unique(out.begin() + 1, out.end()), out.end());
+    out.push_back(z1);
+  };
+  std::vector<double> d0, d1;
   auto piece = [&](const geom::SilhouetteEdge& e, double z0, double z1) {
     const glm::dvec3 &p0 = so.mesh.positions[e.v0], &p1 = so.mesh.positions[e.v1];
+    ray_depths(e.v0, z0, z1, d0);
+    ray_depths(e.v1, z0, z1, d1);
     const uint32_t base = static_cast<uint32_t>(part.positions.size());
-    part.positions.push_back(rays.at(p0, z[e.v0], z0));
-    part.positions.push_back(rays.at(p1, z[e.v1], z0));
-    part.positions.push_back(rays.at(p1, z[e.v1], z1));
-    part.positions.push_back(rays.at(p0, z[e.v0], z1));
-    push_triangle(part.sides, base, base + 1, base + 2);
-    push_triangle(part.sides, base, base + 2, base + 3);
+    const uint32_t n0 = static_cast<uint32_t>(d0.size()), n1 = static_cast<uint32_t>(d1.size());
+    for (double d : d0) part.positions.push_back(rays.at(p0, z[e.v0], d));
+    for (double d : d1) part.positions.push_back(rays.at(p1, z[e.v1], d));
+    // The strip p0(z0) p1(z0) ... p1(z1) p0(z1), counter-clockwise as the quad
+    // (p0(z0), p1(z0), p1(z1)), (p0(z0), p1(z1), p0(z1)) it replaces, advancing along the ray
+    // whose next vertex is nearer.
+    uint32_t i = 0, j = 0;
+    while (i + 1 < n0 || j + 1 < n1) {
+      if (i + 1 >= n0 || (j + 1 < n1 && d1[j + 1] <= d0[i + 1])) {
+        push_triangle(part.sides, base + i, base + n0 + j, base + n0 + j + 1);
+        ++j;
+      } else {
+        push_triangle(part.sides, base + i, base + n0 + j, base + i + 1);
+        ++i;
+      }
+    }
   };
+  std::vector<double> splits;
   for (size_t k = 0; k < s.edges.size(); ++k) {
     const geom::SilhouetteEdge& e = s.edges[k];
     const uint32_t other = s.lit_neighbour[k];
@@ -186,12 +221,18 @@ Part caster_part(const CcSubObject& so, const CcSilhouette& s, uint32_t caster,
         other == kNoShared || (!in.wedges.empty() && in.modes[other] == CasterMode::kClamped)
             ? std::span<const geom::DepthInterval>()  // a discrete neighbour draws its own
             : spans(in, other);
+    splits.clear();
+    for (const geom::DepthInterval& iv : theirs) {
+      for (double d : {iv.z0, iv.z1}) {
+        if (std::isfinite(d) && d != kOnPlane) splits.push_back(d);
+      }
+    }
     const double below = std::min(z[e.v0], z[e.v1]);  // cuts at or below it change nothing
     for (const geom::DepthInterval& iv : mine) {
       if (iv.z1 <= below) continue;
       double start = iv.z0;
-      auto cut = std::upper_bound(breaks.begin(), breaks.end(), std::max(start, below));
-      for (; cut != breaks.end() && *cut < iv.z1; ++cut) {
+      auto cut = std::upper_bound(splits.begin(), splits.end(), std::max(start, below));
+      for (; cut != splits.end() && *cut < iv.z1; ++cut) {
         if (!covers(theirs, start, *cut, below)) piece(e, start, *cut);
         start = *cut;
       }
@@ -482,6 +523,23 @@ CcCasters make_cc_casters(const GpuScene& scene, const geom::KdSplitOptions& opt
       }
     }
   });
+  // Per blocker, the leaves holding each vertex.
+  out.vertex_leaves.resize(scene.blockers.size());
+  tbb::parallel_for(size_t{0}, scene.blockers.size(), [&](size_t b) {
+    VertexLeaves& vl = out.vertex_leaves[b];
+    const uint32_t first = out.first_caster[b];
+    const uint32_t count = static_cast<uint32_t>(out.splits[b].sub_objects.size());
+    vl.offsets.assign(scene.blockers[b].mesh.positions.size() + 1, 0);
+    for (uint32_t c = first; c < first + count; ++c) {
+      for (uint32_t v : out.sub_objects[c].global_vertices) ++vl.offsets[v + 1];
+    }
+    for (size_t v = 1; v < vl.offsets.size(); ++v) vl.offsets[v] += vl.offsets[v - 1];
+    vl.leaves.resize(vl.offsets.back());
+    std::vector<uint32_t> next(vl.offsets.begin(), vl.offsets.end() - 1);
+    for (uint32_t c = first; c < first + count; ++c) {
+      for (uint32_t v : out.sub_objects[c].global_vertices) vl.leaves[next[v]++] = c;
+    }
+  });
   return out;
 }
 
@@ -560,19 +618,6 @@ VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& in
     });
     in.intervals = &on_faces;
   }
-  // Every interval end of every leaf with a volume, per blocker, where all its sides are cut.
-  std::vector<std::vector<double>> breaks(casters.splits.size());
-  for (size_t i = 0; i < n; ++i) {
-    for (const geom::DepthInterval& iv : spans(in, static_cast<uint32_t>(i))) {
-      for (double d : {iv.z0, iv.z1}) {
-        if (std::isfinite(d) && d != kOnPlane) breaks[casters.sub_objects[i].blocker].push_back(d);
-      }
-    }
-  }
-  for (std::vector<double>& b : breaks) {
-    std::sort(b.begin(), b.end());
-    b.erase(std::unique(b.begin(), b.end()), b.end());
-  }
   std::vector<Part> parts(n);
   std::vector<CcVolumeCounts> discrete_counts(n);
   // Per blocker, its candidate end planes and the end choices of each of its ranges (shared
@@ -599,11 +644,8 @@ VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& in
       parts[i] = discrete_part(so, input.silhouettes[i], c, input, rays, planes[so.blocker],
                                choices[so.blocker], discrete_counts[i]);
     } else if (input.modes[i] != CasterMode::kCulled) {
-      // A leaf alone in its blocker shares no rays: its own interval ends are all the cuts.
-      const bool alone = casters.splits[so.blocker].sub_objects.size() == 1;
       parts[i] = caster_part(so, input.silhouettes[i], c, in, rays,
-                             alone ? std::span<const double>() : breaks[so.blocker],
-                             encloses_light[so.blocker] != 0);
+                             casters.vertex_leaves[so.blocker], encloses_light[so.blocker] != 0);
     }
   });
   // The blockers whose volumes all stay clear of the eye: the z-pass group.

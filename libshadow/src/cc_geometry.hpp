@@ -33,11 +33,23 @@ struct CcSubObject {
   geom::Bounds bounds;  // world, exact (unpadded)
 };
 
+// The leaves (caster indices) that hold each vertex of one blocker.
+struct VertexLeaves {
+  std::vector<uint32_t> offsets{0};  // per vertex, and one past the last
+  std::vector<uint32_t> leaves;
+
+  std::span<const uint32_t> of(uint32_t vertex) const {
+    return std::span<const uint32_t>(leaves).subspan(offsets[vertex],
+                                                     offsets[vertex + 1] - offsets[vertex]);
+  }
+};
+
 // Every blocker's leaves, in blocker order; first_caster[b] is the index of blocker b's leaf 0.
 struct CcCasters {
   std::vector<geom::KdSplit> splits;  // per blocker
   std::vector<CcSubObject> sub_objects;
-  std::vector<uint32_t> first_caster;  // per blocker
+  std::vector<uint32_t> first_caster;       // per blocker
+  std::vector<VertexLeaves> vertex_leaves;  // per blocker
 };
 
 // Splits every blocker of `scene` (geom::kd_split with `options`) and builds the leaves'
@@ -116,24 +128,24 @@ struct CcVolumeCounts {
   uint64_t clamped_casters = 0;
   uint64_t standard_casters = 0;
   uint64_t intervals = 0;
-  uint64_t merged_edges = 0;  // shared silhouette edges whose other side has a volume too
-  uint64_t plane_ends = 0;    // discrete: volume ends on a slicing plane
-  uint64_t depth_ends = 0;    // discrete: ends at the caster, at a depth or at infinity
-  uint64_t box_ends = 0;      // ends on a receiver-box face (continuous: last intervals)
+  uint64_t merged_edges = 0;   // shared silhouette edges whose other side has a volume too
+  uint64_t plane_ends = 0;     // discrete: volume ends on a slicing plane
+  uint64_t depth_ends = 0;     // discrete: ends at the caster, at a depth or at infinity
+  uint64_t box_ends = 0;       // ends on a receiver-box face (continuous: last intervals)
   uint64_t zpass_casters = 0;  // casters with a volume in the z-pass group
 };
 
 // Every caster's volume, uploaded as [sides | caps]: caps at both ends of each interval
 // (lit faces, the far ones reversed), sides per silhouette edge and interval. Standard
 // volumes are the one interval from the caster to infinity (w = 0 far end). In a blocker
-// split into several leaves, every side is cut at every interval end of the blocker's
-// leaves, so that leaves put the same vertices on the light rays they share (no
-// T-junctions), and the pieces of a shared edge that both sides span, being the same quads
-// reversed, are drawn by neither (§3.3). With wedges (discrete clamping), a clamped caster's
-// range's ends are projected onto a wedge plane where that is conservative for all the
-// blocker's discrete leaves (no cap is drawn there when planes_through_eye: it has no area
-// on the screen), or onto a face of its receiver box, and are the depth ends otherwise;
-// shared edges between discrete leaves merge.
+// split into several leaves, every side has a vertex on a vertex's light ray at every
+// interval end of the leaves holding that vertex, so that leaves put the same vertices on
+// the light rays they share (no T-junctions), and the pieces of a shared edge that both
+// sides span, being the same strips reversed, are drawn by neither (§3.3). With wedges (discrete
+// clamping), a clamped caster's range's ends are projected onto a wedge plane where that is
+// conservative for all the blocker's discrete leaves (no cap is drawn there when
+// planes_through_eye: it has no area on the screen), or onto a face of its receiver box, and are
+// the depth ends otherwise; shared edges between discrete leaves merge.
 //
 // A blocker all of whose volumes are clamped (none standard, none around the light) and
 // stay clear of input.eye (off the light rays through each leaf, or each leaf's volume
