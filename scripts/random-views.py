@@ -54,10 +54,13 @@ def main():
     parser.add_argument("--trials", type=int, default=2, help="random views per scene and light")
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--size", default="160x120")
+    parser.add_argument("--keep", help="write the views and masks into this directory")
     args = parser.parse_args()
     rng = random.Random(args.seed)
     worst = {}
-    with tempfile.TemporaryDirectory() as tmp:
+    with tempfile.TemporaryDirectory() as scratch:
+        tmp = args.keep or scratch
+        os.makedirs(tmp, exist_ok=True)
         for scene in args.scenes.split(","):
             for kind in ("point", "spot", "directional"):
                 base = os.path.join(tmp, f"{scene}_{kind}.gltf")

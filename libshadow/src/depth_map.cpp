@@ -7,8 +7,9 @@
 
 namespace shadow {
 
-void DepthMap::create(int size, bool linear, Coverage coverage) {
+void DepthMap::create(int size, bool linear, Coverage coverage, Faces faces, bool raw) {
   coverage_ = coverage;
+  faces_ = faces;
   const int n = std::clamp(size, 16, 16384);
   const GLenum filter = linear ? GL_LINEAR : GL_NEAREST;
   for (GLenum target : {GL_TEXTURE_2D, GL_TEXTURE_CUBE_MAP}) {
@@ -19,7 +20,8 @@ void DepthMap::create(int size, bool linear, Coverage coverage) {
     glTextureParameteri(texture.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glTextureParameteri(texture.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     glTextureParameteri(texture.id(), GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
-    glTextureParameteri(texture.id(), GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+    glTextureParameteri(texture.id(), GL_TEXTURE_COMPARE_MODE,
+                        raw ? GL_NONE : GL_COMPARE_REF_TO_TEXTURE);
     glTextureParameteri(texture.id(), GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
     (target == GL_TEXTURE_2D ? map_ : cube_) = std::move(texture);
   }
@@ -52,7 +54,15 @@ geom::Result<ResolveInputs> DepthMap::draw(FrameContext& ctx, float bias_slope, 
   glDepthFunc(GL_LESS);
   glDepthMask(GL_TRUE);
   glDisable(GL_STENCIL_TEST);
-  glDisable(GL_CULL_FACE);
+  // The light's views keep the world's handedness (glm::lookAt and perspective/ortho), so
+  // the outward faces facing the light are counter-clockwise in every one.
+  if (faces_ == Faces::kBack) {
+    glEnable(GL_CULL_FACE);
+    glCullFace(GL_FRONT);
+    glFrontFace(GL_CCW);
+  } else {
+    glDisable(GL_CULL_FACE);
+  }
   glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
   // Slope-scaled bias: the offset grows with the depth slope of each shadow-map triangle.
   glEnable(GL_POLYGON_OFFSET_FILL);
@@ -76,6 +86,8 @@ geom::Result<ResolveInputs> DepthMap::draw(FrameContext& ctx, float bias_slope, 
     scene.draw_blockers();
   }
   ctx.timer.end();
+  glDisable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
   glDisable(GL_POLYGON_OFFSET_FILL);
   glDisable(GL_DEPTH_CLAMP);
   if (views.cube) {

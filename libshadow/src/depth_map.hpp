@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The blockers' depth seen from the light, in a 2D depth texture (spot, directional) or a
-// depth cube map (point): the shadow map of `sm`, and the coarse map the hybrid classifies
-// pixels with. Comparison sampling (LEQUAL) is set, so sampler2DShadow/samplerCubeShadow
-// lookups and textureGather return the depth tests directly.
+// depth cube map (point): the shadow map of `sm`, and the coarse maps the hybrid classifies
+// pixels with. Comparison sampling (LEQUAL) is set unless created raw, so
+// sampler2DShadow/samplerCubeShadow lookups and textureGather return the depth tests
+// directly; raw maps give the depths themselves (sampler2D/samplerCube).
 #pragma once
 
 #include "frame_context.hpp"
@@ -16,9 +17,14 @@ class DepthMap {
   // How blocker triangles cover texels: the GL rule (texel centres), every texel a triangle
   // touches, or only the texels it covers wholly (shadow_map_conservative.geom).
   enum class Coverage { kCentres, kTouched, kWhole };
+  // Which faces of the (closed, outward) blockers it holds: all, or only those facing away
+  // from the light (the nearest back face: where the light leaves the first blocker).
+  enum class Faces { kAll, kBack };
 
-  // Texels per side (per cube face); `linear` gives the hardware 2x2 compare filtering.
-  void create(int size, bool linear, Coverage coverage = Coverage::kCentres);
+  // Texels per side (per cube face); `linear` gives the hardware 2x2 compare filtering;
+  // `raw`: no comparison sampling.
+  void create(int size, bool linear, Coverage coverage = Coverage::kCentres,
+              Faces faces = Faces::kAll, bool raw = false);
   int size() const { return size_; }
 
   // Draws the map for the frame's light with slope-scaled polygon offset, timed as `pass`.
@@ -30,6 +36,7 @@ class DepthMap {
  private:
   int size_ = 0;
   Coverage coverage_ = Coverage::kCentres;
+  Faces faces_ = Faces::kAll;
   gl::Texture map_;
   gl::Texture cube_;
   gl::Framebuffer framebuffer_;

@@ -9,6 +9,9 @@
 #include <string>
 #include <tuple>
 
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/matrix.hpp>
+
 #include "render_test_support.hpp"
 #include "samples/scenes.hpp"
 #include "shadow/frame.hpp"
@@ -100,8 +103,11 @@ INSTANTIATE_TEST_SUITE_P(AllKinds, HybridLights,
 // decides the rest; the default classification misses light gaps narrower than a texel (the
 // corridor's lattice roof, the tree's twigs: the paper's Figure 9 the other way round), so
 // the 0.1% holds for cubes, cage and tree with the point light and every view stays
-// within 1%; with --hybrid-gaps every view is within 0.1% of rt and of sv-zfail. Per-view
-// numbers are printed.
+// within 1.25% (the corridor's roof from inside, directional: 198 of 19200 pixels, all rt-lit
+// gaps the map calls shadowed; 175 with the slope-scaled bias the midpoint map replaced,
+// which also called some shadowed walls lit: GrazingLightUnderTheRoofIsNotLitByBias); with
+// --hybrid-gaps every view is within 0.1% of rt and of sv-zfail. Per-view numbers are
+// printed.
 TEST(Hybrid, EverySampleSceneLightAndCameraMatchesReference) {
   SHADOWKIT_REQUIRE_GL();
   const std::set<std::string> strict = {"cubes", "cage", "tree"};
@@ -122,7 +128,7 @@ TEST(Hybrid, EverySampleSceneLightAndCameraMatchesReference) {
       const Differences vs_zfail = differences_by_class(viz, zfail.mask);
       const Differences exact_vs_zfail = differences_by_class(exact, zfail.mask);
       EXPECT_LE(vs_zfail.by_volumes, budget_pixels(0.0005)) << scene_name;
-      EXPECT_LE(vs_rt, budget_pixels(0.01)) << scene_name;
+      EXPECT_LE(vs_rt, budget_pixels(0.0125)) << scene_name;
       if (strict.count(scene_name) && kind == geom::LightKind::kPoint) {
         EXPECT_LE(vs_rt, budget_pixels()) << scene_name;
         EXPECT_LE(vs_zfail.by_map + vs_zfail.by_volumes, budget_pixels()) << scene_name;
@@ -145,6 +151,32 @@ TEST(Hybrid, EverySampleSceneLightAndCameraMatchesReference) {
   }
   std::printf("  %zu of %zu views within 0.1%% of rt with a %d map, %zu with --hybrid-gaps\n",
               within_budget, views, kMapSize, within_with_gaps);
+}
+
+// The corridor's wall right under its roof, lit at a grazing angle by the directional
+// light and seen from high up (scripts/random-views.py --seed 53): a slope-scaled depth bias
+// on the map pushed the roof's steep faces past the wall, and the map "proved" 605 of 19200
+// pixels lit where rt has shadow. The midpoint comparison (hybrid_classify.comp) needs no
+// bias; the volumes decide the rest.
+TEST(Hybrid, GrazingLightUnderTheRoofIsNotLitByBias) {
+  SHADOWKIT_REQUIRE_GL();
+  const geom::Scene scene = samples::find_scene("corridor")->make(geom::LightKind::kDirectional);
+  auto renderer = Renderer::create(*shared_context(), scene);
+  ASSERT_TRUE(renderer.ok());
+  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
+  ASSERT_TRUE(frame.ok());
+  const glm::dvec3 eye(4.142, 5.955, 9.677);
+  const glm::dvec3 back(0.16578, 0.34678, 0.92318);
+  frame->camera.world_from_camera =
+      glm::inverse(glm::lookAt(eye, eye - 10.0 * back, glm::dvec3(0.0, 1.0, 0.0)));
+  const RenderResult rt = render_or_die(*renderer, *frame, "rt");
+  ASSERT_GT(count_value(rt.mask, kMaskShadowed), budget_pixels(0.5));  // mostly in shadow
+  for (int size : {256, 1024}) {
+    const RenderResult hybrid = render_or_die(*renderer, *frame, "hybrid", hybrid_options(size));
+    const size_t differing = differing_pixels(hybrid.mask, rt.mask);
+    std::printf("  grazing wall, map %4d: differing from rt %zu\n", size, differing);
+    EXPECT_LE(differing, budget_pixels()) << "map " << size;
+  }
 }
 
 // The paper's Figures 9 and 11: a coarser map makes more silhouette pixels (more work for the

@@ -149,12 +149,18 @@ class Hybrid final : public Method {
     // Conservative classification: "lit" only where no blocker touches a texel, and with
     // hybrid_gaps "shadowed" only from texels blockers cover wholly (hybrid_classify.comp);
     // --hybrid-plain: the paper's one map.
-    map_.create(options_.shadow_map_size, false,
-                options_.hybrid_conservative && options_.hybrid_gaps
-                    ? DepthMap::Coverage::kWhole
-                    : DepthMap::Coverage::kCentres);
+    // Each map twice: its nearest faces and its nearest back faces, raw depths for the
+    // midpoint comparison (hybrid_classify.comp).
+    const DepthMap::Coverage plain = options_.hybrid_conservative && options_.hybrid_gaps
+                                         ? DepthMap::Coverage::kWhole
+                                         : DepthMap::Coverage::kCentres;
+    map_.create(options_.shadow_map_size, false, plain, DepthMap::Faces::kAll, true);
+    map_back_.create(options_.shadow_map_size, false, plain, DepthMap::Faces::kBack, true);
     if (options_.hybrid_conservative) {
-      conservative_map_.create(options_.shadow_map_size, false, DepthMap::Coverage::kTouched);
+      conservative_map_.create(options_.shadow_map_size, false, DepthMap::Coverage::kTouched,
+                               DepthMap::Faces::kAll, true);
+      conservative_back_.create(options_.shadow_map_size, false, DepthMap::Coverage::kTouched,
+                                DepthMap::Faces::kBack, true);
     }
     counters_ = gl::make_buffer(nullptr, sizeof(Counters));
     return {};
@@ -175,15 +181,21 @@ class Hybrid final : public Method {
     }
     stats.volume_triangles = volumes_->triangle_count(true);
 
-    geom::Result<ResolveInputs> map =
-        map_.draw(ctx, options_.bias_slope, options_.bias_units, "shadow_map");
+    // No depth bias: the midpoint comparison needs none.
+    geom::Result<ResolveInputs> map = map_.draw(ctx, 0.0f, 0.0f, "shadow_map");
     if (!map) return map.error();
-    GLuint conservative = 0;
+    geom::Result<ResolveInputs> back = map_back_.draw(ctx, 0.0f, 0.0f, "shadow_map");
+    if (!back) return back.error();
+    MapTextures textures{.plain = map->texture, .plain_back = back->texture};
     if (options_.hybrid_conservative) {
-      geom::Result<ResolveInputs> drawn = conservative_map_.draw(
-          ctx, options_.bias_slope, options_.bias_units, "shadow_map_conservative");
+      geom::Result<ResolveInputs> drawn =
+          conservative_map_.draw(ctx, 0.0f, 0.0f, "shadow_map_conservative");
       if (!drawn) return drawn.error();
-      conservative = drawn->texture;
+      geom::Result<ResolveInputs> drawn_back =
+          conservative_back_.draw(ctx, 0.0f, 0.0f, "shadow_map_conservative");
+      if (!drawn_back) return drawn_back.error();
+      textures.conservative = drawn->texture;
+      textures.conservative_back = drawn_back->texture;
     }
     if (targets_.width != ctx.width() || targets_.height != ctx.height()) {
       targets_.create(ctx.width(), ctx.height());
@@ -197,7 +209,7 @@ class Hybrid final : public Method {
     glClearTexImage(targets_.stencil.id(), 0, GL_RED_INTEGER, GL_INT, &no_count);
     bind_buffers();
 
-    if (geom::Status s = classify(ctx, *map, conservative); !s) return s;
+    if (geom::Status s = classify(ctx, *map, textures); !s) return s;
     geom::Status shaded = rasterized_mask_ ? draw_masked_volumes(ctx) : compute_volumes(ctx);
     if (!shaded) return shaded;
 
@@ -230,10 +242,19 @@ class Hybrid final : public Method {
   }
 
   // Step 2: classes, tile masks, super-tile flags.
-  geom::Status classify(FrameContext& ctx, const ResolveInputs& map, GLuint conservative) {
+  // The raw depth maps classify reads: nearest faces and nearest back faces, plain and
+  // (0 when not conservative) conservative.
+  struct MapTextures {
+    GLuint plain = 0;
+    GLuint plain_back = 0;
+    GLuint conservative = 0;
+    GLuint conservative_back = 0;
+  };
+
+  geom::Status classify(FrameContext& ctx, const ResolveInputs& map, const MapTextures& textures) {
     const bool cube = map.visibility == Visibility::kShadowCube;
     std::vector<std::string> defines = {cube ? "SHADOW_CUBE" : "SHADOW_MAP_2D"};
-    if (conservative != 0) defines.push_back("CONSERVATIVE");
+    if (textures.conservative != 0) defines.push_back("CONSERVATIVE");
     auto program = ctx.programs.get({{GL_COMPUTE_SHADER, "hybrid_classify.comp"}}, defines);
     if (!program) return program.error();
     const gl::Program& p = **program;
@@ -244,8 +265,12 @@ class Hybrid final : public Method {
     gl::set_uniform(p, "u_cube_far", map.cube_far);
     glBindTextureUnit(0, ctx.targets.position.id());
     glBindTextureUnit(1, ctx.targets.normal.id());
-    glBindTextureUnit(3, map.texture);
-    if (conservative != 0) glBindTextureUnit(4, conservative);
+    glBindTextureUnit(3, textures.plain);
+    glBindTextureUnit(5, textures.plain_back);
+    if (textures.conservative != 0) {
+      glBindTextureUnit(4, textures.conservative);
+      glBindTextureUnit(6, textures.conservative_back);
+    }
     glBindImageTexture(0, targets_.classes.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R8UI);
     glUseProgram(p.id());
     ctx.timer.begin("classify");
@@ -469,7 +494,9 @@ class Hybrid final : public Method {
   bool depth_bounds_ = false;     // the driver has EXT_depth_bounds_test
   bool rasterized_mask_ = false;  // draw_masked_volumes, not compute_volumes
   DepthMap map_;
-  DepthMap conservative_map_;  // the same view, every touched texel (hybrid_classify.comp)
+  DepthMap map_back_;           // the same, its nearest back faces
+  DepthMap conservative_map_;   // the same view, every touched texel (hybrid_classify.comp)
+  DepthMap conservative_back_;  // and its nearest back faces
   bool clamped_ = false;
   CcVolumes cc_;                            // clamped_: its volumes
   VolumeBuffers infinite_volumes_;          // otherwise
