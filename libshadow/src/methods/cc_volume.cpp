@@ -46,6 +46,8 @@ struct Pass {
   StencilFace back = {GL_KEEP, GL_KEEP, GL_KEEP};
 };
 
+constexpr const char* kVolumePassName = "stencil_volumes";  // both groups, timed as one
+
 // clang-format off
 // The culling queries (cc_eye_queries, cc_light_depth, cc_light_queries) and, with discrete
 // clamping, the slice queries (cc_slice_queries) run first, inside
@@ -59,19 +61,17 @@ struct Pass {
 // timed pass.
 constexpr Pass kPasses[] = {
     {.name = "gbuffer", .group = Group::kNone, .depth_func = GL_LESS, .depth_write = true},
-    {.name = "stencil_volumes", .group = Group::kZFail, .depth_func = GL_LESS,
+    {.name = kVolumePassName, .group = Group::kZFail, .depth_func = GL_LESS,
      .depth_write = false, .stencil_test = true,
      .front = {GL_KEEP, GL_DECR_WRAP, GL_KEEP},   // depth fail: -1
      .back = {GL_KEEP, GL_INCR_WRAP, GL_KEEP}},   // depth fail: +1
-    {.name = "stencil_volumes", .group = Group::kZPass, .depth_func = GL_LESS,
+    {.name = kVolumePassName, .group = Group::kZPass, .depth_func = GL_LESS,
      .depth_write = false, .stencil_test = true,
      .front = {GL_KEEP, GL_KEEP, GL_INCR_WRAP},   // depth pass: +1
      .back = {GL_KEEP, GL_KEEP, GL_DECR_WRAP}},   // depth pass: -1
     {.name = "shade", .group = Group::kNone},  // stencil EQUAL 0 lit, NOTEQUAL 0 shadowed
 };
 // clang-format on
-constexpr const Pass& kZFailPass = kPasses[1];
-constexpr const Pass& kZPassPass = kPasses[2];
 
 void apply(const Pass& pass) {
   glEnable(GL_DEPTH_TEST);
@@ -89,12 +89,17 @@ void apply(const Pass& pass) {
   glFrontFace(GL_CCW);
 }
 
-// Both groups, each in its pass's state.
+// The volume passes (both groups), each in its state.
 void draw_counted(const VolumeBuffers& volumes) {
-  apply(kZFailPass);
-  draw_volume_buffers(volumes, true);
-  apply(kZPassPass);
-  draw_zpass_volume_buffers(volumes);
+  for (const Pass& pass : kPasses) {
+    if (pass.group == Group::kNone) continue;
+    apply(pass);
+    if (pass.group == Group::kZFail) {
+      draw_volume_buffers(volumes, true);
+    } else {
+      draw_zpass_volume_buffers(volumes);
+    }
+  }
 }
 
 // The V > R heuristic's costs, measured as §3.2.1 says: "rendering at a low resolution, e.g.
@@ -185,7 +190,7 @@ class CcVolume final : public Method {
     ctx.bind_gbuffer_for_stencil();
     glUseProgram((*program)->id());
     gl::set_uniform(**program, "u_clip_from_world", ctx.clip_from_world);
-    ctx.timer.begin(kZFailPass.name);
+    ctx.timer.begin(kVolumePassName);
     draw_counted(volumes);
     ctx.timer.end();
     glDisable(GL_STENCIL_TEST);
