@@ -41,8 +41,8 @@ enum class CcClamping { kContinuous, kDiscrete, kBoth };
 struct MethodOptions {
   int shadow_map_size = 2048;   // texels per side (per cube face for point lights)
   bool pcf = false;             // 3x3 percentage-closer filtering (the mask thresholds at 0.5)
-  float bias_slope = 2.0f;      // glPolygonOffset factor while drawing the shadow map
-  float bias_units = 4.0f;      // glPolygonOffset units
+  float bias_slope = 2.0f;      // sm: glPolygonOffset factor (the hybrid needs no bias)
+  float bias_units = 4.0f;      // sm: glPolygonOffset units
   bool count_fragments = true;  // run the untimed counting passes for sv_fragments & co.
   Viz viz = Viz::kNone;
   // hybrid: classify with a second, conservatively rasterized map too, so that blockers
