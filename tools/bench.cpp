@@ -607,39 +607,66 @@ shadow::RenderOptions orbit_options(const OrbitMethod& method, const MethodFlags
   return options;
 }
 
-// One untimed warm-up on the first view, then every view `frames` times, on the same
-// renderer (cc keeps its sweep-and-prune state between them): GPU times are the median of a
-// view's frames (one frame of llvmpipe swings by up to 1.5x), the CPU time is its first
-// frame's (the one that moved, where temporal coherence is measured), the fill its last's
-// (counted; it does not change between frames of one view).
-geom::Result<OrbitRun> measure_orbit(shadow::Renderer& renderer,
-                                     const std::vector<shadow::Frame>& views,
-                                     const OrbitMethod& method, const MethodFlags& flags,
-                                     int frames) {
-  geom::Result<shadow::RenderResult> warmup =
-      renderer.render(views.front(), orbit_options(method, flags, false));
-  if (!warmup) return warmup.error();
-  OrbitRun run{.label = method.label};
-  for (const shadow::Frame& view : views) {
-    std::vector<double> sv, total;
-    OrbitSample sample;
-    for (int i = 0; i < frames; ++i) {
-      geom::Result<shadow::RenderResult> result =
-          renderer.render(view, orbit_options(method, flags, i + 1 == frames));
-      if (!result) return result.error();
-      const shadow::Stats& s = result->stats;
-      sv.push_back(sum_of(s.gpu_ms, {"stencil_volumes"}));
-      total.push_back(s.gpu_total_ms());
-      if (i == 0) sample.cpu_ms = sum_of(s.cpu_ms, {});
-      sample.fill_pixels = s.fill_pixels;
-    }
-    sample.sv_ms = median(std::move(sv));
-    sample.total_ms = median(std::move(total));
-    run.frames.push_back(sample);
-    run.mean_fill_pixels += static_cast<double>(sample.fill_pixels) / views.size();
-    run.mean_sv_ms += sample.sv_ms / views.size();
+// One view of one method on its renderer's method object: `frames` timed renders (the first
+// moves it there, the last counts the fill). GPU times are the median of the frames (one
+// frame of llvmpipe swings by up to 1.5x), the CPU time is the first frame's (the one that
+// moved, where temporal coherence is measured), the fill the last's (it does not change
+// between frames of one view).
+geom::Result<OrbitSample> measure_view(shadow::Renderer& renderer, const shadow::Frame& view,
+                                       const OrbitMethod& method, const MethodFlags& flags,
+                                       int frames) {
+  std::vector<double> sv, total;
+  OrbitSample sample;
+  for (int i = 0; i < frames; ++i) {
+    geom::Result<shadow::RenderResult> result =
+        renderer.render(view, orbit_options(method, flags, i + 1 == frames));
+    if (!result) return result.error();
+    const shadow::Stats& s = result->stats;
+    sv.push_back(sum_of(s.gpu_ms, {"stencil_volumes"}));
+    total.push_back(s.gpu_total_ms());
+    if (i == 0) sample.cpu_ms = sum_of(s.cpu_ms, {});
+    sample.fill_pixels = s.fill_pixels;
   }
-  return run;
+  sample.sv_ms = median(std::move(sv));
+  sample.total_ms = median(std::move(total));
+  return sample;
+}
+
+// `error` with the method's label in front of its message.
+geom::Error labelled(const std::string& label, geom::Error error) {
+  error.message = label + ": " + error.message;
+  return error;
+}
+
+// Every method along the path, on one renderer (which keeps one method object per
+// configuration, so cc keeps its own sweep-and-prune state from view to view): one untimed
+// warm-up each on the first view, then view by view every method in turn, so that a slow
+// spell of the machine weighs on all methods of a view alike and the ratios stay fair.
+geom::Result<std::vector<OrbitRun>> measure_orbit(shadow::Renderer& renderer,
+                                                  const std::vector<shadow::Frame>& views,
+                                                  std::span<const OrbitMethod> methods,
+                                                  const MethodFlags& flags, int frames,
+                                                  shadow::Context& context, size_t steps) {
+  std::vector<OrbitRun> runs;
+  for (const OrbitMethod& method : methods) {
+    geom::Result<shadow::RenderResult> warmup =
+        renderer.render(views.front(), orbit_options(method, flags, false));
+    if (!warmup) return labelled(method.label, warmup.error());
+    runs.push_back({.label = method.label});
+  }
+  for (size_t v = 0; v < views.size(); ++v) {
+    print_progress(v, steps, "view " + std::to_string(v + 1) + ", every method");
+    for (size_t m = 0; m < methods.size(); ++m) {
+      geom::Result<OrbitSample> sample =
+          measure_view(renderer, views[v], methods[m], flags, frames);
+      print_log(context);
+      if (!sample) return labelled(methods[m].label, sample.error());
+      runs[m].frames.push_back(*sample);
+      runs[m].mean_fill_pixels += static_cast<double>(sample->fill_pixels) / views.size();
+      runs[m].mean_sv_ms += sample->sv_ms / views.size();
+    }
+  }
+  return runs;
 }
 
 // Figure 9: cc with discrete clamping on the first view per number of slices, the median of
@@ -763,18 +790,14 @@ int run_orbit(const BenchArgs& args, shadow::Context& context, shadow::Renderer&
   std::vector<shadow::Frame> views;
   for (int i = 0; i < *args.orbit; ++i) views.push_back(orbit_frame(first, centre, i, *args.orbit));
   const std::vector<int> slice_counts = {1, 2, 4, 8, 16, 32};
-  const size_t steps = orbit_methods().size() + slice_counts.size();
+  const size_t steps = views.size() + slice_counts.size();
   OrbitResult orbit;
-  for (const OrbitMethod& method : orbit_methods()) {
-    print_progress(orbit.runs.size(), steps, method.label);
-    geom::Result<OrbitRun> run =
-        measure_orbit(renderer, views, method, args.method_flags, args.frames);
-    print_log(context);
-    if (!run) return fail(method.label + ": " + run.error().to_string());
-    orbit.runs.push_back(std::move(run.value()));
-  }
+  geom::Result<std::vector<OrbitRun>> runs = measure_orbit(
+      renderer, views, orbit_methods(), args.method_flags, args.frames, context, steps);
+  if (!runs) return fail(runs.error().to_string());
+  orbit.runs = std::move(runs.value());
   for (int slices : slice_counts) {
-    print_progress(orbit.runs.size() + orbit.slices.size(), steps,
+    print_progress(views.size() + orbit.slices.size(), steps,
                    "cc-discrete, " + std::to_string(slices) + " slices");
     geom::Result<SliceRun> run =
         measure_slices(renderer, views.front(), slices, args.method_flags, args.frames);
