@@ -49,10 +49,6 @@ inline uint64_t make_key(float value, uint64_t is_max, uint32_t id) {
   return (uint64_t{sortable(value)} << 32) | (is_max << 31) | id;
 }
 
-inline bool overlap(const Rect& a, const Rect& b) {
-  return a.min_x <= b.max_x && b.min_x <= a.max_x && a.min_y <= b.max_y && b.min_y <= a.max_y;
-}
-
 // The same test without short-circuit branches.
 inline bool overlap_bits(const Rect& a, const Rect& b) {
   return (a.min_x <= b.max_x) & (b.min_x <= a.max_x) & (a.min_y <= b.max_y) & (b.min_y <= a.max_y);
@@ -144,7 +140,7 @@ void SweepAndPrune::commit() {
 }
 
 void SweepAndPrune::on_change(uint32_t a, uint32_t b) {
-  if (overlap(boxes_[a].cur, boxes_[b].cur)) {
+  if (overlaps(boxes_[a].cur, boxes_[b].cur)) {
     stats_.pairs_added += pair_insert(a, b);
   } else {
     stats_.pairs_removed += pair_erase(a, b);

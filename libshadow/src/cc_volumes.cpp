@@ -150,9 +150,7 @@ std::vector<uint8_t> outside_of(std::span<const geom::Bounds> boxes, const geom:
 bool off_rays(const geom::LightSpaceBox& caster, const geom::LightSpaceBox& eye) {
   if (!caster.in_front) return false;
   if (eye.zmax < caster.zmin) return true;
-  const geom::Rect &a = caster.rect, &b = eye.rect;
-  return eye.in_front &&
-         (b.max_x < a.min_x || a.max_x < b.min_x || b.max_y < a.min_y || a.max_y < b.min_y);
+  return eye.in_front && !geom::overlaps(caster.rect, eye.rect);
 }
 
 class Stopwatch {

@@ -18,6 +18,11 @@ struct Rect {
   float max_y = 0.0f;
 };
 
+// Whether two closed rectangles share a point.
+inline bool overlaps(const Rect& a, const Rect& b) {
+  return a.min_x <= b.max_x && b.min_x <= a.max_x && a.min_y <= b.max_y && b.min_y <= a.max_y;
+}
+
 // Two boxes whose rectangles overlap (closed intervals on both axes); a < b.
 struct BoxPair {
   uint32_t a = 0;
