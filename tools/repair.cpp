@@ -118,7 +118,9 @@ const char* step_label(const std::string& step) {
       {"fill_hole_faces", "faces added by hole patches"},
       {"fill_holes_fan", "of those holes: closed by a refined centroid fan (CGAL failed)"},
       {"open_sheets", "open sheets left open (cannot bound a volume)"},
+      {"remove_debris", "stray open pieces removed (no volume, under 1% of the area)"},
       {"union_crossing_shells", "crossing closed shells replaced by their union"},
+      {"autorefine_crossings", "self-intersecting face pairs resolved to the outer surface"},
       {"remove_self_intersections", "self-intersecting face pairs removed"},
       {"remove_self_intersections_stopped", "removal stopped: time budget spent (1 = yes)"},
       {"orient_outward", "faces flipped to face outward"},
@@ -282,9 +284,14 @@ std::function<int()> setup_repair(CLI::App& app) {
       "                       (smoother, but they can bulge); a loop CGAL cannot fill gets a\n"
       "                       refined centroid fan (fill_holes_fan). A part that still bounds no\n"
       "                       volume (a flat sheet) is left open: \"open sheet\"\n"
+      "  remove_debris        drop such open pieces that hold under 1% of the area (lone\n"
+      "                       triangles, slivers; counted)\n"
       "  union_crossing_shells  closed shells that cross each other become their union\n"
       "                       (exact corefinement; the outer shape is kept)\n"
-      "  remove_self_intersections  cut out and refill intersecting regions (CGAL); stops\n"
+      "  autorefine_crossings  a shell that crosses itself becomes its outer surface: faces\n"
+      "                       cut along the crossings (exact), the inner patches dropped\n"
+      "  remove_self_intersections  what is left: cut out and refill intersecting regions\n"
+      "                       (CGAL; may change the shape there); stops\n"
       "                       after --self-intersection-budget seconds (reported)\n"
       "  orient_outward       flip shells that enclose negative volume (nested shells by\n"
       "                       nesting)\n"

@@ -54,6 +54,30 @@ TEST(RepairCorpus, StanfordBunnyBecomesAValidBlockerWithItsShapeKept) {
   EXPECT_EQ(filled, before.boundary_loop_count);
 }
 
+// Self-intersection removal leaves lone triangles behind on these two (one on suzanne, two
+// on beast): they must go as debris, not leave the result an open sheet.
+TEST(RepairCorpus, DebrisOfSelfIntersectionRemovalIsDropped) {
+  const fs::path dir = corpus_or_skip();
+  if (dir.empty()) GTEST_SKIP() << "corpus not found (set SHADOWKIT_CORPUS)";
+  for (const char* name : {"common3d/suzanne.obj", "common3d/beast.obj"}) {
+    SCOPED_TRACE(name);
+    if (!fs::exists(dir / name)) continue;
+    geom::Result<geom::Scene> scene = geom::load(dir / name);
+    ASSERT_TRUE(scene.ok()) << scene.error().to_string();
+    ASSERT_EQ(scene->meshes.size(), 1u);
+    ASSERT_FALSE(geom::validate(scene->meshes[0]).valid_blocker);
+    const geom::RepairResult r = geom::repair(scene->meshes[0]);
+    EXPECT_TRUE(r.valid_blocker) << r.reason;
+    EXPECT_TRUE(geom::validate(r.mesh).valid_blocker);
+    EXPECT_LE(r.bounds_change, 0.01);
+    size_t debris = 0;
+    for (const geom::RepairStep& s : r.steps) {
+      if (s.step == "remove_debris") debris = s.count;
+    }
+    EXPECT_GT(debris, 0u);
+  }
+}
+
 TEST(RepairCorpus, BrokenMeshesAreRepairedWithoutCrashAndKeepTheirShape) {
   const fs::path dir = corpus_or_skip();
   if (dir.empty()) GTEST_SKIP() << "corpus not found (set SHADOWKIT_CORPUS)";

@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
+#include <utility>
 
 #include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
 
 #include "geom/repair.hpp"
 #include "geom/validate.hpp"
@@ -252,6 +255,73 @@ TEST(Repair, IntersectingCubesBecomeTheirUnion) {
   EXPECT_EQ(step_count(r, "union_crossing_shells"), 2);
   EXPECT_NEAR(r.report.signed_volume, 2.0 - 0.125, 1e-9);  // two cubes less their overlap
   EXPECT_EQ(r.report.component_count, 1u);
+}
+
+// A closed square tube of half-width r swept along the alpha curve (t^2 - 1, t (t^2 - 1)),
+// t in [-1.3, 1.3], capped at both ends: one shell that runs through itself where the curve
+// crosses itself (t = +-1), a limb grown through the body.
+Mesh make_self_crossing_tube(double r) {
+  constexpr int kSteps = 64;
+  Mesh mesh;
+  mesh.name = "tube";
+  auto at = [](double t) { return glm::dvec2(t * t - 1.0, t * (t * t - 1.0)); };
+  for (int i = 0; i <= kSteps; ++i) {
+    const double t = -1.3 + 2.6 * i / kSteps;
+    const glm::dvec2 d = glm::normalize(at(t + 1e-4) - at(t - 1e-4));
+    const glm::dvec2 n(-d.y, d.x);
+    for (const auto& [s, z] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
+      const glm::dvec2 p = at(t) + s * r * n;
+      mesh.positions.emplace_back(p.x, p.y, z * r);
+    }
+  }
+  for (uint32_t i = 0; i < kSteps; ++i) {
+    for (uint32_t k = 0; k < 4; ++k) {
+      const uint32_t a = 4 * i + k, b = 4 * i + (k + 1) % 4, c = b + 4, d = a + 4;
+      mesh.indices.insert(mesh.indices.end(), {a, b, c, a, c, d});
+    }
+  }
+  const uint32_t e = 4 * kSteps;
+  mesh.indices.insert(mesh.indices.end(), {0, 2, 1, 0, 3, 2, e, e + 1, e + 2, e, e + 2, e + 3});
+  return mesh;
+}
+
+TEST(Repair, SelfCrossingShellBecomesItsOuterSurface) {
+  const Mesh mesh = make_self_crossing_tube(0.15);
+  const geom::ValidationReport before = geom::validate(mesh);
+  ASSERT_FALSE(before.valid_blocker);
+  ASSERT_GT(before.signed_volume, 0.0);  // outward, but the crossing counts twice
+  const RepairResult r = geom::repair(mesh);
+  expect_valid(r);
+  EXPECT_GT(step_count(r, "autorefine_crossings"), 0);
+  EXPECT_EQ(step_count(r, "remove_self_intersections"), 0);
+  EXPECT_LT(r.bounds_change, 1e-9);  // nothing cut away: the outer surface keeps the box
+  // The union loses exactly the doubly counted crossing: at most a cube of side 2r per
+  // crossing over the sine of the crossing angle (here about 60 degrees), at least a tenth.
+  const double lost = before.signed_volume - r.report.signed_volume;
+  EXPECT_GT(lost, 0.1 * std::pow(0.3, 3));
+  EXPECT_LT(lost, 2.0 * std::pow(0.3, 3));
+}
+
+TEST(Repair, StrayTriangleInsideTheBoxIsDebris) {
+  Mesh mesh = make_cube(glm::dvec3(0.0), 2.0);
+  const Mesh triangle{.positions = {{0.5, 0.5, 0.5}, {0.6, 0.5, 0.5}, {0.5, 0.6, 0.5}},
+                      .indices = {0, 1, 2}};
+  mesh = append(mesh, triangle);
+  const RepairResult r = geom::repair(mesh);
+  expect_valid(r);
+  EXPECT_EQ(step_count(r, "remove_debris"), 1);
+  EXPECT_EQ(r.mesh.face_count(), 12u);
+}
+
+TEST(Repair, SheetThatCarriesTheBoxIsNoDebris) {
+  // A small triangle beside the cube: removing it would move the bounding box.
+  Mesh mesh = make_cube(glm::dvec3(0.0), 2.0);
+  const Mesh triangle{.positions = {{2.5, 0.5, 0.5}, {2.6, 0.5, 0.5}, {2.5, 0.6, 0.5}},
+                      .indices = {0, 1, 2}};
+  const RepairResult r = geom::repair(append(mesh, triangle));
+  EXPECT_FALSE(r.valid_blocker);
+  EXPECT_EQ(step_count(r, "remove_debris"), 0);
+  EXPECT_NE(r.reason.find("open sheet"), std::string::npos) << r.reason;
 }
 
 TEST(Repair, WallBetweenTwoGluedTetrahedraIsRemoved) {

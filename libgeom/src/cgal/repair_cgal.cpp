@@ -49,6 +49,8 @@ constexpr double kSheetVolumeRatio = 1e-5;
 // The cubic fallback of triangulate_hole is O(n^3): beyond this many edges only the
 // Delaunay search spaces are tried, so a huge hole fails quickly instead of hanging.
 constexpr size_t kCubicHoleLimit = 200;
+// Open pieces without volume under this fraction of the mesh's area are debris.
+constexpr double kDebrisArea = 1e-2;
 
 // remove_self_intersections grows a region around each crossing and smooths or refills it;
 // on a mesh with thousands of crossings that runs for minutes. CGAL asks its visitor
@@ -350,6 +352,121 @@ size_t union_crossing_shells(SurfaceMesh& surface) {
   return merged;
 }
 
+double total_area(const SurfaceMesh& surface) {
+  double area = 0.0;
+  for (FaceIndex f : surface.faces()) area += PMP::face_area(f, surface);
+  return area;
+}
+
+// Whether two boxes agree to 1e-3 of the first one's diagonal on every side.
+bool same_bounds(const CGAL::Bbox_3& a, const CGAL::Bbox_3& b) {
+  const double diagonal =
+      std::sqrt(CGAL::square(a.xmax() - a.xmin()) + CGAL::square(a.ymax() - a.ymin()) +
+                CGAL::square(a.zmax() - a.zmin()));
+  const double tolerance = 1e-3 * diagonal;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(a.min(k) - b.min(k)) > tolerance || std::abs(a.max(k) - b.max(k)) > tolerance)
+      return false;
+  }
+  return true;
+}
+
+bool contains(const CGAL::Bbox_3& outer, const CGAL::Bbox_3& inner) {
+  for (int k = 0; k < 3; ++k) {
+    if (inner.min(k) < outer.min(k) || outer.max(k) < inner.max(k)) return false;
+  }
+  return true;
+}
+
+// Open pieces that bound no volume, hold under kDebrisArea of the surface's area and lie
+// within the rest's bounding box (lone triangles that self-intersection removal leaves
+// behind, stray slivers in a file) are removed: they cannot bound a volume, and nothing of
+// the shape depends on them. A mesh
+// made only of such pieces keeps them (nothing is left to be a blocker). Returns the
+// number of pieces removed.
+size_t remove_debris(SurfaceMesh& surface) {
+  auto cc = surface.add_property_map<FaceIndex, size_t>("f:debris_cc", 0).first;
+  const size_t count = PMP::connected_components(surface, cc);
+  const std::vector<VolumeArea> measures = component_measures(surface, cc, count);
+  std::vector<bool> open(count, false);
+  for (HalfedgeIndex h : surface.halfedges()) {
+    if (surface.is_border(h)) open[cc[surface.face(surface.opposite(h))]] = true;
+  }
+  double total = 0.0;
+  for (const VolumeArea& m : measures) total += m.area;
+  std::vector<bool> debris(count, false);
+  for (size_t c = 0; c < count; ++c) {
+    debris[c] = open[c] && bounds_no_volume(measures[c]) && measures[c].area < kDebrisArea * total;
+  }
+  // Only pieces within the rest's bounding box: one that carries the box is part of the
+  // shape (a face of a part stored on its own), whatever its area.
+  CGAL::Bbox_3 rest;
+  std::vector<CGAL::Bbox_3> boxes(count);
+  for (VertexIndex v : surface.vertices()) {
+    const HalfedgeIndex h = surface.halfedge(v);
+    if (h == SurfaceMesh::null_halfedge()) continue;
+    const FaceIndex f = surface.is_border(h) ? surface.face(surface.opposite(h)) : surface.face(h);
+    if (f == SurfaceMesh::null_face()) continue;
+    (debris[cc[f]] ? boxes[cc[f]] : rest) += surface.point(v).bbox();
+  }
+  size_t removed = 0;
+  for (size_t c = 0; c < count; ++c) {
+    debris[c] = debris[c] && contains(rest, boxes[c]);
+    removed += debris[c] ? 1 : 0;
+  }
+  if (removed > 0 && removed < count) {
+    std::vector<FaceIndex> faces;
+    for (FaceIndex f : surface.faces()) {
+      if (debris[cc[f]]) faces.push_back(f);
+    }
+    for (FaceIndex f : faces) CGAL::Euler::remove_face(surface.halfedge(f), surface);
+    surface.collect_garbage();
+  } else {
+    removed = 0;
+  }
+  surface.remove_property_map(cc);
+  return removed;
+}
+
+// A closed surface whose shells cross themselves (a horn grown into the head, a limb
+// modelled through the body) is replaced by its outer surface: autorefinement cuts the
+// faces along every crossing (exact), then the patches inside the volume are dropped and
+// the rest stitched. That keeps the shape, where remove_self_intersections cuts the region
+// out and refills it (on the corpus cow: the muzzle, 5.7% of the diagonal). Each shell is
+// first turned to enclose positive volume, since which patches lie inside follows the
+// orientation. Returns the number of crossing pairs removed; 0 leaves `surface` unchanged
+// (nothing crosses, or CGAL could not resolve every crossing).
+size_t autorefine_crossings(SurfaceMesh& surface) {
+  if (!CGAL::is_closed(surface)) return 0;
+  const size_t before = count_self_intersections(surface);
+  if (before == 0) return 0;
+  SurfaceMesh copy = surface;
+  auto cc = copy.add_property_map<FaceIndex, size_t>("f:refine_cc", 0).first;
+  const size_t count = PMP::connected_components(copy, cc);
+  const std::vector<VolumeArea> measures = component_measures(copy, cc, count);
+  std::vector<FaceIndex> inward;
+  for (FaceIndex f : copy.faces()) {
+    if (measures[cc[f]].volume < 0.0) inward.push_back(f);
+  }
+  copy.remove_property_map(cc);
+  if (!inward.empty()) PMP::reverse_face_orientations(inward, copy);
+  try {
+    if (!PMP::experimental::autorefine_and_remove_self_intersections(copy)) return 0;
+  } catch (const std::exception&) {
+    return 0;  // a configuration the corefinement does not handle: left to removal
+  }
+  copy.collect_garbage();
+  if (copy.is_empty() || !CGAL::is_closed(copy) || count_self_intersections(copy) != 0) return 0;
+  // The outer surface keeps the bounding box and most of the area; on a fold that the patch
+  // classification misreads it keeps a sliver instead (seen: 10 faces of the cow's 5804).
+  if (!same_bounds(PMP::bbox(surface), PMP::bbox(copy)) ||
+      total_area(copy) < 0.5 * total_area(surface)) {
+    return 0;
+  }
+  surface = std::move(copy);
+  return before;
+}
+
 // Flips, per shell, every face of shells that enclose negative volume (nested shells are
 // judged by nesting: orient_to_bound_a_volume). Returns the number of faces reversed.
 size_t orient_outward(SurfaceMesh& surface) {
@@ -459,6 +576,7 @@ HalfEdgeRepair repair_half_edge(const Mesh& oriented, const RepairOptions& optio
   size_t holes_filled = 0, patch_faces = 0, holes_fan_filled = 0;
   size_t self_intersections_fixed = 0;
   size_t shells_merged = 0;
+  size_t refined = 0;
   size_t sheets = 0;
   // Self-intersection removal cuts faces out and refills the cut: a second round of hole
   // filling and removal settles most of what the first leaves.
@@ -483,6 +601,7 @@ HalfEdgeRepair repair_half_edge(const Mesh& oriented, const RepairOptions& optio
     if (!options.remove_self_intersections || budget_spent) break;
     if (count_self_intersections(surface) == 0) break;
     shells_merged += union_crossing_shells(surface);
+    refined += autorefine_crossings(surface);
     const size_t before = count_self_intersections(surface);
     if (before == 0) break;
     PMP::experimental::remove_self_intersections(
@@ -495,12 +614,17 @@ HalfEdgeRepair repair_half_edge(const Mesh& oriented, const RepairOptions& optio
     self_intersections_fixed += before - std::min(before, after);
     if (after == 0 && CGAL::is_closed(surface)) break;
   }
+  // Debris was patched and found to bound no volume like any sheet: it is no longer open.
+  const size_t debris = remove_debris(surface);
+  sheets -= std::min(sheets, debris);
   result.steps.push_back({"fill_holes", holes_filled});
   result.steps.push_back({"fill_hole_faces", patch_faces});
   result.steps.push_back({"fill_holes_fan", holes_fan_filled});
   result.steps.push_back({"open_sheets", sheets});
+  result.steps.push_back({"remove_debris", debris});
   if (options.remove_self_intersections) {
     result.steps.push_back({"union_crossing_shells", shells_merged});
+    result.steps.push_back({"autorefine_crossings", refined});
     result.steps.push_back({"remove_self_intersections", self_intersections_fixed});
     // 1 when the time budget ended removal early (the pairs left are reported as usual).
     result.steps.push_back({"remove_self_intersections_stopped", budget_spent ? 1u : 0u});
