@@ -21,7 +21,8 @@ import tempfile
 METHODS = [("sv-zfail", ["--method", "sv-zfail"]), ("cc", ["--method", "cc"]),
            ("cc-both", ["--method", "cc", "--cc", "both"]),
            ("cc-discrete", ["--method", "cc", "--cc", "discrete"]),
-           ("hybrid", ["--method", "hybrid", "--shadow-map", "1024"]), ("izb", ["--method", "izb"])]
+           ("hybrid", ["--method", "hybrid", "--shadow-map", "1024"]),
+           ("cc-hybrid", ["--method", "cc-hybrid", "--shadow-map", "1024"]), ("izb", ["--method", "izb"])]
 
 
 def normalized(v):
