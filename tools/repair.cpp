@@ -122,6 +122,8 @@ const char* step_label(const std::string& step) {
       {"union_crossing_shells", "crossing closed shells replaced by their union"},
       {"autorefine_crossings", "self-intersecting face pairs resolved to the outer surface"},
       {"remove_self_intersections", "self-intersecting face pairs removed"},
+      {"remove_self_intersections_enveloped",
+       "removal redone with refills held within 1% of the diagonal (1 = yes)"},
       {"remove_self_intersections_stopped", "removal stopped: time budget spent (1 = yes)"},
       {"orient_outward", "faces flipped to face outward"},
       {"separate_split_vertices", "split vertex copies pulled apart"},
@@ -292,7 +294,11 @@ std::function<int()> setup_repair(CLI::App& app) {
       "                       cut along the crossings (exact), the inner patches dropped\n"
       "  remove_self_intersections  what is left: cut out and refill intersecting regions\n"
       "                       (CGAL; may change the shape there); stops\n"
-      "                       after --self-intersection-budget seconds (reported)\n"
+      "                       after --self-intersection-budget seconds (reported). When its\n"
+      "                       result still crosses itself, is open or moved the box, the\n"
+      "                       filling and removal are redone with the refills held within\n"
+      "                       1% of the diagonal (remove_self_intersections_enveloped), and\n"
+      "                       that result kept when it is closed, uncrossed and in the box\n"
       "  orient_outward       flip shells that enclose negative volume (nested shells by\n"
       "                       nesting)\n"
       "  separate_split_vertices  pull split vertex copies ~1e-7 of the size apart, so a\n"

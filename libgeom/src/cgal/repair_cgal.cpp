@@ -49,6 +49,8 @@ constexpr double kSheetVolumeRatio = 1e-5;
 // The cubic fallback of triangulate_hole is O(n^3): beyond this many edges only the
 // Delaunay search spaces are tried, so a huge hole fails quickly instead of hanging.
 constexpr size_t kCubicHoleLimit = 200;
+// The envelope of the retried self-intersection removal, as a fraction of the diagonal.
+constexpr double kRetryEnvelope = 0.01;
 // Open pieces without volume under this fraction of the mesh's area are debris.
 constexpr double kDebrisArea = 1e-2;
 
@@ -358,17 +360,15 @@ double total_area(const SurfaceMesh& surface) {
   return area;
 }
 
-// Whether two boxes agree to 1e-3 of the first one's diagonal on every side.
-bool same_bounds(const CGAL::Bbox_3& a, const CGAL::Bbox_3& b) {
-  const double diagonal =
-      std::sqrt(CGAL::square(a.xmax() - a.xmin()) + CGAL::square(a.ymax() - a.ymin()) +
-                CGAL::square(a.zmax() - a.zmin()));
-  const double tolerance = 1e-3 * diagonal;
+// Whether b's corners lie within `fraction` of a's diagonal of a's (repair's bounds measure).
+bool bounds_kept(const CGAL::Bbox_3& a, const CGAL::Bbox_3& b, double fraction) {
+  double diagonal = 0.0, low = 0.0, high = 0.0;
   for (int k = 0; k < 3; ++k) {
-    if (std::abs(a.min(k) - b.min(k)) > tolerance || std::abs(a.max(k) - b.max(k)) > tolerance)
-      return false;
+    diagonal += CGAL::square(a.max(k) - a.min(k));
+    low += CGAL::square(b.min(k) - a.min(k));
+    high += CGAL::square(b.max(k) - a.max(k));
   }
-  return true;
+  return std::sqrt(std::max(low, high)) <= fraction * std::sqrt(diagonal);
 }
 
 bool contains(const CGAL::Bbox_3& outer, const CGAL::Bbox_3& inner) {
@@ -459,7 +459,7 @@ size_t autorefine_crossings(SurfaceMesh& surface) {
   if (copy.is_empty() || !CGAL::is_closed(copy) || count_self_intersections(copy) != 0) return 0;
   // The outer surface keeps the bounding box and most of the area; on a fold that the patch
   // classification misreads it keeps a sliver instead (seen: 10 faces of the cow's 5804).
-  if (!same_bounds(PMP::bbox(surface), PMP::bbox(copy)) ||
+  if (!bounds_kept(PMP::bbox(surface), PMP::bbox(copy), 1e-3) ||
       total_area(copy) < 0.5 * total_area(surface)) {
     return 0;
   }
@@ -501,6 +501,65 @@ bool every_shell_outward(const SurfaceMesh& surface) {
     if (!(m.volume > 0.0)) return false;
   }
   return count > 0;
+}
+
+// What hole filling and self-intersection removal did (fill_and_untangle).
+struct Untangled {
+  size_t holes_filled = 0, patch_faces = 0, holes_fan_filled = 0;
+  size_t holes_too_large = 0, holes_failed = 0;  // of the last filling
+  size_t sheets = 0;                             // of the last filling, less the debris
+  size_t debris = 0;
+  size_t shells_merged = 0, refined = 0, self_intersections_fixed = 0;
+  bool budget_spent = false;
+};
+
+// Fills holes, then resolves crossings (union of crossing shells, autorefinement, and what
+// is left by CGAL's removal, its refills held within `envelope` when positive). Removal
+// cuts faces out and refills the cut: up to three rounds of filling and removal settle most
+// of what the first leaves. Then the debris goes. Patch faces are marked in the "f:patch" map.
+Untangled fill_and_untangle(SurfaceMesh& surface, const RepairOptions& options, double envelope,
+                            BudgetVisitor::Clock::time_point deadline) {
+  Untangled out;
+  auto is_patch = surface.property_map<FaceIndex, bool>("f:patch").first;
+  for (int round = 0; round < 3; ++round) {
+    if (options.fill_holes) {
+      const FillOutcome fill = fill_holes(surface, options, is_patch);
+      out.holes_filled += fill.filled;
+      out.patch_faces += fill.patch_faces;
+      out.holes_fan_filled += fill.fan_filled;
+      out.holes_too_large = fill.too_large;
+      out.holes_failed = fill.failed;
+      if (fill.filled > 0) {
+        out.sheets = undo_sheet_patches(surface, is_patch);
+        if (out.sheets > 0) surface.collect_garbage();
+      }
+    }
+    if (!options.remove_self_intersections || out.budget_spent) break;
+    if (count_self_intersections(surface) == 0) break;
+    out.shells_merged += union_crossing_shells(surface);
+    out.refined += autorefine_crossings(surface);
+    const size_t before = count_self_intersections(surface);
+    if (before == 0) break;
+    PMP::experimental::remove_self_intersections(
+        surface, CGAL::parameters::preserve_genus(round == 0)
+                     .apply_per_connected_component(true)
+                     .polyhedral_envelope_epsilon(envelope)
+                     .visitor(BudgetVisitor{deadline, &out.budget_spent}));
+    surface.collect_garbage();
+    const size_t after = count_self_intersections(surface);
+    out.self_intersections_fixed += before - std::min(before, after);
+    if (after == 0 && CGAL::is_closed(surface)) break;
+  }
+  // Debris was patched and found to bound no volume like any sheet: it is no longer open.
+  out.debris = remove_debris(surface);
+  out.sheets -= std::min(out.sheets, out.debris);
+  return out;
+}
+
+// Closed, free of crossings, and within repair's 1% of the box it started from.
+bool settled(const SurfaceMesh& surface, const CGAL::Bbox_3& start) {
+  return !surface.is_empty() && CGAL::is_closed(surface) &&
+         count_self_intersections(surface) == 0 && bounds_kept(start, PMP::bbox(surface), 0.01);
 }
 
 }  // namespace
@@ -568,64 +627,50 @@ HalfEdgeRepair repair_half_edge(const Mesh& oriented, const RepairOptions& optio
   result.steps.push_back(
       {"split_nonmanifold_vertices", PMP::duplicate_non_manifold_vertices(surface)});
 
-  auto is_patch = surface.add_property_map<FaceIndex, bool>("f:patch", false).first;
   const CGAL::Bbox_3 box = PMP::bbox(surface);
   const double diagonal =
       std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
                 CGAL::square(box.zmax() - box.zmin()));
-  size_t holes_filled = 0, patch_faces = 0, holes_fan_filled = 0;
-  size_t self_intersections_fixed = 0;
-  size_t shells_merged = 0;
-  size_t refined = 0;
-  size_t sheets = 0;
-  // Self-intersection removal cuts faces out and refills the cut: a second round of hole
-  // filling and removal settles most of what the first leaves.
   const auto deadline =
       BudgetVisitor::Clock::now() +
       std::chrono::duration_cast<BudgetVisitor::Clock::duration>(
           std::chrono::duration<double>(std::max(0.0, options.self_intersection_budget_s)));
-  bool budget_spent = false;
-  for (int round = 0; round < 3; ++round) {
-    if (options.fill_holes) {
-      const FillOutcome fill = fill_holes(surface, options, is_patch);
-      holes_filled += fill.filled;
-      patch_faces += fill.patch_faces;
-      holes_fan_filled += fill.fan_filled;
-      result.holes_too_large = fill.too_large;
-      result.holes_failed = fill.failed;
-      if (fill.filled > 0) {
-        sheets = undo_sheet_patches(surface, is_patch);
-        if (sheets > 0) surface.collect_garbage();
-      }
+  surface.add_property_map<FaceIndex, bool>("f:patch", false);
+  // Unconstrained removal may refill a region far from the surface it replaces (on the
+  // corpus bunny.ply it leaves crossings, on the cow it moves the box 5.7%); then the same
+  // steps run again from the same start with the refills held within kRetryEnvelope of the
+  // diagonal, and that result is taken when it settles (closed, no crossing, box kept).
+  const bool may_retry =
+      options.remove_self_intersections && options.self_intersection_envelope == 0.0;
+  SurfaceMesh start;
+  if (may_retry) start = surface;
+  Untangled done =
+      fill_and_untangle(surface, options, options.self_intersection_envelope * diagonal, deadline);
+  size_t retried = 0;
+  if (may_retry && done.self_intersections_fixed > 0 && !done.budget_spent &&
+      !settled(surface, box)) {
+    Untangled again = fill_and_untangle(start, options, kRetryEnvelope * diagonal, deadline);
+    if (settled(start, box)) {
+      surface = std::move(start);
+      done = again;
+      retried = 1;
     }
-    if (!options.remove_self_intersections || budget_spent) break;
-    if (count_self_intersections(surface) == 0) break;
-    shells_merged += union_crossing_shells(surface);
-    refined += autorefine_crossings(surface);
-    const size_t before = count_self_intersections(surface);
-    if (before == 0) break;
-    PMP::experimental::remove_self_intersections(
-        surface, CGAL::parameters::preserve_genus(round == 0)
-                     .apply_per_connected_component(true)
-                     .polyhedral_envelope_epsilon(options.self_intersection_envelope * diagonal)
-                     .visitor(BudgetVisitor{deadline, &budget_spent}));
-    surface.collect_garbage();
-    const size_t after = count_self_intersections(surface);
-    self_intersections_fixed += before - std::min(before, after);
-    if (after == 0 && CGAL::is_closed(surface)) break;
   }
-  // Debris was patched and found to bound no volume like any sheet: it is no longer open.
-  const size_t debris = remove_debris(surface);
-  sheets -= std::min(sheets, debris);
-  result.steps.push_back({"fill_holes", holes_filled});
-  result.steps.push_back({"fill_hole_faces", patch_faces});
-  result.steps.push_back({"fill_holes_fan", holes_fan_filled});
+  auto is_patch = surface.property_map<FaceIndex, bool>("f:patch").first;
+  const size_t sheets = done.sheets;
+  result.holes_too_large = done.holes_too_large;
+  result.holes_failed = done.holes_failed;
+  const bool budget_spent = done.budget_spent;
+  result.steps.push_back({"fill_holes", done.holes_filled});
+  result.steps.push_back({"fill_hole_faces", done.patch_faces});
+  result.steps.push_back({"fill_holes_fan", done.holes_fan_filled});
   result.steps.push_back({"open_sheets", sheets});
-  result.steps.push_back({"remove_debris", debris});
+  result.steps.push_back({"remove_debris", done.debris});
   if (options.remove_self_intersections) {
-    result.steps.push_back({"union_crossing_shells", shells_merged});
-    result.steps.push_back({"autorefine_crossings", refined});
-    result.steps.push_back({"remove_self_intersections", self_intersections_fixed});
+    result.steps.push_back({"union_crossing_shells", done.shells_merged});
+    result.steps.push_back({"autorefine_crossings", done.refined});
+    result.steps.push_back({"remove_self_intersections", done.self_intersections_fixed});
+    result.steps.push_back({"remove_self_intersections_enveloped", retried});
     // 1 when the time budget ended removal early (the pairs left are reported as usual).
     result.steps.push_back({"remove_self_intersections_stopped", budget_spent ? 1u : 0u});
   }
