@@ -123,8 +123,9 @@ const char* step_label(const std::string& step) {
       {"autorefine_crossings", "self-intersecting face pairs resolved to the outer surface"},
       {"remove_self_intersections", "self-intersecting face pairs removed"},
       {"remove_self_intersections_enveloped",
-       "removal redone with refills held within 1% of the diagonal (1 = yes)"},
+       "removal redone with refills held within 0.5% of the diagonal (1 = yes)"},
       {"remove_self_intersections_stopped", "removal stopped: time budget spent (1 = yes)"},
+      {"split_removal_pinches", "vertices where two refills touch, split"},
       {"orient_outward", "faces flipped to face outward"},
       {"separate_split_vertices", "split vertex copies pulled apart"},
   };
@@ -297,8 +298,9 @@ std::function<int()> setup_repair(CLI::App& app) {
       "                       after --self-intersection-budget seconds (reported). When its\n"
       "                       result still crosses itself, is open or moved the box, the\n"
       "                       filling and removal are redone with the refills held within\n"
-      "                       1% of the diagonal (remove_self_intersections_enveloped), and\n"
-      "                       that result kept when it is closed, uncrossed and in the box\n"
+      "                       0.5% of the diagonal (remove_self_intersections_enveloped), and\n"
+      "                       that result kept when it is closed, uncrossed and in the box;\n"
+      "                       vertices where two refills touch are split (split_removal_pinches)\n"
       "  orient_outward       flip shells that enclose negative volume (nested shells by\n"
       "                       nesting)\n"
       "  separate_split_vertices  pull split vertex copies ~1e-7 of the size apart, so a\n"
@@ -327,7 +329,8 @@ std::function<int()> setup_repair(CLI::App& app) {
   app.add_flag("--no-self-intersections", opts->no_self_intersections,
                "Skip self-intersection removal");
   app.add_option("--self-intersection-budget", opts->self_intersection_budget,
-                 "Seconds self-intersection removal may run before it stops (reported)")
+                 "Seconds self-intersection removal may run before it stops (reported); the "
+                 "enveloped second attempt gets as many again")
       ->default_val(5.0)
       ->check(CLI::NonNegativeNumber);
   app.add_option("--self-intersection-envelope", opts->self_intersection_envelope,

@@ -78,24 +78,28 @@ TEST(RepairCorpus, DebrisOfSelfIntersectionRemovalIsDropped) {
   }
 }
 
-// Unconstrained self-intersection removal leaves 26 crossing pairs on trimesh's bunny.ply;
-// redone with the refills held near the surface, it settles.
+// Unconstrained self-intersection removal leaves 26 crossing pairs on trimesh's bunny.ply and
+// cuts the cow's muzzle away (the box moves 5.7%); redone with the refills held near the
+// surface, both settle (the cow with one pinch where two refills touch, split).
 TEST(RepairCorpus, EnvelopedRemovalSettlesWhatFreeRemovalLeaves) {
   const fs::path dir = corpus_or_skip();
   if (dir.empty()) GTEST_SKIP() << "corpus not found (set SHADOWKIT_CORPUS)";
-  if (!fs::exists(dir / "trimesh/bunny.ply")) GTEST_SKIP() << "trimesh/bunny.ply not in corpus";
-  geom::Result<geom::Scene> scene = geom::load(dir / "trimesh/bunny.ply");
-  ASSERT_TRUE(scene.ok()) << scene.error().to_string();
-  ASSERT_EQ(scene->meshes.size(), 1u);
-  const geom::RepairResult r = geom::repair(scene->meshes[0]);
-  EXPECT_TRUE(r.valid_blocker) << r.reason;
-  EXPECT_TRUE(geom::validate(r.mesh).valid_blocker);
-  EXPECT_LE(r.bounds_change, 0.01);
-  size_t enveloped = 0;
-  for (const geom::RepairStep& s : r.steps) {
-    if (s.step == "remove_self_intersections_enveloped") enveloped = s.count;
+  for (const char* name : {"trimesh/bunny.ply", "common3d/cow.obj"}) {
+    SCOPED_TRACE(name);
+    if (!fs::exists(dir / name)) continue;
+    geom::Result<geom::Scene> scene = geom::load(dir / name);
+    ASSERT_TRUE(scene.ok()) << scene.error().to_string();
+    ASSERT_EQ(scene->meshes.size(), 1u);
+    const geom::RepairResult r = geom::repair(scene->meshes[0]);
+    EXPECT_TRUE(r.valid_blocker) << r.reason;
+    EXPECT_TRUE(geom::validate(r.mesh).valid_blocker);
+    EXPECT_LE(r.bounds_change, 0.01);
+    size_t enveloped = 0;
+    for (const geom::RepairStep& s : r.steps) {
+      if (s.step == "remove_self_intersections_enveloped") enveloped = s.count;
+    }
+    EXPECT_EQ(enveloped, 1u);
   }
-  EXPECT_EQ(enveloped, 1u);
 }
 
 TEST(RepairCorpus, BrokenMeshesAreRepairedWithoutCrashAndKeepTheirShape) {

@@ -16,8 +16,9 @@ struct RepairOptions {
   size_t max_hole_edges = 1000;  // larger holes are left open (and reported)
   bool fair_patches = false;     // faired patches can bulge: off by default
   bool remove_self_intersections = true;
-  // Wall-clock budget of self-intersection removal (all rounds together): once spent, CGAL
-  // is stopped before its next region and what is left is reported, never run unbounded.
+  // Wall-clock budget of self-intersection removal (all rounds of one attempt together; the
+  // enveloped second attempt, when the first does not settle, gets it again): once spent,
+  // CGAL is stopped before its next region and what is left is reported, never unbounded.
   double self_intersection_budget_s = 5.0;
   // When > 0, self-intersection removal keeps a remeshed region only if it lies within this
   // fraction of the bounding-box diagonal of the surface it replaces (CGAL's polyhedral

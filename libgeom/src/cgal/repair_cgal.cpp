@@ -50,7 +50,7 @@ constexpr double kSheetVolumeRatio = 1e-5;
 // Delaunay search spaces are tried, so a huge hole fails quickly instead of hanging.
 constexpr size_t kCubicHoleLimit = 200;
 // The envelope of the retried self-intersection removal, as a fraction of the diagonal.
-constexpr double kRetryEnvelope = 0.01;
+constexpr double kRetryEnvelope = 0.005;
 // Open pieces without volume under this fraction of the mesh's area are debris.
 constexpr double kDebrisArea = 1e-2;
 
@@ -631,31 +631,38 @@ HalfEdgeRepair repair_half_edge(const Mesh& oriented, const RepairOptions& optio
   const double diagonal =
       std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
                 CGAL::square(box.zmax() - box.zmin()));
-  const auto deadline =
-      BudgetVisitor::Clock::now() +
-      std::chrono::duration_cast<BudgetVisitor::Clock::duration>(
-          std::chrono::duration<double>(std::max(0.0, options.self_intersection_budget_s)));
+  // Each attempt at removal has the whole budget.
+  auto deadline = [&options] {
+    return BudgetVisitor::Clock::now() +
+           std::chrono::duration_cast<BudgetVisitor::Clock::duration>(
+               std::chrono::duration<double>(std::max(0.0, options.self_intersection_budget_s)));
+  };
   surface.add_property_map<FaceIndex, bool>("f:patch", false);
   // Unconstrained removal may refill a region far from the surface it replaces (on the
   // corpus bunny.ply it leaves crossings, on the cow it moves the box 5.7%); then the same
   // steps run again from the same start with the refills held within kRetryEnvelope of the
-  // diagonal, and that result is taken when it settles (closed, no crossing, box kept).
+  // diagonal (half of repair's limit on the box), and that result is taken when it settles
+  // (closed, no crossing, box kept). Measured on the corpus: 0.01 settles bunny.ply but
+  // not the cow, 0.005 both, 0.003 and 0.001 run out of budget on bunny.ply.
   const bool may_retry =
       options.remove_self_intersections && options.self_intersection_envelope == 0.0;
   SurfaceMesh start;
   if (may_retry) start = surface;
-  Untangled done =
-      fill_and_untangle(surface, options, options.self_intersection_envelope * diagonal, deadline);
+  Untangled done = fill_and_untangle(surface, options,
+                                     options.self_intersection_envelope * diagonal, deadline());
   size_t retried = 0;
   if (may_retry && done.self_intersections_fixed > 0 && !done.budget_spent &&
       !settled(surface, box)) {
-    Untangled again = fill_and_untangle(start, options, kRetryEnvelope * diagonal, deadline);
+    Untangled again = fill_and_untangle(start, options, kRetryEnvelope * diagonal, deadline());
     if (settled(start, box)) {
       surface = std::move(start);
       done = again;
       retried = 1;
     }
   }
+  // Removal can leave two refills touching at a vertex: such pinches are split as before
+  // (after the choice above: CGAL counts faces at two copies of a point as crossing).
+  const size_t pinches = PMP::duplicate_non_manifold_vertices(surface);
   auto is_patch = surface.property_map<FaceIndex, bool>("f:patch").first;
   const size_t sheets = done.sheets;
   result.holes_too_large = done.holes_too_large;
@@ -674,6 +681,7 @@ HalfEdgeRepair repair_half_edge(const Mesh& oriented, const RepairOptions& optio
     // 1 when the time budget ended removal early (the pairs left are reported as usual).
     result.steps.push_back({"remove_self_intersections_stopped", budget_spent ? 1u : 0u});
   }
+  result.steps.push_back({"split_removal_pinches", pinches});
   result.self_intersection_budget_spent = budget_spent;
   result.open_sheet_count = sheets;
   result.self_intersecting_pairs = count_self_intersections(surface);
