@@ -15,6 +15,7 @@ add_library(geom STATIC
   src/cgal/self_intersections.cpp
   src/repair.cpp
   src/cgal/repair_cgal.cpp
+  src/sys/isolated.cpp
   src/gltf/glb.cpp
   src/gltf/scene_writer.cpp
   src/sweep_prune.cpp

@@ -27,6 +27,7 @@ const char* const kBrokenMeshes[] = {
     "trimesh/multibody.stl",         "trimesh/shared.STL",     "trimesh/featuretype.STL",
     "trimesh/joined_tetrahedra.obj", "trimesh/not_convex.obj", "trimesh/two_objects.obj",
     "trimesh/fixed_top.ply",         "trimesh/rabbit.obj",     "trimesh/1002_tray_bottom.STL",
+    "common3d/beetle-alt.obj",
 };
 
 fs::path corpus_or_skip() {

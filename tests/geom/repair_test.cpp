@@ -296,7 +296,8 @@ TEST(Repair, SelfCrossingShellBecomesItsOuterSurface) {
   EXPECT_EQ(step_count(r, "remove_self_intersections"), 0);
   EXPECT_LT(r.bounds_change, 1e-9);  // nothing cut away: the outer surface keeps the box
   // The union loses exactly the doubly counted crossing: at most a cube of side 2r per
-  // crossing over the sine of the crossing angle (here about 60 degrees), at least a tenth.
+  // crossing over the sine of the crossing angle (here about 60 degrees), at least a tenth
+  // of one. (Removal instead, cutting and refilling, loses 0.065.)
   const double lost = before.signed_volume - r.report.signed_volume;
   EXPECT_GT(lost, 0.1 * std::pow(0.3, 3));
   EXPECT_LT(lost, 2.0 * std::pow(0.3, 3));

@@ -19,6 +19,7 @@ struct RepairOptions {
   // Wall-clock budget of self-intersection removal (all rounds of one attempt together; the
   // enveloped second attempt, when the first does not settle, gets it again): once spent,
   // CGAL is stopped before its next region and what is left is reported, never unbounded.
+  // Each autorefinement (run in a child process) is killed past the same number of seconds.
   double self_intersection_budget_s = 5.0;
   // When > 0, self-intersection removal keeps a remeshed region only if it lies within this
   // fraction of the bounding-box diagonal of the surface it replaces (CGAL's polyhedral

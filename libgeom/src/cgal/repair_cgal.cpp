@@ -8,7 +8,9 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <iterator>
+#include <optional>
 #include <utility>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -30,6 +32,8 @@
 #include <CGAL/boost/graph/Euler_operations.h>
 #include <CGAL/boost/graph/copy_face_graph.h>
 #include <CGAL/boost/graph/helpers.h>
+
+#include "sys/isolated.hpp"
 
 namespace geom::cgal {
 namespace {
@@ -127,10 +131,43 @@ size_t count_degenerate_faces(const SurfaceMesh& surface) {
   return faces.size();
 }
 
+std::array<Point, 3> corners_of(const SurfaceMesh& surface, FaceIndex f) {
+  const HalfedgeIndex h = surface.halfedge(f);
+  return {surface.point(surface.source(h)), surface.point(surface.target(h)),
+          surface.point(surface.target(surface.next(h)))};
+}
+
+// Whether two faces that CGAL reports crossing only touch at one corner they share by
+// position (two copies of a split pinch vertex): through that corner, the planes' common
+// line leaves each triangle by its opposite edge, so they meet beyond it exactly when an
+// opposite edge meets the other triangle.
+bool touch_at_a_copy(const SurfaceMesh& surface, FaceIndex f, FaceIndex g) {
+  const std::array<Point, 3> a = corners_of(surface, f), b = corners_of(surface, g);
+  int shared = 0, i = 0, j = 0;
+  for (int x = 0; x < 3; ++x) {
+    for (int y = 0; y < 3; ++y) {
+      if (a[x] == b[y]) {
+        ++shared;
+        i = x;
+        j = y;
+      }
+    }
+  }
+  if (shared != 1) return false;
+  const Kernel::Triangle_3 ta(a[0], a[1], a[2]), tb(b[0], b[1], b[2]);
+  const Kernel::Segment_3 opposite_a(a[(i + 1) % 3], a[(i + 2) % 3]);
+  const Kernel::Segment_3 opposite_b(b[(j + 1) % 3], b[(j + 2) % 3]);
+  return !CGAL::do_intersect(opposite_a, tb) && !CGAL::do_intersect(opposite_b, ta);
+}
+
+// Pairs of faces that cross, as CGAL finds them, less those that only touch at a copy of a
+// split pinch vertex (which the split copies, pulled apart at the end, no longer do).
 size_t count_self_intersections(const SurfaceMesh& surface) {
   std::vector<std::pair<FaceIndex, FaceIndex>> pairs;
   PMP::self_intersections(surface, std::back_inserter(pairs));
-  return pairs.size();
+  return static_cast<size_t>(std::count_if(pairs.begin(), pairs.end(), [&](const auto& pair) {
+    return !touch_at_a_copy(surface, pair.first, pair.second);
+  }));
 }
 
 struct VolumeArea {
@@ -428,42 +465,95 @@ size_t remove_debris(SurfaceMesh& surface) {
   return removed;
 }
 
+// A mesh as bytes and back (run_isolated's channel): vertex and face counts, then the
+// coordinates and the corner indices.
+std::vector<uint8_t> to_bytes(const Mesh& mesh) {
+  const uint64_t counts[2] = {mesh.positions.size(), mesh.indices.size()};
+  std::vector<uint8_t> out(sizeof counts + counts[0] * sizeof(glm::dvec3) +
+                           counts[1] * sizeof(uint32_t));
+  uint8_t* at = out.data();
+  std::memcpy(at, counts, sizeof counts);
+  at += sizeof counts;
+  std::memcpy(at, mesh.positions.data(), counts[0] * sizeof(glm::dvec3));
+  at += counts[0] * sizeof(glm::dvec3);
+  std::memcpy(at, mesh.indices.data(), counts[1] * sizeof(uint32_t));
+  return out;
+}
+
+std::optional<Mesh> from_bytes(const std::vector<uint8_t>& bytes) {
+  uint64_t counts[2];
+  if (bytes.size() < sizeof counts) return std::nullopt;
+  std::memcpy(counts, bytes.data(), sizeof counts);
+  if (counts[0] > bytes.size() || counts[1] > bytes.size() ||
+      bytes.size() !=
+          sizeof counts + counts[0] * sizeof(glm::dvec3) + counts[1] * sizeof(uint32_t) ||
+      counts[1] % 3 != 0) {
+    return std::nullopt;
+  }
+  Mesh mesh;
+  mesh.positions.resize(counts[0]);
+  mesh.indices.resize(counts[1]);
+  const uint8_t* at = bytes.data() + sizeof counts;
+  std::memcpy(mesh.positions.data(), at, counts[0] * sizeof(glm::dvec3));
+  std::memcpy(mesh.indices.data(), at + counts[0] * sizeof(glm::dvec3),
+              counts[1] * sizeof(uint32_t));
+  for (uint32_t i : mesh.indices) {
+    if (i >= counts[0]) return std::nullopt;
+  }
+  return mesh;
+}
+
 // A closed surface whose shells cross themselves (a horn grown into the head, a limb
 // modelled through the body) is replaced by its outer surface: autorefinement cuts the
 // faces along every crossing (exact), then the patches inside the volume are dropped and
-// the rest stitched. That keeps the shape, where remove_self_intersections cuts the region
-// out and refills it (on the corpus cow: the muzzle, 5.7% of the diagonal). Each shell is
-// first turned to enclose positive volume, since which patches lie inside follows the
-// orientation. Returns the number of crossing pairs removed; 0 leaves `surface` unchanged
-// (nothing crosses, or CGAL could not resolve every crossing).
-size_t autorefine_crossings(SurfaceMesh& surface) {
+// the rest stitched. That keeps the shape where removal cuts a region out and refills it.
+// Each shell is first turned to enclose positive volume, since which patches lie inside
+// follows the orientation. CGAL 5.5's autorefinement is experimental and segfaults on some
+// meshes (corpus beetle-alt.obj), so it runs in a child process (sys::run_isolated) within
+// `seconds`. Returns the number of crossing pairs removed; 0 leaves `surface` unchanged
+// (nothing crosses, CGAL failed, or its result lost the shape).
+size_t autorefine_crossings(SurfaceMesh& surface, double seconds) {
   if (!CGAL::is_closed(surface)) return 0;
   const size_t before = count_self_intersections(surface);
   if (before == 0) return 0;
-  SurfaceMesh copy = surface;
-  auto cc = copy.add_property_map<FaceIndex, size_t>("f:refine_cc", 0).first;
-  const size_t count = PMP::connected_components(copy, cc);
-  const std::vector<VolumeArea> measures = component_measures(copy, cc, count);
-  std::vector<FaceIndex> inward;
-  for (FaceIndex f : copy.faces()) {
-    if (measures[cc[f]].volume < 0.0) inward.push_back(f);
+  auto work = [&surface]() -> std::optional<std::vector<uint8_t>> {
+    SurfaceMesh copy = surface;
+    auto cc = copy.add_property_map<FaceIndex, size_t>("f:refine_cc", 0).first;
+    const size_t count = PMP::connected_components(copy, cc);
+    const std::vector<VolumeArea> measures = component_measures(copy, cc, count);
+    std::vector<FaceIndex> inward;
+    for (FaceIndex f : copy.faces()) {
+      if (measures[cc[f]].volume < 0.0) inward.push_back(f);
+    }
+    copy.remove_property_map(cc);
+    if (!inward.empty()) PMP::reverse_face_orientations(inward, copy);
+    if (!PMP::experimental::autorefine_and_remove_self_intersections(copy)) return std::nullopt;
+    copy.collect_garbage();
+    // Where two patches meet at a single vertex it is left pinched, which a soup cannot
+    // carry: split (the copies touch, and count as no crossing).
+    PMP::duplicate_non_manifold_vertices(copy);
+    return to_bytes(to_mesh(copy, ""));
+  };
+  const std::optional<std::vector<uint8_t>> bytes = sys::run_isolated(work, seconds);
+  if (!bytes) return 0;
+  const std::optional<Mesh> mesh = from_bytes(*bytes);
+  if (!mesh || mesh->face_count() == 0) return 0;
+  std::vector<Triangle> triangles(mesh->face_count());
+  for (size_t f = 0; f < triangles.size(); ++f) {
+    triangles[f] = {mesh->indices[3 * f], mesh->indices[3 * f + 1], mesh->indices[3 * f + 2]};
   }
-  copy.remove_property_map(cc);
-  if (!inward.empty()) PMP::reverse_face_orientations(inward, copy);
-  try {
-    if (!PMP::experimental::autorefine_and_remove_self_intersections(copy)) return 0;
-  } catch (const std::exception&) {
-    return 0;  // a configuration the corefinement does not handle: left to removal
-  }
-  copy.collect_garbage();
-  if (copy.is_empty() || !CGAL::is_closed(copy) || count_self_intersections(copy) != 0) return 0;
+  if (!PMP::is_polygon_soup_a_polygon_mesh(triangles)) return 0;
+  SurfaceMesh refined = to_surface_mesh(*mesh);
+  if (!CGAL::is_closed(refined) || count_self_intersections(refined) != 0) return 0;
   // The outer surface keeps the bounding box and most of the area; on a fold that the patch
   // classification misreads it keeps a sliver instead (seen: 10 faces of the cow's 5804).
-  if (!bounds_kept(PMP::bbox(surface), PMP::bbox(copy), 1e-3) ||
-      total_area(copy) < 0.5 * total_area(surface)) {
+  if (!bounds_kept(PMP::bbox(surface), PMP::bbox(refined), 1e-3) ||
+      total_area(refined) < 0.5 * total_area(surface)) {
     return 0;
   }
-  surface = std::move(copy);
+  // The patch marks do not survive the trip; the refined faces count as the model's own.
+  refined.add_property_map<FaceIndex, bool>("f:patch", false);
+  surface = std::move(refined);
   return before;
 }
 
@@ -520,8 +610,9 @@ struct Untangled {
 Untangled fill_and_untangle(SurfaceMesh& surface, const RepairOptions& options, double envelope,
                             BudgetVisitor::Clock::time_point deadline) {
   Untangled out;
-  auto is_patch = surface.property_map<FaceIndex, bool>("f:patch").first;
   for (int round = 0; round < 3; ++round) {
+    // Fetched each round: autorefinement replaces the surface, and its maps with it.
+    auto is_patch = surface.property_map<FaceIndex, bool>("f:patch").first;
     if (options.fill_holes) {
       const FillOutcome fill = fill_holes(surface, options, is_patch);
       out.holes_filled += fill.filled;
@@ -537,7 +628,10 @@ Untangled fill_and_untangle(SurfaceMesh& surface, const RepairOptions& options, 
     if (!options.remove_self_intersections || out.budget_spent) break;
     if (count_self_intersections(surface) == 0) break;
     out.shells_merged += union_crossing_shells(surface);
-    out.refined += autorefine_crossings(surface);
+    // Autorefinement has its own limit: its time does not come out of removal's budget.
+    const auto refine_start = BudgetVisitor::Clock::now();
+    out.refined += autorefine_crossings(surface, options.self_intersection_budget_s);
+    deadline += BudgetVisitor::Clock::now() - refine_start;
     const size_t before = count_self_intersections(surface);
     if (before == 0) break;
     PMP::experimental::remove_self_intersections(
@@ -660,8 +754,7 @@ HalfEdgeRepair repair_half_edge(const Mesh& oriented, const RepairOptions& optio
       retried = 1;
     }
   }
-  // Removal can leave two refills touching at a vertex: such pinches are split as before
-  // (after the choice above: CGAL counts faces at two copies of a point as crossing).
+  // Removal can leave two refills touching at a vertex: such pinches are split as before.
   const size_t pinches = PMP::duplicate_non_manifold_vertices(surface);
   auto is_patch = surface.property_map<FaceIndex, bool>("f:patch").first;
   const size_t sheets = done.sheets;
