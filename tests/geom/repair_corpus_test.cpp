@@ -55,6 +55,24 @@ TEST(RepairCorpus, StanfordBunnyBecomesAValidBlockerWithItsShapeKept) {
   EXPECT_EQ(filled, before.boundary_loop_count);
 }
 
+// Repairs the one mesh of `file`, expecting a valid blocker within 1% of its box; returns
+// the count of repair step `step` (0 when unreported, or when loading failed).
+size_t repair_expecting_valid(const fs::path& file, const std::string& step) {
+  geom::Result<geom::Scene> scene = geom::load(file);
+  EXPECT_TRUE(scene.ok()) << (scene.ok() ? "" : scene.error().to_string());
+  if (!scene.ok() || scene->meshes.size() != 1) return 0;
+  EXPECT_FALSE(geom::validate(scene->meshes[0]).valid_blocker);
+  // A budget no loaded machine runs out of: what is tested is the outcome, not the speed.
+  const geom::RepairResult r = geom::repair(scene->meshes[0], {.self_intersection_budget_s = 120});
+  EXPECT_TRUE(r.valid_blocker) << r.reason;
+  EXPECT_TRUE(geom::validate(r.mesh).valid_blocker);
+  EXPECT_LE(r.bounds_change, 0.01);
+  for (const geom::RepairStep& s : r.steps) {
+    if (s.step == step) return s.count;
+  }
+  return 0;
+}
+
 // Self-intersection removal leaves lone triangles behind on these two (one on suzanne, two
 // on beast): they must go as debris, not leave the result an open sheet.
 TEST(RepairCorpus, DebrisOfSelfIntersectionRemovalIsDropped) {
@@ -62,44 +80,23 @@ TEST(RepairCorpus, DebrisOfSelfIntersectionRemovalIsDropped) {
   if (dir.empty()) GTEST_SKIP() << "corpus not found (set SHADOWKIT_CORPUS)";
   for (const char* name : {"common3d/suzanne.obj", "common3d/beast.obj"}) {
     SCOPED_TRACE(name);
-    if (!fs::exists(dir / name)) continue;
-    geom::Result<geom::Scene> scene = geom::load(dir / name);
-    ASSERT_TRUE(scene.ok()) << scene.error().to_string();
-    ASSERT_EQ(scene->meshes.size(), 1u);
-    ASSERT_FALSE(geom::validate(scene->meshes[0]).valid_blocker);
-    const geom::RepairResult r = geom::repair(scene->meshes[0]);
-    EXPECT_TRUE(r.valid_blocker) << r.reason;
-    EXPECT_TRUE(geom::validate(r.mesh).valid_blocker);
-    EXPECT_LE(r.bounds_change, 0.01);
-    size_t debris = 0;
-    for (const geom::RepairStep& s : r.steps) {
-      if (s.step == "remove_debris") debris = s.count;
+    if (fs::exists(dir / name)) {
+      EXPECT_GT(repair_expecting_valid(dir / name, "remove_debris"), 0u);
     }
-    EXPECT_GT(debris, 0u);
   }
 }
 
 // Unconstrained self-intersection removal leaves 26 crossing pairs on trimesh's bunny.ply and
 // cuts the cow's muzzle away (the box moves 5.7%); redone with the refills held near the
-// surface, both settle (the cow with one pinch where two refills touch, split).
+// surface (and, on the cow, autorefinement resolving what that leaves), both settle.
 TEST(RepairCorpus, EnvelopedRemovalSettlesWhatFreeRemovalLeaves) {
   const fs::path dir = corpus_or_skip();
   if (dir.empty()) GTEST_SKIP() << "corpus not found (set SHADOWKIT_CORPUS)";
   for (const char* name : {"trimesh/bunny.ply", "common3d/cow.obj"}) {
     SCOPED_TRACE(name);
-    if (!fs::exists(dir / name)) continue;
-    geom::Result<geom::Scene> scene = geom::load(dir / name);
-    ASSERT_TRUE(scene.ok()) << scene.error().to_string();
-    ASSERT_EQ(scene->meshes.size(), 1u);
-    const geom::RepairResult r = geom::repair(scene->meshes[0]);
-    EXPECT_TRUE(r.valid_blocker) << r.reason;
-    EXPECT_TRUE(geom::validate(r.mesh).valid_blocker);
-    EXPECT_LE(r.bounds_change, 0.01);
-    size_t enveloped = 0;
-    for (const geom::RepairStep& s : r.steps) {
-      if (s.step == "remove_self_intersections_enveloped") enveloped = s.count;
+    if (fs::exists(dir / name)) {
+      EXPECT_EQ(repair_expecting_valid(dir / name, "remove_self_intersections_enveloped"), 1u);
     }
-    EXPECT_EQ(enveloped, 1u);
   }
 }
 
