@@ -544,7 +544,11 @@ size_t autorefine_crossings(SurfaceMesh& surface, double seconds) {
   }
   if (!PMP::is_polygon_soup_a_polygon_mesh(triangles)) return 0;
   SurfaceMesh refined = to_surface_mesh(*mesh);
-  if (!CGAL::is_closed(refined) || count_self_intersections(refined) != 0) return 0;
+  // Cuts along the crossings, rounded to doubles, can leave slivers of zero area.
+  if (!CGAL::is_closed(refined) || count_self_intersections(refined) != 0 ||
+      count_degenerate_faces(refined) > count_degenerate_faces(surface)) {
+    return 0;
+  }
   // The outer surface keeps the bounding box and most of the area; on a fold that the patch
   // classification misreads it keeps a sliver instead (seen: 10 faces of the cow's 5804).
   if (!bounds_kept(PMP::bbox(surface), PMP::bbox(refined), 1e-3) ||
