@@ -94,14 +94,19 @@ bool is_reversed(const Triangle& before, const Triangle& after) {
   return false;
 }
 
-SurfaceMesh to_surface_mesh(const Mesh& mesh) {
-  std::vector<Point> points;
-  points.reserve(mesh.positions.size());
-  for (const glm::dvec3& p : mesh.positions) points.push_back(to_point(p));
+std::vector<Triangle> triangles_of(const Mesh& mesh) {
   std::vector<Triangle> triangles(mesh.face_count());
   for (size_t f = 0; f < triangles.size(); ++f) {
     triangles[f] = {mesh.indices[3 * f], mesh.indices[3 * f + 1], mesh.indices[3 * f + 2]};
   }
+  return triangles;
+}
+
+SurfaceMesh to_surface_mesh(const Mesh& mesh) {
+  std::vector<Point> points;
+  points.reserve(mesh.positions.size());
+  for (const glm::dvec3& p : mesh.positions) points.push_back(to_point(p));
+  std::vector<Triangle> triangles = triangles_of(mesh);
   SurfaceMesh surface;
   PMP::polygon_soup_to_polygon_mesh(points, triangles, surface);
   return surface;
@@ -397,15 +402,19 @@ double total_area(const SurfaceMesh& surface) {
   return area;
 }
 
+double diagonal_of(const CGAL::Bbox_3& box) {
+  return std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
+                   CGAL::square(box.zmax() - box.zmin()));
+}
+
 // Whether b's corners lie within `fraction` of a's diagonal of a's (repair's bounds measure).
 bool bounds_kept(const CGAL::Bbox_3& a, const CGAL::Bbox_3& b, double fraction) {
-  double diagonal = 0.0, low = 0.0, high = 0.0;
+  double low = 0.0, high = 0.0;
   for (int k = 0; k < 3; ++k) {
-    diagonal += CGAL::square(a.max(k) - a.min(k));
     low += CGAL::square(b.min(k) - a.min(k));
     high += CGAL::square(b.max(k) - a.max(k));
   }
-  return std::sqrt(std::max(low, high)) <= fraction * std::sqrt(diagonal);
+  return std::sqrt(std::max(low, high)) <= fraction * diagonal_of(a);
 }
 
 bool contains(const CGAL::Bbox_3& outer, const CGAL::Bbox_3& inner) {
@@ -418,9 +427,8 @@ bool contains(const CGAL::Bbox_3& outer, const CGAL::Bbox_3& inner) {
 // Open pieces that bound no volume, hold under kDebrisArea of the surface's area and lie
 // within the rest's bounding box (lone triangles that self-intersection removal leaves
 // behind, stray slivers in a file) are removed: they cannot bound a volume, and nothing of
-// the shape depends on them. A mesh
-// made only of such pieces keeps them (nothing is left to be a blocker). Returns the
-// number of pieces removed.
+// the shape depends on them. A mesh made only of such pieces keeps them (nothing is left to
+// be a blocker). Returns the number of pieces removed.
 size_t remove_debris(SurfaceMesh& surface) {
   auto cc = surface.add_property_map<FaceIndex, size_t>("f:debris_cc", 0).first;
   const size_t count = PMP::connected_components(surface, cc);
@@ -510,12 +518,10 @@ std::optional<Mesh> from_bytes(const std::vector<uint8_t>& bytes) {
 // Each shell is first turned to enclose positive volume, since which patches lie inside
 // follows the orientation. CGAL 5.5's autorefinement is experimental and segfaults on some
 // meshes (corpus beetle-alt.obj), so it runs in a child process (sys::run_isolated) within
-// `seconds`. Returns the number of crossing pairs removed; 0 leaves `surface` unchanged
-// (nothing crosses, CGAL failed, or its result lost the shape).
-size_t autorefine_crossings(SurfaceMesh& surface, double seconds) {
-  if (!CGAL::is_closed(surface)) return 0;
-  const size_t before = count_self_intersections(surface);
-  if (before == 0) return 0;
+// `seconds`. Returns whether it replaced `surface` (then nothing crosses); false leaves it
+// unchanged (CGAL failed, or its result lost the shape).
+bool autorefine_crossings(SurfaceMesh& surface, double seconds) {
+  if (!CGAL::is_closed(surface)) return false;
   auto work = [&surface]() -> std::optional<std::vector<uint8_t>> {
     SurfaceMesh copy = surface;
     auto cc = copy.add_property_map<FaceIndex, size_t>("f:refine_cc", 0).first;
@@ -535,30 +541,26 @@ size_t autorefine_crossings(SurfaceMesh& surface, double seconds) {
     return to_bytes(to_mesh(copy, ""));
   };
   const std::optional<std::vector<uint8_t>> bytes = sys::run_isolated(work, seconds);
-  if (!bytes) return 0;
+  if (!bytes) return false;
   const std::optional<Mesh> mesh = from_bytes(*bytes);
-  if (!mesh || mesh->face_count() == 0) return 0;
-  std::vector<Triangle> triangles(mesh->face_count());
-  for (size_t f = 0; f < triangles.size(); ++f) {
-    triangles[f] = {mesh->indices[3 * f], mesh->indices[3 * f + 1], mesh->indices[3 * f + 2]};
-  }
-  if (!PMP::is_polygon_soup_a_polygon_mesh(triangles)) return 0;
+  if (!mesh || mesh->face_count() == 0) return false;
+  if (!PMP::is_polygon_soup_a_polygon_mesh(triangles_of(*mesh))) return false;
   SurfaceMesh refined = to_surface_mesh(*mesh);
   // Cuts along the crossings, rounded to doubles, can leave slivers of zero area.
   if (!CGAL::is_closed(refined) || count_self_intersections(refined) != 0 ||
       count_degenerate_faces(refined) > count_degenerate_faces(surface)) {
-    return 0;
+    return false;
   }
   // The outer surface keeps the bounding box and most of the area; on a fold that the patch
   // classification misreads it keeps a sliver instead (seen: 10 faces of the cow's 5804).
   if (!bounds_kept(PMP::bbox(surface), PMP::bbox(refined), 1e-3) ||
       total_area(refined) < 0.5 * total_area(surface)) {
-    return 0;
+    return false;
   }
   // The patch marks do not survive the trip; the refined faces count as the model's own.
   refined.add_property_map<FaceIndex, bool>("f:patch", false);
   surface = std::move(refined);
-  return before;
+  return true;
 }
 
 // Flips, per shell, every face of shells that enclose negative volume (nested shells are
@@ -630,14 +632,22 @@ Untangled fill_and_untangle(SurfaceMesh& surface, const RepairOptions& options, 
       }
     }
     if (!options.remove_self_intersections || out.budget_spent) break;
-    if (count_self_intersections(surface) == 0) break;
-    out.shells_merged += union_crossing_shells(surface);
+    size_t before = count_self_intersections(surface);
+    if (before == 0) break;
+    const size_t merged = union_crossing_shells(surface);
+    if (merged > 0) {
+      out.shells_merged += merged;
+      before = count_self_intersections(surface);
+      if (before == 0) break;
+    }
     // Autorefinement has its own limit: its time does not come out of removal's budget.
     const auto refine_start = BudgetVisitor::Clock::now();
-    out.refined += autorefine_crossings(surface, options.self_intersection_budget_s);
+    const bool refined = autorefine_crossings(surface, options.self_intersection_budget_s);
     deadline += BudgetVisitor::Clock::now() - refine_start;
-    const size_t before = count_self_intersections(surface);
-    if (before == 0) break;
+    if (refined) {
+      out.refined += before;
+      break;
+    }
     PMP::experimental::remove_self_intersections(
         surface, CGAL::parameters::preserve_genus(round == 0)
                      .apply_per_connected_component(true)
@@ -666,10 +676,7 @@ OrientedSoup orient_soup(const Mesh& soup) {
   std::vector<Point> points;
   points.reserve(soup.positions.size());
   for (const glm::dvec3& p : soup.positions) points.push_back(to_point(p));
-  std::vector<Triangle> triangles(soup.face_count());
-  for (size_t f = 0; f < triangles.size(); ++f) {
-    triangles[f] = {soup.indices[3 * f], soup.indices[3 * f + 1], soup.indices[3 * f + 2]};
-  }
+  std::vector<Triangle> triangles = triangles_of(soup);
   const std::vector<Triangle> original = triangles;
   PMP::orient_polygon_soup(points, triangles);
 
@@ -697,12 +704,7 @@ OrientedSoup orient_soup(const Mesh& soup) {
 
 HalfEdgeRepair repair_half_edge(const Mesh& oriented, const RepairOptions& options) {
   HalfEdgeRepair result;
-  std::vector<Triangle> triangles(oriented.face_count());
-  for (size_t f = 0; f < triangles.size(); ++f) {
-    triangles[f] = {oriented.indices[3 * f], oriented.indices[3 * f + 1],
-                    oriented.indices[3 * f + 2]};
-  }
-  if (!PMP::is_polygon_soup_a_polygon_mesh(triangles)) {
+  if (!PMP::is_polygon_soup_a_polygon_mesh(triangles_of(oriented))) {
     // orient_soup guarantees a polygon mesh; anything else is our bug, reported not crashed.
     result.mesh = oriented;
     result.steps.push_back({"build_half_edge_failed", oriented.face_count()});
@@ -726,9 +728,7 @@ HalfEdgeRepair repair_half_edge(const Mesh& oriented, const RepairOptions& optio
       {"split_nonmanifold_vertices", PMP::duplicate_non_manifold_vertices(surface)});
 
   const CGAL::Bbox_3 box = PMP::bbox(surface);
-  const double diagonal =
-      std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
-                CGAL::square(box.zmax() - box.zmin()));
+  const double diagonal = diagonal_of(box);
   // Each attempt at removal has the whole budget.
   auto deadline = [&options] {
     return BudgetVisitor::Clock::now() +
