@@ -21,6 +21,7 @@ add_library(geom STATIC
   src/sweep_prune.cpp
   src/light_space.cpp
   src/occupied_intervals.cpp
+  src/loop_caps.cpp
   src/prepared.cpp
   src/gltf/prepared_io.cpp
   src/adjacency.cpp

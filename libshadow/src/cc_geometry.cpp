@@ -11,6 +11,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "geom/loop_caps.hpp"
+
 namespace shadow {
 namespace {
 
@@ -83,6 +85,59 @@ void push_triangle(std::vector<uint32_t>& out, uint32_t a, uint32_t b, uint32_t 
   out.insert(out.end(), {a, b, c});
 }
 
+// The local vertices of a leaf's lit faces.
+std::vector<uint32_t> lit_vertices(const CcSubObject& so, const CcSilhouette& s) {
+  std::vector<uint32_t> out;
+  for (size_t f = 0; f < s.light_facing.size(); ++f) {
+    if (s.light_facing[f])
+      out.insert(out.end(), &so.mesh.indices[3 * f], &so.mesh.indices[3 * f + 3]);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+// CcSilhouette::loop_cap. The loops run against the silhouette edges (which follow the unlit
+// side), as the lit faces do, and are ear-clipped in the light's image: the plane across the
+// direction from the light to the lit vertices' centre, onto which they are projected from
+// the light (a directional light: along its rays). An end plane is the image of that plane
+// under a projection from the light, which keeps every ear an ear.
+std::vector<uint32_t> loop_cap(const geom::Mesh& mesh, const CcSilhouette& s,
+                               const glm::dvec4& light_world) {
+  if (s.lit_faces < 2) return {};
+  std::vector<std::pair<uint32_t, uint32_t>> edges;
+  edges.reserve(s.edges.size());
+  for (const geom::SilhouetteEdge& e : s.edges) edges.emplace_back(e.v1, e.v0);
+  const auto loops = geom::closed_walks(edges);
+  if (!loops) return {};
+  const bool directional = light_world.w == 0.0;
+  const glm::dvec3 light = directional ? glm::dvec3(0.0) : glm::dvec3(light_world) / light_world.w;
+  glm::dvec3 axis = -glm::dvec3(light_world);
+  if (!directional) {
+    glm::dvec3 centre(0.0);
+    for (const geom::SilhouetteEdge& e : s.edges) centre += mesh.positions[e.v0];
+    axis = centre / static_cast<double>(s.edges.size()) - light;
+  }
+  if (glm::length(axis) == 0.0) return {};
+  axis = glm::normalize(axis);
+  const glm::dvec3 helper = std::abs(axis.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
+  const glm::dvec3 e1 = glm::normalize(glm::cross(axis, helper));
+  const glm::dvec3 e2 = glm::cross(axis, e1);
+  std::vector<glm::dvec2> image(mesh.positions.size());
+  for (const geom::SilhouetteEdge& e : s.edges) {
+    const glm::dvec3 q = mesh.positions[e.v0] - light;
+    const double w = directional ? 1.0 : glm::dot(axis, q);
+    if (!(w > 1e-9 * glm::length(q))) return {};  // beside or behind the light
+    image[e.v0] = glm::dvec2(glm::dot(e1, q), glm::dot(e2, q)) / w;
+  }
+  std::vector<uint32_t> cap;
+  for (const std::vector<uint32_t>& loop : *loops) {
+    geom::ear_clip(loop, image, cap);
+    if (cap.size() / 3 >= s.lit_faces) return {};
+  }
+  return cap;
+}
+
 // One caster's part of the buffers, positions local to it.
 struct Part {
   std::vector<glm::vec4> positions;
@@ -151,6 +206,17 @@ Part caster_part(const CcSubObject& so, const CcSilhouette& s, uint32_t caster,
   std::vector<double> z(n);
   for (uint32_t v = 0; v < n; ++v) z[v] = rays.depth.z(so.mesh.positions[v]);
   const uint32_t* idx = so.mesh.indices.data();
+  // An end that every lit vertex lies ahead of (rays.at projects them all onto it) takes the
+  // loop cap.
+  bool projectable = !s.loop_cap.empty();
+  double lit_zmax = -kFar;
+  for (uint32_t v : lit_vertices(so, s)) {
+    projectable = projectable && rays.step(z[v]) > 0.0;
+    lit_zmax = std::max(lit_zmax, z[v]);
+  }
+  auto flat = [&](double target) {
+    return projectable && (target == kFar || target == kOnPlane || lit_zmax < target);
+  };
   for (const geom::DepthInterval& iv : mine) {
     const uint32_t base = static_cast<uint32_t>(part.positions.size());
     for (uint32_t v = 0; v < n; ++v)
@@ -159,13 +225,21 @@ Part caster_part(const CcSubObject& so, const CcSilhouette& s, uint32_t caster,
       part.positions.push_back(rays.at(so.mesh.positions[v], z[v], iv.z1));
     // The far caps at infinity; the near caps that are the lit faces themselves.
     std::vector<uint32_t>& far_caps = iv.z1 == kFar ? part.zfail_caps : part.caps;
+    const bool flat_near = flat(iv.z0), flat_far = flat(iv.z1);
+    for (size_t t = 0; t < s.loop_cap.size(); t += 3) {
+      const uint32_t a = base + s.loop_cap[t], b = base + s.loop_cap[t + 1],
+                     c = base + s.loop_cap[t + 2];
+      if (flat_near) push_triangle(part.caps, a, b, c);
+      if (flat_far) push_triangle(far_caps, a + n, c + n, b + n);
+    }
     for (size_t f = 0; f < s.light_facing.size(); ++f) {
       if (!s.light_facing[f]) continue;
       const uint32_t i0 = idx[3 * f], i1 = idx[3 * f + 1], i2 = idx[3 * f + 2];
       const bool on_face = z[i0] >= iv.z0 && z[i1] >= iv.z0 && z[i2] >= iv.z0;
       const uint32_t a = base + i0, b = base + i1, c = base + i2;
-      push_triangle(on_face ? part.zfail_caps : part.caps, a, b, c);  // near end, as the lit face
-      push_triangle(far_caps, a + n, c + n, b + n);                   // far end, reversed
+      // Near end, as the lit face; far end, reversed.
+      if (!flat_near) push_triangle(on_face ? part.zfail_caps : part.caps, a, b, c);
+      if (!flat_far) push_triangle(far_caps, a + n, c + n, b + n);
     }
     if (!encloses_light || iv.z1 != kFar) continue;
     for (size_t f = 0; f < s.light_facing.size(); ++f) {
@@ -426,14 +500,28 @@ void discrete_range(const CcSubObject& so, const CcSilhouette& s, const CcVolume
                  make_end(so, rays, in, planes, iv, false, choice.far)};
   // An empty stretch of a ray (its far end before its near end) stays empty; the far end
   // then leaves its plane, and its cap is drawn.
-  bool empty = true;
+  bool empty = true, far_moved = false;
   for (uint32_t v = 0; v < n; ++v) {
     if (ends[1].lambda[v] > ends[0].lambda[v]) empty = false;
     if (ends[1].lambda[v] >= ends[0].lambda[v]) continue;
     ends[1].lambda[v] = ends[0].lambda[v];
     ends[1].on_plane = false;
+    far_moved = true;
   }
   if (empty) return;
+  // Which ends take the loop cap: those that move every lit vertex ahead along its ray onto
+  // one plane (the end's, or the depth's), or all of them to infinity.
+  bool flat[2] = {!s.loop_cap.empty(), !s.loop_cap.empty() && !far_moved};
+  const std::vector<uint32_t> lit = lit_vertices(so, s);
+  bool infinite[2] = {false, false};
+  for (int k = 0; k < 2 && !lit.empty(); ++k) {
+    infinite[k] = std::isinf(ends[k].lambda[lit[0]]);
+    for (uint32_t v : lit) {
+      const double lambda = ends[k].lambda[v];
+      flat[k] =
+          flat[k] && (infinite[k] ? std::isinf(lambda) : lambda > 0.0 && std::isfinite(lambda));
+    }
+  }
   const uint32_t base = static_cast<uint32_t>(part.positions.size());
   for (const End& end : ends) {
     for (uint32_t v = 0; v < n; ++v) {
@@ -456,8 +544,17 @@ void discrete_range(const CcSubObject& so, const CcSilhouette& s, const CcVolume
   for (uint32_t f = 0; f < s.light_facing.size(); ++f) {
     if (!s.light_facing[f]) continue;
     const uint32_t a = base + idx[3 * f], b = base + idx[3 * f + 1], c = base + idx[3 * f + 2];
-    if (!ends[0].on_plane) push_triangle(caps_for(ends[0], f, 0.0), a, b, c);
-    if (!ends[1].on_plane) push_triangle(caps_for(ends[1], f, kFar), a + n, c + n, b + n);
+    if (!ends[0].on_plane && !flat[0]) push_triangle(caps_for(ends[0], f, 0.0), a, b, c);
+    if (!ends[1].on_plane && !flat[1])
+      push_triangle(caps_for(ends[1], f, kFar), a + n, c + n, b + n);
+  }
+  // A loop cap never lies on the caster; at infinity it is the z-fail far cap.
+  for (size_t t = 0; t < s.loop_cap.size(); t += 3) {
+    const uint32_t a = base + s.loop_cap[t], b = base + s.loop_cap[t + 1],
+                   c = base + s.loop_cap[t + 2];
+    if (!ends[0].on_plane && flat[0]) push_triangle(part.caps, a, b, c);
+    if (!ends[1].on_plane && flat[1])
+      push_triangle(infinite[1] ? part.zfail_caps : part.caps, a + n, c + n, b + n);
   }
   for (size_t k = 0; k < s.edges.size(); ++k) {
     const geom::SilhouetteEdge& e = s.edges[k];
@@ -545,7 +642,7 @@ CcCasters make_cc_casters(const GpuScene& scene, const geom::KdSplitOptions& opt
 
 CcSilhouette find_cc_silhouette(const CcCasters& casters, uint32_t caster,
                                 const geom::EdgeAdjacency& adjacency,
-                                std::span<const uint8_t> light_facing) {
+                                std::span<const uint8_t> light_facing, glm::dvec4 light_world) {
   const CcSubObject& so = casters.sub_objects[caster];
   const geom::KdSplit& split = casters.splits[so.blocker];
   const geom::SilhouetteEdges global =
@@ -574,6 +671,7 @@ CcSilhouette find_cc_silhouette(const CcCasters& casters, uint32_t caster,
     }
     out.lit_neighbour.push_back(neighbour);
   }
+  out.loop_cap = loop_cap(so.mesh, out, light_world);
   return out;
 }
 

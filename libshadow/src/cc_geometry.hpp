@@ -61,16 +61,28 @@ CcCasters make_cc_casters(const GpuScene& scene, const geom::KdSplitOptions& opt
 // with the leaf on the other side when that face is lit too (a shared edge whose sides the
 // two leaves' volumes would both draw, §3.3), else kNoShared.
 inline constexpr uint32_t kNoShared = 0xffffffffu;
+//
+// loop_cap: the cap of the leaf's volume at an end onto which every vertex of its lit faces
+// is projected, from the silhouette loops alone (geom/loop_caps.hpp), as local triangles in
+// the lit faces' orientation; empty where the lit faces take fewer triangles, or the loops
+// cannot be seen from the light as one image (a vertex beside or behind a point light).
 struct CcSilhouette {
   std::vector<geom::SilhouetteEdge> edges;
   std::vector<uint32_t> lit_neighbour;  // per edge: caster index of the lit other side
   std::vector<uint8_t> light_facing;    // per local face
   uint32_t lit_faces = 0;
+  std::vector<uint32_t> loop_cap;
+
+  // Triangles per cap (where the loop cap serves: the ends off the caster).
+  uint32_t cap_triangles() const {
+    return loop_cap.empty() ? lit_faces : static_cast<uint32_t>(loop_cap.size() / 3);
+  }
 };
 
+// light_world: homogeneous (w = 0: directional), for the loop cap.
 CcSilhouette find_cc_silhouette(const CcCasters& casters, uint32_t caster,
                                 const geom::EdgeAdjacency& adjacency,
-                                std::span<const uint8_t> light_facing);
+                                std::span<const uint8_t> light_facing, glm::dvec4 light_world);
 
 enum class CasterMode : uint8_t {
   kCulled,    // no volume
@@ -136,16 +148,16 @@ struct CcVolumeCounts {
 };
 
 // Every caster's volume, uploaded as [sides | caps]: caps at both ends of each interval
-// (lit faces, the far ones reversed), sides per silhouette edge and interval. Standard
-// volumes are the one interval from the caster to infinity (w = 0 far end). In a blocker
-// split into several leaves, every side has a vertex on a vertex's light ray at every
-// interval end of the leaves holding that vertex, so that leaves put the same vertices on
-// the light rays they share (no T-junctions), and the pieces of a shared edge that both
-// sides span, being the same strips reversed, are drawn by neither (§3.3). With wedges (discrete
-// clamping), a clamped caster's range's ends are projected onto a wedge plane where that is
-// conservative for all the blocker's discrete leaves (no cap is drawn there when
-// planes_through_eye: it has no area on the screen), or onto a face of its receiver box, and are
-// the depth ends otherwise; shared edges between discrete leaves merge.
+// (lit faces, the far ones reversed; the loop cap at ends off the caster), sides per silhouette
+// edge and interval. Standard volumes are the one interval from the caster to infinity (w = 0 far
+// end). In a blocker split into several leaves, every side has a vertex on a vertex's light ray at
+// every interval end of the leaves holding that vertex, so that leaves put the same vertices on the
+// light rays they share (no T-junctions), and the pieces of a shared edge that both sides span,
+// being the same strips reversed, are drawn by neither (§3.3). With wedges (discrete clamping), a
+// clamped caster's range's ends are projected onto a wedge plane where that is conservative for all
+// the blocker's discrete leaves (no cap is drawn there when planes_through_eye: it has no area on
+// the screen), or onto a face of its receiver box, and are the depth ends otherwise; shared edges
+// between discrete leaves merge.
 //
 // A blocker all of whose volumes are clamped (none standard, none around the light) and
 // stay clear of input.eye (off the light rays through each leaf, or each leaf's volume

@@ -86,7 +86,7 @@ std::vector<CcSilhouette> find_silhouettes(const GpuScene& scene, const CcCaster
   tbb::parallel_for(size_t{0}, out.size(), [&](size_t i) {
     const uint32_t b = casters.sub_objects[i].blocker;
     out[i] = find_cc_silhouette(casters, static_cast<uint32_t>(i), scene.blockers[b].adjacency,
-                                light_facing[b]);
+                                light_facing[b], light_world);
   });
   return out;
 }
@@ -440,7 +440,7 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   roles.plane_tolerance = plane_tolerance_;
   for (size_t i = 0; i < caster_count; ++i) {
     roles.caster[i] = modes[i] == CasterMode::kClamped;
-    roles.cap_vertices[i] = 3 * silhouettes[i].lit_faces;
+    roles.cap_vertices[i] = 3 * silhouettes[i].cap_triangles();
     roles.silhouette_vertices[i] = 2 * static_cast<uint32_t>(silhouettes[i].edges.size());
   }
   // Per view (the one light view, or each cube face), its casters' roles.
