@@ -446,22 +446,41 @@ EndChoice choose_ends(const CcCasters& casters, std::span<const uint32_t> leaves
 // Continuous clamping: the receiver-box face, if any, that ends the last interval of every
 // clamped leaf in `leaves` (one blocker) more tightly than their depth ends, in total lambda;
 // -1 for the depth ends. A face qualifies when it is a far end of every leaf (plane_end) and
-// every ray crosses it past every other cut of the blocker (its leaves' interval starts and
-// inner ends), so that no side piece turns inside out.
+// every vertex's ray crosses it past every cut on that ray (the interval starts and inner
+// ends of the leaves holding the vertex, where caster_part puts the ray's vertices), so that
+// no side piece turns inside out.
 int choose_last_end(const CcCasters& casters, std::span<const uint32_t> leaves,
                     const CcVolumeInput& in, const LightRays& rays,
                     std::span<const EndPlane> faces) {
-  double last_cut = -kFar;
+  if (leaves.empty()) return -1;
+  const VertexLeaves& vertex_leaves = casters.vertex_leaves[casters.sub_objects[leaves[0]].blocker];
+  auto last_cut_of = [&](uint32_t leaf) {
+    double cut = -kFar;
+    const std::span<const geom::DepthInterval> ivs = spans(in, leaf);
+    for (size_t k = 0; k < ivs.size(); ++k) {
+      cut = std::max(cut, ivs[k].z0);
+      if (k + 1 < ivs.size()) cut = std::max(cut, ivs[k].z1);
+    }
+    return cut;
+  };
   double best = 0.0;
   for (uint32_t c : leaves) {
     const std::span<const geom::DepthInterval> mine = in.intervals->of(c);
     if (mine.empty()) return -1;
-    for (size_t k = 0; k < mine.size(); ++k) {
-      last_cut = std::max(last_cut, mine[k].z0);
-      if (k + 1 < mine.size()) last_cut = std::max(last_cut, mine[k].z1);
-    }
     for (const glm::dvec3& p : casters.sub_objects[c].mesh.positions)
       best += rays.to_depth(rays.depth.z(p), mine.back().z1);
+  }
+  // Per leaf and local vertex, the lambda its ray must cross the face past.
+  std::vector<std::vector<double>> past(leaves.size());
+  for (size_t i = 0; i < leaves.size(); ++i) {
+    const CcSubObject& so = casters.sub_objects[leaves[i]];
+    for (size_t v = 0; v < so.mesh.positions.size(); ++v) {
+      double cut = -kFar;
+      for (uint32_t leaf : vertex_leaves.of(so.global_vertices[v])) {
+        cut = std::max(cut, last_cut_of(leaf));
+      }
+      past[i].push_back(rays.to_depth(rays.depth.z(so.mesh.positions[v]), cut));
+    }
   }
   int choice = -1;
   for (int k = 0; k < static_cast<int>(faces.size()); ++k) {
@@ -472,7 +491,7 @@ int choose_last_end(const CcCasters& casters, std::span<const uint32_t> leaves,
       End end;
       valid = plane_end(so, rays, in, faces[k], false, &end);
       for (size_t v = 0; valid && v < end.lambda.size(); ++v) {
-        valid = end.lambda[v] > rays.to_depth(rays.depth.z(so.mesh.positions[v]), last_cut);
+        valid = end.lambda[v] > past[i][v];
         total += end.lambda[v];
       }
     }

@@ -387,6 +387,49 @@ TEST(CcVolume, RefinedBoundsCutFill) {
   }
 }
 
+// One blocker of two parts far apart along a low light (one mesh, a k-d leaf each), both on
+// the floor: the near part's rays reach the floor before the far part's volume starts, yet
+// every leaf's last interval may end on the floor (a face of the receivers' box), as only
+// the cuts on a ray itself (the intervals of the leaves holding its vertex) must lie before
+// the face. The mask stays exact; the floor end cuts the fill.
+TEST(CcVolume, ReceiverFaceEndsLeavesWhoseOwnRaysCrossItLate) {
+  SHADOWKIT_REQUIRE_GL();
+  geom::Scene scene;
+  add_mesh(scene, box_mesh("floor", {-20, -0.2, -20}, {20, 0, 20}));
+  geom::Mesh pair = box_mesh("pair", {-3, 0, -0.5}, {-2, 1, 0.5});
+  const geom::Mesh far = box_mesh("far", {1, 0, -0.5}, {2, 2, 0.5});
+  const uint32_t first = static_cast<uint32_t>(pair.positions.size());
+  pair.positions.insert(pair.positions.end(), far.positions.begin(), far.positions.end());
+  for (uint32_t i : far.indices) pair.indices.push_back(first + i);
+  add_mesh(scene, pair);
+  geom::Light light;
+  light.name = "low";
+  light.kind = geom::LightKind::kDirectional;
+  light.direction = glm::normalize(glm::dvec3(1.0, -0.35, 0.1));
+  scene.lights.push_back(light);
+  scene.cameras.push_back(look_at("front", {-2.0, 5.0, 9.0}, {1.5, 0.0, 0.0}));
+  auto view = open_view(scene);
+  ASSERT_TRUE(view);
+  MethodOptions options = cc_options();
+  options.cc_leaf_triangles = 12;
+  MethodOptions paper = options;
+  paper.cc_refined_bounds = false;
+  const Comparison ends = compare_with_zfail(view->renderer, view->frame, "two_parts", options);
+  const Comparison plain =
+      compare_with_zfail(view->renderer, view->frame, "two_parts_paper", paper);
+  std::printf("  two parts: fill %llu with box ends (%g, of %g casters clamped), %llu paper's\n",
+              static_cast<unsigned long long>(ends.cc.fill_pixels),
+              stats_extra(ends.cc, "box_ends"), stats_extra(ends.cc, "casters_clamped"),
+              static_cast<unsigned long long>(plain.cc.fill_pixels));
+  ASSERT_GT(ends.zfail.counts.shadowed, 100u);
+  EXPECT_EQ(ends.differing, 0u);
+  EXPECT_EQ(plain.differing, 0u);
+  // Both leaves of the pair end on the floor (with every cut of the blocker before the face,
+  // neither did: fill 22,152).
+  EXPECT_EQ(stats_extra(ends.cc, "box_ends"), 2.0);
+  EXPECT_LT(ends.cc.fill_pixels, 0.9 * plain.cc.fill_pixels);
+}
+
 // A cube under a roof slab (in the roof's shadow, so invisible from the light) and a cube
 // whose shadow falls where the camera cannot see: both culled, the mask still exact.
 TEST(CcVolume, CullsHiddenAndUnseenCastersExactly) {
