@@ -147,7 +147,47 @@ struct Part {
   // faces themselves, caps at infinity (build_cc_volumes).
   std::vector<uint32_t> zfail_caps;
   uint64_t merged_edges = 0;
+  uint64_t buried_caps = 0;  // loop caps left to zfail_caps as they lie inside a solid
 };
+
+// Whether the vertices base + v (v in `vertices`) of `part` all lie inside one of `solids`,
+// by `margin` inside each of its planes (CcVolumeInput::solids).
+bool buried(const Part& part, uint32_t base, std::span<const uint32_t> vertices,
+            std::span<const ConvexSolid> solids, double margin) {
+  if (vertices.empty()) return false;
+  for (const ConvexSolid& solid : solids) {
+    bool inside = true;
+    for (size_t k = 0; inside && k < vertices.size(); ++k) {
+      const glm::vec4& p = part.positions[base + vertices[k]];
+      if (p.w != 1.0f) return false;
+      const glm::dvec3 q(p);
+      inside = solid.bounds.contains(q);
+      for (size_t j = 0; inside && j < solid.planes.size(); ++j) {
+        inside = glm::dot(glm::dvec3(solid.planes[j]), q) + solid.planes[j].w < -margin;
+      }
+    }
+    if (inside) return true;
+  }
+  return false;
+}
+
+// Where a loop cap at vertices base + v goes: `list`, or zfail_caps when it lies inside a
+// solid.
+std::vector<uint32_t>& loop_cap_list(Part& part, uint32_t base, std::span<const uint32_t> vertices,
+                                     const CcVolumeInput& in, std::vector<uint32_t>& list) {
+  if (&list == &part.zfail_caps || !buried(part, base, vertices, in.solids, in.solid_margin))
+    return list;
+  ++part.buried_caps;
+  return part.zfail_caps;
+}
+
+// The vertices of a leaf's loop cap.
+std::vector<uint32_t> loop_cap_vertices(const CcSilhouette& s) {
+  std::vector<uint32_t> out(s.loop_cap.begin(), s.loop_cap.end());
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
 
 // Whether every volume of `part` stays clear of `eye`: its vertices are finite and their
 // box misses it.
@@ -217,6 +257,7 @@ Part caster_part(const CcSubObject& so, const CcSilhouette& s, uint32_t caster,
   auto flat = [&](double target) {
     return projectable && (target == kFar || target == kOnPlane || lit_zmax < target);
   };
+  const std::vector<uint32_t> cap_vertices = loop_cap_vertices(s);
   for (const geom::DepthInterval& iv : mine) {
     const uint32_t base = static_cast<uint32_t>(part.positions.size());
     for (uint32_t v = 0; v < n; ++v)
@@ -226,11 +267,15 @@ Part caster_part(const CcSubObject& so, const CcSilhouette& s, uint32_t caster,
     // The far caps at infinity; the near caps that are the lit faces themselves.
     std::vector<uint32_t>& far_caps = iv.z1 == kFar ? part.zfail_caps : part.caps;
     const bool flat_near = flat(iv.z0), flat_far = flat(iv.z1);
+    std::vector<uint32_t>& near_loop =
+        flat_near ? loop_cap_list(part, base, cap_vertices, in, part.caps) : part.caps;
+    std::vector<uint32_t>& far_loop =
+        flat_far ? loop_cap_list(part, base + n, cap_vertices, in, far_caps) : far_caps;
     for (size_t t = 0; t < s.loop_cap.size(); t += 3) {
       const uint32_t a = base + s.loop_cap[t], b = base + s.loop_cap[t + 1],
                      c = base + s.loop_cap[t + 2];
-      if (flat_near) push_triangle(part.caps, a, b, c);
-      if (flat_far) push_triangle(far_caps, a + n, c + n, b + n);
+      if (flat_near) push_triangle(near_loop, a, b, c);
+      if (flat_far) push_triangle(far_loop, a + n, c + n, b + n);
     }
     for (size_t f = 0; f < s.light_facing.size(); ++f) {
       if (!s.light_facing[f]) continue;
@@ -568,12 +613,19 @@ void discrete_range(const CcSubObject& so, const CcSilhouette& s, const CcVolume
       push_triangle(caps_for(ends[1], f, kFar), a + n, c + n, b + n);
   }
   // A loop cap never lies on the caster; at infinity it is the z-fail far cap.
+  const std::vector<uint32_t> cap_vertices = loop_cap_vertices(s);
+  const bool near_loop = !ends[0].on_plane && flat[0], far_loop = !ends[1].on_plane && flat[1];
+  std::vector<uint32_t>& near_list =
+      near_loop ? loop_cap_list(part, base, cap_vertices, in, part.caps) : part.caps;
+  std::vector<uint32_t>& far_list = far_loop
+                                        ? loop_cap_list(part, base + n, cap_vertices, in,
+                                                        infinite[1] ? part.zfail_caps : part.caps)
+                                        : part.caps;
   for (size_t t = 0; t < s.loop_cap.size(); t += 3) {
     const uint32_t a = base + s.loop_cap[t], b = base + s.loop_cap[t + 1],
                    c = base + s.loop_cap[t + 2];
-    if (!ends[0].on_plane && flat[0]) push_triangle(part.caps, a, b, c);
-    if (!ends[1].on_plane && flat[1])
-      push_triangle(infinite[1] ? part.zfail_caps : part.caps, a + n, c + n, b + n);
+    if (near_loop) push_triangle(near_list, a, b, c);
+    if (far_loop) push_triangle(far_list, a + n, c + n, b + n);
   }
   for (size_t k = 0; k < s.edges.size(); ++k) {
     const geom::SilhouetteEdge& e = s.edges[k];
@@ -803,6 +855,7 @@ VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& in
     };
     if (zpass[casters.sub_objects[i].blocker] && input.modes[i] != CasterMode::kCulled) {
       ++counts.zpass_casters;
+      counts.buried_caps += part.buried_caps;
       append(zpass_triangles, part.sides);
       append(zpass_triangles, part.caps);
     } else {

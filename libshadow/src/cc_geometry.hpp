@@ -12,6 +12,7 @@
 
 #include <glm/vec4.hpp>
 
+#include "cc_clamping.hpp"
 #include "geom/kd_split.hpp"
 #include "geom/mesh.hpp"
 #include "geom/occupied_intervals.hpp"
@@ -133,6 +134,13 @@ struct CcVolumeInput {
   // nearer the light than it), so that no volume of the caster reaches it.
   geom::Bounds eye;
   std::span<const uint8_t> eye_off_rays;
+  // Convex blockers that the eye and its near plane lie outside of. Every eye ray that
+  // reaches a point inside one has met its surface first, and sees that surface: a cap
+  // whose every vertex lies inside one by solid_margin lies behind every visible point,
+  // and z-pass leaves it out, as it does caps at infinity (a far cap on the floor's
+  // plane, just under its top face, inside the floor slab).
+  std::span<const ConvexSolid> solids;
+  double solid_margin = 0.0;
 };
 
 // What was built, for the stats.
@@ -145,6 +153,7 @@ struct CcVolumeCounts {
   uint64_t depth_ends = 0;     // discrete: ends at the caster, at a depth or at infinity
   uint64_t box_ends = 0;       // ends on a receiver-box face (continuous: last intervals)
   uint64_t zpass_casters = 0;  // casters with a volume in the z-pass group
+  uint64_t buried_caps = 0;    // z-pass group: caps left out inside a convex blocker
 };
 
 // Every caster's volume, uploaded as [sides | caps]: caps at both ends of each interval

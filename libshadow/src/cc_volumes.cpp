@@ -43,6 +43,9 @@ constexpr int kMaxReceiverCells = 64;
 constexpr size_t kFrontPlaneFaces = 64;
 constexpr size_t kMaxFrontPlanes = 8;
 constexpr double kPlaneTolerance = 1e-7;
+// A cap lies inside a convex blocker when every vertex lies this fraction of the scene's
+// diagonal inside each of its planes (well above the float positions' rounding).
+constexpr double kSolidMargin = 1e-5;
 // Convex blockers of at most this many face planes cut what they cover out of receiver tiles.
 constexpr size_t kMaxSolidPlanes = 32;
 
@@ -199,16 +202,18 @@ void CcVolumes::prepare(const GpuScene& scene, const CcOptions& options) {
   });
   // Convex blockers of few faces cut what they cover out of the receiver tiles.
   plane_tolerance_ = kPlaneTolerance * diagonal;
-  std::vector<ConvexSolid> covers;
+  solids_.clear();
   for (uint32_t b = 0; b < scene.blockers.size(); ++b) {
-    if (!convex_[b] || !options.refined) continue;
+    if (!convex_[b]) continue;
     const geom::Mesh& mesh = scene.blockers[b].mesh;
     std::vector<glm::dvec4> planes =
         front_planes(mesh, std::vector<uint8_t>(mesh.face_count(), 1), kMaxSolidPlanes);
     if (planes.empty()) continue;
-    covers.push_back({geom::compute_bounds(mesh), std::move(planes)});
+    solids_.push_back({geom::compute_bounds(mesh), std::move(planes)});
     cutters_.push_back(b);
   }
+  const std::span<const ConvexSolid> covers =
+      options.refined ? std::span<const ConvexSolid>(solids_) : std::span<const ConvexSolid>();
   std::vector<ReceiverTile> tiles;
   std::vector<uint32_t> tile_blocker;  // per tile: its blocker, or kNoSolid
   std::vector<uint8_t> tile_uncut;
@@ -632,6 +637,11 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
     for (size_t i = 0; i < caster_count; ++i)
       eye_off_rays[i] = off_rays(box_of(i), eye_in_view[view_of(i)]);
   }
+  // The convex blockers that the eye and its near plane stay outside of.
+  std::vector<ConvexSolid> solids_outside_eye;
+  for (size_t k = 0; k < solids_.size() && options_.zpass_outside; ++k) {
+    if (eye_outside[cutters_[k]]) solids_outside_eye.push_back(solids_[k]);
+  }
   CcVolumeCounts counts;
   volumes_ = build_cc_volumes(
       casters_,
@@ -649,7 +659,9 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
                                           : std::span<const geom::Bounds>(),
        .planes_through_eye = kSliceOffset == 0.0,
        .eye = options_.zpass_outside ? eye_reach : geom::Bounds(),
-       .eye_off_rays = eye_off_rays},
+       .eye_off_rays = eye_off_rays,
+       .solids = solids_outside_eye,
+       .solid_margin = kSolidMargin * scene.bounds.diagonal()},
       counts);
   stats.cpu_ms.emplace_back("cc_culling", culling_ms);
   stats.cpu_ms.emplace_back("cc_clamping", clamping_ms);
@@ -674,6 +686,7 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   }
   extra("box_ends", static_cast<double>(counts.box_ends));
   extra("casters_zpass", static_cast<double>(counts.zpass_casters));
+  extra("caps_buried", static_cast<double>(counts.buried_caps));
   extra("receiver_tiles", static_cast<double>(item_count - caster_count));
   extra("receivers_visible", static_cast<double>(receivers_visible));
   uint64_t sap_pairs = 0, sap_swaps = 0;

@@ -88,7 +88,10 @@ class CcVolumes {
   // Per item: 1 for a tile as no convex blocker cut it, kept for frames whose eye is inside
   // one of those blockers (their cut parts may then be seen); only such frames use it.
   std::vector<uint8_t> item_uncut_;
-  std::vector<uint32_t> cutters_;            // the blockers that cut receiver tiles
+  // Convex blockers of few faces, and their blockers: they cut receiver tiles (refined
+  // bounds), and z-pass need not cross a cap that lies inside one (cc_geometry.hpp).
+  std::vector<ConvexSolid> solids_;
+  std::vector<uint32_t> cutters_;
   std::vector<geom::Bounds> blocker_boxes_;  // per blocker, padded
   std::vector<uint8_t> convex_;              // per blocker: geom::is_convex
   geom::Bounds region_;                      // the light view's region (the scene, padded)

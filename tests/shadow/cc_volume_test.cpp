@@ -428,6 +428,10 @@ TEST(CcVolume, ReceiverFaceEndsLeavesWhoseOwnRaysCrossItLate) {
   // neither did: fill 22,152).
   EXPECT_EQ(stats_extra(ends.cc, "box_ends"), 2.0);
   EXPECT_LT(ends.cc.fill_pixels, 0.9 * plain.cc.fill_pixels);
+  // Their far caps lie just under the floor's top face, inside the floor slab: behind every
+  // visible point, so the z-pass group leaves them out (the paper's bounds end elsewhere).
+  EXPECT_EQ(stats_extra(ends.cc, "caps_buried"), 2.0);
+  EXPECT_EQ(stats_extra(plain.cc, "caps_buried"), 0.0);
 }
 
 // A cube under a roof slab (in the roof's shadow, so invisible from the light) and a cube
