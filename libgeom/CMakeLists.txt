@@ -22,6 +22,7 @@ add_library(geom STATIC
   src/light_space.cpp
   src/occupied_intervals.cpp
   src/loop_caps.cpp
+  src/winding_number.cpp
   src/prepared.cpp
   src/gltf/prepared_io.cpp
   src/adjacency.cpp

@@ -101,7 +101,7 @@ if(SHADOWKIT_BUILD_RENDERER)
   shadowkit_add_test(stencil_volume_test SOURCES shadow/stencil_volume_test.cpp LIBS shadow samples geom)
   shadowkit_add_test(hybrid_test SOURCES shadow/hybrid_test.cpp LIBS shadow samples geom)
   # CC shadow volumes (issue 6): culled and clamped volumes, masks equal to sv-zfail's.
-  shadowkit_add_test(cc_volume_test SOURCES shadow/cc_volume_test.cpp LIBS shadow samples geom)
+  shadowkit_add_test(cc_volume_test SOURCES shadow/cc_volume_test.cpp LIBS shadow samples geom test_meshes)
   target_include_directories(cc_volume_test PRIVATE ${PROJECT_SOURCE_DIR}/libshadow/src)
   shadowkit_add_test(shadow_map_test SOURCES shadow/shadow_map_test.cpp LIBS shadow samples geom)
   # Irregular z-buffer (issue 7): the grid of lists, both back ends vs rt. Its unit tests

@@ -234,9 +234,11 @@ bool covers(std::span<const geom::DepthInterval> spans, double z0, double z1, do
 // rest of the silhouette (cutting every side at every end of the blocker's leaves drew 2.5
 // times the triangles on the robots).
 //
-// A blocker with no light-facing face at all holds the light inside: everything outside it is
-// in shadow. Its (standard) leaves then draw sv-zfail's volume, the far cap alone: every face
-// at infinity, which closes around the light (`encloses_light`).
+// A blocker around the light (`encloses_light`) shadows everything outside it. Its
+// (standard) leaves then also draw every face at infinity: seen from the light inside, the
+// faces it leaves by outnumber those it enters by (lit from inside) by one in every
+// direction, so that far cap adds one to every pixel's z-fail count, and the lit faces'
+// own volumes only add more. Without a lit face, that is sv-zfail's volume.
 Part caster_part(const CcSubObject& so, const CcSilhouette& s, uint32_t caster,
                  const CcVolumeInput& in, const LightRays& rays, const VertexLeaves& vertex_leaves,
                  bool encloses_light) {
@@ -764,11 +766,13 @@ VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& in
     if (input.modes[i] == CasterMode::kClamped) leaves[b].push_back(i);
     has_standard[b] |= input.modes[i] == CasterMode::kStandard;
   }
-  // Blockers around the light: closed meshes without a single light-facing face.
+  // Blockers around the light: those the caller found so, and closed meshes without a
+  // single light-facing face.
   std::vector<uint8_t> encloses_light(casters.splits.size(), 1);
   for (uint32_t i = 0; i < n; ++i) {
     if (input.silhouettes[i].lit_faces != 0) encloses_light[casters.sub_objects[i].blocker] = 0;
   }
+  for (size_t b = 0; b < input.around_light.size(); ++b) encloses_light[b] |= input.around_light[b];
   // Continuous: a blocker whose receiver box has a face that ends its leaves' last intervals
   // more tightly gets those ends on it (kOnPlane), in a copy of the intervals.
   geom::OccupiedIntervals on_faces;

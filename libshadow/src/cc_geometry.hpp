@@ -134,6 +134,9 @@ struct CcVolumeInput {
   // nearer the light than it), so that no volume of the caster reaches it.
   geom::Bounds eye;
   std::span<const uint8_t> eye_off_rays;
+  // Per blocker (empty: none): the light lies inside it (geom::winding_number), and its
+  // leaves are all standard (or culled outside a spot's cone).
+  std::span<const uint8_t> around_light;
   // Convex blockers that the eye and its near plane lie outside of. Every eye ray that
   // reaches a point inside one has met its surface first, and sees that surface: a cap
   // whose every vertex lies inside one by solid_margin lies behind every visible point,

@@ -15,6 +15,7 @@
 
 #include "geom/convexity.hpp"
 #include "geom/silhouette.hpp"
+#include "geom/winding_number.hpp"
 #include "light_view.hpp"
 
 namespace shadow {
@@ -125,6 +126,19 @@ std::vector<int> choose_faces(const CcCasters& casters, std::span<const CcOverla
       }
     }
   }
+  return out;
+}
+
+// Per blocker: whether the (point or spot) light lies inside its closed mesh.
+std::vector<uint8_t> blockers_around_light(const GpuScene& scene,
+                                           std::span<const geom::Bounds> boxes,
+                                           const glm::dvec4& light_world) {
+  std::vector<uint8_t> out(scene.blockers.size(), 0);
+  if (light_world.w == 0.0) return out;
+  const glm::dvec3 light = glm::dvec3(light_world) / light_world.w;
+  tbb::parallel_for(size_t{0}, out.size(), [&](size_t b) {
+    out[b] = boxes[b].contains(light) && geom::winding_number(scene.blockers[b].mesh, light) > 0.5;
+  });
   return out;
 }
 
@@ -370,6 +384,15 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
     } else if (faces ? face_of(i) < 0 : !light_boxes[i].in_front) {
       modes[i] = CasterMode::kStandard;
     }
+  }
+  // A blocker around the light shadows everything outside it, through whichever face a ray
+  // leaves by, lit from inside or not: all its leaves keep standard volumes, closed by
+  // every face at infinity (cc_geometry.hpp).
+  const std::vector<uint8_t> around_light =
+      blockers_around_light(scene, blocker_boxes_, ctx.light_world);
+  for (size_t i = 0; i < caster_count; ++i) {
+    if (around_light[casters_.sub_objects[i].blocker] && modes[i] != CasterMode::kCulled)
+      modes[i] = CasterMode::kStandard;
   }
   std::vector<uint8_t> psr(item_count, 1);
   double culling_ms = 0.0;
@@ -660,6 +683,7 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
        .planes_through_eye = kSliceOffset == 0.0,
        .eye = options_.zpass_outside ? eye_reach : geom::Bounds(),
        .eye_off_rays = eye_off_rays,
+       .around_light = around_light,
        .solids = solids_outside_eye,
        .solid_margin = kSolidMargin * scene.bounds.diagonal()},
       counts);

@@ -24,6 +24,7 @@
 #include "samples/scenes.hpp"
 #include "shadow/frame.hpp"
 #include "shadow/renderer.hpp"
+#include "test_meshes.hpp"
 
 namespace shadow {
 namespace {
@@ -352,6 +353,34 @@ TEST(CcVolume, PointLightInsideABlockerShadowsEverythingOutside) {
         compare_with_zfail(view->renderer, view->frame, "light_in_cube", false, clamping);
     EXPECT_EQ(c.differing, 0u) << static_cast<int>(clamping);
     EXPECT_EQ(c.zfail.counts.lit, 0u);
+    EXPECT_GE(stats_extra(c.cc, "casters_standard"), 1.0);
+  }
+}
+
+// A point light inside a ring's tube: the far side of the ring faces the light from inside
+// (lit faces), yet everything outside the ring is in shadow. Only the ring's winding number
+// about the light tells (no face count does); its leaves then keep standard volumes closed by
+// every face at infinity.
+TEST(CcVolume, PointLightInsideARingShadowsEverythingOutside) {
+  SHADOWKIT_REQUIRE_GL();
+  geom::Scene scene;
+  add_mesh(scene, box_mesh("floor", {-8, -0.2, -8}, {8, 0, 8}));
+  add_mesh(scene,
+           geom::test::transformed(geom::test::make_torus(48, 16, 2.0, 0.5), 1.0, {0.0, 3.0, 0.0}));
+  geom::Light light;
+  light.name = "inside";
+  light.kind = geom::LightKind::kPoint;
+  light.position = glm::dvec3(2.05, 3.02, 0.03);
+  scene.lights.push_back(light);
+  scene.cameras.push_back(look_at("front", {1.0, 5.0, 12.0}, {0.0, 1.5, 0.0}));
+  auto view = open_view(scene);
+  ASSERT_TRUE(view);
+  for (CcClamping clamping : {CcClamping::kContinuous, CcClamping::kDiscrete, CcClamping::kBoth}) {
+    const Comparison c =
+        compare_with_zfail(view->renderer, view->frame, "light_in_ring", false, clamping);
+    EXPECT_EQ(c.differing, 0u) << static_cast<int>(clamping);
+    EXPECT_EQ(c.zfail.counts.lit, 0u);
+    EXPECT_GT(c.zfail.counts.shadowed, 1000u);
     EXPECT_GE(stats_extra(c.cc, "casters_standard"), 1.0);
   }
 }
