@@ -333,6 +333,20 @@ TEST(CcVolume, PointLightInsideTheSceneClampsInCubeFaces) {
       static_cast<unsigned long long>(c.zfail.sv_fragments));
 }
 
+// With the light inside a blocker, every clamping gives sv-zfail's mask, in which nothing
+// is lit and the view holds shadow, through standard volumes.
+void expect_all_in_shadow(const geom::Scene& scene, const std::string& name) {
+  auto view = open_view(scene);
+  ASSERT_TRUE(view);
+  for (CcClamping clamping : {CcClamping::kContinuous, CcClamping::kDiscrete, CcClamping::kBoth}) {
+    const Comparison c = compare_with_zfail(view->renderer, view->frame, name, false, clamping);
+    EXPECT_EQ(c.differing, 0u) << name << " " << static_cast<int>(clamping);
+    EXPECT_EQ(c.zfail.counts.lit, 0u) << name;
+    EXPECT_GT(c.zfail.counts.shadowed, 1000u) << name;
+    EXPECT_GE(stats_extra(c.cc, "casters_standard"), 1.0) << name;
+  }
+}
+
 // A point light inside a cube of the lattice: that blocker has no light-facing face, so it
 // keeps the light in and everything outside it is in shadow. Its volume is sv-zfail's far
 // cap alone (every face at infinity); a volume built from light-facing faces would be empty.
@@ -346,15 +360,7 @@ TEST(CcVolume, PointLightInsideABlockerShadowsEverythingOutside) {
   // Off the centre (a corner of the lattice cell would be outside the rotated cube).
   scene.lights.front().position =
       glm::dvec3(cube->world_from_object[3]) + glm::dvec3(0.03, 0.05, -0.02);
-  auto view = open_view(scene);
-  ASSERT_TRUE(view);
-  for (CcClamping clamping : {CcClamping::kContinuous, CcClamping::kDiscrete, CcClamping::kBoth}) {
-    const Comparison c =
-        compare_with_zfail(view->renderer, view->frame, "light_in_cube", false, clamping);
-    EXPECT_EQ(c.differing, 0u) << static_cast<int>(clamping);
-    EXPECT_EQ(c.zfail.counts.lit, 0u);
-    EXPECT_GE(stats_extra(c.cc, "casters_standard"), 1.0);
-  }
+  expect_all_in_shadow(scene, "light_in_cube");
 }
 
 // A point light inside a ring's tube: the far side of the ring faces the light from inside
@@ -373,16 +379,7 @@ TEST(CcVolume, PointLightInsideARingShadowsEverythingOutside) {
   light.position = glm::dvec3(2.05, 3.02, 0.03);
   scene.lights.push_back(light);
   scene.cameras.push_back(look_at("front", {1.0, 5.0, 12.0}, {0.0, 1.5, 0.0}));
-  auto view = open_view(scene);
-  ASSERT_TRUE(view);
-  for (CcClamping clamping : {CcClamping::kContinuous, CcClamping::kDiscrete, CcClamping::kBoth}) {
-    const Comparison c =
-        compare_with_zfail(view->renderer, view->frame, "light_in_ring", false, clamping);
-    EXPECT_EQ(c.differing, 0u) << static_cast<int>(clamping);
-    EXPECT_EQ(c.zfail.counts.lit, 0u);
-    EXPECT_GT(c.zfail.counts.shadowed, 1000u);
-    EXPECT_GE(stats_extra(c.cc, "casters_standard"), 1.0);
-  }
+  expect_all_in_shadow(scene, "light_in_ring");
 }
 
 // The refined bounds (receiver-box ends, front planes, convex blockers, planar tiles facing
