@@ -382,6 +382,38 @@ TEST(CcVolume, PointLightInsideARingShadowsEverythingOutside) {
   expect_all_in_shadow(scene, "light_in_ring");
 }
 
+// A point light 0.003 off a face plane of one of the cubes (random view seed 233): that face
+// subtends almost a hemisphere, and its cap at infinity, of nearly coplanar directions,
+// used to be clipped into pieces past the far plane (sv-zfail 1,484 and cc 2,443 pixels of
+// 19,200 wrong). With depth clamping both follow the ray tracer.
+TEST(CcVolume, LightGrazingAFaceKeepsItsCapAtInfinity) {
+  SHADOWKIT_REQUIRE_GL();
+  geom::Scene scene = samples::find_scene("cubes")->make(geom::LightKind::kPoint);
+  scene.lights.front().position = {3.4668068051658127, 2.161365976581224, 2.8363390499282732};
+  geom::Camera camera;
+  camera.name = "seed_233";
+  camera.yfov = 0.8;
+  camera.znear = 0.05;
+  const double m[16] = {-0.32682053137502076, 0.0,
+                        -0.945086419472711,   0.0,
+                        -0.33310929878150686, 0.9358252298955494,
+                        0.11519259592627774,  0.0,
+                        0.8844357157742114,   0.35246437988957396,
+                        -0.30584689890861444, 0.0,
+                        12.836363077843137,   7.737237990269253,
+                        -7.297343086572839,   1.0};
+  for (int k = 0; k < 16; ++k) camera.world_from_camera[k / 4][k % 4] = m[k];
+  scene.cameras.insert(scene.cameras.begin(), camera);
+  auto view = open_view(scene);
+  ASSERT_TRUE(view);
+  const Mask truth = render_or_die(view->renderer, view->frame, "rt").mask;
+  ASSERT_GT(count_value(truth, kMaskShadowed), truth.pixels.size() / 4);
+  for (const char* method : {"sv-zfail", "cc"}) {
+    const Mask mask = render_or_die(view->renderer, view->frame, method).mask;
+    EXPECT_LE(differing_pixels(mask, truth), kBoundaryBudget) << method;
+  }
+}
+
 // The refined bounds (receiver-box ends, front planes, convex blockers, planar tiles facing
 // away) against the paper's alone (--cc-paper-bounds): both within the budget of sv-zfail
 // (ties judged by rt), less fill on the room scene (its floor's volume reaches no receiver:

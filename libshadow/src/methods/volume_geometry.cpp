@@ -48,19 +48,36 @@ VolumeBuffers upload_volume_buffers(const std::vector<glm::vec4>& positions,
   return out;
 }
 
+namespace {
+
+// Volumes are drawn with depth clamping (Everitt and Kilgard 2002 name it as the alternative
+// to the infinite far plane): no near or far clipping, depths clamped. A cap at infinity whose
+// directions are nearly coplanar (a face whose plane nearly holds a point light subtends
+// almost a hemisphere) is clipped into pieces whose depth rounds past the far plane, and
+// those pieces were lost: measured 1,484 wrong pixels of 19,200 on a cubes view with the
+// light 0.003 off a face. Near the eye nothing changes for z-fail, which counts only depths
+// behind the surface; z-pass now also counts faces between the eye and its near plane.
+void draw_clamped(GLsizei count, size_t first) {
+  glEnable(GL_DEPTH_CLAMP);
+  glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT,
+                 reinterpret_cast<const void*>(first * sizeof(uint32_t)));
+  glDisable(GL_DEPTH_CLAMP);
+}
+
+}  // namespace
+
 void draw_volume_buffers(const VolumeBuffers& volumes, bool caps) {
   const GLsizei count = volumes.side_index_count + (caps ? volumes.cap_index_count : 0);
   if (count == 0) return;
   glBindVertexArray(volumes.vao.id());
-  glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT, nullptr);
+  draw_clamped(count, 0);
 }
 
 void draw_zpass_volume_buffers(const VolumeBuffers& volumes) {
   if (volumes.zpass_index_count == 0) return;
   const size_t first = static_cast<size_t>(volumes.side_index_count + volumes.cap_index_count);
   glBindVertexArray(volumes.vao.id());
-  glDrawElements(GL_TRIANGLES, volumes.zpass_index_count, GL_UNSIGNED_INT,
-                 reinterpret_cast<const void*>(first * sizeof(uint32_t)));
+  draw_clamped(volumes.zpass_index_count, first);
 }
 
 geom::Result<VolumeCounts> count_volume_fragments(FrameContext& ctx, const VolumeBuffers& volumes,
