@@ -85,21 +85,25 @@ void push_triangle(std::vector<uint32_t>& out, uint32_t a, uint32_t b, uint32_t 
   out.insert(out.end(), {a, b, c});
 }
 
-// The local vertices of a leaf's lit faces.
-std::vector<uint32_t> lit_vertices(const CcSubObject& so, const CcSilhouette& s) {
+std::vector<uint32_t> sorted_unique(std::vector<uint32_t> ids) {
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  return ids;
+}
+
+// The corners of a leaf's lit faces, as local vertex ids.
+std::vector<uint32_t> lit_face_vertices(const CcSubObject& so, const CcSilhouette& s) {
   std::vector<uint32_t> out;
   for (size_t f = 0; f < s.light_facing.size(); ++f) {
     if (s.light_facing[f])
       out.insert(out.end(), &so.mesh.indices[3 * f], &so.mesh.indices[3 * f + 3]);
   }
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
 }
 
 // CcSilhouette::loop_cap. The loops run against the silhouette edges (which follow the unlit
 // side), as the lit faces do, and are ear-clipped in the light's image: the plane across the
-// direction from the light to the lit vertices' centre, onto which they are projected from
+// direction from the light to the silhouette vertices' centre, onto which they are projected from
 // the light (a directional light: along its rays). An end plane is the image of that plane
 // under a projection from the light, which keeps every ear an ear.
 std::vector<uint32_t> loop_cap(const geom::Mesh& mesh, const CcSilhouette& s,
@@ -171,22 +175,25 @@ bool buried(const Part& part, uint32_t base, std::span<const uint32_t> vertices,
   return false;
 }
 
-// Where a loop cap at vertices base + v goes: `list`, or zfail_caps when it lies inside a
-// solid.
-std::vector<uint32_t>& loop_cap_list(Part& part, uint32_t base, std::span<const uint32_t> vertices,
-                                     const CcVolumeInput& in, std::vector<uint32_t>& list) {
-  if (&list == &part.zfail_caps || !buried(part, base, vertices, in.solids, in.solid_margin))
-    return list;
-  ++part.buried_caps;
-  return part.zfail_caps;
-}
-
-// The vertices of a leaf's loop cap.
-std::vector<uint32_t> loop_cap_vertices(const CcSilhouette& s) {
-  std::vector<uint32_t> out(s.loop_cap.begin(), s.loop_cap.end());
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
-  return out;
+// The leaf's loop cap on the vertices base + v, reversed at a far end, into `list`, or into
+// zfail_caps when it lies inside a solid.
+void push_loop_cap(Part& part, const CcSilhouette& s, const CcVolumeInput& in, uint32_t base,
+                   bool far, std::vector<uint32_t>& list) {
+  std::vector<uint32_t>* to = &list;
+  if (to != &part.zfail_caps &&
+      buried(part, base, s.loop_cap_vertices, in.solids, in.solid_margin)) {
+    ++part.buried_caps;
+    to = &part.zfail_caps;
+  }
+  for (size_t t = 0; t < s.loop_cap.size(); t += 3) {
+    const uint32_t a = base + s.loop_cap[t], b = base + s.loop_cap[t + 1],
+                   c = base + s.loop_cap[t + 2];
+    if (far) {
+      push_triangle(*to, a, c, b);
+    } else {
+      push_triangle(*to, a, b, c);
+    }
+  }
 }
 
 // Whether every volume of `part` stays clear of `eye`: its vertices are finite and their
@@ -252,14 +259,13 @@ Part caster_part(const CcSubObject& so, const CcSilhouette& s, uint32_t caster,
   // loop cap.
   bool projectable = !s.loop_cap.empty();
   double lit_zmax = -kFar;
-  for (uint32_t v : lit_vertices(so, s)) {
+  for (uint32_t v : s.lit_vertices) {
     projectable = projectable && rays.step(z[v]) > 0.0;
     lit_zmax = std::max(lit_zmax, z[v]);
   }
   auto flat = [&](double target) {
     return projectable && (target == kFar || target == kOnPlane || lit_zmax < target);
   };
-  const std::vector<uint32_t> cap_vertices = loop_cap_vertices(s);
   for (const geom::DepthInterval& iv : mine) {
     const uint32_t base = static_cast<uint32_t>(part.positions.size());
     for (uint32_t v = 0; v < n; ++v)
@@ -269,16 +275,8 @@ Part caster_part(const CcSubObject& so, const CcSilhouette& s, uint32_t caster,
     // The far caps at infinity; the near caps that are the lit faces themselves.
     std::vector<uint32_t>& far_caps = iv.z1 == kFar ? part.zfail_caps : part.caps;
     const bool flat_near = flat(iv.z0), flat_far = flat(iv.z1);
-    std::vector<uint32_t>& near_loop =
-        flat_near ? loop_cap_list(part, base, cap_vertices, in, part.caps) : part.caps;
-    std::vector<uint32_t>& far_loop =
-        flat_far ? loop_cap_list(part, base + n, cap_vertices, in, far_caps) : far_caps;
-    for (size_t t = 0; t < s.loop_cap.size(); t += 3) {
-      const uint32_t a = base + s.loop_cap[t], b = base + s.loop_cap[t + 1],
-                     c = base + s.loop_cap[t + 2];
-      if (flat_near) push_triangle(near_loop, a, b, c);
-      if (flat_far) push_triangle(far_loop, a + n, c + n, b + n);
-    }
+    if (flat_near) push_loop_cap(part, s, in, base, false, part.caps);
+    if (flat_far) push_loop_cap(part, s, in, base + n, true, far_caps);
     for (size_t f = 0; f < s.light_facing.size(); ++f) {
       if (!s.light_facing[f]) continue;
       const uint32_t i0 = idx[3 * f], i1 = idx[3 * f + 1], i2 = idx[3 * f + 2];
@@ -578,8 +576,8 @@ void discrete_range(const CcSubObject& so, const CcSilhouette& s, const CcVolume
   // Which ends take the loop cap: those that move every lit vertex ahead along its ray onto
   // one plane (the end's, or the depth's), or all of them to infinity.
   bool flat[2] = {!s.loop_cap.empty(), !s.loop_cap.empty() && !far_moved};
-  const std::vector<uint32_t> lit = lit_vertices(so, s);
   bool infinite[2] = {false, false};
+  const std::vector<uint32_t>& lit = s.lit_vertices;
   for (int k = 0; k < 2 && !lit.empty(); ++k) {
     infinite[k] = std::isinf(ends[k].lambda[lit[0]]);
     for (uint32_t v : lit) {
@@ -615,20 +613,9 @@ void discrete_range(const CcSubObject& so, const CcSilhouette& s, const CcVolume
       push_triangle(caps_for(ends[1], f, kFar), a + n, c + n, b + n);
   }
   // A loop cap never lies on the caster; at infinity it is the z-fail far cap.
-  const std::vector<uint32_t> cap_vertices = loop_cap_vertices(s);
-  const bool near_loop = !ends[0].on_plane && flat[0], far_loop = !ends[1].on_plane && flat[1];
-  std::vector<uint32_t>& near_list =
-      near_loop ? loop_cap_list(part, base, cap_vertices, in, part.caps) : part.caps;
-  std::vector<uint32_t>& far_list = far_loop
-                                        ? loop_cap_list(part, base + n, cap_vertices, in,
-                                                        infinite[1] ? part.zfail_caps : part.caps)
-                                        : part.caps;
-  for (size_t t = 0; t < s.loop_cap.size(); t += 3) {
-    const uint32_t a = base + s.loop_cap[t], b = base + s.loop_cap[t + 1],
-                   c = base + s.loop_cap[t + 2];
-    if (near_loop) push_triangle(near_list, a, b, c);
-    if (far_loop) push_triangle(far_list, a + n, c + n, b + n);
-  }
+  if (!ends[0].on_plane && flat[0]) push_loop_cap(part, s, in, base, false, part.caps);
+  if (!ends[1].on_plane && flat[1])
+    push_loop_cap(part, s, in, base + n, true, infinite[1] ? part.zfail_caps : part.caps);
   for (size_t k = 0; k < s.edges.size(); ++k) {
     const geom::SilhouetteEdge& e = s.edges[k];
     const uint32_t other = s.lit_neighbour[k];
@@ -744,7 +731,9 @@ CcSilhouette find_cc_silhouette(const CcCasters& casters, uint32_t caster,
     }
     out.lit_neighbour.push_back(neighbour);
   }
+  out.lit_vertices = sorted_unique(lit_face_vertices(so, out));
   out.loop_cap = loop_cap(so.mesh, out, light_world);
+  out.loop_cap_vertices = sorted_unique(out.loop_cap);
   return out;
 }
 

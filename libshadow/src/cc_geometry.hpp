@@ -72,7 +72,9 @@ struct CcSilhouette {
   std::vector<uint32_t> lit_neighbour;  // per edge: caster index of the lit other side
   std::vector<uint8_t> light_facing;    // per local face
   uint32_t lit_faces = 0;
+  std::vector<uint32_t> lit_vertices;  // the lit faces' corners, sorted
   std::vector<uint32_t> loop_cap;
+  std::vector<uint32_t> loop_cap_vertices;  // sorted
 
   // Triangles per cap (where the loop cap serves: the ends off the caster).
   uint32_t cap_triangles() const {
