@@ -11,6 +11,9 @@ add_library(geom STATIC
   src/io/stl.cpp
   src/io/gltf.cpp
   src/io/writers.cpp
+  src/io/json_depth.cpp
+  src/uri.cpp
+  src/files.cpp
   src/validate.cpp
   src/cgal/self_intersections.cpp
   src/repair.cpp

@@ -7,6 +7,9 @@ shadowkit_add_test(scene_writer_test SOURCES geom/scene_writer_test.cpp LIBS geo
 # Readers and writers: exact tiny cases, the corpus sweep, and the benchmark against CGAL's
 # polygon-soup reader.
 shadowkit_add_test(io_test SOURCES geom/io_test.cpp LIBS geom LABELS parse)
+# Hostile files: URIs outside the scene, FIFOs, lying sizes, deep JSON, impossible counts.
+shadowkit_add_test(hostile_input_test SOURCES geom/hostile_input_test.cpp LIBS geom test_support
+  LABELS parse)
 shadowkit_add_test(io_corpus_test SOURCES geom/io_corpus_test.cpp LIBS geom test_support
   LABELS parse)
 if(SHADOWKIT_BUILD_BENCHMARKS)

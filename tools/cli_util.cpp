@@ -3,9 +3,8 @@
 
 #include <charconv>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <system_error>
+
+#include "geom/files.hpp"
 
 namespace tools {
 
@@ -40,26 +39,27 @@ std::optional<int> parse_int(std::string_view text) {
 }
 
 bool write_text(const std::string& path, const std::string& text, std::string& why) {
-  const std::filesystem::path target(path);
-  std::filesystem::path temp = target;
-  temp += ".tmp";
-  {
-    std::ofstream out(temp, std::ios::binary);
-    if (!(out << text) || !out.flush()) {
-      why = "cannot write";
-      std::error_code ignored;
-      std::filesystem::remove(temp, ignored);
-      return false;
+  const geom::Status written = geom::write_whole_file(path, text);
+  if (!written) why = written.error().message;
+  return written.ok();
+}
+
+std::optional<std::string> refuse_outputs(const std::string& input,
+                                          const std::vector<OutputPath>& outputs) {
+  for (size_t i = 0; i < outputs.size(); ++i) {
+    if (outputs[i].path.empty()) continue;
+    if (geom::same_file(input, outputs[i].path)) {
+      return input + ": refusing to write " + outputs[i].option +
+             " over the input (choose another path)";
+    }
+    for (size_t k = 0; k < i; ++k) {
+      if (!outputs[k].path.empty() && geom::same_file(outputs[k].path, outputs[i].path)) {
+        return outputs[i].path + ": " + outputs[k].option + " and " + outputs[i].option +
+               " name the same file";
+      }
     }
   }
-  std::error_code ec;
-  std::filesystem::rename(temp, target, ec);
-  if (ec) {
-    why = ec.message();
-    std::filesystem::remove(temp, ec);
-    return false;
-  }
-  return true;
+  return std::nullopt;
 }
 
 }  // namespace tools

@@ -23,4 +23,16 @@ std::optional<int> parse_int(std::string_view text);
 // file. On failure returns false with the reason in `why`.
 bool write_text(const std::string& path, const std::string& text, std::string& why);
 
+// An output a command was asked for: the option that names it and the path.
+struct OutputPath {
+  std::string option;  // "-o", "--mask", ...
+  std::string path;    // empty: not asked for
+};
+
+// Why these outputs cannot be written: one names the input (through any spelling or
+// link), or two name the same file; nullopt when they are fine. Commands never overwrite
+// their input.
+std::optional<std::string> refuse_outputs(const std::string& input,
+                                          const std::vector<OutputPath>& outputs);
+
 }  // namespace tools

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_util.hpp"
 #include "command.hpp"
 #include "geom/io.hpp"
 #include "geom/prepared.hpp"
@@ -32,6 +33,10 @@ int run_prep(const PrepOptions& opts) {
   if (geom::extension_of(opts.output) != ".glb") {
     std::fprintf(stderr, "shadowkit prep: %s: the output must be a .glb file\n",
                  opts.output.c_str());
+    return kExitBadInput;
+  }
+  if (auto refused = refuse_outputs(opts.input, {{"-o", opts.output}})) {
+    std::fprintf(stderr, "shadowkit prep: %s\n", refused->c_str());
     return kExitBadInput;
   }
   geom::Result<geom::Scene> scene = geom::load(opts.input);

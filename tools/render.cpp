@@ -7,6 +7,7 @@
 
 #include "cli_util.hpp"
 #include "command.hpp"
+#include "geom/files.hpp"
 #include "geom/io.hpp"
 #include "method_flags.hpp"
 #include "shadow/context.hpp"
@@ -51,6 +52,10 @@ int run_render(const RenderArgs& args) {
   if (args.shadow_map < 16 || args.shadow_map > 16384) {
     return fail("--shadow-map: expected 16 to 16384 texels, got " +
                 std::to_string(args.shadow_map));
+  }
+  if (auto refused = refuse_outputs(
+          args.scene, {{"-o", args.image}, {"--mask", args.mask}, {"--stats", args.stats}})) {
+    return fail(*refused);
   }
   geom::Result<geom::Scene> scene = geom::load(args.scene);
   if (!scene) return fail(scene.error().to_string());
@@ -109,19 +114,20 @@ int run_render(const RenderArgs& args) {
                  args.viz.c_str(), args.method.c_str());
   }
 
-  if (!args.image.empty()) {
-    geom::Status written = shadow::write_png(result->image, args.image);
-    if (!written) return fail(written.error().to_string());
-  }
-  if (!args.mask.empty()) {
-    geom::Status written = shadow::write_png(result->mask, args.mask);
-    if (!written) return fail(written.error().to_string());
-  }
+  // All outputs or none: a failure with the last one leaves no earlier one behind.
   const std::string json = shadow::to_json(result->stats);
-  if (!args.stats.empty()) {
-    std::string why;
-    if (!write_text(args.stats, json + "\n", why)) return fail(args.stats + ": " + why);
-  }
+  geom::StagedFiles outputs;
+  auto stage_png = [&outputs](const shadow::Image& image, const std::string& path) {
+    if (path.empty()) return geom::Status{};
+    geom::Result<std::string> png = shadow::encode_png(image);
+    if (!png) return geom::Status{png.error()};
+    return outputs.add(path, *png);
+  };
+  geom::Status staged = stage_png(result->image, args.image);
+  if (staged) staged = stage_png(shadow::to_image(result->mask), args.mask);
+  if (staged && !args.stats.empty()) staged = outputs.add(args.stats, json + "\n");
+  if (staged) staged = outputs.commit();
+  if (!staged) return fail(staged.error().to_string());
   if (args.json) {
     std::printf("%s\n", json.c_str());
   } else {

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_util.hpp"
 #include "command.hpp"
 #include "geom/io.hpp"
 #include "geom/repair.hpp"
@@ -41,16 +42,6 @@ struct MeshOutcome {
   geom::ValidationReport before;
   geom::RepairResult result;
 };
-
-// Same file, even through another spelling or a link: repair never overwrites its input.
-bool same_file(const fs::path& a, const fs::path& b) {
-  std::error_code ec;
-  if (fs::exists(b, ec) && fs::equivalent(a, b, ec)) return true;
-  const fs::path ca = fs::weakly_canonical(a, ec);
-  if (ec) return false;
-  const fs::path cb = fs::weakly_canonical(b, ec);
-  return !ec && ca == cb;
-}
 
 bool is_scene_format(const std::string& ext) {
   return ext == ".glb" || ext == ".gltf";
@@ -149,11 +140,8 @@ void print_outcome(const MeshOutcome& o) {
 
 int run_repair(const RepairCliOptions& opts) {
   const fs::path in = opts.input, out = opts.output;
-  if (same_file(in, out)) {
-    std::fprintf(stderr,
-                 "shadowkit repair: %s: refusing to write the output over the input (choose "
-                 "another -o)\n",
-                 opts.input.c_str());
+  if (auto refused = refuse_outputs(opts.input, {{"-o", opts.output}})) {
+    std::fprintf(stderr, "shadowkit repair: %s\n", refused->c_str());
     return kExitBadInput;
   }
   const std::string out_ext = geom::extension_of(out);

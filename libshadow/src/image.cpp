@@ -3,12 +3,11 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <fstream>
-#include <iterator>
-#include <random>
 #include <string>
-#include <system_error>
+#include <string_view>
 #include <utility>
+
+#include "geom/files.hpp"
 
 // stb's implementations live in this file only.
 #define STB_IMAGE_IMPLEMENTATION
@@ -27,6 +26,11 @@
 namespace shadow {
 namespace {
 
+// Frames are at most 16384 pixels a side (shadow::make_frame), and so is every PNG that
+// compare reads; a PNG of that size compresses to far less than this many bytes.
+constexpr int kMaxImageSide = 16384;
+constexpr uint64_t kMaxPngBytes = uint64_t{1} << 31;
+
 geom::Error error(geom::ErrorCode code, std::string message, const std::filesystem::path& path) {
   return geom::Error{.code = code, .message = std::move(message), .file = path.string()};
 }
@@ -38,9 +42,8 @@ bool well_formed(const Image& image) {
 }
 
 void append_bytes(void* context, void* data, int size) {
-  auto* out = static_cast<std::vector<uint8_t>*>(context);
-  const auto* bytes = static_cast<const uint8_t*>(data);
-  out->insert(out->end(), bytes, bytes + size);
+  static_cast<std::string*>(context)->append(static_cast<const char*>(data),
+                                             static_cast<size_t>(size));
 }
 
 // RGBA of pixel i, whatever the channel count.
@@ -69,15 +72,26 @@ Image to_image(const Mask& mask) {
 }
 
 geom::Result<Image> read_png(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return error(geom::ErrorCode::kIo, "cannot open the file", path);
-  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
-                                   std::istreambuf_iterator<char>());
-  if (in.bad()) return error(geom::ErrorCode::kIo, "cannot read the file", path);
-  if (bytes.empty()) return error(geom::ErrorCode::kFormat, "empty file, not a PNG", path);
+  geom::Result<std::string> bytes = geom::read_whole_file(path, kMaxPngBytes);
+  if (!bytes) return bytes.error();
+  if (bytes->empty()) return error(geom::ErrorCode::kFormat, "empty file, not a PNG", path);
+  const auto* encoded = reinterpret_cast<const stbi_uc*>(bytes->data());
+  const int length = static_cast<int>(bytes->size());
+  // The header's size is checked before anything is decoded: a few hundred bytes may
+  // declare gigapixels.
+  int declared_width = 0, declared_height = 0, declared_channels = 0;
+  if (stbi_info_from_memory(encoded, length, &declared_width, &declared_height,
+                            &declared_channels) &&
+      (declared_width > kMaxImageSide || declared_height > kMaxImageSide)) {
+    return error(geom::ErrorCode::kRange,
+                 "declares " + std::to_string(declared_width) + "x" +
+                     std::to_string(declared_height) + " pixels, more than the " +
+                     std::to_string(kMaxImageSide) + "x" + std::to_string(kMaxImageSide) +
+                     " any frame has",
+                 path);
+  }
   int width = 0, height = 0, channels = 0;
-  stbi_uc* data = stbi_load_from_memory(bytes.data(), static_cast<int>(bytes.size()), &width,
-                                        &height, &channels, 0);
+  stbi_uc* data = stbi_load_from_memory(encoded, length, &width, &height, &channels, 0);
   if (!data) {
     return error(geom::ErrorCode::kFormat,
                  std::string("not a readable PNG: ") + stbi_failure_reason(), path);
@@ -88,43 +102,30 @@ geom::Result<Image> read_png(const std::filesystem::path& path) {
   return image;
 }
 
-geom::Status write_png(const Image& image, const std::filesystem::path& path) {
+geom::Result<std::string> encode_png(const Image& image) {
   if (!well_formed(image)) {
-    return error(geom::ErrorCode::kUsage,
-                 "image of " + std::to_string(image.width) + "x" + std::to_string(image.height) +
-                     "x" + std::to_string(image.channels) + " with " +
-                     std::to_string(image.pixels.size()) + " bytes cannot be written",
-                 path);
+    return geom::Error{.code = geom::ErrorCode::kUsage,
+                       .message = "image of " + std::to_string(image.width) + "x" +
+                                  std::to_string(image.height) + "x" +
+                                  std::to_string(image.channels) + " with " +
+                                  std::to_string(image.pixels.size()) + " bytes cannot be written"};
   }
-  std::vector<uint8_t> encoded;
+  std::string encoded;
   if (!stbi_write_png_to_func(append_bytes, &encoded, image.width, image.height, image.channels,
                               image.pixels.data(), image.width * image.channels)) {
-    return error(geom::ErrorCode::kIo, "PNG encoding failed", path);
+    return geom::Error{.code = geom::ErrorCode::kIo, .message = "PNG encoding failed"};
   }
-  // The temporary sits beside the target so that the rename stays on one file system.
-  std::filesystem::path temporary = path;
-  temporary += ".tmp" + std::to_string(std::random_device{}());
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) return error(geom::ErrorCode::kIo, "cannot create the file", path);
-    out.write(reinterpret_cast<const char*>(encoded.data()),
-              static_cast<std::streamsize>(encoded.size()));
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(temporary, ignored);
-      return error(geom::ErrorCode::kIo, "cannot write the file", path);
-    }
+  return encoded;
+}
+
+geom::Status write_png(const Image& image, const std::filesystem::path& path) {
+  geom::Result<std::string> encoded = encode_png(image);
+  if (!encoded) {
+    geom::Error e = encoded.error();
+    e.file = path.string();
+    return e;
   }
-  std::error_code ec;
-  std::filesystem::rename(temporary, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    return error(geom::ErrorCode::kIo, "cannot rename the written file into place: " + ec.message(),
-                 path);
-  }
-  return {};
+  return geom::write_whole_file(path, *encoded);
 }
 
 geom::Status write_png(const Mask& mask, const std::filesystem::path& path) {

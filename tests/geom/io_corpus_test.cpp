@@ -65,7 +65,11 @@ TEST(IoCorpus, EveryFileLoadsOrFailsCleanly) {
   for (const auto& entry : fs::recursive_directory_iterator(*dir)) {
     if (!entry.is_regular_file()) continue;
     const std::string ext = geom::extension_of(entry.path());
-    if (ext == ".mtl" || ext == ".bin" || ext == ".md") continue;
+    // Mesh and scene files only: materials, buffers, textures and notes are read (or not)
+    // through the files that name them.
+    static const std::set<std::string> kMeshFormats = {".obj", ".ply", ".off",
+                                                       ".stl", ".gltf", ".glb"};
+    if (!kMeshFormats.count(ext)) continue;
     const std::string rel = fs::relative(entry.path(), *dir).generic_string();
     SCOPED_TRACE(rel);
     auto scene = geom::load(entry.path());

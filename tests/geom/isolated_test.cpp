@@ -52,4 +52,39 @@ TEST(Isolated, WorkPastTheLimitIsKilled) {
   EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(30));
 }
 
+TEST(Isolated, TheTraceNamesHowAndWhereTheWorkEnded) {
+  using End = geom::sys::IsolatedOutcome::End;
+  const auto crashed = geom::sys::run_isolated_traced(
+      []() -> std::optional<Bytes> {
+        geom::sys::mark_step("first");
+        geom::sys::mark_step("the step that crashes");
+        std::raise(SIGSEGV);
+        return Bytes{1};
+      },
+      30);
+  EXPECT_EQ(crashed.end, End::kCrashed);
+  EXPECT_EQ(crashed.signal, SIGSEGV);
+  EXPECT_EQ(crashed.last_step, "the step that crashes");
+  EXPECT_FALSE(crashed.bytes.has_value());
+  EXPECT_NE(geom::sys::describe(crashed, 30).find("SIGSEGV"), std::string::npos);
+
+  const auto late = geom::sys::run_isolated_traced(
+      []() -> std::optional<Bytes> {
+        geom::sys::mark_step("sleeping");
+        std::this_thread::sleep_for(std::chrono::seconds(60));
+        return Bytes{1};
+      },
+      0.5);
+  EXPECT_EQ(late.end, End::kTimedOut);
+  EXPECT_EQ(late.last_step, "sleeping");
+
+  const auto fine =
+      geom::sys::run_isolated_traced([]() -> std::optional<Bytes> { return Bytes{7}; }, 30);
+  EXPECT_EQ(fine.end, End::kReturned);
+  EXPECT_EQ(fine.bytes, Bytes{7});
+  EXPECT_TRUE(fine.last_step.empty());
+  // Outside isolated work a mark does nothing.
+  geom::sys::mark_step("parent");
+}
+
 }  // namespace

@@ -4,12 +4,9 @@
 // vendor extension's arrays) and the temporary-then-rename write stay under our control.
 #include "gltf/glb.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <limits>
 #include <string>
 #include <system_error>
@@ -17,7 +14,9 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include "geom/files.hpp"
 #include "geom/io.hpp"
+#include "io/io_internal.hpp"
 
 namespace geom::gltf {
 namespace {
@@ -80,17 +79,6 @@ glm::dquat rotation_to(const glm::dvec3& direction) {
 
 bool finite(const glm::dvec3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
-
-bool write_all(const std::filesystem::path& path, std::span<const std::span<const uint8_t>> parts) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) return false;
-  for (std::span<const uint8_t> part : parts) {
-    out.write(reinterpret_cast<const char*>(part.data()),
-              static_cast<std::streamsize>(part.size()));
-  }
-  out.flush();
-  return static_cast<bool>(out);
 }
 
 template <class T>
@@ -321,14 +309,9 @@ Status write_document(Document doc, const std::filesystem::path& path) {
       doc.json["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(doc.bin);
     }
   }
-  // A temporary in the same directory, so that rename is atomic and never crosses devices.
-  std::filesystem::path tmp = path;
-  tmp += ".tmp" + std::to_string(::getpid());
-  bool ok = false;
+  std::string bytes;
   if (ext == ".gltf") {
-    const std::string text = doc.json.dump(1);
-    ok = write_all(tmp, std::array<std::span<const uint8_t>, 1>{std::span<const uint8_t>(
-                            reinterpret_cast<const uint8_t*>(text.data()), text.size())});
+    bytes = doc.json.dump(1);
   } else {
     std::string text = doc.json.dump();
     while (text.size() % 4 != 0) text += ' ';
@@ -337,48 +320,32 @@ Status write_document(Document doc, const std::filesystem::path& path) {
     const uint32_t header[5] = {kGlbMagic, 2, total, static_cast<uint32_t>(text.size()),
                                 kChunkJson};
     const uint32_t bin_header[2] = {static_cast<uint32_t>(doc.bin.size()), kChunkBin};
-    std::vector<std::span<const uint8_t>> parts = {
-        {reinterpret_cast<const uint8_t*>(header), sizeof(header)},
-        {reinterpret_cast<const uint8_t*>(text.data()), text.size()}};
+    bytes.append(reinterpret_cast<const char*>(header), sizeof header);
+    bytes += text;
     if (!doc.bin.empty()) {
-      parts.push_back({reinterpret_cast<const uint8_t*>(bin_header), sizeof(bin_header)});
-      parts.push_back(doc.bin);
+      bytes.append(reinterpret_cast<const char*>(bin_header), sizeof bin_header);
+      bytes.append(reinterpret_cast<const char*>(doc.bin.data()), doc.bin.size());
     }
-    ok = write_all(tmp, parts);
   }
-  std::error_code ec;
-  if (!ok) {
-    std::filesystem::remove(tmp, ec);
-    return error(ErrorCode::kIo, file, "", "cannot write file");
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    return error(ErrorCode::kIo, file, "", "cannot rename the temporary into place");
-  }
-  return {};
+  return write_whole_file(path, bytes);
 }
 
-Result<Document> read_glb(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return error(ErrorCode::kIo, file, "", "cannot open file");
-  std::vector<uint8_t> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+Result<GlbChunks> split_glb(std::string_view bytes, const std::string& file) {
   auto u32 = [&](size_t offset) {
     uint32_t v;
-    std::memcpy(&v, data.data() + offset, 4);
+    std::memcpy(&v, bytes.data() + offset, 4);
     return v;
   };
-  if (data.size() < 20 || u32(0) != kGlbMagic) {
+  if (bytes.size() < 20 || u32(0) != kGlbMagic) {
     return error(ErrorCode::kFormat, file, "", "not a binary glTF (.glb) file");
   }
   if (u32(4) != 2) return error(ErrorCode::kUnsupported, file, "", "GLB version is not 2");
-  if (u32(8) > data.size()) {
-    return error(ErrorCode::kFormat, file, "byte " + std::to_string(data.size()),
+  if (u32(8) > bytes.size()) {
+    return error(ErrorCode::kFormat, file, "byte " + std::to_string(bytes.size()),
                  "truncated (header says " + std::to_string(u32(8)) + " bytes)");
   }
-  Document doc;
-  bool have_json = false;
+  GlbChunks chunks;
+  bool have_json = false, have_bin = false;
   size_t offset = 12;
   const size_t end = u32(8);
   while (offset + 8 <= end) {
@@ -388,19 +355,35 @@ Result<Document> read_glb(const std::filesystem::path& path) {
       return error(ErrorCode::kFormat, file, "byte " + std::to_string(offset),
                    "chunk runs past the end of the file");
     }
-    const uint8_t* chunk = data.data() + offset + 8;
+    const std::string_view chunk = bytes.substr(offset + 8, length);
     if (type == kChunkJson && !have_json) {
-      doc.json = nlohmann::json::parse(chunk, chunk + length, nullptr, false);
-      if (doc.json.is_discarded() || !doc.json.is_object()) {
-        return error(ErrorCode::kFormat, file, "JSON chunk", "invalid JSON");
-      }
+      chunks.json = chunk;
       have_json = true;
-    } else if (type == kChunkBin && doc.bin.empty()) {
-      doc.bin.assign(chunk, chunk + length);
+    } else if (type == kChunkBin && !have_bin) {
+      chunks.bin = chunk;
+      have_bin = true;
     }
-    offset += 8 + ((length + 3) & ~size_t{3});
+    // Chunk lengths include their padding (glTF 2.0, 4.4.3); a writer that left the JSON
+    // unpadded still puts the next chunk right after it, where tinygltf looks too.
+    offset += 8 + length;
   }
   if (!have_json) return error(ErrorCode::kFormat, file, "", "no JSON chunk");
+  return chunks;
+}
+
+Result<Document> read_glb(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  Result<std::string> data = io::read_file(path);
+  if (!data) return data.error();
+  Result<GlbChunks> chunks = split_glb(*data, file);
+  if (!chunks) return chunks.error();
+  if (Status depth = io::check_json_depth(chunks->json, file); !depth) return depth.error();
+  Document doc;
+  doc.json = nlohmann::json::parse(chunks->json.begin(), chunks->json.end(), nullptr, false);
+  if (doc.json.is_discarded() || !doc.json.is_object()) {
+    return error(ErrorCode::kFormat, file, "JSON chunk", "invalid JSON");
+  }
+  doc.bin.assign(chunks->bin.begin(), chunks->bin.end());
   return doc;
 }
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -36,6 +37,15 @@ Result<Document> build_scene_document(const Scene& scene, const std::string& fil
 // Writes .glb or .gltf (buffer as a data URI) by extension, through a temporary + rename.
 // Sets buffers[0].byteLength.
 Status write_document(Document doc, const std::filesystem::path& path);
+
+// The two chunks of a GLB container, as views into its bytes (bin empty when absent).
+struct GlbChunks {
+  std::string_view json;
+  std::string_view bin;
+};
+
+// Splits a GLB container, checking its header and every chunk length against the bytes.
+Result<GlbChunks> split_glb(std::string_view bytes, const std::string& file);
 
 // Reads a .glb container: the JSON chunk parsed, the BIN chunk as bytes. Only for the
 // files we write ourselves (prepared scenes); general glTF reading is geom::load.

@@ -5,17 +5,24 @@
 #include <cstring>
 #include <limits>
 #include <map>
+#include <optional>
+#include <sstream>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include <tiny_gltf.h>
+#include <nlohmann/json.hpp>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/mat3x3.hpp>
 
+#include "geom/files.hpp"
 #include "geom/io.hpp"
+#include "geom/uri.hpp"
+#include "gltf/glb.hpp"
 #include "io/io_internal.hpp"
 
 namespace geom::io {
@@ -255,18 +262,140 @@ int light_of(const tinygltf::Node& node) {
   return v.IsNumber() ? v.GetNumberAsInt() : -1;
 }
 
+// The files a scene's buffers may read, planned from the JSON before tinygltf parses it:
+// every external buffer resolved inside the scene's folder (geom::resolve_uri) with its
+// declared size, which must not exceed what its source holds. tinygltf's file callbacks
+// open these and nothing else, so its image reads find no file: textures, which geometry
+// does not use, are never opened.
+struct SceneFiles {
+  struct Buffer {
+    size_t byte_length = 0;
+    std::string what;  // "buffer N"
+  };
+  std::map<std::string, Buffer> buffers;  // by canonical path
+  std::string file;
+  std::optional<Error> refused;  // why a callback refused, reported instead of tinygltf's text
+};
+
+Result<SceneFiles> plan_scene_files(std::string_view json, size_t bin_size,
+                                    const std::filesystem::path& path) {
+  SceneFiles files;
+  files.file = path.string();
+  const nlohmann::json doc = nlohmann::json::parse(json.begin(), json.end(), nullptr, false);
+  if (doc.is_discarded() || !doc.is_object()) return files;  // tinygltf names the syntax error
+  auto uri_of = [](const nlohmann::json& item) -> const std::string* {
+    if (!item.is_object() || !item.contains("uri") || !item["uri"].is_string()) return nullptr;
+    return item["uri"].get_ptr<const std::string*>();
+  };
+  if (doc.contains("images") && doc["images"].is_array()) {
+    for (size_t i = 0; i < doc["images"].size(); ++i) {
+      const std::string* uri = uri_of(doc["images"][i]);
+      if (!uri || is_data_uri(*uri)) continue;
+      auto checked = uri_relative_path(path, *uri, "image " + std::to_string(i));
+      if (!checked) return checked.error();
+    }
+  }
+  if (!doc.contains("buffers") || !doc["buffers"].is_array()) return files;
+  for (size_t i = 0; i < doc["buffers"].size(); ++i) {
+    const nlohmann::json& buffer = doc["buffers"][i];
+    if (!buffer.is_object() || !buffer.contains("byteLength") ||
+        !buffer["byteLength"].is_number_unsigned()) {
+      continue;  // tinygltf reports it
+    }
+    const std::string what = "buffer " + std::to_string(i);
+    const uint64_t length = buffer["byteLength"].get<uint64_t>();
+    const std::string* uri = uri_of(buffer);
+    // What the buffer's bytes can come from holds at most this many.
+    uint64_t available = bin_size;
+    std::string source = "the BIN chunk";
+    if (uri && is_data_uri(*uri)) {
+      available = uri->size() / 4 * 3 + 3;
+      source = "its data URI";
+    } else if (uri) {
+      Result<std::filesystem::path> resolved = resolve_uri(path, *uri, what);
+      if (!resolved) return resolved.error();
+      std::error_code ec;
+      available = std::filesystem::file_size(*resolved, ec);
+      source = "its file";
+      files.buffers[resolved->string()] = {static_cast<size_t>(length), what};
+    }
+    if (length > available) {
+      return make_error(ErrorCode::kRange, files.file, what,
+                        "byteLength " + std::to_string(length) + " is more than " + source +
+                            " holds (" + std::to_string(available) + " bytes)");
+    }
+  }
+  return files;
+}
+
+// tinygltf's file-system callbacks over a SceneFiles plan.
+bool guarded_exists(const std::string& path, void* user) {
+  const auto* files = static_cast<const SceneFiles*>(user);
+  std::error_code ec;
+  const std::filesystem::path canonical = std::filesystem::weakly_canonical(path, ec);
+  return !ec && files->buffers.count(canonical.string()) > 0;
+}
+
+std::string same_path(const std::string& path, void*) {
+  return path;
+}
+
+bool guarded_read(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                  void* user) {
+  auto* files = static_cast<SceneFiles*>(user);
+  std::error_code ec;
+  const std::filesystem::path canonical = std::filesystem::weakly_canonical(path, ec);
+  const auto it = ec ? files->buffers.end() : files->buffers.find(canonical.string());
+  if (it == files->buffers.end()) {
+    if (err) *err = "not a buffer of this scene";
+    return false;
+  }
+  Result<std::string> data = read_whole_file(canonical, it->second.byte_length);
+  if (!data) {
+    files->refused = make_error(data.error().code, files->file, it->second.what,
+                                canonical.filename().string() + ": " + data.error().message);
+    if (err) *err = data.error().message;
+    return false;
+  }
+  out->assign(data->begin(), data->end());
+  return true;
+}
+
+bool no_write(std::string*, const std::string&, const std::vector<unsigned char>&, void*) {
+  return false;
+}
+
 }  // namespace
 
 Result<Scene> read_gltf(const std::filesystem::path& path) {
   const std::string file = path.string();
+  Result<std::string> bytes = read_file(path);
+  if (!bytes) return bytes.error();
+  const bool binary = extension_of(path) == ".glb";
+  std::string_view json = *bytes, bin;
+  if (binary) {
+    Result<gltf::GlbChunks> chunks = gltf::split_glb(*bytes, file);
+    if (!chunks) return chunks.error();
+    json = chunks->json;
+    bin = chunks->bin;
+  }
+  if (Status depth = check_json_depth(json, file); !depth) return depth.error();
+  Result<SceneFiles> files = plan_scene_files(json, bin.size(), path);
+  if (!files) return files.error();
+
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(skip_image, nullptr);
+  loader.SetFsCallbacks({guarded_exists, same_path, guarded_read, no_write, &*files});
   tinygltf::Model model;
   std::string err, warn;
-  const bool binary = extension_of(path) == ".glb";
-  const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, file)
-                         : loader.LoadASCIIFromFile(&model, &err, &warn, file);
+  const std::string folder = path.has_parent_path() ? path.parent_path().string() : ".";
+  const auto* data = reinterpret_cast<const unsigned char*>(bytes->data());
+  const auto size = static_cast<unsigned int>(bytes->size());
+  const bool ok =
+      binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, data, size, folder)
+             : loader.LoadASCIIFromString(&model, &err, &warn, bytes->data(), size, folder);
   if (!ok) {
+    if (files->refused) return *files->refused;
     return make_error(ErrorCode::kFormat, file, "",
                       err.empty() ? "tinygltf could not parse the file" : one_line(err));
   }
@@ -390,7 +519,7 @@ Result<Scene> read_gltf(const std::filesystem::path& path) {
   return scene;
 }
 
-Status write_glb(const Mesh& mesh, const std::filesystem::path& tmp, const std::string& file) {
+Status write_glb(const Mesh& mesh, const std::filesystem::path& path) {
   // glTF positions are float by specification; the text formats keep full precision.
   tinygltf::Model model;
   model.asset.version = "2.0";
@@ -452,10 +581,11 @@ Status write_glb(const Mesh& mesh, const std::filesystem::path& tmp, const std::
   model.defaultScene = 0;
 
   tinygltf::TinyGLTF writer;
-  if (!writer.WriteGltfSceneToFile(&model, tmp.string(), true, true, false, true)) {
-    return make_error(ErrorCode::kIo, file, "", "cannot write glb");
+  std::ostringstream bytes;
+  if (!writer.WriteGltfSceneToStream(&model, bytes, false, true)) {
+    return make_error(ErrorCode::kIo, path.string(), "", "cannot encode glb");
   }
-  return {};
+  return write_whole_file(path, bytes.str());
 }
 
 }  // namespace geom::io

@@ -2,12 +2,12 @@
 // Format dispatch for geom::load and geom::save_mesh, whole-file reads and atomic writes.
 #include "geom/io.hpp"
 
+#include "geom/files.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <system_error>
-
-#include <unistd.h>
 
 #include "io/io_internal.hpp"
 
@@ -15,26 +15,7 @@ namespace geom {
 namespace io {
 
 Result<std::string> read_file(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    return make_error(ErrorCode::kIo, file, "",
-                      std::filesystem::exists(path, ec) ? "not a regular file" : "no such file");
-  }
-  std::FILE* f = std::fopen(file.c_str(), "rb");
-  if (!f) return make_error(ErrorCode::kIo, file, "", "cannot open for reading");
-  std::string data;
-  // Read in chunks rather than trusting the size reported up front (files may change or be
-  // pipes); the reserve is only a hint.
-  const auto size = std::filesystem::file_size(path, ec);
-  if (!ec) data.reserve(static_cast<size_t>(size));
-  char buf[1 << 16];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) data.append(buf, n);
-  const bool failed = std::ferror(f) != 0;
-  std::fclose(f);
-  if (failed) return make_error(ErrorCode::kIo, file, "", "read error");
-  return data;
+  return read_whole_file(path);
 }
 
 Scene single_mesh_scene(Mesh mesh, const std::string& file) {
@@ -107,39 +88,13 @@ Status save_mesh(const Mesh& mesh, const std::filesystem::path& path) {
     }
   }
 
-  // Beside the target so that the rename stays on one file system and is atomic.
-  std::filesystem::path tmp = path;
-  tmp += ".tmp" + std::to_string(::getpid());
-  std::error_code ec;
-  if (ext == ".glb") {
-    Status status = io::write_glb(mesh, tmp, file);
-    if (!status) {
-      std::filesystem::remove(tmp, ec);
-      return status;
-    }
-  } else {
-    std::string bytes;
-    if (ext == ".obj") bytes = io::write_obj(mesh);
-    if (ext == ".ply") bytes = io::write_ply(mesh);
-    if (ext == ".off") bytes = io::write_off(mesh);
-    if (ext == ".stl") bytes = io::write_stl(mesh);
-    std::FILE* f = std::fopen(tmp.string().c_str(), "wb");
-    if (!f) return io::make_error(ErrorCode::kIo, file, "", "cannot create " + tmp.string());
-    const bool wrote = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-    const bool closed = std::fclose(f) == 0;
-    if (!wrote || !closed) {
-      std::filesystem::remove(tmp, ec);
-      return io::make_error(ErrorCode::kIo, file, "", "write failed (disk full?)");
-    }
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    return io::make_error(ErrorCode::kIo, file, "",
-                          "cannot rename temporary file: " + ec.message());
-  }
-  return {};
+  if (ext == ".glb") return io::write_glb(mesh, path);
+  std::string bytes;
+  if (ext == ".obj") bytes = io::write_obj(mesh);
+  if (ext == ".ply") bytes = io::write_ply(mesh);
+  if (ext == ".off") bytes = io::write_off(mesh);
+  if (ext == ".stl") bytes = io::write_stl(mesh);
+  return write_whole_file(path, bytes);
 }
 
 }  // namespace geom

@@ -25,12 +25,19 @@ Result<Scene> read_off(std::string_view data, const std::string& file);
 Result<Scene> read_stl(std::string_view data, const std::string& file);
 Result<Scene> read_gltf(const std::filesystem::path& path);
 
-// Writers produce the file's bytes (text or binary), except glTF which tinygltf writes to `tmp`.
+// Writers produce the file's bytes (text or binary); the glb writer writes `path` itself.
 std::string write_obj(const Mesh& mesh);
 std::string write_ply(const Mesh& mesh);
 std::string write_off(const Mesh& mesh);
 std::string write_stl(const Mesh& mesh);
-Status write_glb(const Mesh& mesh, const std::filesystem::path& tmp, const std::string& file);
+Status write_glb(const Mesh& mesh, const std::filesystem::path& path);
+
+// glTF nests a few levels (extras and extensions a few more); the recursive parsers
+// (tinygltf's conversion, nlohmann's dump) overflow the stack on deeply nested text, so
+// every JSON text is checked against this bound before any of them sees it.
+inline constexpr size_t kMaxJsonDepth = 64;
+Status check_json_depth(std::string_view json, const std::string& file,
+                        size_t limit = kMaxJsonDepth);
 
 // Wraps a finished single mesh as the one-mesh, one-identity-instance scene of OBJ/PLY/OFF/STL.
 Scene single_mesh_scene(Mesh mesh, const std::string& file);

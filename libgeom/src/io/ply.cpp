@@ -472,7 +472,10 @@ Result<Scene> read_ply(std::string_view data, const std::string& file) {
       continue;
     }
 
-    // ASCII: whitespace-separated values, items need not keep to one line each.
+    // ASCII: whitespace-separated values, items need not keep to one line each. Items of
+    // no properties hold no text at all, so their count is bounded by nothing in the file
+    // (2^64-1 of them would take centuries to loop over): there is nothing to read.
+    if (e.properties.empty()) continue;
     auto ascii_error = [&](ErrorCode code, uint64_t item, std::string message) -> Error {
       return make_error(
           code, file,

@@ -3,12 +3,15 @@
 
 #include <poll.h>
 #include <signal.h>
+#include <sys/mman.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cstdio>
+#include <cstring>
 
 namespace geom::sys {
 namespace {
@@ -24,19 +27,79 @@ bool write_all(int fd, const uint8_t* data, size_t size) {
   return true;
 }
 
+// The step page of the isolated work this process runs (shared with its parent), or null.
+constexpr size_t kStepBytes = 64;
+char* g_step_page = nullptr;
+
+// A page both processes see: the child's step marks survive its crash.
+struct SharedPage {
+  char* data = nullptr;
+  SharedPage() {
+    void* p =
+        ::mmap(nullptr, kStepBytes, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+    if (p != MAP_FAILED) {
+      data = static_cast<char*>(p);
+      data[0] = '\0';
+    }
+  }
+  ~SharedPage() {
+    if (data) ::munmap(data, kStepBytes);
+  }
+  SharedPage(const SharedPage&) = delete;
+  SharedPage& operator=(const SharedPage&) = delete;
+};
+
 }  // namespace
+
+void mark_step(std::string_view name) {
+  if (!g_step_page) return;
+  const size_t n = std::min(name.size(), kStepBytes - 1);
+  std::memcpy(g_step_page, name.data(), n);
+  g_step_page[n] = '\0';
+}
+
+std::string describe(const IsolatedOutcome& outcome, double seconds) {
+  using End = IsolatedOutcome::End;
+  switch (outcome.end) {
+    case End::kReturned:
+      return "finished";
+    case End::kNoResult:
+      return "gave no result";
+    case End::kCrashed: {
+      const char* name = sigabbrev_np(outcome.signal);
+      return "crashed (signal " + std::to_string(outcome.signal) +
+             (name ? std::string(", SIG") + name : std::string()) + ")";
+    }
+    case End::kTimedOut: {
+      char text[64];
+      std::snprintf(text, sizeof text, "ran past its %.0f s limit", seconds);
+      return text;
+    }
+    case End::kCannotRun:
+      break;
+  }
+  return "could not be started (no fork)";
+}
 
 std::optional<std::vector<uint8_t>> run_isolated(
     const std::function<std::optional<std::vector<uint8_t>>()>& work, double seconds) {
+  return run_isolated_traced(work, seconds).bytes;
+}
+
+IsolatedOutcome run_isolated_traced(
+    const std::function<std::optional<std::vector<uint8_t>>()>& work, double seconds) {
+  IsolatedOutcome outcome;
+  SharedPage page;
   int fds[2];
-  if (::pipe(fds) != 0) return std::nullopt;
+  if (!page.data || ::pipe(fds) != 0) return outcome;
   const pid_t child = ::fork();
   if (child < 0) {
     ::close(fds[0]);
     ::close(fds[1]);
-    return std::nullopt;
+    return outcome;
   }
   if (child == 0) {
+    g_step_page = page.data;
     ::close(fds[0]);
     std::optional<std::vector<uint8_t>> out;
     try {
@@ -76,10 +139,19 @@ std::optional<std::vector<uint8_t>> run_isolated(
   int status = 0;
   while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
   }
-  if (!finished || timed_out || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    return std::nullopt;
+  outcome.last_step.assign(page.data, ::strnlen(page.data, kStepBytes));
+  if (timed_out) {
+    outcome.end = IsolatedOutcome::End::kTimedOut;
+  } else if (WIFSIGNALED(status)) {
+    outcome.end = IsolatedOutcome::End::kCrashed;
+    outcome.signal = WTERMSIG(status);
+  } else if (!finished || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    outcome.end = IsolatedOutcome::End::kNoResult;
+  } else {
+    outcome.end = IsolatedOutcome::End::kReturned;
+    outcome.bytes = std::move(bytes);
   }
-  return bytes;
+  return outcome;
 }
 
 }  // namespace geom::sys

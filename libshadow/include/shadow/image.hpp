@@ -24,14 +24,18 @@ struct Image {
 // A mask as a one-channel image (the mask PNG of DESIGN.md).
 Image to_image(const Mask& mask);
 
-// Reads a PNG with its own channel count (16-bit files are reduced to 8 bits).
-// Errors: kIo for a missing or unreadable file, kFormat for data that is not a PNG (the
-// decoder's reason in the message).
+// Reads a PNG with its own channel count (16-bit files are reduced to 8 bits), only from a
+// regular file, and only of at most 16384x16384 pixels (the header is checked before
+// anything is decoded). Errors: kIo for a missing or unreadable file, kRange for a larger
+// image, kFormat for data that is not a PNG (the decoder's reason in the message).
 geom::Result<Image> read_png(const std::filesystem::path& path);
 
-// Writes `image` as PNG to a temporary beside `path`, then renames it over `path`: a failed
-// write never leaves a partial file. Errors: kUsage for an image whose size does not match
-// its pixels or whose channel count is not 1..4, kIo when the file cannot be written.
+// The PNG file's bytes of `image`. Errors: kUsage for an image whose size does not match
+// its pixels or whose channel count is not 1..4.
+geom::Result<std::string> encode_png(const Image& image);
+
+// Writes `image` as PNG through geom::write_whole_file: a failed write never leaves a
+// partial file. Errors: those of encode_png, kIo when the file cannot be written.
 geom::Status write_png(const Image& image, const std::filesystem::path& path);
 geom::Status write_png(const Mask& mask, const std::filesystem::path& path);
 
