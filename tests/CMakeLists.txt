@@ -29,7 +29,7 @@ add_dependencies(test_support shadowkit)
 shadowkit_add_test(check_cli_test SOURCES cli/check_cli_test.cpp
   LIBS test_support nlohmann_json::nlohmann_json LABELS parse)
 
-shadowkit_add_test(repair_test SOURCES geom/repair_test.cpp LIBS geom)
+shadowkit_add_test(repair_test SOURCES geom/repair_test.cpp LIBS geom test_meshes)
 shadowkit_add_test(isolated_test SOURCES geom/isolated_test.cpp LIBS geom)
 target_include_directories(isolated_test PRIVATE ${PROJECT_SOURCE_DIR}/libgeom/src)
 shadowkit_add_test(repair_corpus_test SOURCES geom/repair_corpus_test.cpp
@@ -37,7 +37,7 @@ shadowkit_add_test(repair_corpus_test SOURCES geom/repair_corpus_test.cpp
 shadowkit_add_test(repair_budget_test SOURCES geom/repair_budget_test.cpp
   LIBS geom test_support)
 shadowkit_add_test(repair_cli_test SOURCES cli/repair_cli_test.cpp
-  LIBS test_support nlohmann_json::nlohmann_json LABELS parse)
+  LIBS test_support test_meshes nlohmann_json::nlohmann_json LABELS parse)
 
 # Validation: hand-built meshes (test_meshes, reusable by other tests), the corpus sweep,
 # and the benchmark against CGAL's own self-intersection test.

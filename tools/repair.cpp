@@ -186,6 +186,20 @@ int run_repair(const RepairCliOptions& opts) {
   }
   if (progress) std::fprintf(stderr, "\r\033[K");
 
+  // A crashed step leaves nothing to write: report it, exit 1, and write no file.
+  for (const MeshOutcome& o : outcomes) {
+    if (o.result.failed_step.empty()) continue;
+    std::fprintf(stderr, "shadowkit repair: %s: mesh '%s': %s; nothing written\n",
+                 opts.input.c_str(), o.name.c_str(), o.result.reason.c_str());
+    if (opts.json) {
+      const nlohmann::json doc = {{"input", opts.input},    {"output", nullptr},
+                                  {"valid_blocker", false}, {"failed_step", o.result.failed_step},
+                                  {"mesh", o.name},         {"reason", o.result.reason}};
+      std::printf("%s\n", doc.dump(2).c_str());
+    }
+    return kExitInvalid;
+  }
+
   // Write: scenes keep their meshes apart; single-mesh formats get one merged mesh.
   std::string note;
   for (size_t i = 0; i < outcomes.size(); ++i) {

@@ -291,7 +291,14 @@ RepairResult repair(const Mesh& input, const RepairOptions& options) {
   cgal::OrientedSoup oriented = cgal::orient_soup(soup);
   result.steps.push_back({"orient", oriented.reversed_face_count});
   result.steps.push_back({"split_nonmanifold", oriented.duplicated_vertex_count});
-  cgal::HalfEdgeRepair half_edge = cgal::repair_half_edge(oriented.mesh, options);
+  cgal::HalfEdgeRepair half_edge = cgal::repair_half_edge_apart(oriented.mesh, options);
+  if (!half_edge.failed_step.empty()) {
+    // Nothing past the failed step can be trusted: the input comes back, not a half-repair.
+    result.failed_step = half_edge.failed_step;
+    result.reason = "repair step '" + half_edge.failed_step + "' " + half_edge.failure;
+    result.report = validate(input);
+    return result;
+  }
   result.steps.insert(result.steps.end(), half_edge.steps.begin(), half_edge.steps.end());
   result.mesh = std::move(half_edge.mesh);
   result.steps.push_back({"separate_split_vertices", separate_coincident_vertices(result.mesh)});

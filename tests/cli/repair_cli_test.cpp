@@ -3,13 +3,17 @@
 // interface, refusing OUT == IN, and the input left byte for byte as it was.
 #include <gtest/gtest.h>
 
+#include <stdlib.h>
+
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "geom/scene_writer.hpp"
 #include "support/cli_runner.hpp"
 #include "support/obj_texts.hpp"
 #include "support/temp_dir.hpp"
+#include "test_meshes.hpp"
 
 namespace {
 
@@ -138,6 +142,69 @@ TEST_F(RepairCli, HelpTeachesStepsAndExitCodes) {
   for (const char* word : {"weld", "fill_holes", "open sheet", "Exit codes", "--keep-largest"}) {
     EXPECT_NE(r.out.find(word), std::string::npos) << word;
   }
+}
+
+// A crash inside a step (injected, SHADOWKIT_CRASH_AT_STEP) is a step failure a user can
+// read: exit 1, one line naming the file, the mesh and the step, no output file, the input
+// as it was; --json says the same under its keys.
+TEST_F(RepairCli, ACrashedStepIsNamedAndNothingIsWritten) {
+  const std::string in = write("open.obj", kOpenCube);
+  const std::string before = testing_support::read_file(in);
+  const std::string out = path("fixed.ply");
+  ASSERT_EQ(::setenv("SHADOWKIT_CRASH_AT_STEP", "stitch", 1), 0);
+  const CliResult r = run_cli({"repair", in, "-o", out});
+  const CliResult json = run_cli({"repair", "--json", in, "-o", out});
+  ::unsetenv("SHADOWKIT_CRASH_AT_STEP");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  // One line of shadowkit's own (a sanitizer build adds its report of the child's crash).
+  size_t own_lines = 0;
+  for (const std::string& line : testing_support::lines_of(r.err)) {
+    if (line.rfind("shadowkit repair:", 0) != 0) continue;
+    ++own_lines;
+    for (const char* word : {"open.obj", "'stitch' crashed (signal", "nothing written"}) {
+      EXPECT_NE(line.find(word), std::string::npos) << word << " in " << line;
+    }
+  }
+  EXPECT_EQ(own_lines, 1u) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(testing_support::read_file(in), before);
+  EXPECT_EQ(json.exit_code, 1);
+  const nlohmann::json doc = nlohmann::json::parse(json.out);
+  EXPECT_EQ(doc.at("failed_step"), "stitch");
+  EXPECT_EQ(doc.at("valid_blocker"), false);
+  EXPECT_TRUE(doc.at("output").is_null());
+}
+
+// A scene like a public city model: many meshes of open boxes that overlap, touch along
+// faces and edges and miss floors and walls. repair used to crash (SIGSEGV in CGAL's
+// corefinement) or loop forever on such meshes; now every mesh ends, valid or reported.
+TEST_F(RepairCli, ACityOfOpenCrossingBoxesRepairsWithoutACrash) {
+  geom::Scene city;
+  for (uint32_t m = 0; m < 120; ++m) {
+    city.meshes.push_back(geom::test::make_box_block(m, 3 + static_cast<int>(m % 4)));
+    glm::dmat4 at(1.0);
+    at[3] = glm::dvec4(8.0 * (m % 12), 0.0, 8.0 * (m / 12), 1.0);
+    city.instances.push_back({"building" + std::to_string(m), m, at});
+  }
+  const std::string in = path("city.glb");
+  ASSERT_TRUE(geom::save_scene(city, in).ok());
+  const std::string out = path("city_fixed.glb");
+  const CliResult r = run_cli({"repair", "--json", in, "-o", out});
+  ASSERT_EQ(r.signal, 0) << r.err;
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.exit_code << r.err;
+  const nlohmann::json doc = nlohmann::json::parse(r.out);
+  ASSERT_EQ(doc.at("meshes").size(), city.meshes.size());
+  size_t valid = 0;
+  for (const nlohmann::json& mesh : doc["meshes"]) {
+    // Every mesh is either a valid blocker or says why not.
+    valid += mesh.at("valid_blocker").get<bool>() ? 1 : 0;
+    EXPECT_EQ(mesh.at("valid_blocker").get<bool>(), mesh.at("reason").get<std::string>().empty())
+        << mesh.at("name");
+  }
+  EXPECT_GT(valid, 0u);
+  const CliResult check = run_cli({"check", out});
+  EXPECT_EQ(check.signal, 0);
+  EXPECT_TRUE(check.exit_code == 0 || check.exit_code == 1) << check.err;
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 // geom::repair on hand-built meshes whose right answer is known.
 #include <gtest/gtest.h>
 
+#include <stdlib.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -12,6 +14,7 @@
 
 #include "geom/repair.hpp"
 #include "geom/validate.hpp"
+#include "test_meshes.hpp"
 
 namespace {
 
@@ -397,4 +400,37 @@ TEST(Repair, EnvelopeKeepsSelfIntersectionRemovalOnTheSurface) {
   const RepairResult r = geom::repair(make_dented_cube(), {.self_intersection_envelope = 0.002});
   EXPECT_GE(step_count(r, "remove_self_intersections"), 0);
   EXPECT_LE(r.bounds_change, 0.002 + 1e-9);
+}
+
+// Boxes on a half-unit grid that overlap and touch along faces and edges, floors and walls
+// missing: a city block as public models store one. On these seeds CGAL 5.5's
+// corefinement looped forever (and crashed on a public city model) while its operands were
+// taken unchecked; now the union is tried only on operands that meet its preconditions,
+// in a child process.
+TEST(Repair, TouchingCrossingBoxBlocksEndWithoutCrashOrHang) {
+  for (uint32_t seed : {22u, 51u, 80u, 116u, 273u, 290u}) {
+    const Mesh block = geom::test::make_box_block(seed, 4);
+    const RepairResult r = geom::repair(block);
+    EXPECT_TRUE(r.failed_step.empty()) << seed << ": " << r.reason;
+    EXPECT_GT(r.mesh.face_count(), 0u) << seed;
+    EXPECT_EQ(r.valid_blocker, r.reason.empty()) << seed << ": " << r.reason;
+  }
+}
+
+// A crash inside a step (injected: SHADOWKIT_CRASH_AT_STEP) is a reported failure naming
+// the step, with the input given back unrepaired, and the caller carries on.
+TEST(Repair, ACrashInsideAStepIsAReportedFailure) {
+  const Mesh open = geom::test::make_cube_missing_face();
+  ASSERT_EQ(::setenv("SHADOWKIT_CRASH_AT_STEP", "fill_holes", 1), 0);
+  const RepairResult crashed = geom::repair(open);
+  ::unsetenv("SHADOWKIT_CRASH_AT_STEP");
+  EXPECT_EQ(crashed.failed_step, "fill_holes");
+  EXPECT_FALSE(crashed.valid_blocker);
+  EXPECT_NE(crashed.reason.find("'fill_holes' crashed (signal 11, SIGSEGV)"), std::string::npos)
+      << crashed.reason;
+  EXPECT_EQ(crashed.mesh.positions, open.positions);
+  EXPECT_EQ(crashed.mesh.indices, open.indices);
+  const RepairResult again = geom::repair(open);
+  EXPECT_TRUE(again.failed_step.empty());
+  EXPECT_TRUE(again.valid_blocker) << again.reason;
 }

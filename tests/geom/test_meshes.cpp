@@ -3,7 +3,10 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
+#include <string>
 #include <utility>
+#include <vector>
 
 namespace geom::test {
 namespace {
@@ -170,6 +173,37 @@ Mesh make_torus(uint32_t rings, uint32_t sides, double major_radius, double mino
 Mesh transformed(Mesh mesh, double scale, const glm::dvec3& offset) {
   for (glm::dvec3& p : mesh.positions) p = p * scale + offset;
   return mesh;
+}
+
+Mesh make_box_block(uint32_t seed, int boxes) {
+  std::mt19937 random(seed);
+  auto pick = [&random](int lo, int hi) {
+    return std::uniform_int_distribution<int>(lo, hi)(random);
+  };
+  Mesh block;
+  block.name = "block" + std::to_string(seed);
+  for (int b = 0; b < boxes; ++b) {
+    const glm::dvec3 lo(0.5 * pick(0, 6), 0.5 * pick(0, 6), 0.0);
+    const glm::dvec3 size(pick(1, 3), pick(1, 3), pick(1, 4));
+    Mesh box = make_cube();
+    for (glm::dvec3& p : box.positions) p = lo + p * size;
+    // Faces 0-1 are the floor (z=0); the walls are faces 4-11.
+    std::vector<bool> drop(12, false);
+    if (pick(0, 1) == 0) drop[0] = drop[1] = true;
+    if (pick(0, 4) == 0) {
+      const int wall = pick(2, 5);
+      drop[2 * wall] = drop[2 * wall + 1] = true;
+    }
+    Mesh kept;
+    kept.positions = box.positions;
+    for (size_t f = 0; f < 12; ++f) {
+      if (drop[f]) continue;
+      kept.indices.insert(kept.indices.end(), box.indices.begin() + 3 * static_cast<long>(f),
+                          box.indices.begin() + 3 * static_cast<long>(f) + 3);
+    }
+    append(block, kept);
+  }
+  return block;
 }
 
 }  // namespace geom::test

@@ -59,6 +59,12 @@ Mesh make_tetrahedron();
 Mesh make_torus(uint32_t rings, uint32_t sides, double major_radius = 1.0,
                 double minor_radius = 0.3);
 
+// A city block as public models store one: `boxes` axis-aligned boxes on a half-unit grid
+// within [0,6]^2 x [0,4], overlapping each other, touching along shared faces and edges,
+// about half without their floor and some without a wall; one mesh, its boxes apart.
+// The same `seed` gives the same block.
+Mesh make_box_block(uint32_t seed, int boxes);
+
 // Every vertex scaled by `scale` and then moved by `offset`.
 Mesh transformed(Mesh mesh, double scale, const glm::dvec3& offset);
 

@@ -45,6 +45,10 @@ struct RepairResult {
   // kept part with keep_largest). Above 0.01 the result is not called valid.
   double bounds_change = 0.0;
   ValidationReport report;  // geom::validate of `mesh`, the final check
+  // Non-empty when a step crashed or never returned (the half-edge steps run in a child
+  // process): its key ("union_crossing_shells"); `mesh` is then the input, unrepaired,
+  // and `reason` says how the step ended.
+  std::string failed_step;
 };
 
 // Runs the repair pipeline (weld, drop degenerate and duplicate faces, orient the soup,
@@ -54,7 +58,8 @@ struct RepairResult {
 // into something meaningless. Patches stay near their holes: a bounds change over 1% of
 // the diagonal makes the result invalid. Vertices split at non-manifold spots are pulled
 // apart by ~1e-7 of the diagonal so a position-based check sees them apart. Never fails:
-// empty or non-finite input gives valid_blocker false and a reason.
+// empty or non-finite input gives valid_blocker false and a reason; a step that crashes
+// or hangs inside CGAL (the half-edge steps run in a child process) gives failed_step.
 RepairResult repair(const Mesh& mesh, const RepairOptions& options = {});
 
 }  // namespace geom

@@ -33,6 +33,7 @@
 #include <CGAL/boost/graph/copy_face_graph.h>
 #include <CGAL/boost/graph/helpers.h>
 
+#include "sys/bytes.hpp"
 #include "sys/isolated.hpp"
 
 namespace geom::cgal {
@@ -348,12 +349,68 @@ SurfaceMesh extract_components(const SurfaceMesh& surface,
   return part;
 }
 
+// A mesh as bytes and back (run_isolated's channel): its coordinates and corner indices.
+void write_mesh(sys::ByteWriter& out, const Mesh& mesh) {
+  out.array(mesh.positions);
+  out.array(mesh.indices);
+}
+
+std::optional<Mesh> read_mesh(sys::ByteReader& in) {
+  Mesh mesh;
+  mesh.positions = in.array<glm::dvec3>();
+  mesh.indices = in.array<uint32_t>();
+  if (!in.ok() || mesh.indices.size() % 3 != 0) return std::nullopt;
+  for (uint32_t i : mesh.indices) {
+    if (i >= mesh.positions.size()) return std::nullopt;
+  }
+  return mesh;
+}
+
+std::vector<uint8_t> to_bytes(const Mesh& mesh) {
+  sys::ByteWriter out;
+  write_mesh(out, mesh);
+  return out.take();
+}
+
+std::optional<Mesh> from_bytes(const std::vector<uint8_t>& bytes) {
+  sys::ByteReader in(bytes);
+  std::optional<Mesh> mesh = read_mesh(in);
+  return mesh && in.at_end() ? mesh : std::nullopt;
+}
+
+// Whether `shell` meets what CGAL's corefinement requires of an operand (its Booleans'
+// preconditions: closed, free of self-intersections, bounding a volume). Anything else is
+// undefined behaviour there, not an error: seen as a crash and as an endless loop.
+bool is_corefinement_operand(const SurfaceMesh& shell) {
+  return !shell.is_empty() && CGAL::is_closed(shell) && CGAL::is_triangle_mesh(shell) &&
+         !PMP::does_self_intersect(shell) && PMP::does_bound_a_volume(shell);
+}
+
+// The union of `shells` by corefinement (exact), every operand checked first: nullopt when
+// one is no operand or CGAL refuses (a non-manifold result).
+std::optional<SurfaceMesh> union_of(std::vector<SurfaceMesh> shells) {
+  for (const SurfaceMesh& shell : shells) {
+    if (!is_corefinement_operand(shell)) return std::nullopt;
+  }
+  SurfaceMesh result = std::move(shells[0]);
+  for (size_t i = 1; i < shells.size(); ++i) {
+    // The union so far is an operand of the next union: it must still be one.
+    if (i > 1 && !is_corefinement_operand(result)) return std::nullopt;
+    SurfaceMesh out;
+    if (!PMP::corefine_and_compute_union(result, shells[i], out)) return std::nullopt;
+    result = std::move(out);
+  }
+  return result;
+}
+
 // Closed shells that are each free of self-intersections but cross one another (a handle
 // pushed into a body, a part modelled as overlapping boxes) are replaced by their union
 // (corefinement, exact): the surface a blocker needs, with the same outer shape. Shells
-// that cross nothing stay as they are, so nested cavities survive. Returns the number of
-// shells merged; 0 leaves `surface` unchanged.
-size_t union_crossing_shells(SurfaceMesh& surface) {
+// that cross nothing stay as they are, so nested cavities survive. The union runs in a
+// child process within `seconds` (sys::run_isolated): its preconditions are checked, but
+// CGAL 5.5's corefinement has still been seen to crash or loop on touching shells.
+// Returns the number of shells merged; 0 leaves `surface` unchanged.
+size_t union_crossing_shells(SurfaceMesh& surface, double seconds) {
   if (!CGAL::is_closed(surface)) return 0;
   auto cc = surface.add_property_map<FaceIndex, size_t>("f:union_cc", 0).first;
   const size_t count = PMP::connected_components(surface, cc);
@@ -365,34 +422,37 @@ size_t union_crossing_shells(SurfaceMesh& surface) {
     if (cc[a] == cc[b]) only_between_shells = false;
     crossing[cc[a]] = crossing[cc[b]] = true;
   }
-  size_t merged = 0;
-  if (only_between_shells) {
-    SurfaceMesh rest = extract_components(surface, cc, crossing, false);
-    std::vector<SurfaceMesh> shells;
-    for (size_t c = 0; c < count; ++c) {
-      if (!crossing[c]) continue;
-      std::vector<bool> one(count, false);
-      one[c] = true;
-      shells.push_back(extract_components(surface, cc, one, true));
-      // Each shell outward on its own: inside the union a shell within another is no cavity.
-      PMP::orient(shells.back());
-    }
-    SurfaceMesh result = shells[0];
-    bool ok = true;
-    for (size_t i = 1; i < shells.size() && ok; ++i) {
-      SurfaceMesh out;
-      ok = PMP::corefine_and_compute_union(result, shells[i], out);
-      if (ok) result = std::move(out);
-    }
-    if (ok) {
-      CGAL::copy_face_graph(rest, result);
-      surface.remove_property_map(cc);
-      surface = std::move(result);
-      return shells.size();
-    }
-    merged = 0;
+  if (!only_between_shells) {
+    surface.remove_property_map(cc);
+    return 0;
+  }
+  SurfaceMesh rest = extract_components(surface, cc, crossing, false);
+  std::vector<SurfaceMesh> shells;
+  for (size_t c = 0; c < count; ++c) {
+    if (!crossing[c]) continue;
+    std::vector<bool> one(count, false);
+    one[c] = true;
+    shells.push_back(extract_components(surface, cc, one, true));
+    // Each shell outward on its own: inside the union a shell within another is no cavity.
+    PMP::orient(shells.back());
   }
   surface.remove_property_map(cc);
+  const size_t merged = shells.size();
+  auto work = [&shells]() -> std::optional<std::vector<uint8_t>> {
+    std::optional<SurfaceMesh> result = union_of(std::move(shells));
+    if (!result) return std::nullopt;
+    return to_bytes(to_mesh(*result, ""));
+  };
+  const std::optional<std::vector<uint8_t>> bytes = sys::run_isolated(work, seconds);
+  const std::optional<Mesh> mesh = bytes ? from_bytes(*bytes) : std::nullopt;
+  if (!mesh || mesh->face_count() == 0 ||
+      !PMP::is_polygon_soup_a_polygon_mesh(triangles_of(*mesh))) {
+    return 0;
+  }
+  SurfaceMesh result = to_surface_mesh(*mesh);
+  CGAL::copy_face_graph(rest, result);
+  result.add_property_map<FaceIndex, bool>("f:patch", false);
+  surface = std::move(result);
   return merged;
 }
 
@@ -471,44 +531,6 @@ size_t remove_debris(SurfaceMesh& surface) {
   }
   surface.remove_property_map(cc);
   return removed;
-}
-
-// A mesh as bytes and back (run_isolated's channel): vertex and face counts, then the
-// coordinates and the corner indices.
-std::vector<uint8_t> to_bytes(const Mesh& mesh) {
-  const uint64_t counts[2] = {mesh.positions.size(), mesh.indices.size()};
-  std::vector<uint8_t> out(sizeof counts + counts[0] * sizeof(glm::dvec3) +
-                           counts[1] * sizeof(uint32_t));
-  uint8_t* at = out.data();
-  std::memcpy(at, counts, sizeof counts);
-  at += sizeof counts;
-  std::memcpy(at, mesh.positions.data(), counts[0] * sizeof(glm::dvec3));
-  at += counts[0] * sizeof(glm::dvec3);
-  std::memcpy(at, mesh.indices.data(), counts[1] * sizeof(uint32_t));
-  return out;
-}
-
-std::optional<Mesh> from_bytes(const std::vector<uint8_t>& bytes) {
-  uint64_t counts[2];
-  if (bytes.size() < sizeof counts) return std::nullopt;
-  std::memcpy(counts, bytes.data(), sizeof counts);
-  if (counts[0] > bytes.size() || counts[1] > bytes.size() ||
-      bytes.size() !=
-          sizeof counts + counts[0] * sizeof(glm::dvec3) + counts[1] * sizeof(uint32_t) ||
-      counts[1] % 3 != 0) {
-    return std::nullopt;
-  }
-  Mesh mesh;
-  mesh.positions.resize(counts[0]);
-  mesh.indices.resize(counts[1]);
-  const uint8_t* at = bytes.data() + sizeof counts;
-  std::memcpy(mesh.positions.data(), at, counts[0] * sizeof(glm::dvec3));
-  std::memcpy(mesh.indices.data(), at + counts[0] * sizeof(glm::dvec3),
-              counts[1] * sizeof(uint32_t));
-  for (uint32_t i : mesh.indices) {
-    if (i >= counts[0]) return std::nullopt;
-  }
-  return mesh;
 }
 
 // A closed surface whose shells cross themselves (a horn grown into the head, a limb
@@ -620,6 +642,7 @@ Untangled fill_and_untangle(SurfaceMesh& surface, const RepairOptions& options, 
     // Fetched each round: autorefinement replaces the surface, and its maps with it.
     auto is_patch = surface.property_map<FaceIndex, bool>("f:patch").first;
     if (options.fill_holes) {
+      sys::mark_step("fill_holes");
       const FillOutcome fill = fill_holes(surface, options, is_patch);
       out.holes_filled += fill.filled;
       out.patch_faces += fill.patch_faces;
@@ -634,13 +657,15 @@ Untangled fill_and_untangle(SurfaceMesh& surface, const RepairOptions& options, 
     if (!options.remove_self_intersections || out.budget_spent) break;
     size_t before = count_self_intersections(surface);
     if (before == 0) break;
-    const size_t merged = union_crossing_shells(surface);
+    sys::mark_step("union_crossing_shells");
+    const size_t merged = union_crossing_shells(surface, options.self_intersection_budget_s);
     if (merged > 0) {
       out.shells_merged += merged;
       before = count_self_intersections(surface);
       if (before == 0) break;
     }
     // Autorefinement has its own limit: its time does not come out of removal's budget.
+    sys::mark_step("autorefine_crossings");
     const auto refine_start = BudgetVisitor::Clock::now();
     const bool refined = autorefine_crossings(surface, options.self_intersection_budget_s);
     deadline += BudgetVisitor::Clock::now() - refine_start;
@@ -648,6 +673,7 @@ Untangled fill_and_untangle(SurfaceMesh& surface, const RepairOptions& options, 
       out.refined += before;
       break;
     }
+    sys::mark_step("remove_self_intersections");
     PMP::experimental::remove_self_intersections(
         surface, CGAL::parameters::preserve_genus(round == 0)
                      .apply_per_connected_component(true)
@@ -659,6 +685,7 @@ Untangled fill_and_untangle(SurfaceMesh& surface, const RepairOptions& options, 
     if (after == 0 && CGAL::is_closed(surface)) break;
   }
   // Debris was patched and found to bound no volume like any sheet: it is no longer open.
+  sys::mark_step("remove_debris");
   out.debris = remove_debris(surface);
   out.sheets -= std::min(out.sheets, out.debris);
   return out;
@@ -714,6 +741,7 @@ HalfEdgeRepair repair_half_edge(const Mesh& oriented, const RepairOptions& optio
 
   // Zero-area faces with distinct corners (needles, caps): removing them from the soup
   // would leave a zero-area hole, so CGAL collapses or flips them on the half-edge mesh.
+  sys::mark_step("collapse_degenerate");
   const size_t degenerate_before = count_degenerate_faces(surface);
   if (degenerate_before > 0) {
     PMP::remove_degenerate_faces(surface);
@@ -723,6 +751,7 @@ HalfEdgeRepair repair_half_edge(const Mesh& oriented, const RepairOptions& optio
       {"collapse_degenerate",
        degenerate_before - std::min(degenerate_before, count_degenerate_faces(surface))});
 
+  sys::mark_step("stitch");
   result.steps.push_back({"stitch", PMP::stitch_borders(surface)});
   result.steps.push_back(
       {"split_nonmanifold_vertices", PMP::duplicate_non_manifold_vertices(surface)});
@@ -787,6 +816,7 @@ HalfEdgeRepair repair_half_edge(const Mesh& oriented, const RepairOptions& optio
 
   size_t reversed = 0;
   if (result.closed && result.self_intersecting_pairs == 0) {
+    sys::mark_step("orient_outward");
     reversed = orient_outward(surface);
   }
   result.steps.push_back({"orient_outward", reversed});
@@ -794,6 +824,72 @@ HalfEdgeRepair repair_half_edge(const Mesh& oriented, const RepairOptions& optio
   surface.remove_property_map(is_patch);
   result.mesh = to_mesh(surface, oriented.name);
   return result;
+}
+
+namespace {
+
+void write_repair(sys::ByteWriter& out, const HalfEdgeRepair& r) {
+  write_mesh(out, r.mesh);
+  out.value(uint64_t{r.steps.size()});
+  for (const RepairStep& step : r.steps) {
+    out.text(step.step);
+    out.value(uint64_t{step.count});
+  }
+  for (size_t n : {r.holes_too_large, r.holes_failed, r.open_sheet_count, r.self_intersecting_pairs,
+                   r.degenerate_faces_left}) {
+    out.value(uint64_t{n});
+  }
+  for (bool b : {r.self_intersection_budget_spent, r.closed, r.outward}) out.value(b);
+}
+
+std::optional<HalfEdgeRepair> read_repair(const std::vector<uint8_t>& bytes) {
+  sys::ByteReader in(bytes);
+  HalfEdgeRepair r;
+  std::optional<Mesh> mesh = read_mesh(in);
+  if (!mesh) return std::nullopt;
+  r.mesh = std::move(*mesh);
+  const uint64_t steps = in.value<uint64_t>();
+  for (uint64_t i = 0; i < steps && in.ok(); ++i) {
+    std::string name = in.text();
+    r.steps.push_back({std::move(name), static_cast<size_t>(in.value<uint64_t>())});
+  }
+  for (size_t* n : {&r.holes_too_large, &r.holes_failed, &r.open_sheet_count,
+                    &r.self_intersecting_pairs, &r.degenerate_faces_left}) {
+    *n = static_cast<size_t>(in.value<uint64_t>());
+  }
+  for (bool* b : {&r.self_intersection_budget_spent, &r.closed, &r.outward}) *b = in.value<bool>();
+  if (!in.ok() || !in.at_end()) return std::nullopt;
+  return r;
+}
+
+}  // namespace
+
+double half_edge_time_limit(const RepairOptions& options) {
+  // Two attempts of removal and three of autorefinement and union each, with room for
+  // filling and the checks: a backstop against a step that never returns, not a budget.
+  return 120.0 + 24.0 * std::max(0.0, options.self_intersection_budget_s);
+}
+
+HalfEdgeRepair repair_half_edge_apart(const Mesh& oriented, const RepairOptions& options) {
+  const double limit = half_edge_time_limit(options);
+  const sys::IsolatedOutcome outcome = sys::run_isolated_traced(
+      [&]() -> std::optional<std::vector<uint8_t>> {
+        sys::ByteWriter out;
+        write_repair(out, repair_half_edge(oriented, options));
+        return out.take();
+      },
+      limit);
+  if (outcome.end == sys::IsolatedOutcome::End::kCannotRun) {
+    return repair_half_edge(oriented, options);  // no fork here: unguarded, as before
+  }
+  if (outcome.bytes) {
+    if (std::optional<HalfEdgeRepair> r = read_repair(*outcome.bytes)) return std::move(*r);
+  }
+  HalfEdgeRepair failed;
+  failed.mesh = oriented;
+  failed.failed_step = outcome.last_step.empty() ? "build_half_edge" : outcome.last_step;
+  failed.failure = sys::describe(outcome, limit);
+  return failed;
 }
 
 }  // namespace geom::cgal

@@ -35,6 +35,9 @@ struct HalfEdgeRepair {
   bool self_intersection_budget_spent = false;  // removal stopped early (time budget)
   bool closed = false;
   bool outward = false;  // every component encloses positive volume
+  // Set when the stage did not finish (repair_half_edge_apart): the step it was in and
+  // how it ended ("crashed (signal 11, SIGSEGV)"); `mesh` is then the input.
+  std::string failed_step, failure;
 };
 
 // Builds a CGAL::Surface_mesh from an oriented soup (a polygon mesh: orient_soup's output)
@@ -43,5 +46,11 @@ struct HalfEdgeRepair {
 // whose component then bounds no volume (an open sheet), remove_self_intersections, and
 // outward orientation per shell (orient_to_bound_a_volume). Each step appends a RepairStep.
 HalfEdgeRepair repair_half_edge(const Mesh& oriented, const RepairOptions& options);
+
+// repair_half_edge in a child process (sys::run_isolated_traced), so that a crash or an
+// endless loop inside CGAL costs only this mesh's repair: the result then names the step
+// it happened in (failed_step, failure). Killed after half_edge_time_limit seconds.
+HalfEdgeRepair repair_half_edge_apart(const Mesh& oriented, const RepairOptions& options);
+double half_edge_time_limit(const RepairOptions& options);
 
 }  // namespace geom::cgal

@@ -10,7 +10,9 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 namespace geom::sys {
@@ -56,6 +58,10 @@ void mark_step(std::string_view name) {
   const size_t n = std::min(name.size(), kStepBytes - 1);
   std::memcpy(g_step_page, name.data(), n);
   g_step_page[n] = '\0';
+  // Fault injection: nothing in CGAL crashes on demand, so the handling of a crash inside a
+  // step is tested end to end by naming the step here (isolated work only).
+  const char* crash_at = std::getenv("SHADOWKIT_CRASH_AT_STEP");
+  if (crash_at && name == crash_at) std::raise(SIGSEGV);
 }
 
 std::string describe(const IsolatedOutcome& outcome, double seconds) {

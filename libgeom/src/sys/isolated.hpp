@@ -41,6 +41,8 @@ std::optional<std::vector<uint8_t>> run_isolated(
 
 // Inside isolated work: records `name` (its first 63 bytes) as the step the work is in,
 // which the parent reads when the child crashes or times out. Elsewhere it does nothing.
+// For tests: with SHADOWKIT_CRASH_AT_STEP=<name> in the environment, isolated work
+// crashes (SIGSEGV) when it marks that step.
 void mark_step(std::string_view name);
 
 // "crashed (signal 11, SIGSEGV)", "ran past its 30 s limit", ... for a message.
