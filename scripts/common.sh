@@ -23,3 +23,18 @@ configure_and_build() {
     cmake --build "$build_dir" -j "$JOBS"
   fi
 }
+
+# Runs ctest with the given arguments, then prints how many tests ran and how many were
+# skipped (in CI a skip is a failure: tests/support/skip.hpp). Returns ctest's status.
+run_ctest() {
+  local log
+  log=$(mktemp)
+  local status=0
+  ctest "$@" 2>&1 | tee "$log" || status=$?
+  local ran skipped
+  ran=$(grep -cE '^ *[0-9]+/[0-9]+ Test +#[0-9]+:' "$log" || true)
+  skipped=$(grep -c '\*\*\*Skipped' "$log" || true)
+  echo "shadowkit: ctest $*: $ran tests ran, $skipped skipped"
+  rm -f "$log"
+  return "$status"
+}

@@ -12,11 +12,11 @@ fi
 
 echo "== release build and all tests"
 configure_and_build "$SHADOWKIT_ROOT/build" -DSHADOWKIT_WERROR=ON --
-ctest --test-dir "$SHADOWKIT_ROOT/build" --output-on-failure -j "$JOBS" --timeout 600
+run_ctest --test-dir "$SHADOWKIT_ROOT/build" --output-on-failure -j "$JOBS" --timeout 600
 
 echo "== sanitizer build (ASan + UBSan) and the input-parsing tests"
 # Only what those tests need (target tests_parse: their executables and the CLI).
 configure_and_build "$SHADOWKIT_ROOT/build-sanitize" -DSHADOWKIT_SANITIZE=ON \
   -DSHADOWKIT_BUILD_RENDERER=OFF -DSHADOWKIT_BUILD_BENCHMARKS=OFF -- tests_parse
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --test-dir "$SHADOWKIT_ROOT/build-sanitize" --output-on-failure -j "$JOBS" -L parse --timeout 900
+  run_ctest --test-dir "$SHADOWKIT_ROOT/build-sanitize" --output-on-failure -j "$JOBS" -L parse --timeout 900

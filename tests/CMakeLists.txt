@@ -36,6 +36,9 @@ shadowkit_add_test(repair_corpus_test SOURCES geom/repair_corpus_test.cpp
   LIBS geom test_support LABELS parse)
 shadowkit_add_test(repair_budget_test SOURCES geom/repair_budget_test.cpp
   LIBS geom test_support)
+# repair on every corpus file (CGAL has crashed and hung on public models), one test each.
+# Not under the sanitizers: a few minutes of CGAL here already.
+shadowkit_add_test(repair_sweep_test SOURCES cli/repair_sweep_test.cpp LIBS geom test_support)
 shadowkit_add_test(repair_cli_test SOURCES cli/repair_cli_test.cpp
   LIBS test_support test_meshes nlohmann_json::nlohmann_json LABELS parse)
 

@@ -69,6 +69,21 @@ bool is_identity(const glm::dmat4& m) {
   return m == glm::dmat4(1.0);
 }
 
+// Why `check` would reject the file at `path` (every mesh of it validated as written),
+// or empty when it accepts it.
+std::string written_file_reason(const fs::path& path) {
+  const geom::Result<geom::Scene> written = geom::load(path);
+  if (!written) return "the written file cannot be read back: " + written.error().message;
+  std::string reason;
+  for (const geom::Mesh& mesh : written->meshes) {
+    const geom::ValidationReport report = geom::validate(mesh);
+    if (report.valid_blocker) continue;
+    if (!reason.empty()) reason += "; ";
+    reason += "as written, mesh '" + mesh.name + "' is " + verdict_text(report);
+  }
+  return reason;
+}
+
 // Step counts summed over meshes, in first-seen order (the pipeline's order).
 std::vector<geom::RepairStep> total_steps(const std::vector<MeshOutcome>& outcomes) {
   std::vector<geom::RepairStep> total;
@@ -230,6 +245,15 @@ int run_repair(const RepairCliOptions& opts) {
     if (o.result.valid_blocker) continue;
     if (!reason.empty()) reason += "; ";
     reason += outcomes.size() == 1 ? o.result.reason : o.name + ": " + o.result.reason;
+  }
+  // The verdict is about the file written, as `check` will read it: instances merged into
+  // one mesh can cross each other, and a format may store less precision than repair used.
+  if (all_valid) {
+    const std::string written_reason = written_file_reason(out);
+    if (!written_reason.empty()) {
+      all_valid = false;
+      reason = written_reason;
+    }
   }
   if (opts.json) {
     nlohmann::json meshes = nlohmann::json::array();

@@ -13,6 +13,7 @@
 #include "shadow/context.hpp"
 #include "shadow/image.hpp"
 #include "support/cli_runner.hpp"
+#include "support/skip.hpp"
 #include "support/temp_dir.hpp"
 
 namespace {
@@ -58,7 +59,7 @@ class BenchCli : public ::testing::Test {
       geom::Result<shadow::Context> context = shadow::Context::create();
       return context ? std::string() : context.error().to_string();
     }();
-    if (!why_no_gl.empty()) GTEST_SKIP() << "no headless GL context: " << why_no_gl;
+    if (!why_no_gl.empty()) SHADOWKIT_SKIP("no headless GL context: " << why_no_gl);
   }
 
   static json doc() {

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "support/cli_runner.hpp"
+#include "support/skip.hpp"
 #include "support/temp_dir.hpp"
 
 namespace {
@@ -137,7 +138,7 @@ TEST_F(CheckCli, BadUsageExitsTwo) {
 // Every corpus file, broken on purpose or not: a report or a one-line error, never a crash.
 TEST(CheckCorpus, EveryFileGivesAReportOrOneLineError) {
   const auto corpus = testing_support::corpus_dir();
-  if (!corpus) GTEST_SKIP() << "corpus not found (set SHADOWKIT_CORPUS)";
+  if (!corpus) SHADOWKIT_SKIP("corpus not found (set SHADOWKIT_CORPUS)");
   CliResult r = run_cli({"check", "--json", corpus->string()});
   ASSERT_EQ(r.signal, 0) << "crashed: " << r.err;
   ASSERT_EQ(r.exit_code, 2) << "the corpus holds unreadable files on purpose";

@@ -12,6 +12,7 @@
 
 #include "geom/io.hpp"
 #include "support/cli_runner.hpp"
+#include "support/skip.hpp"
 
 namespace fs = std::filesystem;
 
@@ -21,7 +22,7 @@ using testing_support::corpus_dir;
 
 #define REQUIRE_CORPUS(dir)                         \
   const std::optional<fs::path> dir = corpus_dir(); \
-  if (!dir) GTEST_SKIP() << "corpus not found (set SHADOWKIT_CORPUS)"
+  if (!dir) SHADOWKIT_SKIP("corpus not found (set SHADOWKIT_CORPUS)")
 
 geom::Result<geom::Scene> load_rel(const fs::path& dir, const std::string& rel) {
   return geom::load(dir / rel);
@@ -67,7 +68,7 @@ TEST(IoCorpus, EveryFileLoadsOrFailsCleanly) {
     const std::string ext = geom::extension_of(entry.path());
     // Mesh and scene files only: materials, buffers, textures and notes are read (or not)
     // through the files that name them.
-    static const std::set<std::string> kMeshFormats = {".obj", ".ply", ".off",
+    static const std::set<std::string> kMeshFormats = {".obj", ".ply",  ".off",
                                                        ".stl", ".gltf", ".glb"};
     if (!kMeshFormats.count(ext)) continue;
     const std::string rel = fs::relative(entry.path(), *dir).generic_string();

@@ -18,6 +18,7 @@
 #include "geom/weld.hpp"
 #include "prep_test_meshes.hpp"
 #include "support/cli_runner.hpp"
+#include "support/skip.hpp"
 
 namespace {
 
@@ -41,7 +42,7 @@ const char* const kFiles[] = {
 
 TEST(PrepCorpus, SilhouettesAreLoopsAndVolumesClose) {
   const std::optional<fs::path> dir = corpus_dir();
-  if (!dir) GTEST_SKIP() << "corpus not found (set SHADOWKIT_CORPUS)";
+  if (!dir) SHADOWKIT_SKIP("corpus not found (set SHADOWKIT_CORPUS)");
   size_t blockers = 0;
   std::mt19937 rng(2024);
   for (const char* file : kFiles) {
@@ -104,7 +105,7 @@ TEST(PrepCorpus, SilhouettesAreLoopsAndVolumesClose) {
           << "sub-object " << so;
     }
   }
-  if (blockers == 0) GTEST_SKIP() << "no corpus mesh loaded as a blocker (readers not available?)";
+  if (blockers == 0) SHADOWKIT_SKIP("no corpus mesh loaded as a blocker (readers not available?)");
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include "gltf/glb.hpp"
 #include "gltf_validator.hpp"
+#include "support/skip.hpp"
 #include "support/temp_dir.hpp"
 
 namespace {
@@ -249,7 +250,7 @@ TEST(Prepare, PreparedFilePassesTheKhronosValidator) {
   const fs::path path = temp_path("valid.glb");
   ASSERT_TRUE(geom::write_prepared(prepared_sample(), path).ok());
   const testing_gltf::ValidatorRun run = testing_gltf::run_gltf_validator(path);
-  if (run.skipped) GTEST_SKIP() << "glTF-Validator not available (node, npm or the package)";
+  if (run.skipped) SHADOWKIT_SKIP("glTF-Validator not available (node, npm or the package)");
   EXPECT_EQ(run.exit_code, 0) << run.output;
 }
 

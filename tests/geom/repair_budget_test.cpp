@@ -11,6 +11,7 @@
 #include "geom/repair.hpp"
 #include "geom/validate.hpp"
 #include "support/cli_runner.hpp"
+#include "support/skip.hpp"
 
 namespace {
 
@@ -35,7 +36,7 @@ std::optional<geom::Mesh> load_first(const std::string& name) {
 // small budget it must stop, say so, and still return the (unchanged-shape) mesh.
 TEST(RepairBudget, CycloidalStopsAtItsBudgetAndSaysSo) {
   const std::optional<geom::Mesh> mesh = load_first("trimesh/cycloidal.ply");
-  if (!mesh) GTEST_SKIP() << "corpus not found (set SHADOWKIT_CORPUS)";
+  if (!mesh) SHADOWKIT_SKIP("corpus not found (set SHADOWKIT_CORPUS)");
   const geom::RepairResult r = geom::repair(*mesh, {.self_intersection_budget_s = 0.5});
   EXPECT_FALSE(r.valid_blocker);
   EXPECT_EQ(step_count(r, "remove_self_intersections_stopped"), 1);

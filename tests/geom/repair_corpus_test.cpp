@@ -14,6 +14,7 @@
 #include "geom/repair.hpp"
 #include "geom/validate.hpp"
 #include "support/cli_runner.hpp"
+#include "support/skip.hpp"
 
 namespace {
 
@@ -37,7 +38,7 @@ fs::path corpus_or_skip() {
 
 TEST(RepairCorpus, StanfordBunnyBecomesAValidBlockerWithItsShapeKept) {
   const fs::path dir = corpus_or_skip();
-  if (dir.empty()) GTEST_SKIP() << "corpus not found (set SHADOWKIT_CORPUS)";
+  if (dir.empty()) SHADOWKIT_SKIP("corpus not found (set SHADOWKIT_CORPUS)");
   geom::Result<geom::Scene> scene = geom::load(dir / "common3d/stanford-bunny.obj");
   ASSERT_TRUE(scene.ok()) << scene.error().to_string();
   ASSERT_EQ(scene->meshes.size(), 1u);
@@ -77,7 +78,7 @@ size_t repair_expecting_valid(const fs::path& file, const std::string& step) {
 // on beast): they must go as debris, not leave the result an open sheet.
 TEST(RepairCorpus, DebrisOfSelfIntersectionRemovalIsDropped) {
   const fs::path dir = corpus_or_skip();
-  if (dir.empty()) GTEST_SKIP() << "corpus not found (set SHADOWKIT_CORPUS)";
+  if (dir.empty()) SHADOWKIT_SKIP("corpus not found (set SHADOWKIT_CORPUS)");
   for (const char* name : {"common3d/suzanne.obj", "common3d/beast.obj"}) {
     SCOPED_TRACE(name);
     if (fs::exists(dir / name)) {
@@ -91,7 +92,7 @@ TEST(RepairCorpus, DebrisOfSelfIntersectionRemovalIsDropped) {
 // surface (and, on the cow, autorefinement resolving what that leaves), both settle.
 TEST(RepairCorpus, EnvelopedRemovalSettlesWhatFreeRemovalLeaves) {
   const fs::path dir = corpus_or_skip();
-  if (dir.empty()) GTEST_SKIP() << "corpus not found (set SHADOWKIT_CORPUS)";
+  if (dir.empty()) SHADOWKIT_SKIP("corpus not found (set SHADOWKIT_CORPUS)");
   for (const char* name : {"trimesh/bunny.ply", "common3d/cow.obj"}) {
     SCOPED_TRACE(name);
     if (fs::exists(dir / name)) {
@@ -102,7 +103,7 @@ TEST(RepairCorpus, EnvelopedRemovalSettlesWhatFreeRemovalLeaves) {
 
 TEST(RepairCorpus, BrokenMeshesAreRepairedWithoutCrashAndKeepTheirShape) {
   const fs::path dir = corpus_or_skip();
-  if (dir.empty()) GTEST_SKIP() << "corpus not found (set SHADOWKIT_CORPUS)";
+  if (dir.empty()) SHADOWKIT_SKIP("corpus not found (set SHADOWKIT_CORPUS)");
   std::printf("%-32s %-7s %-7s %9s %8s  %s\n", "file", "before", "after", "bbox %", "time s",
               "reason");
   size_t meshes = 0, valid_before = 0, valid_after = 0;

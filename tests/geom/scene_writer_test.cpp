@@ -11,6 +11,7 @@
 
 #include "geom/io.hpp"
 #include "gltf_validator.hpp"
+#include "support/skip.hpp"
 #include "support/temp_dir.hpp"
 
 namespace {
@@ -163,7 +164,7 @@ TEST_P(SceneWriterFormat, PassesTheKhronosValidator) {
   const fs::path path = temp_path(std::string("valid") + GetParam());
   ASSERT_TRUE(geom::save_scene(sample_scene(), path).ok());
   const testing_gltf::ValidatorRun run = testing_gltf::run_gltf_validator(path);
-  if (run.skipped) GTEST_SKIP() << "glTF-Validator not available (node, npm or the package)";
+  if (run.skipped) SHADOWKIT_SKIP("glTF-Validator not available (node, npm or the package)");
   EXPECT_EQ(run.exit_code, 0) << run.output;
 }
 

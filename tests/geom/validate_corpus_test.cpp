@@ -12,6 +12,7 @@
 #include "geom/io.hpp"
 #include "geom/validate.hpp"
 #include "support/cli_runner.hpp"
+#include "support/skip.hpp"
 
 namespace geom {
 namespace {
@@ -72,7 +73,7 @@ TEST(ValidateCorpus, SpotIsValidBlocker) {
   std::string why;
   const std::optional<Mesh> mesh = load_single("common3d/spot.obj", why);
   if (!mesh) {
-    if (!why.empty()) GTEST_SKIP() << why;
+    if (!why.empty()) SHADOWKIT_SKIP(why);
     return;
   }
   const ValidationReport r = validate(*mesh);
@@ -88,7 +89,7 @@ TEST(ValidateCorpus, StanfordBunnyHasBoundaryLoops) {
   std::string why;
   const std::optional<Mesh> mesh = load_single("common3d/stanford-bunny.obj", why);
   if (!mesh) {
-    if (!why.empty()) GTEST_SKIP() << why;
+    if (!why.empty()) SHADOWKIT_SKIP(why);
     return;
   }
   const ValidationReport r = validate(*mesh);
@@ -102,7 +103,7 @@ TEST(ValidateCorpus, StanfordBunnyHasBoundaryLoops) {
 
 TEST(ValidateCorpus, EveryMeshFileValidatesWithoutCrash) {
   const std::optional<fs::path> dir = corpus_dir();
-  if (!dir) GTEST_SKIP() << "corpus not found (set SHADOWKIT_CORPUS)";
+  if (!dir) SHADOWKIT_SKIP("corpus not found (set SHADOWKIT_CORPUS)");
   const std::vector<std::string> kMeshExtensions = {".obj", ".ply",  ".off",
                                                     ".stl", ".gltf", ".glb"};
   std::vector<fs::path> files;
@@ -138,7 +139,7 @@ TEST(ValidateCorpus, EveryMeshFileValidatesWithoutCrash) {
       EXPECT_LE(r.boundary_edge_count, raw.boundary_edge_count);
     }
   }
-  if (loaded == 0) GTEST_SKIP() << "no corpus file loaded (readers not available?)";
+  if (loaded == 0) SHADOWKIT_SKIP("no corpus file loaded (readers not available?)");
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/matrix.hpp>
 
+#include "../support/skip.hpp"
 #include "geom/scene.hpp"
 #include "samples/scenes.hpp"
 #include "shadow/context.hpp"
@@ -49,7 +50,7 @@ inline Context* shared_context(std::string* why = nullptr) {
   do {                                                              \
     std::string why_no_gl;                                          \
     if (::shadow::testing::shared_context(&why_no_gl) == nullptr) { \
-      GTEST_SKIP() << "no headless GL context: " << why_no_gl;      \
+      SHADOWKIT_SKIP("no headless GL context: " << why_no_gl);      \
     }                                                               \
   } while (0)
 
