@@ -66,6 +66,10 @@ int run_render(const RenderArgs& args) {
   geom::Result<shadow::Frame> frame = shadow::make_frame(
       *scene, {.width = width, .height = height, .camera = args.camera, .light = args.light});
   if (!frame) return fail(args.scene + ": " + frame.error().message);
+  for (const std::string& warning : shadow::frame_warnings(*scene, *frame)) {
+    std::fprintf(stderr, "shadowkit render: %s: warning: %s\n", args.scene.c_str(),
+                 warning.c_str());
+  }
 
   geom::Result<shadow::Context> context = shadow::Context::create();
   if (!context) return fail(context.error().to_string());
@@ -96,6 +100,13 @@ int run_render(const RenderArgs& args) {
     std::fprintf(stderr, "shadowkit render: %s\n", line.c_str());
   }
   if (!result) return fail(result.error().to_string());
+  if (result->stats.counts.background ==
+      static_cast<uint64_t>(frame->width) * static_cast<uint64_t>(frame->height)) {
+    std::fprintf(stderr,
+                 "shadowkit render: %s: warning: the camera sees no geometry (every pixel is "
+                 "background): check --camera or the scene's camera\n",
+                 args.scene.c_str());
+  }
   if (args.viz == "samples" && args.method != "izb") {
     std::fprintf(stderr,
                  "shadowkit render: warning: --viz samples shows izb's light-view samples; "

@@ -3,11 +3,19 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <string>
+#include <vector>
 
+#include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
+#include <glm/mat3x3.hpp>
 #include <glm/matrix.hpp>
 
 #include "geom/framing.hpp"
+#include "geom/winding_number.hpp"
 
 namespace shadow {
 namespace {
@@ -37,7 +45,123 @@ std::string names_of(const std::vector<T>& items) {
   return out;
 }
 
+geom::Error usage(std::string message) {
+  return geom::Error{.code = geom::ErrorCode::kUsage, .message = std::move(message)};
+}
+
+bool finite(const glm::dvec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+// The renderer draws in float: a coordinate finite in double but not in float is infinity.
+bool fits_float(const glm::dvec3& v) {
+  const double limit = std::numeric_limits<float>::max();
+  return finite(v) && std::abs(v.x) <= limit && std::abs(v.y) <= limit && std::abs(v.z) <= limit;
+}
+
+std::string number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+
+std::string camera_name(const geom::Camera& c) {
+  return c.name.empty() ? std::string("the camera") : "camera '" + c.name + "'";
+}
+
+// What no image can be made from: a view angle, near plane or aspect that projects nothing
+// (or everything), a camera or light placed outside float's range.
+geom::Status check_view(const geom::Scene& scene, const Frame& frame) {
+  const geom::Camera& c = frame.camera;
+  const std::string who = camera_name(c);
+  if (!(c.yfov > 0.0 && c.yfov < std::numbers::pi)) {
+    return usage(who + ": yfov " + number(c.yfov) + " is not an angle in (0, pi)");
+  }
+  if (!(c.znear > 0.0) || !std::isfinite(c.znear)) {
+    return usage(who + ": znear " + number(c.znear) +
+                 " must be positive (the near plane of a perspective view)");
+  }
+  if (c.aspect && !(*c.aspect > 0.0 && std::isfinite(*c.aspect))) {
+    return usage(who + ": aspect ratio " + number(*c.aspect) + " must be positive");
+  }
+  const double det = glm::determinant(glm::dmat3(c.world_from_camera));
+  if (!fits_float(glm::dvec3(c.world_from_camera[3])) || !(std::abs(det) > 0.0) ||
+      !std::isfinite(det)) {
+    return usage(who + ": its transform is singular or beyond the float range");
+  }
+  const geom::Light& l = frame.light;
+  const std::string light = l.name.empty() ? std::string("the light") : "light '" + l.name + "'";
+  if (!fits_float(l.position) || !finite(l.direction) || glm::length(l.direction) == 0.0) {
+    return usage(light + ": its position or direction is not finite in float");
+  }
+  const geom::Bounds bounds = geom::world_bounds(scene);
+  if (!bounds.empty() && (!fits_float(bounds.min) || !fits_float(bounds.max))) {
+    return usage("the scene's coordinates reach beyond the float range the renderer draws in");
+  }
+  return {};
+}
+
+// Distance from p to triangle (a, b, c) (Ericson, Real-Time Collision Detection, 5.1.5).
+double distance_to_triangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b,
+                            const glm::dvec3& c) {
+  const glm::dvec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return glm::length(ap);
+  const glm::dvec3 bp = p - b;
+  const double d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return glm::length(bp);
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return glm::length(p - (a + ab * (d1 / (d1 - d3))));
+  const glm::dvec3 cp = p - c;
+  const double d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return glm::length(cp);
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return glm::length(p - (a + ac * (d2 / (d2 - d6))));
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    return glm::length(p - (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)))));
+  }
+  const double denom = 1.0 / (va + vb + vc);
+  return glm::length(p - (a + ab * (vb * denom) + ac * (vc * denom)));
+}
+
 }  // namespace
+
+std::vector<std::string> frame_warnings(const geom::Scene& scene, const Frame& frame) {
+  std::vector<std::string> warnings;
+  const bool positional = frame.light.kind != geom::LightKind::kDirectional;
+  const glm::dvec3 eye(frame.camera.world_from_camera[3]);
+  const geom::Bounds bounds = geom::world_bounds(scene);
+  const double tolerance = 1e-6 * glm::length(bounds.max - bounds.min);
+  bool on_surface = false;
+  for (const geom::Instance& instance : scene.instances) {
+    const geom::Mesh world = geom::world_mesh(scene, instance);
+    if (world.face_count() == 0) continue;
+    const std::string name = "'" + world.name + "' (instance '" + instance.name + "')";
+    if (positional && !on_surface) {
+      for (size_t f = 0; f < world.face_count() && !on_surface; ++f) {
+        const uint32_t* t = &world.indices[3 * f];
+        on_surface =
+            distance_to_triangle(frame.light.position, world.positions[t[0]], world.positions[t[1]],
+                                 world.positions[t[2]]) <= tolerance;
+      }
+      if (on_surface) {
+        warnings.push_back("the light lies on the surface of " + name +
+                           ": whether points there are lit is not defined");
+      }
+    }
+    // A closed, outward mesh around both the eye and the light is a solid seen from inside:
+    // every face the eye sees faces away from it, and the volume methods count the whole
+    // view as inside a blocker (a room must face inward, or be open).
+    if (positional && geom::winding_number(world, eye) > 0.5 &&
+        geom::winding_number(world, frame.light.position) > 0.5) {
+      warnings.push_back("the camera and the light are inside the closed solid " + name +
+                         ", which faces outward: shadows inside a solid are not defined "
+                         "(model a room with inward faces)");
+    }
+  }
+  return warnings;
+}
 
 geom::Result<Frame> make_frame(const geom::Scene& scene, const FrameOptions& options) {
   if (options.width < 1 || options.height < 1 || options.width > 16384 || options.height > 16384) {
@@ -78,6 +202,7 @@ geom::Result<Frame> make_frame(const geom::Scene& scene, const FrameOptions& opt
   } else {
     frame.light = geom::frame_light(geom::world_bounds(scene));
   }
+  if (geom::Status view = check_view(scene, frame); !view) return view.error();
   return frame;
 }
 

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "geom/io.hpp"
+#include "geom/scene_writer.hpp"
 #include "shadow/image.hpp"
 #include "support/cli_runner.hpp"
 #include "support/temp_dir.hpp"
@@ -95,6 +96,53 @@ TEST_F(SceneCompareCli, CompareBadInputIsExitTwo) {
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.err.find("nothere.png"), std::string::npos);
   EXPECT_EQ(run_cli({"compare", path("junk.png"), path("a.png")}).exit_code, 2);
+}
+
+// render never writes over its input, nor two outputs over each other.
+TEST_F(SceneCompareCli, RenderNeverWritesOverItsInput) {
+  ASSERT_EQ(run_cli({"scene", "cubes", "-o", path("cubes.gltf")}).exit_code, 0);
+  const std::string before = testing_support::read_file(path("cubes.gltf"));
+  const auto over = run_cli(
+      {"render", path("cubes.gltf"), "--size", "32x24", "--mask", dir_.string() + "/./cubes.gltf"});
+  EXPECT_EQ(over.exit_code, 2);
+  EXPECT_NE(over.err.find("refusing to write --mask over the input"), std::string::npos)
+      << over.err;
+  EXPECT_EQ(testing_support::read_file(path("cubes.gltf")), before);
+  const auto twice = run_cli({"render", path("cubes.gltf"), "--size", "32x24", "-o", path("a.png"),
+                              "--mask", path("a.png")});
+  EXPECT_EQ(twice.exit_code, 2);
+  EXPECT_NE(twice.err.find("-o and --mask name the same file"), std::string::npos) << twice.err;
+}
+
+// A failed output leaves none of the others behind.
+TEST_F(SceneCompareCli, RenderWritesAllOutputsOrNone) {
+  ASSERT_EQ(run_cli({"scene", "cubes", "-o", path("cubes.gltf")}).exit_code, 0);
+  const auto r = run_cli({"render", path("cubes.gltf"), "--size", "32x24", "-o", path("img.png"),
+                          "--mask", path("mask.png"), "--stats", path("missing/stats.json")});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("stats.json"), std::string::npos) << r.err;
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    EXPECT_EQ(entry.path().filename(), "cubes.gltf") << "left behind: " << entry.path();
+  }
+}
+
+// A camera that sees nothing renders an empty image, and says so.
+TEST_F(SceneCompareCli, RenderWarnsWhenTheCameraSeesNothing) {
+  geom::Scene scene;
+  geom::Mesh box;
+  box.name = "box";
+  for (int i = 0; i < 8; ++i) box.positions.push_back({i & 1, (i >> 1) & 1, 10 + ((i >> 2) & 1)});
+  box.indices = {0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4,
+                 2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5};
+  scene.meshes.push_back(box);
+  scene.instances.push_back({"box", 0, glm::dmat4(1.0)});
+  geom::Camera away;  // at the origin looking down -z; the box is at +z
+  away.name = "away";
+  scene.cameras.push_back(away);
+  ASSERT_TRUE(geom::save_scene(scene, path("away.gltf")).ok());
+  const auto r = run_cli({"render", path("away.gltf"), "--size", "32x24", "--method", "sm"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("the camera sees no geometry"), std::string::npos) << r.err;
 }
 
 }  // namespace

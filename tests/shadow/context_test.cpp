@@ -51,6 +51,60 @@ TEST(Frame, SceneWithoutCameraOrLightIsFramed) {
   EXPECT_GT(frame->light.position.y, 11.0);
 }
 
+// Views no image can come from are errors that say which number is wrong, not a silent
+// default (znear 0 used to become 0.01 without a word).
+TEST(Frame, DegenerateViewsAreErrors) {
+  const geom::Scene good = testing::cube_over_floor(geom::LightKind::kPoint);
+  auto error_of = [](const geom::Scene& scene) {
+    auto frame = make_frame(scene, {.width = 64, .height = 48});
+    return frame.ok() ? std::string() : frame.error().message;
+  };
+  EXPECT_EQ(error_of(good), "");
+  geom::Scene s = good;
+  s.cameras[0].yfov = 0.0;
+  EXPECT_NE(error_of(s).find("yfov 0 is not an angle"), std::string::npos) << error_of(s);
+  s = good;
+  s.cameras[0].yfov = 3.5;
+  EXPECT_NE(error_of(s).find("yfov 3.5"), std::string::npos) << error_of(s);
+  for (double znear : {0.0, -1.0}) {
+    s = good;
+    s.cameras[0].znear = znear;
+    EXPECT_NE(error_of(s).find("znear"), std::string::npos) << znear;
+  }
+  s = good;
+  s.cameras[0].aspect = -2.0;
+  EXPECT_NE(error_of(s).find("aspect ratio -2"), std::string::npos) << error_of(s);
+  // Finite in double, infinite in the float the renderer draws in.
+  s = good;
+  s.meshes[1].positions[0].x = 1e39;
+  EXPECT_NE(error_of(s).find("beyond the float range"), std::string::npos) << error_of(s);
+  s = good;
+  s.lights[0].position.y = 1e39;
+  EXPECT_NE(error_of(s).find("light 'key'"), std::string::npos) << error_of(s);
+}
+
+TEST(Frame, IllDefinedShadowsAreWarned) {
+  geom::Scene scene = testing::cube_over_floor(geom::LightKind::kPoint);
+  auto warnings_of = [](const geom::Scene& s) {
+    std::string all;
+    for (const std::string& w : frame_warnings(s, *make_frame(s, {}))) all += w + "\n";
+    return all;
+  };
+  EXPECT_EQ(warnings_of(scene), "");
+  // The light on the cube's top face.
+  scene.lights[0].position = {0.1, 2.0, 0.2};
+  EXPECT_NE(warnings_of(scene).find("on the surface of 'cube'"), std::string::npos)
+      << warnings_of(scene);
+  // A closed outward box around both the eye and the light: a "solid room".
+  geom::Scene room = testing::cube_over_floor(geom::LightKind::kPoint);
+  testing::add_mesh(room, testing::box_mesh("room", {-20, -20, -20}, {20, 20, 20}));
+  EXPECT_NE(warnings_of(room).find("inside the closed solid 'room'"), std::string::npos)
+      << warnings_of(room);
+  // A directional light has no position to be anywhere.
+  room.lights[0].kind = geom::LightKind::kDirectional;
+  EXPECT_EQ(warnings_of(room), "");
+}
+
 TEST(Renderer, UnknownMethodListsTheValidOnes) {
   SHADOWKIT_REQUIRE_GL();
   const geom::Scene scene = testing::cube_over_floor(geom::LightKind::kPoint);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <glm/mat4x4.hpp>
 
@@ -28,8 +29,15 @@ struct FrameOptions {
 // Picks camera and light from the scene by name (or decimal index). A scene without cameras
 // gets geom::frame_camera of its bounds, one without lights geom::frame_light. Errors
 // (kUsage): a size below 1x1 or above 16384, an unknown camera or light name (the message
-// lists the valid names), a name asked for in a scene that has none.
+// lists the valid names), a name asked for in a scene that has none, a view no image can
+// come from: yfov outside (0, pi), znear not positive, a non-positive aspect ratio, a
+// singular camera transform, a camera, light or scene coordinate beyond float's range.
 geom::Result<Frame> make_frame(const geom::Scene& scene, const FrameOptions& options);
+
+// What renders but makes the view's shadows ill-defined, one line each for a user: a point
+// or spot light on a surface (within 1e-6 of the scene's diagonal), the camera and the light
+// inside one closed outward solid (a "solid room"). Costs a pass over every triangle.
+std::vector<std::string> frame_warnings(const geom::Scene& scene, const Frame& frame);
 
 // camera_from_world: the inverse of the camera's world_from_camera (looks down -Z, +Y up).
 glm::dmat4 camera_from_world(const Frame& frame);
