@@ -55,44 +55,7 @@ MethodOptions cc_options(bool light_culling = false, CcClamping clamping = CcCla
   return options;
 }
 
-// Pixels where `a` differs from `reference` and from the ray-traced `truth`, and the
-// reference's 3x3 neighbourhood is uniform: not explained by a boundary. A pixel where `a`
-// agrees with the ray tracer is a feature below the pixel's size (a gap between shadows
-// narrower than a pixel, as in the cubes' lattice) that the reference's triangles round
-// the other way, not a wrong volume.
-struct OffBoundary {
-  size_t pixels = 0;
-  size_t adjacent = 0;  // of them, those with another differing pixel beside them
-};
-OffBoundary off_boundary(const Mask& a, const Mask& reference, const Mask& truth) {
-  OffBoundary n;
-  const int w = reference.width, h = reference.height;
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const size_t i = static_cast<size_t>(y) * w + x;
-      const uint8_t v = reference.pixels[i];
-      if (a.pixels[i] == v || a.pixels[i] == truth.pixels[i]) continue;
-      bool uniform = true;
-      for (int yy = std::max(0, y - 1); yy <= std::min(h - 1, y + 1); ++yy) {
-        for (int xx = std::max(0, x - 1); xx <= std::min(w - 1, x + 1); ++xx) {
-          uniform = uniform && reference.pixels[static_cast<size_t>(yy) * w + xx] == v;
-        }
-      }
-      if (!uniform) continue;
-      ++n.pixels;
-      bool alone = true;
-      for (int yy = std::max(0, y - 1); yy <= std::min(h - 1, y + 1); ++yy) {
-        for (int xx = std::max(0, x - 1); xx <= std::min(w - 1, x + 1); ++xx) {
-          const size_t j = static_cast<size_t>(yy) * w + xx;
-          alone = alone && (j == i || a.pixels[j] == reference.pixels[j]);
-        }
-      }
-      n.adjacent += !alone;
-    }
-  }
-  return n;
-}
-
+// off_boundary (render_test_support.hpp) tells these from wrong volumes.
 struct Comparison {
   size_t differing = 0;
   size_t off_boundary = 0;

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <memory>
@@ -173,6 +174,58 @@ inline void expect_json_keys(const std::string& json, std::initializer_list<cons
   for (const char* key : keys) {
     EXPECT_NE(json.find(key), std::string::npos) << key << " missing in " << json;
   }
+}
+
+// Pixels where `a` differs from `reference` and from the ray-traced `truth`, and the
+// reference's 3x3 neighbourhood is uniform: not explained by a boundary. A pixel where `a`
+// agrees with the ray tracer is a feature below the pixel's size (a gap between shadows
+// narrower than a pixel, as in the cubes' lattice) that the reference's triangles round
+// the other way, not a wrong volume. With truth = reference: the differences off boundaries.
+struct OffBoundary {
+  size_t pixels = 0;
+  size_t adjacent = 0;  // of them, those with another differing pixel beside them
+};
+inline OffBoundary off_boundary(const Mask& a, const Mask& reference, const Mask& truth) {
+  OffBoundary n;
+  const int w = reference.width, h = reference.height;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      const uint8_t v = reference.pixels[i];
+      if (a.pixels[i] == v || a.pixels[i] == truth.pixels[i]) continue;
+      bool uniform = true;
+      for (int yy = std::max(0, y - 1); yy <= std::min(h - 1, y + 1); ++yy) {
+        for (int xx = std::max(0, x - 1); xx <= std::min(w - 1, x + 1); ++xx) {
+          uniform = uniform && reference.pixels[static_cast<size_t>(yy) * w + xx] == v;
+        }
+      }
+      if (!uniform) continue;
+      ++n.pixels;
+      bool alone = true;
+      for (int yy = std::max(0, y - 1); yy <= std::min(h - 1, y + 1); ++yy) {
+        for (int xx = std::max(0, x - 1); xx <= std::min(w - 1, x + 1); ++xx) {
+          const size_t j = static_cast<size_t>(yy) * w + xx;
+          alone = alone && (j == i || a.pixels[j] == reference.pixels[j]);
+        }
+      }
+      n.adjacent += !alone;
+    }
+  }
+  return n;
+}
+
+// `scene` with everything (instances, lights, cameras) moved by `offset`: the same images,
+// with the coordinates' rounding of somewhere else.
+inline geom::Scene translated(geom::Scene scene, const glm::dvec3& offset) {
+  const glm::dmat4 move = glm::translate(glm::dmat4(1.0), offset);
+  for (geom::Instance& instance : scene.instances) {
+    instance.world_from_object = move * instance.world_from_object;
+  }
+  for (geom::Light& light : scene.lights) light.position += offset;
+  for (geom::Camera& camera : scene.cameras) {
+    camera.world_from_camera = move * camera.world_from_camera;
+  }
+  return scene;
 }
 
 inline size_t count_value(const Mask& m, uint8_t value) {
