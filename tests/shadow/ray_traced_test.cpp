@@ -13,8 +13,11 @@
 #include <glm/matrix.hpp>
 
 #include "geom/scene.hpp"
+#include "render_test_support.hpp"
 #include "samples/scenes.hpp"
+#include "shadow/frame.hpp"
 #include "shadow/ray_traced.hpp"
+#include "shadow/renderer.hpp"
 
 namespace {
 
@@ -244,18 +247,35 @@ TEST(RayTracedMask, CubeSceneCountsForEveryLightKind) {
   }
 }
 
-TEST(RayTracedMask, FlatFloorDoesNotShadowItself) {
-  // Self-shadowing acne would show as shadowed floor pixels: the offset must prevent it.
+// Self-shadowing acne would show as shadowed floor pixels: the offset must prevent it.
+Counts flat_floor_counts(const glm::dvec3& offset, const shadow::RayTraceOptions& options) {
   geom::Scene scene;
   scene.meshes.push_back(box({-50, -1, -50}, {50, 0, 50}, "floor"));
   scene.instances.push_back({.mesh = 0});
-  const geom::Camera camera = camera_at({0, 3, 20}, {0, 0, 0}, {0, 1, 0});
-  const shadow::SurfaceBuffer surface = shadow::trace_primary(scene, camera, 80, 60);
+  scene.cameras.push_back(camera_at({0, 3, 20}, {0, 0, 0}, {0, 1, 0}));
+  scene = shadow::testing::translated(scene, offset);
+  const shadow::SurfaceBuffer surface = shadow::trace_primary(scene, scene.cameras[0], 80, 60);
   geom::Light sun = light_of(geom::LightKind::kDirectional);
   sun.direction = glm::normalize(glm::dvec3(0.3, -1.0, 0.2));
-  const Counts c = count(shadow::trace_shadow_mask(scene, sun, surface));
+  return count(shadow::trace_shadow_mask(scene, sun, surface, options));
+}
+
+TEST(RayTracedMask, FlatFloorDoesNotShadowItself) {
+  const Counts c = flat_floor_counts(glm::dvec3(0.0), {});
   EXPECT_EQ(c.shadowed, 0u);
   EXPECT_GT(c.lit, 1000u);
+}
+
+// 10,000 from the origin a float's ULP is 0.001, ten times the `rt` method's offset of 1e-6
+// of the diagonal: the offset counted in ULPs keeps the floor lit (it was 2,960 of 4,800
+// pixels shadowed, none lit).
+TEST(RayTracedMask, FlatFloorFarFromTheOriginDoesNotShadowItself) {
+  for (const glm::dvec3 offset : {glm::dvec3(0.0), glm::dvec3(1e4), glm::dvec3(-3e4, 2e4, 1e5)}) {
+    SCOPED_TRACE(offset.x);
+    const Counts c = flat_floor_counts(offset, {.offset_scale = 1e-6});
+    EXPECT_EQ(c.shadowed, 0u);
+    EXPECT_GT(c.lit, 1000u);
+  }
 }
 
 TEST(RayTracedMask, SampleScenesRenderAndTheirInsideShadowEyeIsInShadow) {
@@ -285,6 +305,36 @@ TEST(RayTracedMask, SampleScenesRenderAndTheirInsideShadowEyeIsInShadow) {
           shadow::trace_shadow_mask(scene, light, surface_of({{eye, to_light, 0, ""}}));
       EXPECT_EQ(int(eye_mask.pixels[0]), int(shadow::kMaskShadowed));
     }
+  }
+}
+
+// The `rt` method shoots its rays from the G-buffer's float positions, rounded to the
+// coordinates' ULPs: a scene 10,000 from the origin has the shadows it has at the origin, up
+// to pixels on a boundary, and no acne on its lit faces.
+shadow::Mask rt_mask(const geom::Scene& scene) {
+  auto renderer = shadow::Renderer::create(*shadow::testing::shared_context(), scene);
+  EXPECT_TRUE(renderer.ok());
+  auto frame = shadow::make_frame(
+      scene, {.width = shadow::testing::kWidth, .height = shadow::testing::kHeight});
+  EXPECT_TRUE(frame.ok());
+  return shadow::testing::render_or_die(*renderer, *frame, "rt").mask;
+}
+
+// Measured before the offset in ULPs: 7,383 (cube over floor) and 5,402 (knot) pixels of
+// 19,200 differed off the shadows' boundaries, the lit faces covered in acne; after: none.
+TEST(RayTracedMethod, FarFromTheOriginMatchesTheOrigin) {
+  SHADOWKIT_REQUIRE_GL();
+  const geom::Scene over_floor = shadow::testing::cube_over_floor(geom::LightKind::kPoint);
+  const geom::Scene knot = samples::find_scene("knot")->make(std::nullopt);
+  for (const geom::Scene* scene : {&over_floor, &knot}) {
+    const shadow::Mask here = rt_mask(*scene);
+    const shadow::Mask there = rt_mask(shadow::testing::translated(*scene, glm::dvec3(1e4)));
+    shadow::testing::dump_masks("rt_far_from_origin", there, here);
+    const size_t lit = shadow::testing::count_value(here, shadow::kMaskLit);
+    ASSERT_GT(lit, 5000u);
+    ASSERT_GT(shadow::testing::count_value(here, shadow::kMaskShadowed), 200u);
+    EXPECT_EQ(shadow::testing::off_boundary(there, here, here).pixels, 0u);
+    EXPECT_LE(shadow::testing::differing_pixels(there, here), lit / 100);
   }
 }
 

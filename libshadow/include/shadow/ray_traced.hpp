@@ -13,7 +13,9 @@ struct RayTraceOptions {
   // the side the eye sees) by offset_scale * the diagonal of the scene's world bounds, so
   // that a surface never shadows itself through rounding. 1e-4 of the diagonal is about
   // 1/10 of a pixel's footprint at 1024 pixels across the scene and well under any gap
-  // between the sample scenes' parts; surfaces from a depth buffer may need more.
+  // between the sample scenes' parts; surfaces from a depth buffer may need more. Far from
+  // the origin the move is at least a fixed number of float ULPs of each coordinate instead
+  // (Wachter and Binder 2019), so that rounding there cannot self-shadow either.
   double offset_scale = 1e-4;
 };
 

@@ -3,7 +3,9 @@
 // every visible surface point. Everything Embree lives in this file.
 #include "shadow/ray_traced.hpp"
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -128,6 +130,39 @@ class EmbreeScene {
   RTCScene scene_ = nullptr;
 };
 
+// How far a shadow ray's origin moves off its surface, in units in the last place of each
+// coordinate. A G-buffer position is the GPU's float interpolation of float vertices, off the
+// true plane by a few ULPs of its coordinates: a scene far from the origin (coordinates near
+// 10,000, one ULP 0.001) needs a move that grows with them, where a fixed fraction of the
+// scene's size shadowed every lit face with acne. Measured on the `rt` method at 160x120, a
+// hand-built scene and the knot 10,000 from the origin, pixels of acne of 19,200: the fixed
+// offset alone 7,383 and 5,402; 1 ULP 2,436 and 2,912; 4 ULPs 10 and 20; 8 ULPs 0 and 5; 16
+// none. Much more starts rays past thin blockers (a cubes view lost 56 shadowed pixels at 128).
+constexpr int kOffsetUlps = 16;
+
+// Wachter and Binder, "A Fast and Robust Method for Avoiding Self-Intersection" (Ray Tracing
+// Gems, 2019, ch. 6): p moved along the unit geometric normal n (on the light's side), each
+// coordinate by kOffsetUlps * n[c] ULPs by stepping its integer representation, or by
+// epsilon * n[c] where that moves further. The second is the paper's absolute offset near
+// the origin, where ULPs vanish; below `small` it always moves further, and the integer
+// step, which would cross zero or step denormals there, is not taken.
+glm::vec3 offset_ray_origin(const glm::vec3& p, const glm::vec3& n, float epsilon) {
+  const float small = epsilon * static_cast<float>(1 << 23) / kOffsetUlps;
+  glm::vec3 out;
+  for (int c = 0; c < 3; ++c) {
+    const float moved = p[c] + epsilon * n[c];
+    if (!(std::abs(p[c]) >= small) || !std::isnormal(p[c])) {
+      out[c] = moved;
+      continue;
+    }
+    const auto ulps = static_cast<int32_t>(static_cast<float>(kOffsetUlps) * n[c]);
+    const int32_t bits = std::bit_cast<int32_t>(p[c]);
+    const float stepped = std::bit_cast<float>(p[c] < 0.0f ? bits - ulps : bits + ulps);
+    out[c] = n[c] > 0.0f ? std::max(moved, stepped) : std::min(moved, stepped);
+  }
+  return out;
+}
+
 }  // namespace rt
 
 Mask trace_shadow_mask(const geom::Scene& scene, const geom::Light& light,
@@ -176,7 +211,8 @@ Mask trace_shadow_mask(const geom::Scene& scene, const geom::Light& light,
               mask.pixels[i] = kMaskFacingAway;
               continue;
             }
-            const glm::vec3 origin = p + n * offset;
+            // n faces the light here (the facing test above), as the offset needs.
+            const glm::vec3 origin = rt::offset_ray_origin(p, n, offset);
             // To the light itself for point and spot lights (computed from the moved origin).
             const float far = directional ? kInfinity : glm::length(light_position - origin);
             const glm::vec3 direction = directional ? to_light : (light_position - origin) / far;

@@ -18,7 +18,9 @@ namespace {
 // ray_traced.hpp's default on purpose: a normal offset shifts shadow boundaries by
 // offset / tan(light elevation), which at 1e-4 moved grazing-light boundaries by a pixel
 // in the sample scenes' close views. The G-buffer's float positions are off the surface by
-// ~1e-7 of the coordinates, so 1e-6 of the diagonal still clears self-intersection.
+// ~1e-7 of the coordinates, so 1e-6 of the diagonal still clears self-intersection near the
+// origin; far from it, where those 1e-7 outgrow it, the move is counted in ULPs instead
+// (trace_shadow_mask, after Wachter and Binder 2019).
 constexpr double kOffsetScale = 1e-6;
 
 class RayTracedReference final : public Method {
