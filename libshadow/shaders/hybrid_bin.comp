@@ -46,7 +46,7 @@ bool screen_bounds(vec4 v[3], out vec4 bounds) {
   bool any_point = false, unbounded = false;
   for (int k = 0; k < 3; ++k) {
     vec4 a = c[k], b = c[(k + 1) % 3];
-    float da = a.z + a.w, db = b.z + b.w;  // >= 0 beyond the near plane
+    float da = a.w - a.z, db = b.w - b.z;  // >= 0 beyond the near plane (reversed Z: z <= w)
     vec4 points[2];
     int n = 0;
     if (da >= 0.0) points[n++] = a;

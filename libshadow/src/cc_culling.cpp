@@ -7,17 +7,19 @@
 
 #include <glm/matrix.hpp>
 
+#include "eye_depth.hpp"
 #include "light_view.hpp"
 
 namespace shadow {
 namespace {
 
 // Occlusion queries sample at texel centres like any rasterization; pulling the query boxes
-// a little toward the viewer keeps a box face that lies on a visible surface passing LEQUAL
-// despite depth rounding (the boxes' padding does most of that). Units only: a slope factor
-// would pull faces seen edge-on arbitrarily far, and every such box would pass.
-constexpr float kTowardViewerFactor = 0.0f;
-constexpr float kTowardViewerUnits = -16.0f;
+// a little toward the viewer keeps a box face that lies on a visible surface passing the
+// nearer-or-equal test despite depth rounding (the boxes' padding does most of that). Units
+// only: a slope factor would pull faces seen edge-on arbitrarily far, and every such box
+// would pass. The eye's depth is reversed (eye_depth.hpp), the light's is not: toward the
+// viewer is +units there and -units here.
+constexpr float kPullUnits = 16.0f;
 
 // The 12 triangles of a box over corners numbered as light_view.hpp corners().
 constexpr uint32_t kBoxIndices[36] = {0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4,
@@ -38,7 +40,7 @@ CcCulling::Eye eye_test(const glm::dmat4& clip_from_world, const geom::Bounds& b
     outside[1] += p.x > p.w;
     outside[2] += p.y < -p.w;
     outside[3] += p.y > p.w;
-    outside[4] += p.z < -p.w;
+    outside[4] += p.z > p.w;  // nearer than the near plane: reversed depth above 1
     near_eye = near_eye || p.w < 2.0 * znear;
   }
   for (int k : outside) {
@@ -146,7 +148,7 @@ geom::Result<std::vector<uint8_t>> CcCulling::eye_visible(FrameContext& ctx,
   for (size_t i = 0; i < frustum.size(); ++i) query[i] = frustum[i] == kQuery;
   ctx.bind_gbuffer_for_stencil();
   glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LEQUAL);
+  glDepthFunc(eye_depth::kNearerOrEqual);
   glDepthMask(GL_FALSE);
   glDisable(GL_STENCIL_TEST);
   // Front faces only: where a back face passes, the front face over it is nearer and passes
@@ -155,14 +157,14 @@ geom::Result<std::vector<uint8_t>> CcCulling::eye_visible(FrameContext& ctx,
   glCullFace(GL_BACK);
   glFrontFace(GL_CCW);
   glEnable(GL_POLYGON_OFFSET_FILL);
-  glPolygonOffset(kTowardViewerFactor, kTowardViewerUnits);
+  glPolygonOffset(0.0f, eye_depth::kTowardEye * kPullUnits);
   gl::set_uniform(**program, "u_clip_from_world", ctx.clip_from_world);
   ctx.timer.begin("cc_eye_queries");
   std::vector<uint8_t> visible = draw_boxes(**program, corners_, query, true);
   ctx.timer.end();
   glDisable(GL_CULL_FACE);
   glDisable(GL_POLYGON_OFFSET_FILL);
-  glDepthFunc(GL_LESS);
+  glDepthFunc(eye_depth::kNearer);
   for (size_t i = 0; i < visible.size(); ++i) visible[i] = visible[i] || frustum[i] == kVisible;
   return visible;
 }
@@ -179,6 +181,7 @@ geom::Result<std::vector<uint8_t>> CcCulling::light_visible(FrameContext& ctx,
   if (!depth_program) return depth_program.error();
   if (!box_program) return box_program.error();
   const glm::mat4 light_clip(light_clip_from_world);
+  const eye_depth::ClipDepthScope light_view = eye_depth::light_view();
   glBindFramebuffer(GL_FRAMEBUFFER, light_target_.id());
   glViewport(0, 0, light_size_, light_size_);
   glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
@@ -213,18 +216,18 @@ geom::Result<std::vector<uint8_t>> CcCulling::light_visible(FrameContext& ctx,
     glStencilFunc(GL_ALWAYS, 1, 0xFF);
     glStencilOp(GL_KEEP, GL_REPLACE, GL_KEEP);
     glDepthFunc(GL_LESS);
-    glPolygonOffset(-kTowardViewerFactor, -kTowardViewerUnits);
+    glPolygonOffset(0.0f, kPullUnits);
     draw_boxes(**box_program, grown_corners_, psr, false);
     glStencilFunc(GL_EQUAL, 1, 0xFF);
     glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
   }
   glDepthFunc(GL_LEQUAL);
-  glPolygonOffset(kTowardViewerFactor, kTowardViewerUnits);
+  glPolygonOffset(0.0f, -kPullUnits);
   std::vector<uint8_t> passed = draw_boxes(**box_program, grown_corners_, candidates, true);
   ctx.timer.end();
   glDisable(GL_POLYGON_OFFSET_FILL);
   glDisable(GL_STENCIL_TEST);
-  glDepthFunc(GL_LESS);
+  glDepthFunc(eye_depth::kNearer);
   return passed;
 }
 

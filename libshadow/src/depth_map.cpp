@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "eye_depth.hpp"
+
 namespace shadow {
 
 void DepthMap::create(int size, bool linear, Coverage coverage, Faces faces, bool raw) {
@@ -48,6 +50,7 @@ geom::Result<ResolveInputs> DepthMap::draw(FrameContext& ctx, float bias_slope, 
   const GpuScene& scene = ctx.scene;
   const LightViews views = light_views(ctx.frame.light, scene.bounds, scene.blocker_bounds);
   glUseProgram((*program)->id());
+  const eye_depth::ClipDepthScope light_view = eye_depth::light_view();
   glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.id());
   glViewport(0, 0, size_, size_);
   glEnable(GL_DEPTH_TEST);

@@ -4,7 +4,6 @@
 #include <charconv>
 #include <cmath>
 
-#include <glm/gtc/matrix_transform.hpp>
 #include <glm/matrix.hpp>
 
 #include "geom/framing.hpp"
@@ -89,9 +88,17 @@ glm::dmat4 clip_from_camera(const Frame& frame) {
   const double aspect =
       frame.camera.aspect.value_or(static_cast<double>(frame.width) / frame.height);
   // Everitt & Kilgard 2002, "Practical and Robust Stenciled Shadow Volumes", §"infinite
-  // projection": far plane at infinity, with an epsilon so w = 0 vertices land just inside.
+  // projection", reversed (eye_depth.hpp): clip z = znear and w = view depth, so window depth
+  // znear / depth runs from 1 at the near plane to 0 at infinity, where w = 0 vertices land
+  // exactly, behind every finite surface (no epsilon needed).
   const double znear = frame.camera.znear > 0.0 ? frame.camera.znear : 0.01;
-  return glm::tweakedInfinitePerspective(frame.camera.yfov, aspect, znear, 1e-6);
+  const double f = 1.0 / std::tan(0.5 * frame.camera.yfov);
+  glm::dmat4 m(0.0);
+  m[0][0] = f / aspect;
+  m[1][1] = f;
+  m[2][3] = -1.0;
+  m[3][2] = znear;
+  return m;
 }
 
 glm::dmat4 clip_from_world(const Frame& frame) {

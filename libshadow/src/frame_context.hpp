@@ -85,7 +85,7 @@ struct FrameTargets {
   gl::Texture position;            // RGBA32F world position, w = 1 where covered
   gl::Texture normal;              // RGBA32F unit geometric normal facing the eye
   gl::Texture albedo;              // RGBA8
-  gl::Renderbuffer depth_stencil;  // DEPTH24_STENCIL8
+  gl::Renderbuffer depth_stencil;  // eye_depth::kFormat, reversed Z
   gl::Framebuffer gbuffer;         // position, normal, albedo + depth_stencil
   gl::Texture color;               // RGBA8 shaded image
   gl::Texture mask;                // R8 mask value / 255

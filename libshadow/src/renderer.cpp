@@ -10,6 +10,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "eye_depth.hpp"
 #include "frame_context.hpp"
 #include "gpu_scene.hpp"
 
@@ -103,7 +104,7 @@ geom::Result<FrameTargets> FrameTargets::create(int width, int height) {
   t.normal = gl::make_texture_2d(GL_RGBA32F, width, height);
   t.albedo = gl::make_texture_2d(GL_RGBA8, width, height);
   t.depth_stencil = gl::Renderbuffer::create();
-  glNamedRenderbufferStorage(t.depth_stencil.id(), GL_DEPTH24_STENCIL8, width, height);
+  glNamedRenderbufferStorage(t.depth_stencil.id(), eye_depth::kFormat, width, height);
   t.gbuffer = gl::Framebuffer::create();
   const GLuint g = t.gbuffer.id();
   glNamedFramebufferTexture(g, GL_COLOR_ATTACHMENT0, t.position.id(), 0);
@@ -385,6 +386,8 @@ geom::Result<RenderResult> Renderer::render(const Frame& frame, const RenderOpti
     s.targets = std::move(targets.value());
   }
   FrameContext ctx(s.scene, frame, mo, *s.targets, s.timer, s.programs);
+  // Every pass of the frame sees the eye's reversed depth, but for the light's depth maps.
+  const eye_depth::ClipDepthScope eye_view = eye_depth::eye_view();
 
   // The G-buffer pass: primary visibility for every method (and the depth the stencil
   // passes test against). Stencil cleared to 0.
@@ -398,11 +401,11 @@ geom::Result<RenderResult> Renderer::render(const Frame& frame, const RenderOpti
   glDepthMask(GL_TRUE);
   glStencilMask(0xFF);
   glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
-  glClearDepth(1.0);
+  glClearDepth(eye_depth::kClear);
   glClearStencil(0);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
+  glDepthFunc(eye_depth::kNearer);
   glDisable(GL_STENCIL_TEST);
   glDisable(GL_CULL_FACE);
   glDisable(GL_BLEND);
@@ -436,7 +439,7 @@ geom::Result<RenderResult> Renderer::render(const Frame& frame, const RenderOpti
     glNamedFramebufferDrawBuffers(s.targets->output.id(), 2, color_only);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LESS);
+    glDepthFunc(eye_depth::kNearer);
     glDepthMask(GL_FALSE);
     glEnable(GL_BLEND);
     glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);

@@ -21,6 +21,7 @@
 #include "samples/scenes.hpp"
 #include "shadow/context.hpp"
 #include "shadow/mask.hpp"
+#include "shadow/ray_traced.hpp"
 #include "shadow/renderer.hpp"
 
 namespace shadow::testing {
@@ -226,6 +227,26 @@ inline geom::Scene translated(geom::Scene scene, const glm::dvec3& offset) {
     camera.world_from_camera = move * camera.world_from_camera;
   }
   return scene;
+}
+
+// Pixels whose rasterized visible surface (the G-buffer every method shares, `rt` included)
+// is not what Embree's primary ray through the pixel's centre hits: covered on one side
+// only, or a point farther than `tolerance` of its distance from the eye from the ray's hit.
+// On an outline a pixel centre within rounding of an edge may go either way.
+inline size_t primary_mismatches(const geom::Scene& scene, const Frame& frame,
+                                 const SurfaceBuffer& raster, double tolerance = 1e-3) {
+  const SurfaceBuffer rays = trace_primary(scene, frame.camera, frame.width, frame.height);
+  const glm::dvec3 eye(frame.camera.world_from_camera[3]);
+  size_t n = 0;
+  for (size_t i = 0; i < rays.covered.size(); ++i) {
+    if (rays.covered[i] != raster.covered[i]) {
+      ++n;
+    } else if (rays.covered[i]) {
+      const glm::dvec3 hit(rays.position[i]);
+      n += glm::distance(hit, glm::dvec3(raster.position[i])) > tolerance * glm::distance(hit, eye);
+    }
+  }
+  return n;
 }
 
 inline size_t count_value(const Mask& m, uint8_t value) {

@@ -97,6 +97,30 @@ TEST(StencilVolume, ZFailCorrectWithEyeInsideShadowZPassIsNot) {
       << "z-pass was expected to fail with the eye inside a shadow volume";
 }
 
+// A near plane of 1e-4: with the standard projection and a 24-bit depth buffer the cage's
+// overview (some 9 units away) fell into depth steps of centimetres, the G-buffer kept
+// whichever face came first (3,193 of 19,200 pixels not what Embree's primary rays hit) and
+// sv-zfail's caps tied with it (2,369 pixels from rt, which shoots from the same G-buffer).
+// The reversed float depth keeps both right, as at the usual near plane.
+TEST(StencilVolume, TinyNearPlaneKeepsVisibilityAndShadows) {
+  SHADOWKIT_REQUIRE_GL();
+  geom::Scene scene = samples::find_scene("cage")->make(geom::LightKind::kPoint);
+  for (geom::Camera& camera : scene.cameras) camera.znear = 1e-4;
+  auto renderer = Renderer::create(*shared_context(), scene);
+  ASSERT_TRUE(renderer.ok());
+  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
+  ASSERT_TRUE(frame.ok());
+  auto rt = renderer->render(*frame, {.method = "rt", .keep_surface = true});
+  ASSERT_TRUE(rt.ok() && rt->surface.has_value());
+  ASSERT_GT(count_value(rt->mask, kMaskShadowed), 1000u);
+  EXPECT_LE(primary_mismatches(scene, *frame, *rt->surface),
+            static_cast<size_t>(kBudget * kWidth * kHeight));
+  const RenderResult zfail = render_or_die(*renderer, *frame, "sv-zfail");
+  EXPECT_LE(differing_pixels(zfail.mask, rt->mask),
+            static_cast<size_t>(kBudget * kWidth * kHeight));
+  EXPECT_EQ(off_boundary(zfail.mask, rt->mask, rt->mask).pixels, 0u);
+}
+
 // A mesh that is not a closed manifold casts no shadow (with a warning) but receives one.
 TEST(StencilVolume, OpenMeshIsReceiverOnlyWithWarning) {
   SHADOWKIT_REQUIRE_GL();

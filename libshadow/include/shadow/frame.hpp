@@ -35,8 +35,9 @@ geom::Result<Frame> make_frame(const geom::Scene& scene, const FrameOptions& opt
 glm::dmat4 camera_from_world(const Frame& frame);
 
 // clip_from_camera: perspective with the camera's yfov and znear, aspect = width / height
-// (or the camera's own), and an INFINITE far plane with the Everitt-Kilgard epsilon, so
-// that w = 0 shadow-volume vertices are never clipped (the camera's zfar is ignored).
+// (or the camera's own), and an INFINITE far plane (Everitt-Kilgard), REVERSED: NDC z is
+// znear / view depth, 1 at the near plane and 0 at infinity, where w = 0 shadow-volume
+// vertices land (for glClipControl's zero-to-one depth; the camera's zfar is ignored).
 glm::dmat4 clip_from_camera(const Frame& frame);
 
 // clip_from_camera * camera_from_world.

@@ -18,6 +18,7 @@
 
 #include "cc_costs.hpp"
 #include "cc_volumes.hpp"
+#include "eye_depth.hpp"
 #include "frame_context.hpp"
 #include "methods/volume_geometry.hpp"
 #include "shadow/method.hpp"
@@ -39,7 +40,7 @@ enum class Group {
 struct Pass {
   const char* name = "";
   Group group = Group::kNone;
-  GLenum depth_func = GL_LESS;
+  GLenum depth_func = eye_depth::kNearer;
   bool depth_write = false;
   bool stencil_test = false;
   StencilFace front = {GL_KEEP, GL_KEEP, GL_KEEP};  // counter-clockwise in window space
@@ -60,12 +61,13 @@ constexpr const char* kVolumePassName = "stencil_volumes";  // both groups, time
 // on the way to a visible point, and are not drawn (cc_geometry.hpp). Both draws are one
 // timed pass.
 constexpr Pass kPasses[] = {
-    {.name = "gbuffer", .group = Group::kNone, .depth_func = GL_LESS, .depth_write = true},
-    {.name = kVolumePassName, .group = Group::kZFail, .depth_func = GL_LESS,
+    {.name = "gbuffer", .group = Group::kNone, .depth_func = eye_depth::kNearer,
+     .depth_write = true},
+    {.name = kVolumePassName, .group = Group::kZFail, .depth_func = eye_depth::kNearer,
      .depth_write = false, .stencil_test = true,
      .front = {GL_KEEP, GL_DECR_WRAP, GL_KEEP},   // depth fail: -1
      .back = {GL_KEEP, GL_INCR_WRAP, GL_KEEP}},   // depth fail: +1
-    {.name = kVolumePassName, .group = Group::kZPass, .depth_func = GL_LESS,
+    {.name = kVolumePassName, .group = Group::kZPass, .depth_func = eye_depth::kNearer,
      .depth_write = false, .stencil_test = true,
      .front = {GL_KEEP, GL_KEEP, GL_INCR_WRAP},   // depth pass: +1
      .back = {GL_KEEP, GL_KEEP, GL_DECR_WRAP}},   // depth pass: -1
@@ -117,7 +119,7 @@ constexpr int kCalibrationRepeats = 3;
 double time_volumes(const gl::Program& program, const glm::mat4& clip_from_world,
                     const VolumeBuffers& volumes, int width, int height) {
   gl::Renderbuffer depth_stencil = gl::Renderbuffer::create();
-  glNamedRenderbufferStorage(depth_stencil.id(), GL_DEPTH24_STENCIL8, width, height);
+  glNamedRenderbufferStorage(depth_stencil.id(), eye_depth::kFormat, width, height);
   gl::Framebuffer target = gl::Framebuffer::create();
   glNamedFramebufferRenderbuffer(target.id(), GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
                                  depth_stencil.id());
@@ -130,6 +132,7 @@ double time_volumes(const gl::Program& program, const glm::mat4& clip_from_world
   for (int k = 0; k < kCalibrationRepeats; ++k) {
     glDepthMask(GL_TRUE);
     glStencilMask(0xFF);
+    glClearDepth(eye_depth::kClear);
     glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
     glFinish();
     const auto start = std::chrono::steady_clock::now();

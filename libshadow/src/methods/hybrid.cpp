@@ -24,12 +24,14 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 
 #include <glm/matrix.hpp>
 
 #include "cc_volumes.hpp"
 #include "depth_map.hpp"
+#include "eye_depth.hpp"
 #include "frame_context.hpp"
 #include "methods/volume_geometry.hpp"
 #include "shadow/method.hpp"
@@ -38,8 +40,10 @@ namespace shadow {
 namespace {
 
 constexpr int kTile = 8;  // pixels per tile side (one work group of the classification)
-// The paper's depth bounds [epsilon, 1] with masked pixels moved to depth 0.
-constexpr double kDepthBoundsEpsilon = 1e-3;
+// The paper's depth bounds [epsilon, 1] with masked pixels moved to depth 0. The eye's depth
+// is reversed (eye_depth.hpp): 0 is infinity, and every visible surface lies above the
+// smallest positive float (a fixed 1e-3 would drop surfaces 1,000 near planes away).
+constexpr double kDepthBoundsEpsilon = std::numeric_limits<float>::min();
 // A cap counts as behind S when it is at least this fraction of S's distance in front of
 // it (hybrid_raster.comp): 2e-6 missed caps that coincide with the surface on cage, 1e-4
 // counted crossings in front of S on knot (measured against rt at 1024x768).
@@ -98,7 +102,8 @@ struct HybridTargets {
 };
 
 // Eye rays through pixel coordinates (x, y) (window, GL rows), as ray = dx x + dy y + origin
-// up to a positive factor: the unprojection of NDC depth 0 is linear in homogeneous form.
+// up to a positive factor: the unprojection of the near plane (NDC depth 1, reversed Z) is
+// linear in homogeneous form. (Depth 0 is infinity, w = 0, where the sign below is a tie.)
 struct PixelRays {
   glm::vec3 dx, dy, origin;
 };
@@ -107,7 +112,7 @@ PixelRays pixel_rays(const glm::dmat4& clip_from_world, glm::dvec3 eye, int widt
   const glm::dmat4 m = glm::inverse(clip_from_world);
   const glm::dvec4 a = m[0] * (2.0 / width);
   const glm::dvec4 b = m[1] * (2.0 / height);
-  const glm::dvec4 c = m[3] - m[0] - m[1];  // NDC (-1, -1, 0, 1) at pixel (0, 0)
+  const glm::dvec4 c = m[3] - m[0] - m[1] + m[2];  // NDC (-1, -1, 1, 1) at pixel (0, 0)
   auto direction = [&](const glm::dvec4& h) { return glm::dvec3(h) - eye * h.w; };
   const glm::dvec4 centre = a * (0.5 * width) + b * (0.5 * height) + c;
   const double s = centre.w < 0.0 ? -1.0 : 1.0;  // keep the factor positive
@@ -428,7 +433,7 @@ class Hybrid final : public Method {
     glUseProgram((*volumes)->id());
     gl::set_uniform(**volumes, "u_clip_from_world", ctx.clip_from_world);
     glDepthMask(GL_FALSE);
-    glDepthFunc(GL_LESS);
+    glDepthFunc(eye_depth::kNearer);
     glStencilMask(0x3F);
     glStencilFunc(GL_EQUAL, 0, 0x80);
     // Everitt-Kilgard z-fail, as methods/stencil_volume.cpp's kZFailPasses.

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <memory>
 
+#include "eye_depth.hpp"
 #include "frame_context.hpp"
 #include "methods/volume_geometry.hpp"
 #include "shadow/method.hpp"
@@ -32,7 +33,7 @@ struct Pass {
   const char* name = "";
   PassKind kind = PassKind::kShared;
   bool depth_test = false;
-  GLenum depth_func = GL_LESS;
+  GLenum depth_func = eye_depth::kNearer;
   bool depth_write = false;
   bool color_write = false;
   bool stencil_test = false;
@@ -48,7 +49,7 @@ struct Pass {
 // nearly equal depths, and interpolation error can put the quad a hair IN FRONT of the face:
 // the exit is then missed and a lit pixel reads as shadowed (measured: 20-50 such pixels of
 // 19200 on the sample scenes' close views). Pushing every volume face slightly away fixes
-// that, and keeps caps that coincide with the surface failing the LESS test.
+// that, and keeps caps that coincide with the surface failing the nearer (GREATER) test.
 constexpr float kOffsetFactor = 0.0f;
 constexpr float kOffsetUnits = 0.0f;
 
@@ -56,10 +57,12 @@ constexpr float kOffsetUnits = 0.0f;
 // Z-pass: count volume faces IN FRONT of the visible surface; front faces enter (+1), back
 // faces leave (-1). Wrong where the near plane cuts a volume (the eye inside a shadow).
 constexpr Pass kZPassPasses[] = {
-    {.name = "gbuffer", .kind = PassKind::kShared,  // depth LESS with writes, stencil := 0
-     .depth_test = true, .depth_func = GL_LESS, .depth_write = true, .color_write = true},
+    {.name = "gbuffer", .kind = PassKind::kShared,  // depth nearer with writes, stencil := 0
+     .depth_test = true, .depth_func = eye_depth::kNearer, .depth_write = true,
+     .color_write = true},
     {.name = "stencil_volumes", .kind = PassKind::kVolumes,
-     .depth_test = true, .depth_func = GL_LESS, .depth_write = false, .color_write = false,
+     .depth_test = true, .depth_func = eye_depth::kNearer, .depth_write = false,
+     .color_write = false,
      .stencil_test = true, .stencil_func = GL_ALWAYS,
      .front = {GL_KEEP, GL_KEEP, GL_INCR_WRAP},  // depth pass: +1
      .back = {GL_KEEP, GL_KEEP, GL_DECR_WRAP},   // depth pass: -1
@@ -71,13 +74,15 @@ constexpr Pass kZPassPasses[] = {
 // Z-fail (Everitt-Kilgard): count volume faces BEHIND the visible surface, back faces +1 and
 // front faces -1, which needs closed volumes (front and back caps) and a far plane that
 // never clips them: the camera projection has its far plane at infinity (frame.hpp), and w =
-// 0 vertices land just inside it. Caps that coincide with the visible surface fail the LESS
-// test, so a lit face counts its own cap behind it (+1 - 1 = 0).
+// 0 vertices land on it, at depth 0. Caps that coincide with the visible surface fail the
+// nearer test, so a lit face counts its own cap behind it (+1 - 1 = 0).
 constexpr Pass kZFailPasses[] = {
-    {.name = "gbuffer", .kind = PassKind::kShared,  // depth LESS with writes, stencil := 0
-     .depth_test = true, .depth_func = GL_LESS, .depth_write = true, .color_write = true},
+    {.name = "gbuffer", .kind = PassKind::kShared,  // depth nearer with writes, stencil := 0
+     .depth_test = true, .depth_func = eye_depth::kNearer, .depth_write = true,
+     .color_write = true},
     {.name = "stencil_volumes", .kind = PassKind::kVolumes,
-     .depth_test = true, .depth_func = GL_LESS, .depth_write = false, .color_write = false,
+     .depth_test = true, .depth_func = eye_depth::kNearer, .depth_write = false,
+     .color_write = false,
      .stencil_test = true, .stencil_func = GL_ALWAYS,
      .front = {GL_KEEP, GL_DECR_WRAP, GL_KEEP},  // depth fail: -1
      .back = {GL_KEEP, GL_INCR_WRAP, GL_KEEP},   // depth fail: +1

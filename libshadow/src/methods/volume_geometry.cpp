@@ -7,6 +7,7 @@
 
 #include <glm/matrix.hpp>
 
+#include "eye_depth.hpp"
 #include "geom/shadow_volume.hpp"
 #include "geom/silhouette.hpp"
 
@@ -101,7 +102,7 @@ geom::Result<VolumeCounts> count_volume_fragments(FrameContext& ctx, const Volum
     glDepthMask(GL_FALSE);
     if (depth_test) {
       glEnable(GL_DEPTH_TEST);
-      glDepthFunc(GL_LESS);
+      glDepthFunc(eye_depth::kNearer);
     } else {
       glDisable(GL_DEPTH_TEST);
     }
