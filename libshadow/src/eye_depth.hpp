@@ -13,9 +13,10 @@
 namespace shadow::eye_depth {
 
 inline constexpr GLenum kFormat = GL_DEPTH32F_STENCIL8;
-inline constexpr double kClear = 0.0;                // infinity, behind everything
-inline constexpr GLenum kNearer = GL_GREATER;        // the standard convention's GL_LESS
-inline constexpr GLenum kNearerOrEqual = GL_GEQUAL;  // and its GL_LEQUAL
+inline constexpr double kClear = 0.0;                 // infinity, behind everything
+inline constexpr GLenum kNearer = GL_GREATER;         // the standard convention's GL_LESS
+inline constexpr GLenum kNearerOrEqual = GL_GEQUAL;   // and its GL_LEQUAL
+inline constexpr GLenum kFartherOrEqual = GL_LEQUAL;  // where kNearer fails (z-fail counts)
 // glPolygonOffset's sign that moves a face toward the eye (a larger depth).
 inline constexpr float kTowardEye = 1.0f;
 

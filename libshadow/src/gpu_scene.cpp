@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "gpu_scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <optional>
@@ -8,6 +9,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "geom/convexity.hpp"
 #include "geom/validate.hpp"
 #include "geom/weld.hpp"
 
@@ -20,6 +22,77 @@ glm::vec3 albedo_for(size_t index) {
                                        {0.40f, 0.65f, 0.85f}, {0.55f, 0.80f, 0.45f},
                                        {0.90f, 0.75f, 0.35f}, {0.70f, 0.55f, 0.85f}};
   return kPalette[index % (sizeof(kPalette) / sizeof(kPalette[0]))];
+}
+
+// Whether every vertex of a closed piece lies behind or within rounding on every face's plane:
+// then its light-facing side is crossed once by a ray, as a convex piece's. geom::is_convex
+// compares exactly, and the sample scenes' frusta and spheres, placed in the world in float
+// positions, fail it by rounding (a robot: 3 of its 8 pieces convex). The tolerance is some
+// float ULPs of the coordinates. Small pieces only: the test is quadratic.
+constexpr size_t kNearlyConvexFaces = 512;
+bool nearly_convex(const geom::Mesh& piece) {
+  if (piece.face_count() > kNearlyConvexFaces) return false;
+  double extent = 0.0;
+  for (const glm::dvec3& p : piece.positions) {
+    extent = std::max({extent, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+  }
+  const double tolerance = 1e-6 * extent;
+  for (size_t f = 0; f < piece.face_count(); ++f) {
+    const glm::dvec3& a = piece.positions[piece.indices[3 * f]];
+    const glm::dvec3 n = glm::cross(piece.positions[piece.indices[3 * f + 1]] - a,
+                                    piece.positions[piece.indices[3 * f + 2]] - a);
+    const double length = glm::length(n);
+    if (!(length > 0.0)) return false;
+    for (const glm::dvec3& p : piece.positions) {
+      if (glm::dot(n, p - a) / length > tolerance) return false;
+    }
+  }
+  return true;
+}
+
+// The edge-connected pieces of a closed blocker (union-find over faces through edges), each
+// with its bounding box and whether it is convex on its own.
+std::vector<GpuScene::Blocker::Piece> pieces_of(const geom::Mesh& mesh,
+                                                const geom::EdgeAdjacency& adjacency) {
+  const size_t faces = mesh.face_count();
+  std::vector<uint32_t> parent(faces);
+  for (uint32_t f = 0; f < faces; ++f) parent[f] = f;
+  auto root = [&](uint32_t f) {
+    while (parent[f] != f) f = parent[f] = parent[parent[f]];
+    return f;
+  };
+  for (const geom::Edge& e : adjacency.edges) {
+    if (e.face1 != geom::kNoFace) parent[root(e.face0)] = root(e.face1);
+  }
+  std::vector<GpuScene::Blocker::Piece> pieces;
+  std::vector<uint32_t> piece_of(faces, geom::kNoFace);
+  for (uint32_t f = 0; f < faces; ++f) {
+    uint32_t& piece = piece_of[root(f)];
+    if (piece == geom::kNoFace) {
+      piece = static_cast<uint32_t>(pieces.size());
+      pieces.emplace_back();
+    }
+    pieces[piece].faces.push_back(f);
+  }
+  for (GpuScene::Blocker::Piece& piece : pieces) {
+    geom::Mesh part;
+    std::vector<uint32_t> vertex_of(mesh.vertex_count(), geom::kNoFace);
+    for (uint32_t f : piece.faces) {
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t v = mesh.indices[3 * f + k];
+        if (vertex_of[v] == geom::kNoFace) {
+          vertex_of[v] = static_cast<uint32_t>(part.positions.size());
+          part.positions.push_back(mesh.positions[v]);
+          piece.box.extend(mesh.positions[v]);
+        }
+        part.indices.push_back(vertex_of[v]);
+      }
+    }
+    const geom::Result<geom::EdgeAdjacency> part_adjacency = geom::build_edge_adjacency(part);
+    piece.convex =
+        part_adjacency.ok() && (geom::is_convex(part, *part_adjacency) || nearly_convex(part));
+  }
+  return pieces;
 }
 
 }  // namespace
@@ -88,7 +161,9 @@ geom::Result<GpuScene> GpuScene::create(const geom::Scene& scene) {
     out.blocker_scene.meshes.push_back(welded.mesh);
     out.blocker_scene.instances.push_back(
         {world.name, static_cast<uint32_t>(out.blocker_scene.meshes.size() - 1), glm::dmat4(1.0)});
-    out.blockers.push_back({world.name, std::move(welded.mesh), std::move(adjacency.value())});
+    std::vector<GpuScene::Blocker::Piece> pieces = pieces_of(welded.mesh, adjacency.value());
+    out.blockers.push_back(
+        {world.name, std::move(welded.mesh), std::move(adjacency.value()), std::move(pieces)});
   }
   if (vertices.empty()) {
     return geom::Error{.code = geom::ErrorCode::kEmpty, .message = "the scene has no triangles"};

@@ -32,6 +32,14 @@ class GpuScene {
     std::string name;
     geom::Mesh mesh;  // world space, welded by bit-identical position (same floats as drawn)
     geom::EdgeAdjacency adjacency;
+    // Its edge-connected pieces (each closed), for the bound on stencil counts
+    // (volume_count_bound): a convex piece's volume holds a point at most once.
+    struct Piece {
+      geom::Bounds box;
+      bool convex = false;          // geom::is_convex of the piece alone
+      std::vector<uint32_t> faces;  // face ids of `mesh`
+    };
+    std::vector<Piece> pieces;
   };
 
   // Uploads `scene`; see Renderer::create for the blocker rule. Errors: no triangles.

@@ -121,6 +121,47 @@ TEST(StencilVolume, TinyNearPlaneKeepsVisibilityAndShadows) {
   EXPECT_EQ(off_boundary(zfail.mask, rt->mask, rt->mask).pixels, 0u);
 }
 
+// 300 thin slabs stacked 3 units over a floor, a sun straight above, the eye low beside the
+// stack, looking under it: the floor's shadow is counted through 64, 128, 192, 256 and 300
+// slabs (square rings of slabs, the smaller ones higher), so an 8-bit stencil count wraps to
+// 0 in the ring of 256 and the hybrid's 6-bit count in every ring but the centre.
+geom::Scene stacked_slabs() {
+  geom::Scene scene;
+  add_mesh(scene, box_mesh("floor", {-8, -0.2, -8}, {8, 0, 8}));
+  constexpr double kHalfSizes[] = {2.0, 1.6, 1.2, 0.8, 0.4};  // 64 slabs each, 44 the last
+  for (int i = 0; i < 300; ++i) {
+    const double s = kHalfSizes[i / 64], y = 3.0 + 0.002 * i;
+    add_mesh(scene, box_mesh("slab" + std::to_string(i), {-s, y, -s}, {s, y + 0.001, s}));
+  }
+  geom::Light sun;
+  sun.kind = geom::LightKind::kDirectional;
+  sun.direction = {0.0, -1.0, 0.0};
+  scene.lights.push_back(sun);
+  scene.cameras.push_back(look_at("under", {0.3, 1.0, 4.2}, {0.0, 0.2, 0.0}));
+  return scene;
+}
+
+TEST(StencilVolume, CountsPastTheStencilsRange) {
+  SHADOWKIT_REQUIRE_GL();
+  const geom::Scene scene = stacked_slabs();
+  auto renderer = Renderer::create(*shared_context(), scene);
+  ASSERT_TRUE(renderer.ok());
+  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
+  ASSERT_TRUE(frame.ok());
+  const RenderResult rt = render_or_die(*renderer, *frame, "rt");
+  dump_masks("slabs_rt", rt.mask, rt.mask);
+  ASSERT_GT(count_value(rt.mask, kMaskShadowed), 2000u);
+  // cc-hybrid counts as the hybrid does, its volumes built as cc's: cc's clamping of 300
+  // casters each receiving the others' shadows takes seconds, once is enough.
+  for (const char* method : {"sv-zfail", "sv-zpass", "hybrid", "cc", "sm", "izb"}) {
+    SCOPED_TRACE(method);
+    const RenderResult r = render_or_die(*renderer, *frame, method);
+    dump_masks(std::string("slabs_") + method, r.mask, rt.mask);
+    EXPECT_EQ(off_boundary(r.mask, rt.mask, rt.mask).pixels, 0u);
+    EXPECT_LE(differing_pixels(r.mask, rt.mask), static_cast<size_t>(kBudget * kWidth * kHeight));
+  }
+}
+
 // A mesh that is not a closed manifold casts no shadow (with a warning) but receives one.
 TEST(StencilVolume, OpenMeshIsReceiverOnlyWithWarning) {
   SHADOWKIT_REQUIRE_GL();

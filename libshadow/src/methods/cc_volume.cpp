@@ -193,9 +193,19 @@ class CcVolume final : public Method {
     ctx.bind_gbuffer_for_stencil();
     glUseProgram((*program)->id());
     gl::set_uniform(**program, "u_clip_from_world", ctx.clip_from_world);
+    const bool wide = needs_wide_count(ctx, kStencilRange, stats);
+    geom::Status counted;
     ctx.timer.begin(kVolumePassName);
-    draw_counted(volumes);
+    if (wide) {
+      const WideDraw draws[] = {
+          {.zfail = true, .draw = [&] { draw_volume_buffers(volumes, true); }},
+          {.zfail = false, .draw = [&] { draw_zpass_volume_buffers(volumes); }}};
+      counted = count_volumes_wide(ctx, draws, 0xFF);
+    } else {
+      draw_counted(volumes);
+    }
     ctx.timer.end();
+    if (!counted) return counted;
     glDisable(GL_STENCIL_TEST);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     stats.volume_triangles = volumes.triangle_count(true);

@@ -215,7 +215,7 @@ class Hybrid final : public Method {
     bind_buffers();
 
     if (geom::Status s = classify(ctx, *map, textures); !s) return s;
-    geom::Status shaded = rasterized_mask_ ? draw_masked_volumes(ctx) : compute_volumes(ctx);
+    geom::Status shaded = rasterized_mask_ ? draw_masked_volumes(ctx, stats) : compute_volumes(ctx);
     if (!shaded) return shaded;
 
     if (ctx.options.viz == Viz::kSilhouette) {
@@ -400,9 +400,10 @@ class Hybrid final : public Method {
   // The rasterized variant: the computation mask in the stencil (hybrid_mask.frag: bit 7 at
   // map-decided pixels, bit 6 at map-shadowed ones; with EXT_depth_bounds_test also their
   // depth moved out of bounds), then the z-fail volumes under the stencil test, counting in
-  // the low six bits (a net count of a multiple of 64 does not occur), then the resolve reads
-  // every bit but 7.
-  geom::Status draw_masked_volumes(FrameContext& ctx) {
+  // the low six bits, then the resolve reads every bit but 7. A net count of 64 volumes would
+  // read as 0 (64 stacked slabs): where the frame's count bound allows it, the volumes count
+  // in 32 bits instead and mark the low bits (count_volumes_wide).
+  geom::Status draw_masked_volumes(FrameContext& ctx, Stats& stats) {
     std::vector<std::string> defines;
     if (depth_bounds_) defines.push_back("DEPTH_BOUNDS");
     auto mask = ctx.programs.get(
@@ -443,9 +444,17 @@ class Hybrid final : public Method {
       glEnable(GL_DEPTH_BOUNDS_TEST_EXT);
       glDepthBoundsEXT(kDepthBoundsEpsilon, 1.0);
     }
+    const bool wide = needs_wide_count(ctx, kStencilRange >> 2, stats);  // six bits
+    geom::Status counted;
     ctx.timer.begin("stencil_volumes");
-    draw_volume_buffers(*volumes_, true);
+    if (wide) {
+      const WideDraw draw{.zfail = true, .draw = [this] { draw_volume_buffers(*volumes_, true); }};
+      counted = count_volumes_wide(ctx, {&draw, 1}, 0x3F, true);
+    } else {
+      draw_volume_buffers(*volumes_, true);
+    }
     ctx.timer.end();
+    if (!counted) return counted;
     if (depth_bounds_) glDisable(GL_DEPTH_BOUNDS_TEST_EXT);
     glStencilMask(0xFF);
     glDisable(GL_STENCIL_TEST);

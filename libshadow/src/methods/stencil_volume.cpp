@@ -140,6 +140,7 @@ class StencilVolume final : public Method {
     stats.cpu_ms.emplace_back("volume_geometry", std::chrono::duration<double, std::milli>(
                                                      std::chrono::steady_clock::now() - start)
                                                      .count());
+    const bool wide = needs_wide_count(ctx, kStencilRange, stats);
     bool caps = false;
     for (const Pass& pass : passes_) {
       if (pass.kind != PassKind::kVolumes) continue;
@@ -148,9 +149,18 @@ class StencilVolume final : public Method {
       apply(pass);
       glUseProgram((*program)->id());
       gl::set_uniform(**program, "u_clip_from_world", ctx.clip_from_world);
+      geom::Status counted;
       ctx.timer.begin(pass.name);
-      draw_volume_buffers(volumes_, pass.caps);
+      if (wide) {
+        // The pass's counting, in 32 bits: z-fail where its ops count failed depths.
+        const WideDraw draw{.zfail = pass.front.depth_fail != GL_KEEP,
+                            .draw = [&] { draw_volume_buffers(volumes_, pass.caps); }};
+        counted = count_volumes_wide(ctx, {&draw, 1}, 0xFF);
+      } else {
+        draw_volume_buffers(volumes_, pass.caps);
+      }
       ctx.timer.end();
+      if (!counted) return counted;
     }
     glDisable(GL_STENCIL_TEST);
     glDisable(GL_POLYGON_OFFSET_FILL);

@@ -3,6 +3,10 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
 #include <utility>
 
 #include <glm/matrix.hpp>
@@ -10,6 +14,7 @@
 #include "eye_depth.hpp"
 #include "geom/shadow_volume.hpp"
 #include "geom/silhouette.hpp"
+#include "light_view.hpp"
 
 namespace shadow {
 
@@ -47,6 +52,216 @@ VolumeBuffers upload_volume_buffers(const std::vector<glm::vec4>& positions,
   out.indices = gl::make_buffer(sides.data(), sides.size() * sizeof(uint32_t));
   out.vao = make_position_vao(out.positions, &out.indices);
   return out;
+}
+
+namespace {
+
+constexpr int kBoundGrid = 256;  // cells per side of each light view (volume_count_bound)
+
+// One layer of a caster's volume on a point's ray to the light: points whose convex hull
+// holds that part of the caster, which the ray crosses at most once.
+using Layer = std::vector<glm::dvec3>;
+
+// A convex piece is one layer, any other piece's light-facing triangles one each.
+void caster_layers(const GpuScene::Blocker& blocker, glm::dvec4 light_world,
+                   std::vector<Layer>& out) {
+  const geom::Mesh& mesh = blocker.mesh;
+  std::optional<geom::SilhouetteEdges> silhouette;
+  for (const GpuScene::Blocker::Piece& piece : blocker.pieces) {
+    if (piece.convex) {
+      std::vector<uint32_t> vertices;
+      for (uint32_t f : piece.faces) {
+        for (int k = 0; k < 3; ++k) vertices.push_back(mesh.indices[3 * f + k]);
+      }
+      std::sort(vertices.begin(), vertices.end());
+      vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+      Layer& points = out.emplace_back();
+      for (uint32_t v : vertices) points.push_back(mesh.positions[v]);
+      continue;
+    }
+    if (!silhouette) silhouette = geom::find_silhouette(mesh, blocker.adjacency, light_world);
+    for (uint32_t f : piece.faces) {
+      if (!silhouette->light_facing[f]) continue;
+      out.push_back({mesh.positions[mesh.indices[3 * f]], mesh.positions[mesh.indices[3 * f + 1]],
+                     mesh.positions[mesh.indices[3 * f + 2]]});
+    }
+  }
+}
+
+// The grid cell of a normalized device coordinate, clamped to the grid.
+int grid_cell(double ndc) {
+  return std::clamp(static_cast<int>(std::floor((ndc + 1.0) * 0.5 * kBoundGrid)), 0,
+                    kBoundGrid - 1);
+}
+
+// Per grid row, kBoundGrid + 1 differences (a row's count at x is the sum up to x), and a
+// count for every cell.
+struct LayerGrid {
+  std::vector<int64_t> rows =
+      std::vector<int64_t>(static_cast<size_t>(kBoundGrid) * (kBoundGrid + 1));
+  int64_t everywhere = 0;
+
+  void add_span(int y, int x0, int x1) {
+    int64_t* row = &rows[static_cast<size_t>(y) * (kBoundGrid + 1)];
+    ++row[x0];
+    --row[x1 + 1];
+  }
+};
+
+// The x extent of segment ab within the band ya <= y <= yb, merged into [lo, hi].
+void band_extent(const glm::dvec2& a, const glm::dvec2& b, double ya, double yb, double& lo,
+                 double& hi) {
+  double t0 = 0.0, t1 = 1.0;
+  if (a.y == b.y) {
+    if (a.y < ya || a.y > yb) return;
+  } else {
+    t0 = (ya - a.y) / (b.y - a.y);
+    t1 = (yb - a.y) / (b.y - a.y);
+    if (t0 > t1) std::swap(t0, t1);
+    t0 = std::max(t0, 0.0);
+    t1 = std::min(t1, 1.0);
+    if (t0 > t1) return;
+  }
+  const double x0 = a.x + t0 * (b.x - a.x), x1 = a.x + t1 * (b.x - a.x);
+  lo = std::min({lo, x0, x1});
+  hi = std::max({hi, x0, x1});
+}
+
+// The convex hull of `points`, counter-clockwise (Andrew's monotone chain).
+std::vector<glm::dvec2> convex_hull(std::vector<glm::dvec2> points) {
+  std::sort(points.begin(), points.end(), [](const glm::dvec2& a, const glm::dvec2& b) {
+    return a.x < b.x || (a.x == b.x && a.y < b.y);
+  });
+  if (points.size() < 3) return points;
+  auto cross = [](const glm::dvec2& o, const glm::dvec2& a, const glm::dvec2& b) {
+    return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+  };
+  std::vector<glm::dvec2> hull(2 * points.size());
+  size_t k = 0;
+  for (size_t i = 0; i < points.size(); ++i) {  // lower chain
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], points[i]) <= 0.0) --k;
+    hull[k++] = points[i];
+  }
+  for (size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {  // upper chain
+    while (k >= lower && cross(hull[k - 2], hull[k - 1], points[i]) <= 0.0) --k;
+    hull[k++] = points[i];
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
+// Adds one to every cell that the image of the layer's convex hull touches in one light view:
+// per row, the extent of the hull's edges in the row's band. A layer reaching behind a
+// perspective view's light plane touches every cell: its points no longer bound its image.
+void add_layer(const glm::dmat4& clip_from_world, const Layer& layer, LayerGrid& grid) {
+  std::vector<glm::dvec2> image;
+  size_t behind = 0;
+  for (const glm::dvec3& p : layer) {
+    const glm::dvec4 c = clip_from_world * glm::dvec4(p, 1.0);
+    if (c.w <= 0.0) {
+      ++behind;
+    } else {
+      image.emplace_back(glm::dvec2(c) / c.w);
+    }
+  }
+  if (behind == layer.size()) return;
+  if (behind > 0) {
+    ++grid.everywhere;
+    return;
+  }
+  double lo_y = 1e300, hi_y = -1e300;
+  for (const glm::dvec2& q : image) lo_y = std::min(lo_y, q.y), hi_y = std::max(hi_y, q.y);
+  if (hi_y < -1.0 || lo_y > 1.0) return;
+  const std::vector<glm::dvec2> hull = convex_hull(std::move(image));
+  constexpr double kSlack = 1e-9;  // a point on a band's edge belongs to both rows
+  for (int y = grid_cell(lo_y); y <= grid_cell(hi_y); ++y) {
+    const double ya = -1.0 + 2.0 * y / kBoundGrid - kSlack;
+    const double yb = -1.0 + 2.0 * (y + 1) / kBoundGrid + kSlack;
+    double lo = 1e300, hi = -1e300;
+    for (size_t i = 0; i < hull.size(); ++i) {
+      band_extent(hull[i], hull[(i + 1) % hull.size()], ya, yb, lo, hi);
+    }
+    if (lo > hi || hi < -1.0 || lo > 1.0) continue;
+    grid.add_span(y, grid_cell(lo), grid_cell(hi));
+  }
+}
+
+}  // namespace
+
+uint64_t volume_count_bound(const GpuScene& scene, const geom::Light& light,
+                            glm::dvec4 light_world) {
+  std::vector<std::vector<Layer>> layers(scene.blockers.size());
+  tbb::parallel_for(size_t{0}, layers.size(),
+                    [&](size_t i) { caster_layers(scene.blockers[i], light_world, layers[i]); });
+  const LightViews views = light_views(light, scene.bounds, scene.blocker_bounds);
+  uint64_t bound = 0;
+  for (const glm::dmat4& clip_from_world : views.clip_from_world) {
+    LayerGrid grid;
+    for (const std::vector<Layer>& caster : layers) {
+      for (const Layer& layer : caster) add_layer(clip_from_world, layer, grid);
+    }
+    for (int y = 0; y < kBoundGrid; ++y) {
+      int64_t count = grid.everywhere;
+      for (int x = 0; x < kBoundGrid; ++x) {
+        count += grid.rows[static_cast<size_t>(y) * (kBoundGrid + 1) + x];
+        bound = std::max(bound, static_cast<uint64_t>(std::max<int64_t>(count, 0)));
+      }
+    }
+  }
+  return bound;
+}
+
+bool needs_wide_count(const FrameContext& ctx, uint64_t range, Stats& stats) {
+  const auto start = std::chrono::steady_clock::now();
+  const uint64_t bound = volume_count_bound(ctx.scene, ctx.frame.light, ctx.light_world);
+  const bool wide = bound >= range;
+  stats.cpu_ms.emplace_back(
+      "count_bound",
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  stats.extra.emplace_back("volume_count_bound", static_cast<double>(bound));
+  stats.extra.emplace_back("stencil_wide", wide ? 1.0 : 0.0);
+  return wide;
+}
+
+geom::Status count_volumes_wide(FrameContext& ctx, std::span<const WideDraw> draws,
+                                GLuint stencil_bits, bool masked) {
+  auto counting = ctx.programs.get(
+      {{GL_VERTEX_SHADER, "scene.vert"}, {GL_FRAGMENT_SHADER, "stencil_volume.frag"}},
+      {"WIDE_COUNT"});
+  if (!counting) return counting.error();
+  auto marking = ctx.programs.get(
+      {{GL_VERTEX_SHADER, "fullscreen.vert"}, {GL_FRAGMENT_SHADER, "stencil_volume.frag"}},
+      {"WIDE_MARK"});
+  if (!marking) return marking.error();
+  ctx.bind_gbuffer_for_stencil();
+  ctx.clear_and_bind_counts();
+  glUseProgram((*counting)->id());
+  gl::set_uniform(**counting, "u_clip_from_world", ctx.clip_from_world);
+  glEnable(GL_DEPTH_TEST);
+  glDepthMask(GL_FALSE);
+  if (!masked) glDisable(GL_STENCIL_TEST);
+  glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  glDisable(GL_CULL_FACE);  // both faces count, with opposite signs
+  glFrontFace(GL_CCW);
+  for (const WideDraw& d : draws) {
+    glDepthFunc(d.zfail ? eye_depth::kFartherOrEqual : eye_depth::kNearer);
+    gl::set_uniform(**counting, "u_front", d.zfail ? -1 : 1);
+    d.draw();
+  }
+  glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+  glUseProgram((*marking)->id());
+  glDisable(GL_DEPTH_TEST);
+  glEnable(GL_STENCIL_TEST);
+  glStencilFunc(GL_ALWAYS, 0xFF, 0xFF);
+  glStencilMask(stencil_bits);
+  glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+  glBindVertexArray(ctx.targets.empty.id());
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glStencilMask(0xFF);
+  glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+  glEnable(GL_DEPTH_TEST);
+  return {};
 }
 
 namespace {

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <span>
 #include <vector>
 
 #include <glm/vec4.hpp>
@@ -11,6 +13,7 @@
 #include "frame_context.hpp"
 #include "gl/gl.hpp"
 #include "gpu_scene.hpp"
+#include "shadow/stats.hpp"
 
 namespace shadow {
 
@@ -51,6 +54,43 @@ VolumeBuffers upload_volume_buffers(const std::vector<glm::vec4>& positions,
 void draw_volume_buffers(const VolumeBuffers& volumes, bool caps);
 // Draws the z-pass group, with the bound program and state.
 void draw_zpass_volume_buffers(const VolumeBuffers& volumes);
+
+// Stencil counts wrap: the volumes' 8 bits count modulo 256 (the hybrid's rasterized mask
+// leaves it 6 bits, modulo 64), and a pixel that as many volumes hold reads as lit. A bound
+// on the count decides per frame whether the stencil can be trusted.
+inline constexpr uint64_t kStencilRange = 256;
+
+// An upper bound on the number of `scene`'s shadow volumes for `light` that hold one point,
+// which bounds every stencil count of the frame (z-fail's behind the surface, z-pass's in
+// front, and the clamped volumes', which are parts of these). A volume holds a point as many
+// times as the point's ray to the light crosses the caster's light-facing side: once at most
+// for a convex piece of a caster (GpuScene::Blocker::pieces), once per light-facing triangle
+// for any other. Those layers summed where their images overlap in the light's views (a
+// 256x256 grid per view; each layer, the convex hull of its points' images, adds one to every
+// cell it touches): the largest cell. Directions outside a spot's view are outside its cone,
+// where nothing is lit. Measured: cubes 11, cage 74, corridor 231, robots 39, knot 54.
+uint64_t volume_count_bound(const GpuScene& scene, const geom::Light& light,
+                            glm::dvec4 light_world);
+
+// Whether this frame's stencil counts may reach `range`, with the bound ("volume_count_bound"),
+// the choice ("stencil_wide", 1 when counting in 32 bits) and its time ("count_bound" CPU) in
+// the stats.
+bool needs_wide_count(const FrameContext& ctx, uint64_t range, Stats& stats);
+
+// One draw of volumes for count_volumes_wide: z-fail (counted where the depth test fails,
+// back faces +1 and front faces -1) or z-pass (where it passes, front +1 and back -1).
+struct WideDraw {
+  bool zfail = true;
+  std::function<void()> draw;
+};
+
+// The wider counter for when the stencil could wrap: the draws counted with atomics in the
+// frame's 32-bit counter image (FrameContext::clear_and_bind_counts) against the G-buffer
+// depth, under the caller's stencil test when `masked` (the hybrid's computation mask; no
+// stencil writes), then `stencil_bits` of the stencil set wherever the count is not 0, so
+// that the usual stencil resolve reads the same classes. Leaves the depth test on.
+geom::Status count_volumes_wide(FrameContext& ctx, std::span<const WideDraw> draws,
+                                GLuint stencil_bits, bool masked = false);
 
 struct VolumeCounts {
   uint64_t fragments = 0;           // every rasterized fragment (depth test off)
