@@ -97,6 +97,71 @@ TEST(StencilVolume, ZFailCorrectWithEyeInsideShadowZPassIsNot) {
       << "z-pass was expected to fail with the eye inside a shadow volume";
 }
 
+// A near plane of 1e-4: with the standard projection and a 24-bit depth buffer the cage's
+// overview (some 9 units away) fell into depth steps of centimetres, the G-buffer kept
+// whichever face came first (3,193 of 19,200 pixels not what Embree's primary rays hit) and
+// sv-zfail's caps tied with it (2,369 pixels from rt, which shoots from the same G-buffer).
+// The reversed float depth keeps both right, as at the usual near plane.
+TEST(StencilVolume, TinyNearPlaneKeepsVisibilityAndShadows) {
+  SHADOWKIT_REQUIRE_GL();
+  geom::Scene scene = samples::find_scene("cage")->make(geom::LightKind::kPoint);
+  for (geom::Camera& camera : scene.cameras) camera.znear = 1e-4;
+  auto renderer = Renderer::create(*shared_context(), scene);
+  ASSERT_TRUE(renderer.ok());
+  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
+  ASSERT_TRUE(frame.ok());
+  auto rt = renderer->render(*frame, {.method = "rt", .keep_surface = true});
+  ASSERT_TRUE(rt.ok() && rt->surface.has_value());
+  ASSERT_GT(count_value(rt->mask, kMaskShadowed), 1000u);
+  EXPECT_LE(primary_mismatches(scene, *frame, *rt->surface),
+            static_cast<size_t>(kBudget * kWidth * kHeight));
+  const RenderResult zfail = render_or_die(*renderer, *frame, "sv-zfail");
+  EXPECT_LE(differing_pixels(zfail.mask, rt->mask),
+            static_cast<size_t>(kBudget * kWidth * kHeight));
+  EXPECT_EQ(off_boundary(zfail.mask, rt->mask, rt->mask).pixels, 0u);
+}
+
+// 300 thin slabs stacked 3 units over a floor, a sun straight above, the eye low beside the
+// stack, looking under it: the floor's shadow is counted through 64, 128, 192, 256 and 300
+// slabs (square rings of slabs, the smaller ones higher), so an 8-bit stencil count wraps to
+// 0 in the ring of 256 and the hybrid's 6-bit count in every ring but the centre.
+geom::Scene stacked_slabs() {
+  geom::Scene scene;
+  add_mesh(scene, box_mesh("floor", {-8, -0.2, -8}, {8, 0, 8}));
+  constexpr double kHalfSizes[] = {2.0, 1.6, 1.2, 0.8, 0.4};  // 64 slabs each, 44 the last
+  for (int i = 0; i < 300; ++i) {
+    const double s = kHalfSizes[i / 64], y = 3.0 + 0.002 * i;
+    add_mesh(scene, box_mesh("slab" + std::to_string(i), {-s, y, -s}, {s, y + 0.001, s}));
+  }
+  geom::Light sun;
+  sun.kind = geom::LightKind::kDirectional;
+  sun.direction = {0.0, -1.0, 0.0};
+  scene.lights.push_back(sun);
+  scene.cameras.push_back(look_at("under", {0.3, 1.0, 4.2}, {0.0, 0.2, 0.0}));
+  return scene;
+}
+
+TEST(StencilVolume, CountsPastTheStencilsRange) {
+  SHADOWKIT_REQUIRE_GL();
+  const geom::Scene scene = stacked_slabs();
+  auto renderer = Renderer::create(*shared_context(), scene);
+  ASSERT_TRUE(renderer.ok());
+  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
+  ASSERT_TRUE(frame.ok());
+  const RenderResult rt = render_or_die(*renderer, *frame, "rt");
+  dump_masks("slabs_rt", rt.mask, rt.mask);
+  ASSERT_GT(count_value(rt.mask, kMaskShadowed), 2000u);
+  // cc-hybrid counts as the hybrid does, its volumes built as cc's: cc's clamping of 300
+  // casters each receiving the others' shadows takes seconds, once is enough.
+  for (const char* method : {"sv-zfail", "sv-zpass", "hybrid", "cc", "sm", "izb"}) {
+    SCOPED_TRACE(method);
+    const RenderResult r = render_or_die(*renderer, *frame, method);
+    dump_masks(std::string("slabs_") + method, r.mask, rt.mask);
+    EXPECT_EQ(off_boundary(r.mask, rt.mask, rt.mask).pixels, 0u);
+    EXPECT_LE(differing_pixels(r.mask, rt.mask), static_cast<size_t>(kBudget * kWidth * kHeight));
+  }
+}
+
 // A mesh that is not a closed manifold casts no shadow (with a warning) but receives one.
 TEST(StencilVolume, OpenMeshIsReceiverOnlyWithWarning) {
   SHADOWKIT_REQUIRE_GL();
