@@ -61,6 +61,17 @@ TEST_F(PrepCli, ReceiverOnlyMeshIsNamedAndRepairFixesIt) {
   EXPECT_EQ(nlohmann::json::parse(fixed.out)["blockers"], 1) << fixed.out << fixed.err;
 }
 
+// prep X -o X used to replace the scene with its prepared self.
+TEST_F(PrepCli, NeverWritesOverItsInput) {
+  const std::string in = write("cube.obj", kCube);
+  ASSERT_EQ(run_cli({"prep", in, "-o", path("cube.glb")}).exit_code, 0);
+  const std::string before = testing_support::read_file(path("cube.glb"));
+  const CliResult r = run_cli({"prep", path("cube.glb"), "-o", dir_.string() + "/./cube.glb"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("refusing to write -o over the input"), std::string::npos) << r.err;
+  EXPECT_EQ(testing_support::read_file(path("cube.glb")), before);
+}
+
 TEST_F(PrepCli, BadInputIsOneLineAndExitTwo) {
   const std::string missing = path("missing.obj");
   CliResult r = run_cli({"prep", missing, "-o", path("x.glb")});
