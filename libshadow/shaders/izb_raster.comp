@@ -1,15 +1,23 @@
 #version 450 core
-// Irregular rasterization (Johnson et al. 2005, §5, §5.1): one invocation per blocker
-// triangle and light view. The triangle is clipped to w >= u_clip_w_min, projected into the
-// logical grid and rasterized conservatively (every cell it overlaps, not only cell centres)
-// within the views' sample bounds (the paper's viewport clip); cells without samples are
+// Irregular rasterization (Johnson et al. 2005, §5, §5.1): one invocation per job, a blocker
+// triangle in one light view and a block of its cells (irregular_zbuffer.cpp raster_jobs:
+// llvmpipe ends an invocation's loops after 65,535 iterations in all). The triangle is
+// clipped to w >= u_clip_w_min, projected into the logical grid and rasterized
+// conservatively (every cell it overlaps, not only cell centres) within the job's block and
+// the views' sample bounds (the paper's viewport clip); cells without samples are
 // skipped by the mask (the paper's stencil), and each sample of the cell's list is tested
 // against the triangle's edge equations and depth, keeping Znear with an atomic min: the
 // scatter writes the paper had to propose as new hardware.
 layout(local_size_x = 64) in;
 #include "izb_common.glsl"
 
-uniform int u_triangle_count;
+// irregular_zbuffer.cpp's RasterJob.
+struct RasterJob {
+  uint triangle, view, x0, y0, x1, y1;  // the block of cells, inclusive
+};
+layout(std430, binding = 8) readonly buffer Jobs { RasterJob jobs[]; };
+uniform int u_job_count;
+uniform int u_first_job;  // of this dispatch
 
 bool less_than(vec3 a, vec3 b) {
   if (a.x != b.x) return a.x < b.x;
@@ -18,13 +26,16 @@ bool less_than(vec3 a, vec3 b) {
 }
 
 void main() {
-  uint t = gl_GlobalInvocationID.x;
-  int view = int(gl_GlobalInvocationID.y);
+  uint j = gl_GlobalInvocationID.x + uint(u_first_job);
+  bool valid = j < uint(u_job_count);
+  RasterJob job = valid ? jobs[j] : RasterJob(0u, 0u, 1u, 1u, 0u, 0u);
+  uint t = job.triangle;
+  int view = int(job.view);
   uint grid_fragments = 0u, masked = 0u, visits = 0u, edge_tests = 0u, inside = 0u, passed = 0u;
   uint box_index = uint(view) * 4u;
   ivec4 box = ivec4(bbox[box_index], bbox[box_index + 1u], bbox[box_index + 2u],
                     bbox[box_index + 3u]);
-  if (t < uint(u_triangle_count) && bbox[box_index] != 0xFFFFFFFFu) {
+  if (valid && bbox[box_index] != 0xFFFFFFFFu) {
     vec3 v[3] = vec3[3](triangles[3u * t].xyz, triangles[3u * t + 1u].xyz,
                         triangles[3u * t + 2u].xyz);
     // Footprint: clip, project, bound (izb_grid.cpp footprint()).
@@ -47,8 +58,10 @@ void main() {
     }
     vec2 cell_lo = floor(max(lo - kCoverMargin, vec2(-1.0)));
     vec2 cell_hi = floor(min(hi + kCoverMargin, vec2(float(u_logical) + 1.0)));
-    int x0 = max(max(0, int(cell_lo.x)), box.x), x1 = min(min(u_logical - 1, int(cell_hi.x)), box.z);
-    int y0 = max(max(0, int(cell_lo.y)), box.y), y1 = min(min(u_logical - 1, int(cell_hi.y)), box.w);
+    int x0 = max(max(max(0, int(cell_lo.x)), box.x), int(job.x0));
+    int x1 = min(min(min(u_logical - 1, int(cell_hi.x)), box.z), int(job.x1));
+    int y0 = max(max(max(0, int(cell_lo.y)), box.y), int(job.y0));
+    int y1 = min(min(min(u_logical - 1, int(cell_hi.y)), box.w), int(job.y1));
     float area = 0.0;
     for (int k = 0; k < n; ++k) {
       vec2 a = fv[k], b = fv[(k + 1) % n];

@@ -257,6 +257,35 @@ double value(const std::vector<std::pair<std::string, double>>& table, const std
   return -1.0;
 }
 
+// llvmpipe ends an invocation's loops after 65,535 iterations in all: with one invocation per
+// triangle, a roof over half of a 512x512 logical grid lost its far rows on the GL back end,
+// and the shadow there read as lit (before the raster jobs: 1,301 of 19,200 pixels off the
+// CPU back end, 70,544 grid fragments of 311,915; the corridor at 768x768 with a sun: 7,966
+// of 589,824 pixels). The back ends must agree, on the cells rasterized too.
+TEST(Izb, BackEndsAgreeWhereOneTriangleCoversMostOfTheGrid) {
+  SHADOWKIT_REQUIRE_GL();
+  geom::Scene scene = cube_over_floor(geom::LightKind::kDirectional);
+  // A roof over half the floor, above the eye: two triangles over half the light's grid.
+  add_mesh(scene, box_mesh("roof", {-6, 6, -6}, {0, 6.2, 6}));
+  auto renderer = Renderer::create(*shared_context(), scene);
+  ASSERT_TRUE(renderer.ok());
+  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
+  ASSERT_TRUE(frame.ok());
+  MethodOptions options{.izb_backend = IzbBackend::kCpu, .izb_logical = 512};
+  const RenderResult cpu = render_or_die(*renderer, *frame, "izb", options);
+  options.izb_backend = IzbBackend::kGl;
+  const RenderResult gpu = render_or_die(*renderer, *frame, "izb", options);
+  ASSERT_GT(count_value(cpu.mask, kMaskShadowed), 1000u);
+  dump_masks("izb_roof", gpu.mask, cpu.mask);
+  EXPECT_LE(differing_pixels(cpu.mask, gpu.mask), 1u);  // 0.01% of 19,200: ties only
+  ASSERT_EQ(cpu.stats.light_views.size(), 1u);
+  ASSERT_EQ(gpu.stats.light_views.size(), 1u);
+  const double cpu_fragments = value(cpu.stats.light_views[0], "grid_fragments");
+  EXPECT_GT(cpu_fragments, 65535.0);
+  EXPECT_NEAR(value(gpu.stats.light_views[0], "grid_fragments"), cpu_fragments,
+              1e-4 * cpu_fragments);
+}
+
 // Table 1 per light view: consistent counts on both back ends, one view for spot lights and
 // six for point lights, and the samples covering exactly the lit and shadowed pixels.
 TEST(Izb, TableOneStatsAreConsistent) {

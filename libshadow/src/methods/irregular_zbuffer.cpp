@@ -27,6 +27,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,39 @@ constexpr int kVizTile = 32;
 // ray_traced.cpp / reference.cpp: ray origins move along the normal by this much of the
 // scene diagonal.
 constexpr double kOffsetScale = 1e-6;
+
+// llvmpipe ends an invocation's loops after 65,535 iterations in all, silently (gallivm's
+// LP_MAX_TGSI_LOOP_ITERATIONS, one count shared by every loop of a shader): with one
+// invocation per triangle, corridor's floor and walls lost every cell past it (768x768, a
+// directional light: 1.35% of the pixels lit where the CPU back end had them shadowed). So the
+// GL raster step runs over jobs, a triangle in one view and a block of at most kJobSide^2 cells
+// of its footprint, whose cells, edge tests and list visits stay far below that.
+constexpr int kJobSide = 32;
+constexpr GLuint kJobsPerDispatch = 64u * 65535u;  // the work-group count limit
+
+struct RasterJob {  // izb_raster.comp's
+  uint32_t triangle, view, x0, y0, x1, y1;
+};
+
+std::vector<RasterJob> raster_jobs(const izb::Light& light, int logical, int view_count,
+                                   std::span<const glm::vec3> triangles) {
+  std::vector<RasterJob> jobs;
+  for (size_t t = 0; t < triangles.size() / 3; ++t) {
+    for (int view = 0; view < view_count; ++view) {
+      const izb::Footprint f = izb::footprint(light, view, logical, &triangles[3 * t]);
+      if (f.vertex_count < 3 || f.flat || f.cells.x > f.cells.z || f.cells.y > f.cells.w) continue;
+      for (int y = f.cells.y; y <= f.cells.w; y += kJobSide) {
+        for (int x = f.cells.x; x <= f.cells.z; x += kJobSide) {
+          jobs.push_back({static_cast<uint32_t>(t), static_cast<uint32_t>(view),
+                          static_cast<uint32_t>(x), static_cast<uint32_t>(y),
+                          static_cast<uint32_t>(std::min(x + kJobSide - 1, f.cells.z)),
+                          static_cast<uint32_t>(std::min(y + kJobSide - 1, f.cells.w))});
+        }
+      }
+    }
+  }
+  return jobs;
+}
 
 double ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
@@ -326,12 +360,20 @@ class IrregularZBuffer final : public Method {
 
     start = std::chrono::steady_clock::now();
     ctx.timer.begin("izb_raster");
-    const GLuint triangle_count = static_cast<GLuint>(triangles_.size() / 3);
-    if (triangle_count > 0) {
+    const std::vector<RasterJob> jobs = raster_jobs(light, size.logical, view_count, triangles_);
+    const auto job_count = static_cast<GLuint>(jobs.size());
+    if (job_count > 0) {
+      ensure_buffer(jobs_, jobs_bytes_, jobs.size() * sizeof(RasterJob));
+      glNamedBufferSubData(jobs_.id(), 0, static_cast<GLsizeiptr>(jobs.size() * sizeof(RasterJob)),
+                           jobs.data());
+      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 8, jobs_.id());
       set_common_uniforms(**raster, light, size, view_count, w, h);
-      gl::set_uniform(**raster, "u_triangle_count", static_cast<int>(triangle_count));
+      gl::set_uniform(**raster, "u_job_count", static_cast<int>(job_count));
       glUseProgram((*raster)->id());
-      glDispatchCompute((triangle_count + 63) / 64, static_cast<GLuint>(view_count), 1);
+      for (GLuint first = 0; first < job_count; first += kJobsPerDispatch) {
+        gl::set_uniform(**raster, "u_first_job", static_cast<int>(first));
+        glDispatchCompute((std::min(kJobsPerDispatch, job_count - first) + 63) / 64, 1, 1);
+      }
       glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
     }
     ctx.timer.end();
@@ -407,9 +449,9 @@ class IrregularZBuffer final : public Method {
   std::vector<glm::vec4> position_, normal_;
   gl::Texture visibility_;
   int texture_width_ = 0, texture_height_ = 0;
-  gl::Buffer triangle_buffer_, samples_, next_, znear_, head_, mask_, bbox_, counters_;
+  gl::Buffer triangle_buffer_, samples_, next_, znear_, head_, mask_, bbox_, counters_, jobs_;
   size_t samples_bytes_ = 0, next_bytes_ = 0, znear_bytes_ = 0, head_bytes_ = 0, mask_bytes_ = 0,
-         bbox_bytes_ = 0, counters_bytes_ = 0;
+         bbox_bytes_ = 0, counters_bytes_ = 0, jobs_bytes_ = 0;
 };
 
 }  // namespace
