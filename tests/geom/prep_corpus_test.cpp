@@ -48,9 +48,12 @@ TEST(PrepCorpus, SilhouettesAreLoopsAndVolumesClose) {
   for (const char* file : kFiles) {
     SCOPED_TRACE(file);
     const fs::path path = *dir / file;
-    if (!fs::exists(path)) continue;
     auto scene = geom::load(path);
-    if (!scene.ok() || scene->meshes.empty()) continue;  // readers land in parallel: skip
+    // Every listed file is a mesh the test must see: a missing or unreadable one fails.
+    if (!scene.ok() || scene->meshes.empty()) {
+      ADD_FAILURE() << (scene.ok() ? "no mesh" : scene.error().to_string());
+      continue;
+    }
     const geom::Mesh mesh = geom::weld(scene->meshes[0]).mesh;
     const geom::ValidationReport report = geom::validate(mesh, {.self_intersections = false});
     auto adj = geom::build_edge_adjacency(mesh);

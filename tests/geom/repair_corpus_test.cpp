@@ -109,7 +109,6 @@ TEST(RepairCorpus, BrokenMeshesAreRepairedWithoutCrashAndKeepTheirShape) {
   size_t meshes = 0, valid_before = 0, valid_after = 0;
   for (const char* name : kBrokenMeshes) {
     SCOPED_TRACE(name);
-    if (!fs::exists(dir / name)) continue;
     geom::Result<geom::Scene> scene = geom::load(dir / name);
     ASSERT_TRUE(scene.ok()) << scene.error().to_string();
     for (const geom::Mesh& mesh : scene->meshes) {
