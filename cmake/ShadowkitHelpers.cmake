@@ -11,7 +11,10 @@ endif()
 
 # The sanitizer configuration (ASan + UBSan), applied to every target when enabled.
 if(SHADOWKIT_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # -O1, as ASan's documentation advises: UBSan at -O3 makes some units take minutes each to
+  # compile, and the parsing tests spend their time in the uninstrumented CGAL units
+  # (libgeom/CMakeLists.txt), which keep -O3.
+  add_compile_options(-O1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -18,6 +18,8 @@ add_library(geom STATIC
   src/cgal/self_intersections.cpp
   src/repair.cpp
   src/cgal/repair_cgal.cpp
+  src/cgal/corefinement.cpp
+  src/cgal/surface_mesh.cpp
   src/sys/isolated.cpp
   src/gltf/glb.cpp
   src/gltf/scene_writer.cpp
@@ -43,3 +45,11 @@ target_link_libraries(geom
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 target_link_libraries(geom PRIVATE Eigen3::Eigen)
 set_source_files_properties(src/cgal/repair_cgal.cpp PROPERTIES COMPILE_DEFINITIONS CGAL_EIGEN3_ENABLED)
+if(SHADOWKIT_SANITIZE)
+  # The sanitizers are for shadowkit's own parsing, validation and repair code. CGAL's repair
+  # templates under ASan+UBSan take over a quarter of an hour a unit to compile (and run
+  # several times slower), so these units, which hold little but CGAL calls and run in child
+  # processes anyway, are built without instrumentation.
+  set_source_files_properties(src/cgal/repair_cgal.cpp src/cgal/corefinement.cpp
+    src/cgal/surface_mesh.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=all;-O3")
+endif()

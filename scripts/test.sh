@@ -5,8 +5,8 @@ source "$(dirname "$0")/common.sh"
 bash "$SHADOWKIT_ROOT/scripts/install-deps.sh"
 if ! bash "$SHADOWKIT_ROOT/scripts/install-gltf-validator.sh"; then
   # The npm registry can be out of reach (a proxy, no network); the validator tests then
-  # skip with a message instead of failing the whole run.
-  echo "shadowkit: WARNING: could not install gltf-validator from npm; its tests will be skipped" >&2
+  # skip with a message, and fail under CI=true, where every test must run.
+  echo "shadowkit: WARNING: could not install gltf-validator from npm; its tests will be skipped (failed under CI=true)" >&2
   export SHADOWKIT_ALLOW_MISSING_GLTF_VALIDATOR=1
 fi
 

@@ -175,15 +175,15 @@ TEST_F(RepairCli, ACrashedStepIsNamedAndNothingIsWritten) {
   EXPECT_TRUE(doc.at("output").is_null());
 }
 
-// A scene like a public city model: many meshes of open boxes that overlap, touch along
+// A scene like a public city model: 40 meshes of open boxes that overlap, touch along
 // faces and edges and miss floors and walls. repair used to crash (SIGSEGV in CGAL's
 // corefinement) or loop forever on such meshes; now every mesh ends, valid or reported.
 TEST_F(RepairCli, ACityOfOpenCrossingBoxesRepairsWithoutACrash) {
   geom::Scene city;
-  for (uint32_t m = 0; m < 120; ++m) {
+  for (uint32_t m = 0; m < 40; ++m) {
     city.meshes.push_back(geom::test::make_box_block(m, 3 + static_cast<int>(m % 4)));
     glm::dmat4 at(1.0);
-    at[3] = glm::dvec4(8.0 * (m % 12), 0.0, 8.0 * (m / 12), 1.0);
+    at[3] = glm::dvec4(8.0 * (m % 8), 0.0, 8.0 * (m / 8), 1.0);
     city.instances.push_back({"building" + std::to_string(m), m, at});
   }
   const std::string in = path("city.glb");

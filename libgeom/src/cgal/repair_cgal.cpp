@@ -4,6 +4,9 @@
 // Epick kernel (exact predicates, double coordinates: the coordinates a file stores).
 #include "cgal/repair_cgal.hpp"
 
+#include "cgal/corefinement.hpp"
+#include "cgal/surface_mesh.hpp"
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -16,7 +19,6 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/border.h>
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
-#include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/manifoldness.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
@@ -40,13 +42,6 @@ namespace geom::cgal {
 namespace {
 
 namespace PMP = CGAL::Polygon_mesh_processing;
-using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Point = Kernel::Point_3;
-using SurfaceMesh = CGAL::Surface_mesh<Point>;
-using VertexIndex = SurfaceMesh::Vertex_index;
-using FaceIndex = SurfaceMesh::Face_index;
-using HalfedgeIndex = SurfaceMesh::Halfedge_index;
-using Triangle = std::array<size_t, 3>;
 
 // Below this, V / A^1.5 says "no volume": a sphere has 0.094, a cube 0.068, a 1000:1 plate
 // about 3.5e-4, a flat sheet closed by a patch lying on itself 0 up to rounding.
@@ -83,52 +78,12 @@ struct BudgetVisitor {
   void parameters_used(bool, bool, int, double, double, double) {}
 };
 
-Point to_point(const glm::dvec3& p) {
-  return Point(p.x, p.y, p.z);
-}
-
 // A winding reversed by orient_polygon_soup keeps its first corner: (a, b, c) -> (a, c, b).
 bool is_reversed(const Triangle& before, const Triangle& after) {
   for (int k = 0; k < 3; ++k) {
     if (after[0] == before[k]) return after[1] != before[(k + 1) % 3];
   }
   return false;
-}
-
-std::vector<Triangle> triangles_of(const Mesh& mesh) {
-  std::vector<Triangle> triangles(mesh.face_count());
-  for (size_t f = 0; f < triangles.size(); ++f) {
-    triangles[f] = {mesh.indices[3 * f], mesh.indices[3 * f + 1], mesh.indices[3 * f + 2]};
-  }
-  return triangles;
-}
-
-SurfaceMesh to_surface_mesh(const Mesh& mesh) {
-  std::vector<Point> points;
-  points.reserve(mesh.positions.size());
-  for (const glm::dvec3& p : mesh.positions) points.push_back(to_point(p));
-  std::vector<Triangle> triangles = triangles_of(mesh);
-  SurfaceMesh surface;
-  PMP::polygon_soup_to_polygon_mesh(points, triangles, surface);
-  return surface;
-}
-
-Mesh to_mesh(const SurfaceMesh& surface, const std::string& name) {
-  Mesh mesh;
-  mesh.name = name;
-  std::vector<uint32_t> index_of(
-      surface.number_of_vertices() + surface.number_of_removed_vertices(), UINT32_MAX);
-  for (VertexIndex v : surface.vertices()) {
-    const Point& p = surface.point(v);
-    index_of[v.idx()] = static_cast<uint32_t>(mesh.positions.size());
-    mesh.positions.emplace_back(p.x(), p.y(), p.z());
-  }
-  for (FaceIndex f : surface.faces()) {
-    for (VertexIndex v : CGAL::vertices_around_face(surface.halfedge(f), surface)) {
-      mesh.indices.push_back(index_of[v.idx()]);
-    }
-  }
-  return mesh;
 }
 
 size_t count_degenerate_faces(const SurfaceMesh& surface) {
@@ -378,31 +333,6 @@ std::optional<Mesh> from_bytes(const std::vector<uint8_t>& bytes) {
   return mesh && in.at_end() ? mesh : std::nullopt;
 }
 
-// Whether `shell` meets what CGAL's corefinement requires of an operand (its Booleans'
-// preconditions: closed, free of self-intersections, bounding a volume). Anything else is
-// undefined behaviour there, not an error: seen as a crash and as an endless loop.
-bool is_corefinement_operand(const SurfaceMesh& shell) {
-  return !shell.is_empty() && CGAL::is_closed(shell) && CGAL::is_triangle_mesh(shell) &&
-         !PMP::does_self_intersect(shell) && PMP::does_bound_a_volume(shell);
-}
-
-// The union of `shells` by corefinement (exact), every operand checked first: nullopt when
-// one is no operand or CGAL refuses (a non-manifold result).
-std::optional<SurfaceMesh> union_of(std::vector<SurfaceMesh> shells) {
-  for (const SurfaceMesh& shell : shells) {
-    if (!is_corefinement_operand(shell)) return std::nullopt;
-  }
-  SurfaceMesh result = std::move(shells[0]);
-  for (size_t i = 1; i < shells.size(); ++i) {
-    // The union so far is an operand of the next union: it must still be one.
-    if (i > 1 && !is_corefinement_operand(result)) return std::nullopt;
-    SurfaceMesh out;
-    if (!PMP::corefine_and_compute_union(result, shells[i], out)) return std::nullopt;
-    result = std::move(out);
-  }
-  return result;
-}
-
 // Closed shells that are each free of self-intersections but cross one another (a handle
 // pushed into a body, a part modelled as overlapping boxes) are replaced by their union
 // (corefinement, exact): the surface a blocker needs, with the same outer shape. Shells
@@ -439,9 +369,11 @@ size_t union_crossing_shells(SurfaceMesh& surface, double seconds) {
   surface.remove_property_map(cc);
   const size_t merged = shells.size();
   auto work = [&shells]() -> std::optional<std::vector<uint8_t>> {
-    std::optional<SurfaceMesh> result = union_of(std::move(shells));
+    std::vector<Mesh> parts;
+    for (const SurfaceMesh& shell : shells) parts.push_back(to_mesh(shell, ""));
+    std::optional<Mesh> result = union_of_shells(parts);
     if (!result) return std::nullopt;
-    return to_bytes(to_mesh(*result, ""));
+    return to_bytes(*result);
   };
   const std::optional<std::vector<uint8_t>> bytes = sys::run_isolated(work, seconds);
   const std::optional<Mesh> mesh = bytes ? from_bytes(*bytes) : std::nullopt;
@@ -555,12 +487,9 @@ bool autorefine_crossings(SurfaceMesh& surface, double seconds) {
     }
     copy.remove_property_map(cc);
     if (!inward.empty()) PMP::reverse_face_orientations(inward, copy);
-    if (!PMP::experimental::autorefine_and_remove_self_intersections(copy)) return std::nullopt;
-    copy.collect_garbage();
-    // Where two patches meet at a single vertex it is left pinched, which a soup cannot
-    // carry: split (the copies touch, and count as no crossing).
-    PMP::duplicate_non_manifold_vertices(copy);
-    return to_bytes(to_mesh(copy, ""));
+    const std::optional<Mesh> outer = outer_surface(to_mesh(copy, ""));
+    if (!outer) return std::nullopt;
+    return to_bytes(*outer);
   };
   const std::optional<std::vector<uint8_t>> bytes = sys::run_isolated(work, seconds);
   if (!bytes) return false;
