@@ -34,6 +34,7 @@ add_library(geom STATIC
   src/silhouette.cpp
   src/convexity.cpp
   src/shadow_volume.cpp
+  src/soup_volume.cpp
   src/kd_split.cpp
   src/hierarchy.cpp
 )

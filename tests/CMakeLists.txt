@@ -85,6 +85,7 @@ shadowkit_add_test(adjacency_test SOURCES geom/adjacency_test.cpp LIBS geom)
 shadowkit_add_test(silhouette_test SOURCES geom/silhouette_test.cpp LIBS geom)
 shadowkit_add_test(convexity_test SOURCES geom/convexity_test.cpp LIBS geom)
 shadowkit_add_test(shadow_volume_test SOURCES geom/shadow_volume_test.cpp LIBS geom)
+shadowkit_add_test(soup_volume_test SOURCES geom/soup_volume_test.cpp LIBS geom)
 shadowkit_add_test(kd_split_test SOURCES geom/kd_split_test.cpp LIBS geom)
 shadowkit_add_test(hierarchy_test SOURCES geom/hierarchy_test.cpp LIBS geom)
 shadowkit_add_test(prep_corpus_test SOURCES geom/prep_corpus_test.cpp LIBS geom test_support

@@ -82,16 +82,13 @@ void build_caps(const Mesh& mesh, const SilhouetteEdges& silhouette, uint32_t sh
 
 }  // namespace
 
-VolumeGeometry build_shadow_volume(const Mesh& mesh, const EdgeAdjacency& adjacency,
-                                   const SilhouetteEdges& silhouette, glm::dvec4 light_object) {
-  (void)adjacency;  // the silhouette already carries the oriented edges
-  VolumeGeometry out;
+std::vector<glm::vec4> infinite_volume_positions(const Mesh& mesh, glm::dvec4 light_object) {
   const uint32_t n = uint32_t(mesh.positions.size());
   const bool directional = light_object.w == 0.0;
   const glm::dvec3 light(light_object);
-  out.positions.resize(directional ? n + 1 : 2 * size_t(n));
+  std::vector<glm::vec4> out(directional ? n + 1 : 2 * size_t(n));
   const glm::dvec3* p = mesh.positions.data();
-  glm::vec4* q = out.positions.data();
+  glm::vec4* q = out.data();
   tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n, 16384),
                     [&](const tbb::blocked_range<uint32_t>& r) {
                       for (uint32_t v = r.begin(); v != r.end(); ++v) {
@@ -101,6 +98,16 @@ VolumeGeometry build_shadow_volume(const Mesh& mesh, const EdgeAdjacency& adjace
                       }
                     });
   if (directional) q[n] = glm::vec4(glm::vec3(-light), 0.0f);
+  return out;
+}
+
+VolumeGeometry build_shadow_volume(const Mesh& mesh, const EdgeAdjacency& adjacency,
+                                   const SilhouetteEdges& silhouette, glm::dvec4 light_object) {
+  (void)adjacency;  // the silhouette already carries the oriented edges
+  VolumeGeometry out;
+  const uint32_t n = uint32_t(mesh.positions.size());
+  const bool directional = light_object.w == 0.0;
+  out.positions = infinite_volume_positions(mesh, light_object);
 
   out.side_indices.reserve(silhouette.edges.size() * (directional ? 3 : 6));
   for (const SilhouetteEdge& s : silhouette.edges) {

@@ -526,7 +526,8 @@ std::string shadow_meaning(const ValidationReport& report) {
   std::string joined;
   for (size_t i = 0; i < reasons.size(); ++i) joined += (i ? ", " : "") + reasons[i];
   return "not a blocker (" + joined + "): " + consequence +
-         "; use it only as a receiver until repaired";
+         "; it casts through the triangle-soup volumes instead (every triangle a volume of its "
+         "own: about twice the silhouette path's fill) until repaired";
 }
 
 }  // namespace geom

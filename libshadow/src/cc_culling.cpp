@@ -198,7 +198,7 @@ geom::Result<std::vector<uint8_t>> CcCulling::light_visible(FrameContext& ctx,
   ctx.timer.begin("cc_light_depth");
   glUseProgram((*depth_program)->id());
   gl::set_uniform(**depth_program, "u_light_clip_from_world", light_clip);
-  ctx.scene.draw_blockers();
+  ctx.scene.draw_casters();
   ctx.timer.end();
 
   glDepthMask(GL_FALSE);

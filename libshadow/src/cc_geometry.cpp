@@ -857,6 +857,7 @@ VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& in
       append(caps, part.zfail_caps);
     }
   }
+  for (const geom::VolumeGeometry& soup : input.soups) append_volume(soup, positions, sides, caps);
   return upload_volume_buffers(positions, std::move(sides), caps, zpass_triangles);
 }
 

@@ -146,6 +146,9 @@ struct CcVolumeInput {
   // plane, just under its top face, inside the floor slab).
   std::span<const ConvexSolid> solids;
   double solid_margin = 0.0;
+  // The triangle soups' volumes (build_soup_volumes), infinite and counted z-fail: neither
+  // culled nor clamped.
+  std::span<const geom::VolumeGeometry> soups;
 };
 
 // What was built, for the stats.

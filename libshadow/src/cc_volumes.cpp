@@ -665,6 +665,7 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   for (size_t k = 0; k < solids_.size() && options_.zpass_outside; ++k) {
     if (eye_outside[cutters_[k]]) solids_outside_eye.push_back(solids_[k]);
   }
+  const std::vector<geom::VolumeGeometry> soups = build_soup_volumes(scene, ctx.light_world);
   CcVolumeCounts counts;
   volumes_ = build_cc_volumes(
       casters_,
@@ -685,7 +686,8 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
        .eye_off_rays = eye_off_rays,
        .around_light = around_light,
        .solids = solids_outside_eye,
-       .solid_margin = kSolidMargin * scene.bounds.diagonal()},
+       .solid_margin = kSolidMargin * scene.bounds.diagonal(),
+       .soups = soups},
       counts);
   stats.cpu_ms.emplace_back("cc_culling", culling_ms);
   stats.cpu_ms.emplace_back("cc_clamping", clamping_ms);

@@ -33,6 +33,26 @@ void DepthMap::create(int size, bool linear, Coverage coverage, Faces faces, boo
   glNamedFramebufferReadBuffer(framebuffer_.id(), GL_NONE);
 }
 
+void DepthMap::draw_casters(const GpuScene& scene, float bias_slope, float bias_units) const {
+  if (faces_ == Faces::kAll) {
+    scene.draw_casters();
+    return;
+  }
+  // The light's views keep the world's handedness (glm::lookAt and perspective/ortho), so
+  // the outward faces facing the light are counter-clockwise in every one.
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_FRONT);
+  glFrontFace(GL_CCW);
+  scene.draw_closed_casters();
+  glDisable(GL_CULL_FACE);
+  // A soup's sheet is its own back face: where the light enters it, it leaves it. Pushed
+  // back by a few depth slopes, the sheet's midpoint lies behind the texels around a point
+  // on the sheet, so that the point compares lit against all four of them.
+  glPolygonOffset(bias_slope + kSoupBackSlope, bias_units + kSoupBackUnits);
+  scene.draw_soup_casters();
+  glPolygonOffset(bias_slope, bias_units);
+}
+
 geom::Result<ResolveInputs> DepthMap::draw(FrameContext& ctx, float bias_slope, float bias_units,
                                            const char* pass) {
   const bool geometry = coverage_ != Coverage::kCentres;
@@ -57,15 +77,7 @@ geom::Result<ResolveInputs> DepthMap::draw(FrameContext& ctx, float bias_slope, 
   glDepthFunc(GL_LESS);
   glDepthMask(GL_TRUE);
   glDisable(GL_STENCIL_TEST);
-  // The light's views keep the world's handedness (glm::lookAt and perspective/ortho), so
-  // the outward faces facing the light are counter-clockwise in every one.
-  if (faces_ == Faces::kBack) {
-    glEnable(GL_CULL_FACE);
-    glCullFace(GL_FRONT);
-    glFrontFace(GL_CCW);
-  } else {
-    glDisable(GL_CULL_FACE);
-  }
+  glDisable(GL_CULL_FACE);
   glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
   // Slope-scaled bias: the offset grows with the depth slope of each shadow-map triangle.
   glEnable(GL_POLYGON_OFFSET_FILL);
@@ -86,7 +98,7 @@ geom::Result<ResolveInputs> DepthMap::draw(FrameContext& ctx, float bias_slope, 
     }
     glClear(GL_DEPTH_BUFFER_BIT);
     gl::set_uniform(**program, "u_light_clip_from_world", glm::mat4(views.clip_from_world[face]));
-    scene.draw_blockers();
+    draw_casters(scene, bias_slope, bias_units);
   }
   ctx.timer.end();
   glDisable(GL_CULL_FACE);

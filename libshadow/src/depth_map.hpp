@@ -17,8 +17,9 @@ class DepthMap {
   // How blocker triangles cover texels: the GL rule (texel centres), every texel a triangle
   // touches, or only the texels it covers wholly (shadow_map_conservative.geom).
   enum class Coverage { kCentres, kTouched, kWhole };
-  // Which faces of the (closed, outward) blockers it holds: all, or only those facing away
-  // from the light (the nearest back face: where the light leaves the first blocker).
+  // Which faces of the casters it holds: all, or only the closed blockers' faces facing away
+  // from the light (the nearest back face: where the light leaves the first blocker) and
+  // the soups' triangles pushed back (a sheet is its own back face).
   enum class Faces { kAll, kBack };
 
   // Texels per side (per cube face); `linear` gives the hardware 2x2 compare filtering;
@@ -34,6 +35,11 @@ class DepthMap {
                                    const char* pass);
 
  private:
+  // Slope and units of the extra polygon offset of soup triangles in a kBack map.
+  static constexpr float kSoupBackSlope = 4.0f;
+  static constexpr float kSoupBackUnits = 8.0f;
+  void draw_casters(const GpuScene& scene, float bias_slope, float bias_units) const;
+
   int size_ = 0;
   Coverage coverage_ = Coverage::kCentres;
   Faces faces_ = Faces::kAll;

@@ -107,32 +107,53 @@ gl::VertexArray make_position_vao(const gl::Buffer& buffer, const gl::Buffer* in
   return vao;
 }
 
-geom::Result<GpuScene> GpuScene::create(const geom::Scene& scene) {
+namespace {
+
+// Appends a world mesh's triangles as flat-shaded G-buffer vertices.
+void append_scene_vertices(const geom::Mesh& world, const glm::vec3& albedo,
+                           std::vector<SceneVertex>& vertices, geom::Bounds& bounds) {
+  for (size_t t = 0; t < world.face_count(); ++t) {
+    const glm::dvec3& a = world.positions[world.indices[3 * t]];
+    const glm::dvec3& b = world.positions[world.indices[3 * t + 1]];
+    const glm::dvec3& c = world.positions[world.indices[3 * t + 2]];
+    glm::dvec3 n = glm::cross(b - a, c - a);
+    const double length = glm::length(n);
+    n = length > 0.0 ? n / length : glm::dvec3(0.0);
+    for (const glm::dvec3* p : {&a, &b, &c}) {
+      bounds.extend(*p);
+      vertices.push_back(
+          {{static_cast<float>(p->x), static_cast<float>(p->y), static_cast<float>(p->z), 1.0f},
+           {static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z)},
+           {albedo.r, albedo.g, albedo.b}});
+    }
+  }
+}
+
+// Appends a caster's triangles (its welded world mesh, the floats the G-buffer drew).
+void append_caster_positions(const geom::Mesh& mesh, std::vector<glm::vec4>& out,
+                             geom::Bounds& bounds) {
+  for (uint32_t index : mesh.indices) {
+    const glm::dvec3& p = mesh.positions[index];
+    bounds.extend(p);
+    out.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z),
+                     1.0f);
+  }
+}
+
+}  // namespace
+
+geom::Result<GpuScene> GpuScene::create(const geom::Scene& scene, Casters casters) {
   GpuScene out;
   std::vector<SceneVertex> vertices;
-  std::vector<glm::vec4> blocker_positions;
+  std::vector<glm::vec4> closed_positions, soup_positions;
   std::vector<std::optional<std::string>> verdicts(scene.meshes.size());  // "" = valid blocker
+  std::vector<uint8_t> warned(scene.meshes.size(), 0);
   for (size_t i = 0; i < scene.instances.size(); ++i) {
     const geom::Instance& instance = scene.instances[i];
     if (instance.mesh >= scene.meshes.size()) continue;
     geom::Mesh world = geom::world_mesh(scene, instance);
     if (world.face_count() == 0) continue;
-    const glm::vec3 albedo = albedo_for(i);
-    for (size_t t = 0; t < world.face_count(); ++t) {
-      const glm::dvec3& a = world.positions[world.indices[3 * t]];
-      const glm::dvec3& b = world.positions[world.indices[3 * t + 1]];
-      const glm::dvec3& c = world.positions[world.indices[3 * t + 2]];
-      glm::dvec3 n = glm::cross(b - a, c - a);
-      const double length = glm::length(n);
-      n = length > 0.0 ? n / length : glm::dvec3(0.0);
-      for (const glm::dvec3* p : {&a, &b, &c}) {
-        out.bounds.extend(*p);
-        vertices.push_back(
-            {{static_cast<float>(p->x), static_cast<float>(p->y), static_cast<float>(p->z), 1.0f},
-             {static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z)},
-             {albedo.r, albedo.g, albedo.b}});
-      }
-    }
+    append_scene_vertices(world, albedo_for(i), vertices, out.bounds);
     // Blocker test: geom::validate of the mesh, once per mesh (an affine placement keeps
     // every property it checks; world_mesh corrects the winding of mirrored instances).
     if (!verdicts[instance.mesh]) {
@@ -146,24 +167,37 @@ geom::Result<GpuScene> GpuScene::create(const geom::Scene& scene) {
       adjacency = geom::build_edge_adjacency(welded.mesh);
       if (!adjacency) why = adjacency.error().to_string();
     }
-    if (!why.empty()) {
-      out.warnings.push_back("'" + world.name + "' is not a valid blocker, so it is drawn as a " +
-                             "receiver only (casts no shadow): " + why);
+    if (why.empty()) {
+      append_caster_positions(welded.mesh, closed_positions, out.blocker_bounds);
+      out.blocker_scene.meshes.push_back(welded.mesh);
+      out.blocker_scene.instances.push_back(
+          {world.name, static_cast<uint32_t>(out.blocker_scene.meshes.size() - 1),
+           glm::dmat4(1.0)});
+      std::vector<GpuScene::Blocker::Piece> pieces = pieces_of(welded.mesh, adjacency.value());
+      out.caster_paths.push_back({world.name, "silhouette", ""});
+      out.blockers.push_back(
+          {world.name, std::move(welded.mesh), std::move(adjacency.value()), std::move(pieces)});
+      continue;
+    }
+    if (casters == Casters::kValid) {
+      if (!warned[instance.mesh]) {
+        const std::string& mesh_name = scene.meshes[instance.mesh].name;
+        out.warnings.push_back("mesh '" + (mesh_name.empty() ? world.name : mesh_name) +
+                               "' is drawn as a receiver only (--casters valid): " + why);
+        warned[instance.mesh] = 1;
+      }
+      out.caster_paths.push_back({world.name, "none", why});
       out.receiver_meshes.push_back(std::move(world));
       continue;
     }
-    for (size_t t = 0; t < world.indices.size(); ++t) {
-      const glm::dvec3& p = world.positions[world.indices[t]];
-      out.blocker_bounds.extend(p);
-      blocker_positions.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y),
-                                     static_cast<float>(p.z), 1.0f);
-    }
+    append_caster_positions(welded.mesh, soup_positions, out.blocker_bounds);
     out.blocker_scene.meshes.push_back(welded.mesh);
     out.blocker_scene.instances.push_back(
         {world.name, static_cast<uint32_t>(out.blocker_scene.meshes.size() - 1), glm::dmat4(1.0)});
-    std::vector<GpuScene::Blocker::Piece> pieces = pieces_of(welded.mesh, adjacency.value());
-    out.blockers.push_back(
-        {world.name, std::move(welded.mesh), std::move(adjacency.value()), std::move(pieces)});
+    out.caster_paths.push_back({world.name, "soup", why});
+    geom::SoupEdges edges = geom::build_soup_edges(welded.mesh);
+    out.soups.push_back({world.name, std::move(welded.mesh), std::move(edges)});
+    out.receiver_meshes.push_back(std::move(world));
   }
   if (vertices.empty()) {
     return geom::Error{.code = geom::ErrorCode::kEmpty, .message = "the scene has no triangles"};
@@ -183,9 +217,11 @@ geom::Result<GpuScene> GpuScene::create(const geom::Scene& scene) {
     glVertexArrayAttribFormat(vao, attribs[k], sizes[k], GL_FLOAT, GL_FALSE, offsets[k]);
     glVertexArrayAttribBinding(vao, attribs[k], 0);
   }
+  out.closed_vertex_count_ = static_cast<GLsizei>(closed_positions.size());
+  out.soup_vertex_count_ = static_cast<GLsizei>(soup_positions.size());
+  closed_positions.insert(closed_positions.end(), soup_positions.begin(), soup_positions.end());
   out.blocker_vertices_ =
-      gl::make_buffer(blocker_positions.data(), blocker_positions.size() * sizeof(glm::vec4));
-  out.blocker_vertex_count_ = static_cast<GLsizei>(blocker_positions.size());
+      gl::make_buffer(closed_positions.data(), closed_positions.size() * sizeof(glm::vec4));
   out.blocker_vao_ = make_position_vao(out.blocker_vertices_, nullptr);
   return out;
 }
@@ -195,10 +231,22 @@ void GpuScene::draw_all() const {
   glDrawArrays(GL_TRIANGLES, 0, vertex_count_);
 }
 
-void GpuScene::draw_blockers() const {
-  if (blocker_vertex_count_ == 0) return;
+void GpuScene::draw_casters() const {
+  if (closed_vertex_count_ + soup_vertex_count_ == 0) return;
   glBindVertexArray(blocker_vao_.id());
-  glDrawArrays(GL_TRIANGLES, 0, blocker_vertex_count_);
+  glDrawArrays(GL_TRIANGLES, 0, closed_vertex_count_ + soup_vertex_count_);
+}
+
+void GpuScene::draw_closed_casters() const {
+  if (closed_vertex_count_ == 0) return;
+  glBindVertexArray(blocker_vao_.id());
+  glDrawArrays(GL_TRIANGLES, 0, closed_vertex_count_);
+}
+
+void GpuScene::draw_soup_casters() const {
+  if (soup_vertex_count_ == 0) return;
+  glBindVertexArray(blocker_vao_.id());
+  glDrawArrays(GL_TRIANGLES, closed_vertex_count_, soup_vertex_count_);
 }
 
 }  // namespace shadow

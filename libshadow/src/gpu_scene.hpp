@@ -10,7 +10,9 @@
 #include "geom/error.hpp"
 #include "geom/mesh.hpp"
 #include "geom/scene.hpp"
+#include "geom/soup_volume.hpp"
 #include "gl/gl.hpp"
+#include "shadow/renderer.hpp"
 
 namespace shadow {
 
@@ -42,18 +44,33 @@ class GpuScene {
     std::vector<Piece> pieces;
   };
 
+  // Any other caster (open, non-manifold, inconsistently oriented, self-intersecting): its
+  // triangles cast one by one (geom/soup_volume.hpp).
+  struct Soup {
+    std::string name;
+    geom::Mesh mesh;  // world space, welded by bit-identical position (same floats as drawn)
+    geom::SoupEdges edges;
+  };
+
   // Uploads `scene`; see Renderer::create for the blocker rule. Errors: no triangles.
-  static geom::Result<GpuScene> create(const geom::Scene& scene);
+  static geom::Result<GpuScene> create(const geom::Scene& scene, Casters casters = Casters::kAll);
 
-  // Draws every triangle (attributes 0-2) or only the blockers' triangles (attribute 0).
+  // Draws every triangle (attributes 0-2), or the casters' triangles (attribute 0): all, or
+  // those of the closed blockers, or those of the soups.
   void draw_all() const;
-  void draw_blockers() const;
+  void draw_casters() const;
+  void draw_closed_casters() const;
+  void draw_soup_casters() const;
 
-  std::vector<Blocker> blockers;
-  geom::Scene blocker_scene;  // the blockers as a scene of world-space meshes (for rt)
-  geom::Bounds bounds;        // of everything
-  geom::Bounds blocker_bounds;
-  std::vector<geom::Mesh> receiver_meshes;  // world space: the receiver-only instances
+  std::vector<Blocker> blockers;  // valid closed blockers: the silhouette path
+  std::vector<Soup> soups;        // every other caster (none with Casters::kValid)
+  geom::Scene blocker_scene;      // every caster as a scene of world-space meshes (for rt)
+  geom::Bounds bounds;            // of everything
+  geom::Bounds blocker_bounds;    // of every caster
+  // World space: the instances that are not valid closed blockers, soups included (CC's
+  // receivers besides the blockers' own surfaces).
+  std::vector<geom::Mesh> receiver_meshes;
+  std::vector<CasterPath> caster_paths;  // per instance drawn
   std::vector<std::string> warnings;
   size_t triangle_count = 0;
 
@@ -61,9 +78,10 @@ class GpuScene {
   gl::Buffer vertices_;
   gl::VertexArray vao_;
   GLsizei vertex_count_ = 0;
-  gl::Buffer blocker_vertices_;
+  gl::Buffer blocker_vertices_;  // closed blockers' triangles, then the soups'
   gl::VertexArray blocker_vao_;
-  GLsizei blocker_vertex_count_ = 0;
+  GLsizei closed_vertex_count_ = 0;
+  GLsizei soup_vertex_count_ = 0;
 };
 
 // A VAO reading vec4 positions at location 0 from `buffer` (tightly packed).

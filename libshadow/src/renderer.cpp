@@ -345,9 +345,10 @@ Renderer::Renderer(Renderer&&) noexcept = default;
 Renderer& Renderer::operator=(Renderer&&) noexcept = default;
 Renderer::~Renderer() = default;
 
-geom::Result<Renderer> Renderer::create(const Context& context, const geom::Scene& scene) {
+geom::Result<Renderer> Renderer::create(const Context& context, const geom::Scene& scene,
+                                        Casters casters) {
   context.make_current();
-  geom::Result<GpuScene> gpu = GpuScene::create(scene);
+  geom::Result<GpuScene> gpu = GpuScene::create(scene, casters);
   if (!gpu) return gpu.error();
   auto state = std::make_unique<State>();
   state->scene = std::move(gpu.value());
@@ -360,6 +361,9 @@ const std::vector<std::string>& Renderer::warnings() const {
 }
 size_t Renderer::blocker_count() const {
   return state_->scene.blockers.size();
+}
+const std::vector<CasterPath>& Renderer::caster_paths() const {
+  return state_->scene.caster_paths;
 }
 
 geom::Result<RenderResult> Renderer::render(const Frame& frame, const RenderOptions& options) {
@@ -419,6 +423,7 @@ geom::Result<RenderResult> Renderer::render(const Frame& frame, const RenderOpti
   stats.method = entry->name;
   stats.width = frame.width;
   stats.height = frame.height;
+  stats.casters = s.scene.caster_paths;
   geom::Status rendered = it->second->render(ctx, stats);
   if (!rendered) {
     s.timer.collect();

@@ -38,6 +38,13 @@ std::string to_json(const Stats& stats, int indent) {
     }
     j["light_views"] = views;
   }
+  if (!stats.casters.empty()) {
+    nlohmann::ordered_json casters = nlohmann::ordered_json::array();
+    for (const CasterPath& c : stats.casters) {
+      casters.push_back({{"name", c.name}, {"path", c.path}, {"why", c.why}});
+    }
+    j["casters"] = casters;
+  }
   for (const auto& [name, value] : stats.extra) j[name] = value;
   return j.dump(indent);
 }
@@ -66,6 +73,18 @@ std::string summary(const Stats& stats) {
                   static_cast<unsigned long long>(stats.sv_fragments), stats.overdraw(),
                   static_cast<unsigned long long>(stats.covered_pixels),
                   static_cast<unsigned long long>(stats.stencil_updates));
+    out += line;
+  }
+  if (!stats.casters.empty()) {
+    size_t silhouette = 0, soup = 0;
+    for (const CasterPath& c : stats.casters) {
+      silhouette += c.path == "silhouette" ? 1 : 0;
+      soup += c.path == "soup" ? 1 : 0;
+    }
+    std::snprintf(line, sizeof line,
+                  "  casters: %zu on the silhouette path, %zu as triangle soups, %zu receiving "
+                  "only\n",
+                  silhouette, soup, stats.casters.size() - silhouette - soup);
     out += line;
   }
   const double pixels = static_cast<double>(stats.width) * stats.height;

@@ -90,7 +90,7 @@ TEST_F(CheckCli, TableIsTheDefaultAndNamesTheVerdict) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.out.find("boundary loops"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("NOT a blocker"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("receiver"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("triangle-soup"), std::string::npos) << r.out;
 }
 
 TEST_F(CheckCli, WeldByPositionUnlessAskedNotTo) {

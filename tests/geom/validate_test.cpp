@@ -396,7 +396,7 @@ TEST(Validate, ShadowMeaningNamesTheReason) {
   const std::string open = shadow_meaning(validate(test::make_cube_missing_face()));
   EXPECT_NE(open.find("not a blocker (1 boundary loop)"), std::string::npos) << open;
   EXPECT_NE(open.find("leak"), std::string::npos) << open;
-  EXPECT_NE(open.find("receiver"), std::string::npos) << open;
+  EXPECT_NE(open.find("triangle-soup"), std::string::npos) << open;
   const std::string inward = shadow_meaning(validate(test::make_inside_out_cube()));
   EXPECT_NE(inward.find("inward"), std::string::npos) << inward;
   const std::string empty = shadow_meaning(validate(Mesh{}));

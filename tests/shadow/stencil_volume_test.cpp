@@ -162,18 +162,53 @@ TEST(StencilVolume, CountsPastTheStencilsRange) {
   }
 }
 
-// A mesh that is not a closed manifold casts no shadow (with a warning) but receives one.
-TEST(StencilVolume, OpenMeshIsReceiverOnlyWithWarning) {
-  SHADOWKIT_REQUIRE_GL();
+// A mesh that is not a closed manifold casts as a triangle soup, as rt sees it; with
+// Casters::kValid it receives only, with one warning naming it.
+geom::Scene scene_with_open_box() {
   geom::Scene scene = cube_over_floor(geom::LightKind::kPoint);
   geom::Mesh open = testing::box_mesh("open_box", {-0.4, 2.4, -0.4}, {0.4, 2.8, 0.4});
   open.indices.resize(open.indices.size() - 6);  // drop the +x side: two boundary loops
   testing::add_mesh(scene, open);
+  return scene;
+}
+
+TEST(StencilVolume, OpenMeshCastsAsATriangleSoup) {
+  SHADOWKIT_REQUIRE_GL();
+  const geom::Scene scene = scene_with_open_box();
   auto renderer = Renderer::create(*shared_context(), scene);
+  ASSERT_TRUE(renderer.ok());
+  EXPECT_EQ(renderer->blocker_count(), 3u);
+  EXPECT_TRUE(renderer->warnings().empty());
+  ASSERT_EQ(renderer->caster_paths().size(), 4u);
+  EXPECT_EQ(renderer->caster_paths()[3].name, "open_box");
+  EXPECT_EQ(renderer->caster_paths()[3].path, "soup");
+  EXPECT_NE(renderer->caster_paths()[3].why.find("boundary loop"), std::string::npos);
+  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
+  ASSERT_TRUE(frame.ok());
+  const RenderResult rt = render_or_die(*renderer, *frame, "rt");
+  auto valid_only = Renderer::create(*shared_context(), scene, Casters::kValid);
+  ASSERT_TRUE(valid_only.ok());
+  const RenderResult rt_valid = render_or_die(*valid_only, *frame, "rt");
+  // The open box's own shadow: more shadow than without it.
+  EXPECT_GT(count_value(rt.mask, kMaskShadowed), count_value(rt_valid.mask, kMaskShadowed) + 100);
+  for (const char* method : {"sv-zfail", "sv-zpass", "hybrid", "cc", "cc-hybrid", "izb"}) {
+    SCOPED_TRACE(method);
+    const RenderResult r = render_or_die(*renderer, *frame, method);
+    EXPECT_LE(differing_pixels(r.mask, rt.mask), static_cast<size_t>(kBudget * kWidth * kHeight));
+  }
+  const std::string json = to_json(render_or_die(*renderer, *frame, "sv-zfail").stats);
+  EXPECT_NE(json.find("\"path\": \"soup\""), std::string::npos) << json;
+}
+
+TEST(StencilVolume, OpenMeshIsReceiverOnlyWithCastersValid) {
+  SHADOWKIT_REQUIRE_GL();
+  const geom::Scene scene = scene_with_open_box();
+  auto renderer = Renderer::create(*shared_context(), scene, Casters::kValid);
   ASSERT_TRUE(renderer.ok());
   EXPECT_EQ(renderer->blocker_count(), 3u);
   ASSERT_EQ(renderer->warnings().size(), 1u);
   EXPECT_NE(renderer->warnings()[0].find("open_box"), std::string::npos);
+  EXPECT_EQ(renderer->caster_paths()[3].path, "none");
   auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
   ASSERT_TRUE(frame.ok());
   const RenderResult rt = render_or_die(*renderer, *frame, "rt");

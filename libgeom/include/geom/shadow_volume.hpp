@@ -44,6 +44,10 @@ struct VolumeGeometry {
 VolumeGeometry build_shadow_volume(const Mesh& mesh, const EdgeAdjacency& adjacency,
                                    const SilhouetteEdges& silhouette, glm::dvec4 light_object);
 
+// The positions of build_shadow_volume: [vertices (w = 1) | vertices - light (w = 0)] for a
+// point or spot light, [vertices | (-l.xyz, 0)] for a directional one.
+std::vector<glm::vec4> infinite_volume_positions(const Mesh& mesh, glm::dvec4 light_object);
+
 // Light-space depth in object space: z(p) = dot(axis, p) + offset. The CC paper's intervals
 // are depths along the light's view direction (planar projection, its §3.2: light-space
 // AABBs and "depth interval (zmin, zmax) in light-space"), not distances from the light,

@@ -104,7 +104,7 @@ ValidationReport validate(const Mesh& mesh, const ValidateOptions& options = {})
 bool is_closed_manifold(const Mesh& mesh);
 
 // One sentence on what the report means for shadows (valid: safe for z-fail volumes;
-// otherwise: receiver only until repaired, and why).
+// otherwise: why, and what it costs, for the renderer casts it as a triangle soup).
 std::string shadow_meaning(const ValidationReport& report);
 
 }  // namespace geom

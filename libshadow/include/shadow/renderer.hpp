@@ -19,6 +19,10 @@
 
 namespace shadow {
 
+// Which meshes cast shadows: every one (valid closed blockers through their silhouettes,
+// the others as triangle soups), or only the valid closed blockers (the others receive only).
+enum class Casters { kAll, kValid };
+
 struct RenderOptions {
   std::string method = "sv-zfail";  // a name from methods()
   MethodOptions method_options;
@@ -37,12 +41,16 @@ struct RenderResult {
 // outlives it. Move-only.
 class Renderer {
  public:
-  // Uploads every instance (world space, float) and decides which meshes are blockers:
-  // a mesh is a blocker when geom::validate calls it a valid blocker (checked once per
-  // mesh, self-intersections included) and its welded edge adjacency builds. Others are
-  // receivers only: they take shadows in every method but cast none, and warnings() says
-  // which and why. Errors: a scene without triangles.
-  static geom::Result<Renderer> create(const Context& context, const geom::Scene& scene);
+  // Uploads every instance (world space, float) and decides how each mesh casts: a mesh
+  // whose geom::validate verdict is a valid blocker (checked once per mesh,
+  // self-intersections included) and whose welded edge adjacency builds takes the
+  // silhouette path of the volume methods; every other mesh casts as a triangle soup
+  // (geom/soup_volume.hpp). Shadow maps, izb and rt draw every caster's triangles alike.
+  // Casters::kValid makes the others receivers only, and warnings() names each such mesh
+  // once. caster_paths() says which path each instance took. Errors: a scene without
+  // triangles.
+  static geom::Result<Renderer> create(const Context& context, const geom::Scene& scene,
+                                       Casters casters = Casters::kAll);
 
   Renderer(Renderer&&) noexcept;
   Renderer& operator=(Renderer&&) noexcept;
@@ -55,6 +63,7 @@ class Renderer {
   // The scene's blockers (instance names) and the receiver-only warnings.
   const std::vector<std::string>& warnings() const;
   size_t blocker_count() const;
+  const std::vector<CasterPath>& caster_paths() const;
 
   struct State;
 

@@ -17,6 +17,13 @@ struct MaskCounts {
   uint64_t lit = 0;
 };
 
+// How one instance casts, for --stats and a user wondering why a frame costs what it does.
+struct CasterPath {
+  std::string name;  // the instance's name
+  std::string path;  // "silhouette", "soup" or "none" (receiver only, with --casters valid)
+  std::string why;   // for "soup" and "none": geom::shadow_meaning's reasons
+};
+
 struct Stats {
   std::string method;
   int width = 0;
@@ -42,6 +49,8 @@ struct Stats {
   // Per light view (1, or 6 cube faces) name-value tables, written as the JSON array
   // "light_views" of objects when non-empty: the irregular z-buffer's Table 1 rows.
   std::vector<std::vector<std::pair<std::string, double>>> light_views;
+  // Per instance, the shadow-volume path it took (written as the JSON array "casters").
+  std::vector<CasterPath> casters;
 
   double overdraw() const {
     const double pixels = static_cast<double>(width) * height;
@@ -57,7 +66,8 @@ struct Stats {
 // The stats JSON: {"method", "width", "height", "gpu_ms": {PASS: ms, ..., "total"},
 // "cpu_ms": {...}, "sv_fragments", "overdraw", "fill_pixels", "covered_pixels", "stencil_updates",
 // "volume_triangles", "counts": {"background", "facing_away", "shadowed", "lit"},
-// "light_views": [{...}, ...] (only when non-empty), extras...}.
+// "light_views": [{...}, ...] (only when non-empty), "casters": [{"name", "path", "why"}, ...]
+// (only when non-empty), extras...}.
 // `indent` < 0 gives one line.
 std::string to_json(const Stats& stats, int indent = 2);
 

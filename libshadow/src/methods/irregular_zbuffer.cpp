@@ -191,8 +191,7 @@ class IrregularZBuffer final : public Method {
   explicit IrregularZBuffer(const MethodOptions& options) : options_(options) {}
 
   geom::Status prepare(const GpuScene& scene) override {
-    for (const GpuScene::Blocker& blocker : scene.blockers) {
-      const geom::Mesh& mesh = blocker.mesh;
+    for (const geom::Mesh& mesh : scene.blocker_scene.meshes) {
       for (uint32_t index : mesh.indices) triangles_.emplace_back(mesh.positions[index]);
     }
     if (options_.izb_backend == IzbBackend::kGl && !triangles_.empty()) {

@@ -14,6 +14,7 @@
 #include "eye_depth.hpp"
 #include "geom/shadow_volume.hpp"
 #include "geom/silhouette.hpp"
+#include "geom/soup_volume.hpp"
 #include "light_view.hpp"
 
 namespace shadow {
@@ -29,14 +30,30 @@ VolumeBuffers build_volume_buffers(const GpuScene& scene, glm::dvec4 light_world
   });
   std::vector<glm::vec4> positions;
   std::vector<uint32_t> sides, caps;
-  for (const geom::VolumeGeometry& part : parts) {
-    const uint32_t base = static_cast<uint32_t>(positions.size());
-    positions.insert(positions.end(), part.positions.begin(), part.positions.end());
-    for (uint32_t i : part.side_indices) sides.push_back(base + i);
-    for (uint32_t i : part.front_cap_indices) caps.push_back(base + i);
-    for (uint32_t i : part.back_cap_indices) caps.push_back(base + i);
+  for (const geom::VolumeGeometry& part : parts) append_volume(part, positions, sides, caps);
+  for (const geom::VolumeGeometry& part : build_soup_volumes(scene, light_world)) {
+    append_volume(part, positions, sides, caps);
   }
   return upload_volume_buffers(positions, std::move(sides), caps);
+}
+
+std::vector<geom::VolumeGeometry> build_soup_volumes(const GpuScene& scene,
+                                                     glm::dvec4 light_world) {
+  std::vector<geom::VolumeGeometry> parts(scene.soups.size());
+  tbb::parallel_for(size_t{0}, parts.size(), [&](size_t i) {
+    const GpuScene::Soup& soup = scene.soups[i];
+    parts[i] = geom::build_soup_shadow_volume(soup.mesh, soup.edges, light_world);
+  });
+  return parts;
+}
+
+void append_volume(const geom::VolumeGeometry& part, std::vector<glm::vec4>& positions,
+                   std::vector<uint32_t>& sides, std::vector<uint32_t>& caps) {
+  const uint32_t base = static_cast<uint32_t>(positions.size());
+  positions.insert(positions.end(), part.positions.begin(), part.positions.end());
+  for (uint32_t i : part.side_indices) sides.push_back(base + i);
+  for (uint32_t i : part.front_cap_indices) caps.push_back(base + i);
+  for (uint32_t i : part.back_cap_indices) caps.push_back(base + i);
 }
 
 VolumeBuffers upload_volume_buffers(const std::vector<glm::vec4>& positions,
@@ -85,6 +102,17 @@ void caster_layers(const GpuScene::Blocker& blocker, glm::dvec4 light_world,
       out.push_back({mesh.positions[mesh.indices[3 * f]], mesh.positions[mesh.indices[3 * f + 1]],
                      mesh.positions[mesh.indices[3 * f + 2]]});
     }
+  }
+}
+
+// Every triangle of a soup with a volume is a layer of its own.
+void soup_layers(const GpuScene::Soup& soup, glm::dvec4 light_world, std::vector<Layer>& out) {
+  const geom::Mesh& mesh = soup.mesh;
+  const std::vector<int8_t> turn = geom::turn_faces_to_light(mesh, light_world);
+  for (size_t f = 0; f < mesh.face_count(); ++f) {
+    if (turn[f] == 0) continue;
+    out.push_back({mesh.positions[mesh.indices[3 * f]], mesh.positions[mesh.indices[3 * f + 1]],
+                   mesh.positions[mesh.indices[3 * f + 2]]});
   }
 }
 
@@ -190,9 +218,15 @@ void add_layer(const glm::dmat4& clip_from_world, const Layer& layer, LayerGrid&
 
 uint64_t volume_count_bound(const GpuScene& scene, const geom::Light& light,
                             glm::dvec4 light_world) {
-  std::vector<std::vector<Layer>> layers(scene.blockers.size());
-  tbb::parallel_for(size_t{0}, layers.size(),
-                    [&](size_t i) { caster_layers(scene.blockers[i], light_world, layers[i]); });
+  const size_t closed = scene.blockers.size();
+  std::vector<std::vector<Layer>> layers(closed + scene.soups.size());
+  tbb::parallel_for(size_t{0}, layers.size(), [&](size_t i) {
+    if (i < closed) {
+      caster_layers(scene.blockers[i], light_world, layers[i]);
+    } else {
+      soup_layers(scene.soups[i - closed], light_world, layers[i]);
+    }
+  });
   const LightViews views = light_views(light, scene.bounds, scene.blocker_bounds);
   uint64_t bound = 0;
   for (const glm::dmat4& clip_from_world : views.clip_from_world) {

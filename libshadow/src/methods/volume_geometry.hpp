@@ -11,6 +11,7 @@
 #include <glm/vec4.hpp>
 
 #include "frame_context.hpp"
+#include "geom/shadow_volume.hpp"
 #include "gl/gl.hpp"
 #include "gpu_scene.hpp"
 #include "shadow/stats.hpp"
@@ -44,6 +45,15 @@ struct VolumeBuffers {
 // blocker for the homogeneous world-space light, in parallel, uploaded.
 VolumeBuffers build_volume_buffers(const GpuScene& scene, glm::dvec4 light_world);
 
+// The triangle-soup casters' volumes (GpuScene::soups, geom/soup_volume.hpp) for the
+// homogeneous world-space light, one per soup. Counted z-fail like any infinite volume.
+std::vector<geom::VolumeGeometry> build_soup_volumes(const GpuScene& scene, glm::dvec4 light_world);
+
+// Appends `part` with its indices moved past `positions`: its sides to `sides`, both caps
+// to `caps`.
+void append_volume(const geom::VolumeGeometry& part, std::vector<glm::vec4>& positions,
+                   std::vector<uint32_t>& sides, std::vector<uint32_t>& caps);
+
 // Uploads world-space positions and the side, cap and z-pass triangles as one
 // [sides | caps | zpass] buffer.
 VolumeBuffers upload_volume_buffers(const std::vector<glm::vec4>& positions,
@@ -65,10 +75,11 @@ inline constexpr uint64_t kStencilRange = 256;
 // front, and the clamped volumes', which are parts of these). A volume holds a point as many
 // times as the point's ray to the light crosses the caster's light-facing side: once at most
 // for a convex piece of a caster (GpuScene::Blocker::pieces), once per light-facing triangle
-// for any other. Those layers summed where their images overlap in the light's views (a
-// 256x256 grid per view; each layer, the convex hull of its points' images, adds one to every
-// cell it touches): the largest cell. Directions outside a spot's view are outside its cone,
-// where nothing is lit. Measured: cubes 11, cage 74, corridor 231, robots 39, knot 54.
+// for any other, and once per triangle of a soup. Those layers summed where their images overlap in
+// the light's views (a 256x256 grid per view; each layer, the convex hull of its points' images,
+// adds one to every cell it touches): the largest cell. Directions outside a spot's view are
+// outside its cone, where nothing is lit. Measured: cubes 11, cage 74, corridor 231, robots 39,
+// knot 54.
 uint64_t volume_count_bound(const GpuScene& scene, const geom::Light& light,
                             glm::dvec4 light_world);
 
