@@ -3,6 +3,7 @@ add_library(geom STATIC
   src/mesh.cpp
   src/scene.cpp
   src/framing.cpp
+  src/ground.cpp
   src/weld.cpp
   src/io/io.cpp
   src/io/obj.cpp

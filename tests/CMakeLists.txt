@@ -63,6 +63,8 @@ shadowkit_add_test(light_space_test SOURCES geom/light_space_test.cpp LIBS geom)
 shadowkit_add_test(occupied_intervals_test SOURCES geom/occupied_intervals_test.cpp LIBS geom)
 shadowkit_add_test(loop_caps_test SOURCES geom/loop_caps_test.cpp LIBS geom)
 shadowkit_add_test(winding_number_test SOURCES geom/winding_number_test.cpp LIBS geom test_meshes)
+# The receiving floor of --ground.
+shadowkit_add_test(ground_test SOURCES geom/ground_test.cpp LIBS geom test_meshes)
 shadowkit_add_test(prepared_test SOURCES geom/prepared_test.cpp
   LIBS geom test_support nlohmann_json::nlohmann_json LABELS parse)
 target_include_directories(prepared_test PRIVATE ${PROJECT_SOURCE_DIR}/libgeom/src)
