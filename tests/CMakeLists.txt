@@ -107,6 +107,8 @@ if(SHADOWKIT_BUILD_RENDERER)
   shadowkit_add_test(plot_test SOURCES tools/plot_test.cpp LIBS shadowkit_plot)
   # Renderer core (issue 4): headless context, shadow maps, stencil volumes vs rt.
   shadowkit_add_test(context_test SOURCES shadow/context_test.cpp LIBS shadow samples geom)
+  # make_frame's camera and light overrides (--camera-pos, --light-dir, ...).
+  shadowkit_add_test(frame_test SOURCES shadow/frame_test.cpp LIBS shadow samples geom)
   shadowkit_add_test(stencil_volume_test SOURCES shadow/stencil_volume_test.cpp LIBS shadow samples geom)
   shadowkit_add_test(hybrid_test SOURCES shadow/hybrid_test.cpp LIBS shadow samples geom)
   # CC shadow volumes (issue 6): culled and clamped volumes, masks equal to sv-zfail's.

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/matrix.hpp>
 
@@ -64,6 +65,10 @@ std::string number(double v) {
   return text;
 }
 
+std::string point(const glm::dvec3& v) {
+  return "(" + number(v.x) + ", " + number(v.y) + ", " + number(v.z) + ")";
+}
+
 std::string camera_name(const geom::Camera& c) {
   return c.name.empty() ? std::string("the camera") : "camera '" + c.name + "'";
 }
@@ -96,6 +101,117 @@ geom::Status check_view(const geom::Scene& scene, const Frame& frame) {
   const geom::Bounds bounds = geom::world_bounds(scene);
   if (!bounds.empty() && (!fits_float(bounds.min) || !fits_float(bounds.max))) {
     return usage("the scene's coordinates reach beyond the float range the renderer draws in");
+  }
+  return {};
+}
+
+// Where a camera or light placed without a target looks: the centre of the scene's bounds
+// (the origin for an empty scene).
+glm::dvec3 scene_centre(const geom::Scene& scene) {
+  const geom::Bounds bounds = geom::world_bounds(scene);
+  return bounds.empty() ? glm::dvec3(0.0) : bounds.center();
+}
+
+// +Y, unless the camera looks along it: then the up a level camera has after pitching 90
+// degrees down (-Z) or up (+Z).
+glm::dvec3 camera_up(const glm::dvec3& forward) {
+  const glm::dvec3 f = glm::normalize(forward);
+  if (glm::length(glm::cross(f, glm::dvec3(0.0, 1.0, 0.0))) > 1e-6) return {0.0, 1.0, 0.0};
+  return {0.0, 0.0, f.y < 0.0 ? -1.0 : 1.0};
+}
+
+geom::Status override_camera(const geom::Scene& scene, const FrameOptions& options,
+                             geom::Camera& camera) {
+  if (!options.camera_position && !options.look_at) return {};
+  const glm::dvec3 eye = options.camera_position.value_or(glm::dvec3(camera.world_from_camera[3]));
+  const glm::dvec3 target = options.look_at.value_or(scene_centre(scene));
+  if (!finite(eye)) return usage("camera position " + point(eye) + " is not finite");
+  if (!finite(target)) return usage("look-at point " + point(target) + " is not finite");
+  const glm::dvec3 forward = target - eye;
+  if (!(glm::length(forward) > 0.0)) {
+    return usage("camera position and look-at point are both " + point(eye) +
+                 ": the camera has no direction to look in");
+  }
+  camera.world_from_camera = glm::inverse(glm::lookAt(eye, target, camera_up(forward)));
+  return {};
+}
+
+// The light's kind in words for an error message: "light 'key' (point)".
+std::string light_label(const geom::Light& l) {
+  return (l.name.empty() ? std::string("the light") : "light '" + l.name + "'") + " (" +
+         geom::light_kind_name(l.kind) + ")";
+}
+
+// The overrides given, each finite, a direction nonzero.
+geom::Status check_light_overrides(const FrameOptions& options) {
+  if (options.light_position && !finite(*options.light_position)) {
+    return usage("light position " + point(*options.light_position) + " is not finite");
+  }
+  if (const std::optional<glm::dvec3>& d = options.light_direction) {
+    if (!finite(*d)) return usage("light direction " + point(*d) + " is not finite");
+    if (!(glm::length(*d) > 0.0)) return usage("light direction (0, 0, 0) points nowhere");
+  }
+  return {};
+}
+
+// A point or spot light's position: the given one, or the chosen light's unless it is
+// directional and has none.
+geom::Result<glm::dvec3> light_position(const FrameOptions& options, const geom::Light& chosen,
+                                        geom::LightKind kind) {
+  if (options.light_position) return *options.light_position;
+  if (chosen.kind != geom::LightKind::kDirectional) return chosen.position;
+  return usage(std::string("a ") + geom::light_kind_name(kind) +
+               " light needs a light position: " + light_label(chosen) + " has none");
+}
+
+// Unit direction from `from` toward the scene's centre; nullopt when `from` is the centre.
+std::optional<glm::dvec3> toward_centre(const geom::Scene& scene, const glm::dvec3& from) {
+  const glm::dvec3 d = scene_centre(scene) - from;
+  if (!(glm::length(d) > 0.0) || !finite(glm::normalize(d))) return std::nullopt;
+  return glm::normalize(d);
+}
+
+geom::Status override_light(const geom::Scene& scene, const FrameOptions& options,
+                            geom::Light& light) {
+  if (!options.light_kind && !options.light_position && !options.light_direction) return {};
+  if (geom::Status valid = check_light_overrides(options); !valid) return valid;
+  const geom::Light chosen = light;
+  const geom::LightKind kind = options.light_kind.value_or(chosen.kind);
+  const char* kind_name = geom::light_kind_name(kind);
+  if (kind == geom::LightKind::kDirectional && options.light_position) {
+    return usage(
+        "a directional light has no position: a light position needs light kind point "
+        "or spot");
+  }
+  if (kind == geom::LightKind::kPoint && options.light_direction) {
+    return usage(
+        "a point light shines every way: a light direction needs light kind spot or "
+        "directional");
+  }
+  light.kind = kind;
+  if (kind != geom::LightKind::kDirectional) {
+    geom::Result<glm::dvec3> position = light_position(options, chosen, kind);
+    if (!position) return position.error();
+    light.position = *position;
+  }
+  if (kind == geom::LightKind::kPoint) return {};
+  if (options.light_direction) {
+    light.direction = glm::normalize(*options.light_direction);
+    return {};
+  }
+  // A directional light keeps any direction it had (a point light has none: it shines from
+  // where it was); a moved spot light turns to the scene, an unmoved one keeps its aim.
+  const bool keep = kind == geom::LightKind::kDirectional
+                        ? chosen.kind != geom::LightKind::kPoint
+                        : chosen.kind == geom::LightKind::kSpot && !options.light_position;
+  if (keep) return {};
+  if (std::optional<glm::dvec3> aim = toward_centre(scene, light.position)) {
+    light.direction = *aim;
+  } else if (kind == geom::LightKind::kDirectional) {
+    light.direction = glm::dvec3(0.0, -1.0, 0.0);
+  } else {
+    return usage(std::string("a ") + kind_name + " light at the scene's centre " +
+                 point(light.position) + " needs a light direction");
   }
   return {};
 }
@@ -200,6 +316,12 @@ geom::Result<Frame> make_frame(const geom::Scene& scene, const FrameOptions& opt
     frame.light = scene.lights.front();
   } else {
     frame.light = geom::frame_light(geom::world_bounds(scene));
+  }
+  if (geom::Status camera = override_camera(scene, options, frame.camera); !camera) {
+    return camera.error();
+  }
+  if (geom::Status light = override_light(scene, options, frame.light); !light) {
+    return light.error();
   }
   if (geom::Status view = check_view(scene, frame); !view) return view.error();
   return frame;
