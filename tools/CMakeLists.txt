@@ -22,6 +22,7 @@ if(SHADOWKIT_BUILD_RENDERER)
   target_sources(shadowkit PRIVATE demo_render.cpp)
   target_sources(shadowkit PRIVATE bench.cpp)
   target_sources(shadowkit PRIVATE method_flags.cpp)
+  target_sources(shadowkit PRIVATE view_flags.cpp)
   # Charts drawn into shadow::Image, a library of its own so tests/tools/plot_test links it.
   add_library(shadowkit_plot STATIC plot.cpp plot_font.cpp)
   target_include_directories(shadowkit_plot PUBLIC .)

@@ -33,6 +33,7 @@
 #include "shadow/method.hpp"
 #include "shadow/renderer.hpp"
 #include "shadow/stats.hpp"
+#include "view_flags.hpp"
 
 namespace tools {
 namespace {
@@ -46,8 +47,7 @@ struct BenchArgs {
   std::string methods = "sm,sv-zfail,hybrid";
   std::string shadow_maps = "256,512,1024";
   std::string size = "1024x768";
-  std::string camera;
-  std::string light;
+  ViewFlags view;
   int frames = 5;
   std::optional<int> orbit;  // --orbit N: N views along orbit_frame's path
   std::string out;
@@ -837,6 +837,8 @@ int run_bench(const BenchArgs& args) {
   if (args.orbit && (*args.orbit < 2 || *args.orbit > 10000)) {
     return fail("--orbit: expected 2 to 10000 frames, got " + std::to_string(*args.orbit));
   }
+  geom::Result<shadow::FrameOptions> frame_options = tools::frame_options(args.view, width, height);
+  if (!frame_options) return fail(frame_options.error().message);
   geom::Result<std::vector<std::string>> methods = parse_methods(args.methods);
   if (!methods) return fail(methods.error().message);
   geom::Result<std::vector<int>> sizes = parse_shadow_maps(args.shadow_maps);
@@ -844,8 +846,8 @@ int run_bench(const BenchArgs& args) {
   geom::Result<geom::Scene> scene = geom::load(args.scene);
   if (!scene) return fail(scene.error().to_string());
   print_warnings(args.scene, scene->warnings);
-  geom::Result<shadow::Frame> frame = shadow::make_frame(
-      *scene, {.width = width, .height = height, .camera = args.camera, .light = args.light});
+  apply_scene_flags(args.view, *scene);
+  geom::Result<shadow::Frame> frame = shadow::make_frame(*scene, *frame_options);
   if (!frame) return fail(args.scene + ": " + frame.error().message);
   const fs::path out = args.out.empty() ? fs::path("bench-" + fs::path(args.scene).stem().string())
                                         : fs::path(args.out);
@@ -920,8 +922,7 @@ std::function<int()> setup_bench(CLI::App& app) {
                  "Comma-separated shadow-map sizes (texels per side, 16 to 16384)")
       ->capture_default_str();
   app.add_option("--size", args->size, "Image size WxH")->capture_default_str();
-  app.add_option("--camera", args->camera, "Camera name or index (default: the first)");
-  app.add_option("--light", args->light, "Light name or index (default: the first)");
+  add_view_flags(app, args->view);
   app.add_option("--frames", args->frames,
                  "Timed frames per configuration (--orbit: per view), their median reported")
       ->check(CLI::Range(1, 1000))

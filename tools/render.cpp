@@ -16,6 +16,7 @@
 #include "shadow/method.hpp"
 #include "shadow/renderer.hpp"
 #include "shadow/stats.hpp"
+#include "view_flags.hpp"
 
 namespace tools {
 namespace {
@@ -27,8 +28,7 @@ struct RenderArgs {
   std::string mask;
   std::string stats;
   std::string size = "1024x768";
-  std::string camera;
-  std::string light;
+  ViewFlags view;
   std::string viz;
   int shadow_map = 2048;
   MethodFlags method_flags;
@@ -53,6 +53,8 @@ int run_render(const RenderArgs& args) {
     return fail("--shadow-map: expected 16 to 16384 texels, got " +
                 std::to_string(args.shadow_map));
   }
+  geom::Result<shadow::FrameOptions> frame_options = tools::frame_options(args.view, width, height);
+  if (!frame_options) return fail(frame_options.error().message);
   if (auto refused = refuse_outputs(
           args.scene, {{"-o", args.image}, {"--mask", args.mask}, {"--stats", args.stats}})) {
     return fail(*refused);
@@ -63,8 +65,8 @@ int run_render(const RenderArgs& args) {
     std::fprintf(stderr, "shadowkit render: %s: warning: %s\n", args.scene.c_str(),
                  warning.c_str());
   }
-  geom::Result<shadow::Frame> frame = shadow::make_frame(
-      *scene, {.width = width, .height = height, .camera = args.camera, .light = args.light});
+  apply_scene_flags(args.view, *scene);
+  geom::Result<shadow::Frame> frame = shadow::make_frame(*scene, *frame_options);
   if (!frame) return fail(args.scene + ": " + frame.error().message);
   for (const std::string& warning : shadow::frame_warnings(*scene, *frame)) {
     std::fprintf(stderr, "shadowkit render: %s: warning: %s\n", args.scene.c_str(),
@@ -104,7 +106,7 @@ int run_render(const RenderArgs& args) {
       static_cast<uint64_t>(frame->width) * static_cast<uint64_t>(frame->height)) {
     std::fprintf(stderr,
                  "shadowkit render: %s: warning: the camera sees no geometry (every pixel is "
-                 "background): check --camera or the scene's camera\n",
+                 "background): check --camera, --camera-pos or the scene's camera\n",
                  args.scene.c_str());
   }
   if (args.viz == "samples" && args.method != "izb") {
@@ -154,9 +156,13 @@ std::function<int()> setup_render(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
   app.footer("Methods: " + shadow::method_names() +
              "\nThe first camera and the first light are the defaults; a scene without them "
-             "gets a camera and a point light that frame its bounds.\nExample:\n"
+             "gets a camera and a point light that frame its bounds (with --ground, the ground's "
+             "too); --camera-pos, --look-at and --light-pos, --light-dir, --light-kind then "
+             "override the chosen camera and light.\nExamples:\n"
              "  shadowkit render cage.gltf --method sv-zfail -o cage.png --mask cage_mask.png "
-             "--stats cage.json");
+             "--stats cage.json\n"
+             "  shadowkit render duck.obj --ground --light-kind directional --light-dir 1,-2,0.5 "
+             "--camera-pos 2,3,4 --look-at 0.5,0,0.5 -o duck.png");
   app.add_option("scene", args->scene,
                  "Scene or mesh file (.gltf/.glb, prepared .glb too, "
                  ".obj/.ply/.off/.stl)")
@@ -167,8 +173,7 @@ std::function<int()> setup_render(CLI::App& app) {
   app.add_option("--mask", args->mask, "Write the shadow mask (8-bit PNG: 0/64/128/255)");
   app.add_option("--stats", args->stats, "Write the stats JSON");
   app.add_option("--size", args->size, "Image size WxH")->capture_default_str();
-  app.add_option("--camera", args->camera, "Camera name or index (default: the first)");
-  app.add_option("--light", args->light, "Light name or index (default: the first)");
+  add_view_flags(app, args->view);
   app.add_option(
          "--viz", args->viz,
          "Picture instead of the shaded image: overdraw (heat map "

@@ -178,15 +178,16 @@ geom::Status override_light(const geom::Scene& scene, const FrameOptions& option
   const geom::Light chosen = light;
   const geom::LightKind kind = options.light_kind.value_or(chosen.kind);
   const char* kind_name = geom::light_kind_name(kind);
+  // Named after the chosen light when its kind was kept, so the user sees where it came from.
+  const std::string subject =
+      options.light_kind ? std::string("a ") + kind_name + " light" : light_label(chosen);
   if (kind == geom::LightKind::kDirectional && options.light_position) {
-    return usage(
-        "a directional light has no position: a light position needs light kind point "
-        "or spot");
+    return usage(subject + " has no position: a light position needs light kind point or spot");
   }
   if (kind == geom::LightKind::kPoint && options.light_direction) {
-    return usage(
-        "a point light shines every way: a light direction needs light kind spot or "
-        "directional");
+    return usage(subject +
+                 " shines every way: a light direction needs light kind spot or "
+                 "directional");
   }
   light.kind = kind;
   if (kind != geom::LightKind::kDirectional) {

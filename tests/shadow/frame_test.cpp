@@ -184,7 +184,13 @@ TEST(FrameOverrides, BadCombinationsAreErrors) {
   expect_error({.light_kind = geom::LightKind::kSpot, .light_direction = glm::dvec3(nan, 0, 0)},
                "light direction (nan, 0, 0) is not finite");
   expect_error({.light_position = glm::dvec3(0, inf, 0)}, "light position (0, inf, 0)");
-  expect_error({.light_direction = glm::dvec3(0, -1, 0)}, "a point light shines every way");
+  expect_error({.light_direction = glm::dvec3(0, -1, 0)},
+               "light 'key' (point) shines every way: a light direction needs light kind spot");
+  expect_error({.light_kind = geom::LightKind::kPoint, .light_direction = glm::dvec3(0, -1, 0)},
+               "a point light shines every way");
+  const geom::Scene sun_scene = with_light_kind(geom::LightKind::kDirectional);
+  expect_error({.light_position = glm::dvec3(0, 5, 0)}, "light 'key' (directional) has no position",
+               &sun_scene);
   expect_error({.light_kind = geom::LightKind::kDirectional, .light_position = glm::dvec3(0, 5, 0)},
                "a directional light has no position");
   expect_error({.camera_position = glm::dvec3(1, 2, 3), .look_at = glm::dvec3(1, 2, 3)},
