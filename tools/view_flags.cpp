@@ -85,9 +85,8 @@ void add_view_flags(CLI::App& app, ViewFlags& flags) {
                  "down; default: the light's own, or toward the scene's centre)")
       ->type_name("X,Y,Z");
   app.add_option("--light-kind", flags.light_kind,
-                 "Make the light point, spot or directional (default: the light's own kind)")
-      ->type_name("KIND")
-      ->check(CLI::IsMember({"point", "spot", "directional"}));
+                 "Light kind: point, spot or directional (default: the chosen light's)")
+      ->type_name("KIND");
 }
 
 geom::Result<shadow::FrameOptions> frame_options(const ViewFlags& flags, int width, int height) {
