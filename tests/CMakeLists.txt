@@ -103,6 +103,9 @@ if(SHADOWKIT_BUILD_RENDERER)
     LIBS shadow geom test_support nlohmann_json::nlohmann_json LABELS parse)
   shadowkit_add_test(bench_cli_test SOURCES cli/bench_cli_test.cpp
     LIBS shadow geom test_support nlohmann_json::nlohmann_json)
+  # --ground, --camera-pos, --look-at, --light-* of render and bench.
+  shadowkit_add_test(view_cli_test SOURCES cli/view_cli_test.cpp
+    LIBS shadow geom test_support nlohmann_json::nlohmann_json LABELS parse)
   # The chart module behind bench's figures (tools/plot.hpp).
   shadowkit_add_test(plot_test SOURCES tools/plot_test.cpp LIBS shadowkit_plot)
   # Renderer core (issue 4): headless context, shadow maps, stencil volumes vs rt.
