@@ -17,10 +17,11 @@ std::string_view trimmed(std::string_view text) {
   return text.substr(first, text.find_last_not_of(" \t") - first + 1);
 }
 
-// One finite decimal number, nothing else ("1e999", "nan", "inf", "1x" are not).
+// One finite decimal number, nothing else ("1e999", "nan", "inf", "1x", "0x1" are not).
 std::optional<double> parse_finite(std::string_view text) {
   text = trimmed(text);
-  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  // from_chars takes no '+'; a single one is still a number ("+-1" is not).
+  if (text.size() > 1 && text.front() == '+' && text[1] != '-') text.remove_prefix(1);
   double value = 0.0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (text.empty() || ec != std::errc() || end != text.data() + text.size() ||

@@ -125,8 +125,8 @@ TEST_F(ViewCli, CameraFlagsMoveTheView) {
 
 TEST_F(ViewCli, BadTriplesAreOneLineErrorsNamingTheFlag) {
   const std::string obj = cube();
-  const char* bad[] = {"1,2",       "a,b,c",   "nan,0,0", "1,2,3,", "1,,2",   "inf,0,0",
-                       "1e999,0,0", "1,2,3,4", "",        "1;2;3",  "0x1,2,3"};
+  const char* bad[] = {"1,2",     "a,b,c", "nan,0,0", "1,2,3,",  "1,,2",    "inf,0,0", "1e999,0,0",
+                       "1,2,3,4", "",      "1;2;3",   "0x1,2,3", "+-1,2,3", "1 2,3,4"};
   for (const char* command : {"render", "bench"}) {
     for (const char* flag : {"--camera-pos", "--look-at", "--light-pos", "--light-dir"}) {
       for (const char* text : bad) {
@@ -144,8 +144,9 @@ TEST_F(ViewCli, BadTriplesAreOneLineErrorsNamingTheFlag) {
             std::string::npos);
   EXPECT_NE(expect_usage_error({"render", obj, "--light-kind", "area"}).find("--light-kind"),
             std::string::npos);
-  // Spaces around the numbers are fine.
-  const CliResult spaced = run_cli({"render", obj, "--size", "16x12", "--camera-pos", " 3, 2 ,4"});
+  // Spaces around the numbers and a leading '+' are fine.
+  const CliResult spaced = run_cli(
+      {"render", obj, "--size", "16x12", "--camera-pos", " 3, +2 ,4", "--look-at", "0,0,0"});
   EXPECT_NE(spaced.exit_code, 2) << spaced.err;
 }
 
