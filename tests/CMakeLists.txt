@@ -63,6 +63,8 @@ shadowkit_add_test(light_space_test SOURCES geom/light_space_test.cpp LIBS geom)
 shadowkit_add_test(occupied_intervals_test SOURCES geom/occupied_intervals_test.cpp LIBS geom)
 shadowkit_add_test(loop_caps_test SOURCES geom/loop_caps_test.cpp LIBS geom)
 shadowkit_add_test(winding_number_test SOURCES geom/winding_number_test.cpp LIBS geom test_meshes)
+# The receiving floor of --ground.
+shadowkit_add_test(ground_test SOURCES geom/ground_test.cpp LIBS geom test_meshes)
 shadowkit_add_test(prepared_test SOURCES geom/prepared_test.cpp
   LIBS geom test_support nlohmann_json::nlohmann_json LABELS parse)
 target_include_directories(prepared_test PRIVATE ${PROJECT_SOURCE_DIR}/libgeom/src)
@@ -102,10 +104,15 @@ if(SHADOWKIT_BUILD_RENDERER)
     LIBS shadow geom test_support nlohmann_json::nlohmann_json LABELS parse)
   shadowkit_add_test(bench_cli_test SOURCES cli/bench_cli_test.cpp
     LIBS shadow geom test_support nlohmann_json::nlohmann_json)
+  # --ground, --camera-pos, --look-at, --light-* of render and bench.
+  shadowkit_add_test(view_cli_test SOURCES cli/view_cli_test.cpp
+    LIBS shadow geom test_support nlohmann_json::nlohmann_json LABELS parse)
   # The chart module behind bench's figures (tools/plot.hpp).
   shadowkit_add_test(plot_test SOURCES tools/plot_test.cpp LIBS shadowkit_plot)
   # Renderer core (issue 4): headless context, shadow maps, stencil volumes vs rt.
   shadowkit_add_test(context_test SOURCES shadow/context_test.cpp LIBS shadow samples geom)
+  # make_frame's camera and light overrides (--camera-pos, --light-dir, ...).
+  shadowkit_add_test(frame_test SOURCES shadow/frame_test.cpp LIBS shadow samples geom)
   shadowkit_add_test(stencil_volume_test SOURCES shadow/stencil_volume_test.cpp LIBS shadow samples geom)
   shadowkit_add_test(hybrid_test SOURCES shadow/hybrid_test.cpp LIBS shadow samples geom)
   # CC shadow volumes (issue 6): culled and clamped volumes, masks equal to sv-zfail's.
