@@ -115,6 +115,8 @@ if(SHADOWKIT_BUILD_RENDERER)
   shadowkit_add_test(frame_test SOURCES shadow/frame_test.cpp LIBS shadow samples geom)
   shadowkit_add_test(stencil_volume_test SOURCES shadow/stencil_volume_test.cpp LIBS shadow samples geom)
   shadowkit_add_test(hybrid_test SOURCES shadow/hybrid_test.cpp LIBS shadow samples geom)
+  shadowkit_add_test(corpus_models_test SOURCES shadow/corpus_models_test.cpp
+    LIBS shadow samples geom test_support)
   # CC shadow volumes (issue 6): culled and clamped volumes, masks equal to sv-zfail's.
   shadowkit_add_test(cc_volume_test SOURCES shadow/cc_volume_test.cpp LIBS shadow samples geom test_meshes)
   target_include_directories(cc_volume_test PRIVATE ${PROJECT_SOURCE_DIR}/libshadow/src)

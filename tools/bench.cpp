@@ -855,7 +855,8 @@ int run_bench(const BenchArgs& args) {
 
   geom::Result<shadow::Context> context = shadow::Context::create();
   if (!context) return fail(context.error().to_string());
-  geom::Result<shadow::Renderer> renderer = shadow::Renderer::create(*context, *scene);
+  geom::Result<shadow::Renderer> renderer =
+      shadow::Renderer::create(*context, *scene, casters(args.view));
   if (!renderer) return fail(args.scene + ": " + renderer.error().message);
   print_warnings(args.scene, renderer->warnings());
   if (args.orbit) {

@@ -75,7 +75,8 @@ int run_render(const RenderArgs& args) {
 
   geom::Result<shadow::Context> context = shadow::Context::create();
   if (!context) return fail(context.error().to_string());
-  geom::Result<shadow::Renderer> renderer = shadow::Renderer::create(*context, *scene);
+  geom::Result<shadow::Renderer> renderer =
+      shadow::Renderer::create(*context, *scene, casters(args.view));
   if (!renderer) return fail(args.scene + ": " + renderer.error().message);
   for (const std::string& warning : renderer->warnings()) {
     std::fprintf(stderr, "shadowkit render: %s: warning: %s\n", args.scene.c_str(),

@@ -88,6 +88,12 @@ void add_view_flags(CLI::App& app, ViewFlags& flags) {
   app.add_option("--light-kind", flags.light_kind,
                  "Light kind: point, spot or directional (default: the chosen light's)")
       ->type_name("KIND");
+  app.add_option("--casters", flags.casters,
+                 "Which meshes cast: all (valid closed blockers by their silhouettes, the others "
+                 "as triangle soups), valid (the others only receive), soup (every mesh as a "
+                 "soup: what the general path costs)")
+      ->check(CLI::IsMember({"all", "valid", "soup"}))
+      ->capture_default_str();
 }
 
 geom::Result<shadow::FrameOptions> frame_options(const ViewFlags& flags, int width, int height) {
@@ -118,6 +124,12 @@ geom::Result<shadow::FrameOptions> frame_options(const ViewFlags& flags, int wid
 
 void apply_scene_flags(const ViewFlags& flags, geom::Scene& scene) {
   if (flags.ground) geom::add_ground(scene);
+}
+
+shadow::Casters casters(const ViewFlags& flags) {
+  if (flags.casters == "valid") return shadow::Casters::kValid;
+  if (flags.casters == "soup") return shadow::Casters::kSoup;
+  return shadow::Casters::kAll;
 }
 
 }  // namespace tools

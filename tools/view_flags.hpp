@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The scene and view flags that every rendering command shares (--camera, --light, --ground,
-// --camera-pos, --look-at, --light-pos, --light-dir, --light-kind): declared once, turned
-// into shadow::FrameOptions and scene changes once.
+// --camera-pos, --look-at, --light-pos, --light-dir, --light-kind, --casters): declared once,
+// turned into shadow::FrameOptions and scene changes once.
 #pragma once
 
 #include <optional>
@@ -12,6 +12,7 @@
 #include "geom/error.hpp"
 #include "geom/scene.hpp"
 #include "shadow/frame.hpp"
+#include "shadow/renderer.hpp"
 
 namespace tools {
 
@@ -23,7 +24,8 @@ struct ViewFlags {
   std::optional<std::string> look_at;
   std::optional<std::string> light_pos;
   std::optional<std::string> light_dir;
-  std::string light_kind;  // point, spot, directional; empty: the chosen light's
+  std::string light_kind;       // point, spot, directional; empty: the chosen light's
+  std::string casters = "all";  // all, valid or soup (shadow::Casters)
 };
 
 void add_view_flags(CLI::App& app, ViewFlags& flags);
@@ -38,5 +40,8 @@ geom::Result<shadow::FrameOptions> frame_options(const ViewFlags& flags, int wid
 // before make_frame, so that a framing camera and light, and a camera given only a position,
 // frame the scene with its ground.
 void apply_scene_flags(const ViewFlags& flags, geom::Scene& scene);
+
+// Which meshes cast, and how (--casters), for shadow::Renderer::create.
+shadow::Casters casters(const ViewFlags& flags);
 
 }  // namespace tools

@@ -41,8 +41,11 @@ Mesh ground_mesh(const Bounds& scene_bounds) {
   const double horizontal = std::max(extent.x, extent.z);
   const double side = std::max({1.5 * horizontal, horizontal + 2.0 * extent.y, scale});
   const glm::dvec3 centre = bounds.center();
-  const glm::dvec3 lo(centre.x - 0.5 * side, bounds.min.y - 0.01 * scale, centre.z - 0.5 * side);
-  const glm::dvec3 hi(centre.x + 0.5 * side, bounds.min.y, centre.z + 0.5 * side);
+  // A hair below the scene: a horizontal face at its lowest height (a plane, a box's bottom)
+  // would otherwise lie in the ground's top, and neither could shadow the other.
+  const double top = bounds.min.y - kGroundGap * scale;
+  const glm::dvec3 lo(centre.x - 0.5 * side, top - 0.01 * scale, centre.z - 0.5 * side);
+  const glm::dvec3 hi(centre.x + 0.5 * side, top, centre.z + 0.5 * side);
   Mesh mesh;
   mesh.name = "ground";
   // Corner i takes hi on x, y, z where bit 0, 1, 2 of i is set.

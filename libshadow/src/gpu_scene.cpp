@@ -156,11 +156,12 @@ geom::Result<GpuScene> GpuScene::create(const geom::Scene& scene, Casters caster
     append_scene_vertices(world, albedo_for(i), vertices, out.bounds);
     // Blocker test: geom::validate of the mesh, once per mesh (an affine placement keeps
     // every property it checks; world_mesh corrects the winding of mirrored instances).
-    if (!verdicts[instance.mesh]) {
+    if (!verdicts[instance.mesh] && casters != Casters::kSoup) {
       const geom::ValidationReport report = geom::validate(scene.meshes[instance.mesh]);
       verdicts[instance.mesh] = report.valid_blocker ? std::string() : geom::shadow_meaning(report);
     }
-    std::string why = *verdicts[instance.mesh];
+    std::string why = casters == Casters::kSoup ? "every caster as a soup (Casters::kSoup)"
+                                                : *verdicts[instance.mesh];
     geom::WeldResult welded = geom::weld(world);
     geom::Result<geom::EdgeAdjacency> adjacency = geom::EdgeAdjacency{};
     if (why.empty()) {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The floor --ground adds: a valid blocker whose top face is the scene's lowest height and
+// The floor --ground adds: a valid blocker whose top face lies just below the scene and
 // whose footprint holds the scene's, with room around it for shadows.
 #include "geom/ground.hpp"
 
@@ -41,8 +41,10 @@ TEST(Ground, IsAValidBlockerUnderTheScene) {
   EXPECT_TRUE(geom::validate(ground).valid_blocker);
 
   const geom::Bounds slab = geom::compute_bounds(ground);
-  EXPECT_DOUBLE_EQ(slab.max.y, before.min.y);  // the top face is the scene's lowest height
   const double diagonal = before.diagonal();
+  // The top face lies a hair below the scene's lowest height.
+  EXPECT_NEAR(slab.max.y, before.min.y - geom::kGroundGap * diagonal, 1e-12);
+  EXPECT_LT(slab.max.y, before.min.y);
   EXPECT_NEAR(slab.max.y - slab.min.y, 0.01 * diagonal, 1e-12);
   // The footprint holds the scene's, centred, and reaches beyond it on every side.
   EXPECT_LT(slab.min.x, before.min.x);
@@ -65,7 +67,9 @@ TEST(Ground, FlatScenesGetAFloorWiderThanThemselves) {
   const geom::Mesh ground = geom::ground_mesh(geom::compute_bounds(quad));
   EXPECT_TRUE(geom::validate(ground).valid_blocker);
   const geom::Bounds slab = geom::compute_bounds(ground);
-  EXPECT_DOUBLE_EQ(slab.max.y, 5.0);
+  // Below the quad, not in its plane: a plane lying on the ground could not shadow it.
+  EXPECT_LT(slab.max.y, 5.0);
+  EXPECT_GT(slab.max.y, 5.0 - 0.01 * slab.diagonal());
   EXPECT_NEAR(slab.max.x - slab.min.x, 15.0, 1e-9);  // 1.5 times the largest extent
   EXPECT_NEAR(slab.max.z - slab.min.z, 15.0, 1e-9);
 }
@@ -76,7 +80,8 @@ TEST(Ground, EmptyAndPointLikeScenesStillGetAValidSlab) {
   point.extend({1000.0, 2000.0, -3000.0});
   const geom::Mesh ground = geom::ground_mesh(point);
   EXPECT_TRUE(geom::validate(ground).valid_blocker);
-  EXPECT_DOUBLE_EQ(geom::compute_bounds(ground).max.y, 2000.0);
+  EXPECT_LT(geom::compute_bounds(ground).max.y, 2000.0);
+  EXPECT_GT(geom::compute_bounds(ground).max.y, 1999.0);
 }
 
 TEST(Ground, TakesAFreeName) {

@@ -8,12 +8,15 @@
 
 namespace geom {
 
-// A thin box, closed and outward (a valid blocker), whose top face lies at bounds.min.y
-// (+Y is up), centred under the bounds horizontally. Its square side is the largest of
-// 1.5 times the bounds' largest horizontal extent, that extent plus twice their height (a
-// light 45 degrees or more above the horizon, from any side, casts the scene's shadow within
-// it) and the bounds' diagonal; its thickness is 1% of the diagonal. Empty bounds are taken
-// as the cube [-0.5, 0.5]^3, flat or point-like ones get a size from their coordinates'
+// The ground's top lies this fraction of the scene's size (its diagonal) below the scene.
+inline constexpr double kGroundGap = 0.002;
+
+// A thin box, closed and outward (a valid blocker), whose top face lies kGroundGap times
+// the diagonal below bounds.min.y (+Y is up), centred under the bounds horizontally. Its square
+// side is the largest of 1.5 times the bounds' largest horizontal extent, that extent plus twice
+// their height (a light 45 degrees or more above the horizon, from any side, casts the scene's
+// shadow within it) and the bounds' diagonal; its thickness is 1% of the diagonal. Empty bounds are
+// taken as the cube [-0.5, 0.5]^3, flat or point-like ones get a size from their coordinates'
 // magnitude. The mesh is named "ground".
 Mesh ground_mesh(const Bounds& bounds);
 

@@ -19,9 +19,11 @@
 
 namespace shadow {
 
-// Which meshes cast shadows: every one (valid closed blockers through their silhouettes,
-// the others as triangle soups), or only the valid closed blockers (the others receive only).
-enum class Casters { kAll, kValid };
+// Which meshes cast shadows, and how: every one (valid closed blockers through their
+// silhouettes, the others as triangle soups), only the valid closed blockers (the others
+// receive only: today's experiments), or every one as a triangle soup (to measure what the
+// general path costs on closed meshes).
+enum class Casters { kAll, kValid, kSoup };
 
 struct RenderOptions {
   std::string method = "sv-zfail";  // a name from methods()
