@@ -36,6 +36,7 @@ add_library(geom STATIC
   src/convexity.cpp
   src/shadow_volume.cpp
   src/soup_volume.cpp
+  src/closed_parts.cpp
   src/kd_split.cpp
   src/hierarchy.cpp
 )

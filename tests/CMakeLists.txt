@@ -88,6 +88,7 @@ shadowkit_add_test(silhouette_test SOURCES geom/silhouette_test.cpp LIBS geom)
 shadowkit_add_test(convexity_test SOURCES geom/convexity_test.cpp LIBS geom)
 shadowkit_add_test(shadow_volume_test SOURCES geom/shadow_volume_test.cpp LIBS geom)
 shadowkit_add_test(soup_volume_test SOURCES geom/soup_volume_test.cpp LIBS geom)
+shadowkit_add_test(closed_parts_test SOURCES geom/closed_parts_test.cpp LIBS geom)
 shadowkit_add_test(kd_split_test SOURCES geom/kd_split_test.cpp LIBS geom)
 shadowkit_add_test(hierarchy_test SOURCES geom/hierarchy_test.cpp LIBS geom)
 shadowkit_add_test(prep_corpus_test SOURCES geom/prep_corpus_test.cpp LIBS geom test_support
@@ -107,6 +108,9 @@ if(SHADOWKIT_BUILD_RENDERER)
   # --ground, --camera-pos, --look-at, --light-* of render and bench.
   shadowkit_add_test(view_cli_test SOURCES cli/view_cli_test.cpp
     LIBS shadow geom test_support nlohmann_json::nlohmann_json LABELS parse)
+  # render reads prep's output: same masks, prep's verdicts.
+  shadowkit_add_test(render_prepared_cli_test SOURCES cli/render_prepared_cli_test.cpp
+    LIBS shadow geom test_support nlohmann_json::nlohmann_json)
   # The chart module behind bench's figures (tools/plot.hpp).
   shadowkit_add_test(plot_test SOURCES tools/plot_test.cpp LIBS shadowkit_plot)
   # Renderer core (issue 4): headless context, shadow maps, stencil volumes vs rt.

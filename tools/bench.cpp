@@ -843,11 +843,12 @@ int run_bench(const BenchArgs& args) {
   if (!methods) return fail(methods.error().message);
   geom::Result<std::vector<int>> sizes = parse_shadow_maps(args.shadow_maps);
   if (!sizes) return fail(sizes.error().message);
-  geom::Result<geom::Scene> scene = geom::load(args.scene);
-  if (!scene) return fail(scene.error().to_string());
-  print_warnings(args.scene, scene->warnings);
-  apply_scene_flags(args.view, *scene);
-  geom::Result<shadow::Frame> frame = shadow::make_frame(*scene, *frame_options);
+  geom::Result<geom::PreparedScene> input = load_render_scene(args.scene);
+  if (!input) return fail(input.error().to_string());
+  geom::Scene& scene = input->scene;
+  print_warnings(args.scene, scene.warnings);
+  apply_scene_flags(args.view, scene);
+  geom::Result<shadow::Frame> frame = shadow::make_frame(scene, *frame_options);
   if (!frame) return fail(args.scene + ": " + frame.error().message);
   const fs::path out = args.out.empty() ? fs::path("bench-" + fs::path(args.scene).stem().string())
                                         : fs::path(args.out);
@@ -856,11 +857,11 @@ int run_bench(const BenchArgs& args) {
   geom::Result<shadow::Context> context = shadow::Context::create();
   if (!context) return fail(context.error().to_string());
   geom::Result<shadow::Renderer> renderer =
-      shadow::Renderer::create(*context, *scene, casters(args.view));
+      shadow::Renderer::create(*context, *input, casters(args.view));
   if (!renderer) return fail(args.scene + ": " + renderer.error().message);
   print_warnings(args.scene, renderer->warnings());
   if (args.orbit) {
-    return run_orbit(args, *context, *renderer, *frame, geom::world_bounds(*scene).center(), out);
+    return run_orbit(args, *context, *renderer, *frame, geom::world_bounds(scene).center(), out);
   }
 
   geom::Result<shadow::RenderResult> reference =

@@ -48,7 +48,7 @@ int run_render_demo(const RenderDemoOptions& options) {
   if (!prepared) return fail(prepared.error());
   if (geom::Status s = geom::write_prepared(*prepared, prepared_path); !s) return fail(s.error());
 
-  geom::Result<geom::Scene> loaded = geom::load(prepared_path);
+  geom::Result<geom::PreparedScene> loaded = geom::read_prepared(prepared_path);
   if (!loaded) return fail(loaded.error());
   geom::Result<shadow::Context> context = shadow::Context::create();
   if (!context) return fail(context.error());
@@ -58,7 +58,7 @@ int run_render_demo(const RenderDemoOptions& options) {
     std::printf("   warning: %s\n", warning.c_str());
   }
   geom::Result<shadow::Frame> frame =
-      shadow::make_frame(*loaded, {.width = options.width, .height = options.height});
+      shadow::make_frame(loaded->scene, {.width = options.width, .height = options.height});
   if (!frame) return fail(frame.error());
 
   std::printf("7. shadowkit render %s --method M for every method, %dx%d -> %s/\n",

@@ -59,16 +59,17 @@ int run_render(const RenderArgs& args) {
           args.scene, {{"-o", args.image}, {"--mask", args.mask}, {"--stats", args.stats}})) {
     return fail(*refused);
   }
-  geom::Result<geom::Scene> scene = geom::load(args.scene);
-  if (!scene) return fail(scene.error().to_string());
-  for (const std::string& warning : scene->warnings) {
+  geom::Result<geom::PreparedScene> input = load_render_scene(args.scene);
+  if (!input) return fail(input.error().to_string());
+  geom::Scene& scene = input->scene;
+  for (const std::string& warning : scene.warnings) {
     std::fprintf(stderr, "shadowkit render: %s: warning: %s\n", args.scene.c_str(),
                  warning.c_str());
   }
-  apply_scene_flags(args.view, *scene);
-  geom::Result<shadow::Frame> frame = shadow::make_frame(*scene, *frame_options);
+  apply_scene_flags(args.view, scene);
+  geom::Result<shadow::Frame> frame = shadow::make_frame(scene, *frame_options);
   if (!frame) return fail(args.scene + ": " + frame.error().message);
-  for (const std::string& warning : shadow::frame_warnings(*scene, *frame)) {
+  for (const std::string& warning : shadow::frame_warnings(scene, *frame)) {
     std::fprintf(stderr, "shadowkit render: %s: warning: %s\n", args.scene.c_str(),
                  warning.c_str());
   }
@@ -76,7 +77,7 @@ int run_render(const RenderArgs& args) {
   geom::Result<shadow::Context> context = shadow::Context::create();
   if (!context) return fail(context.error().to_string());
   geom::Result<shadow::Renderer> renderer =
-      shadow::Renderer::create(*context, *scene, casters(args.view));
+      shadow::Renderer::create(*context, *input, casters(args.view));
   if (!renderer) return fail(args.scene + ": " + renderer.error().message);
   for (const std::string& warning : renderer->warnings()) {
     std::fprintf(stderr, "shadowkit render: %s: warning: %s\n", args.scene.c_str(),

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "geom/ground.hpp"
+#include "geom/io.hpp"
 
 namespace tools {
 namespace {
@@ -124,6 +125,13 @@ geom::Result<shadow::FrameOptions> frame_options(const ViewFlags& flags, int wid
 
 void apply_scene_flags(const ViewFlags& flags, geom::Scene& scene) {
   if (flags.ground) geom::add_ground(scene);
+}
+
+geom::Result<geom::PreparedScene> load_render_scene(const std::string& path) {
+  if (geom::is_prepared_file(path)) return geom::read_prepared(path);
+  geom::Result<geom::Scene> scene = geom::load(path);
+  if (!scene) return scene.error();
+  return geom::PreparedScene{.scene = std::move(scene.value())};
 }
 
 shadow::Casters casters(const ViewFlags& flags) {

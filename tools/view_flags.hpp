@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "geom/error.hpp"
+#include "geom/prepared.hpp"
 #include "geom/scene.hpp"
 #include "shadow/frame.hpp"
 #include "shadow/renderer.hpp"
@@ -40,6 +41,11 @@ geom::Result<shadow::FrameOptions> frame_options(const ViewFlags& flags, int wid
 // before make_frame, so that a framing camera and light, and a camera given only a position,
 // frame the scene with its ground.
 void apply_scene_flags(const ViewFlags& flags, geom::Scene& scene);
+
+// The scene a rendering command reads: a prepared .glb (shadowkit prep) with prep's
+// verdicts, so that nothing is validated again, or any other scene file, prepared in memory
+// by the renderer (no verdicts).
+geom::Result<geom::PreparedScene> load_render_scene(const std::string& path);
 
 // Which meshes cast, and how (--casters), for shadow::Renderer::create.
 shadow::Casters casters(const ViewFlags& flags);

@@ -5,6 +5,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "geom/union_find.hpp"
+
 namespace geom {
 namespace {
 
@@ -17,19 +19,13 @@ uint32_t far_vertex(const Mesh& mesh, uint32_t face, const Edge& edge) {
   return mesh.indices[3 * face];
 }
 
-uint32_t root(std::vector<uint32_t>& parent, uint32_t f) {
-  while (parent[f] != f) f = parent[f] = parent[parent[f]];
-  return f;
-}
-
 }  // namespace
 
 bool is_convex(const Mesh& mesh, const EdgeAdjacency& adjacency) {
   const size_t faces = mesh.face_count();
   if (faces == 0 || !adjacency.closed() || adjacency.face_count() != faces) return false;
   const double tolerance = 1e-9 * compute_bounds(mesh).diagonal();
-  std::vector<uint32_t> parent(faces);
-  std::iota(parent.begin(), parent.end(), 0u);
+  UnionFind joined(faces);
   size_t pieces = faces;
   for (const Edge& e : adjacency.edges) {
     if (e.face0 == kNoFace || e.face1 == kNoFace) return false;
@@ -41,11 +37,7 @@ bool is_convex(const Mesh& mesh, const EdgeAdjacency& adjacency) {
     if (!(length > 0.0)) return false;
     const glm::dvec3& p = mesh.positions[far_vertex(mesh, e.face1, e)];
     if (glm::dot(normal / length, p - a) > tolerance) return false;
-    const uint32_t r0 = root(parent, e.face0), r1 = root(parent, e.face1);
-    if (r0 != r1) {
-      parent[r0] = r1;
-      --pieces;
-    }
+    if (joined.unite(e.face0, e.face1)) --pieces;
   }
   return pieces == 1;
 }

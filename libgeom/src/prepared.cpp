@@ -52,6 +52,7 @@ Result<PreparedScene> prepare(const Scene& scene, const PrepareOptions& options)
     Mesh candidate = mesh;
     const ValidationReport report = validate(mesh, options.validate_options);
     pm.verdict.blocker = report.valid_blocker;
+    pm.verdict.self_intersection_free = report.self_intersecting_pair_count.value_or(1) == 0;
     if (!report.valid_blocker) {
       pm.verdict.reason = shadow_meaning(report);
       if (options.repair) {
@@ -64,7 +65,7 @@ Result<PreparedScene> prepare(const Scene& scene, const PrepareOptions& options)
           const ValidationReport after = validate(again, options.validate_options);
           if (after.valid_blocker) {
             candidate = std::move(again);
-            pm.verdict = {true, true, ""};
+            pm.verdict = {true, true, "", true};
           } else {
             pm.verdict.reason =
                 "repaired, but invalid once rounded to float: " + shadow_meaning(after);

@@ -14,6 +14,7 @@
 #include <glm/geometric.hpp>
 
 #include "cgal/repair_cgal.hpp"
+#include "geom/union_find.hpp"
 #include "geom/validate.hpp"
 #include "geom/weld.hpp"
 
@@ -134,12 +135,7 @@ FaceDrops drop_degenerate_and_duplicates(Mesh& mesh) {
 // Edge-connected components of faces (union-find over shared undirected edges).
 std::vector<uint32_t> face_components(const Mesh& mesh, size_t& count) {
   const size_t n = mesh.face_count();
-  std::vector<uint32_t> parent(n);
-  std::iota(parent.begin(), parent.end(), 0u);
-  auto find = [&](uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
+  UnionFind joined(n);
   std::unordered_map<uint64_t, uint32_t> edge_face;
   edge_face.reserve(3 * n);
   for (uint32_t f = 0; f < n; ++f) {
@@ -147,13 +143,13 @@ std::vector<uint32_t> face_components(const Mesh& mesh, size_t& count) {
       uint32_t a = mesh.indices[3 * f + k], b = mesh.indices[3 * f + (k + 1) % 3];
       if (a > b) std::swap(a, b);
       auto [it, inserted] = edge_face.emplace((uint64_t{a} << 32) | b, f);
-      if (!inserted) parent[find(f)] = find(it->second);
+      if (!inserted) joined.unite(f, it->second);
     }
   }
   std::vector<uint32_t> label(n), id(n, UINT32_MAX);
   count = 0;
   for (uint32_t f = 0; f < n; ++f) {
-    const uint32_t r = find(f);
+    const uint32_t r = joined.find(f);
     if (id[r] == UINT32_MAX) id[r] = static_cast<uint32_t>(count++);
     label[f] = id[r];
   }

@@ -9,7 +9,9 @@
 
 #include <glm/geometric.hpp>
 
+#include "geom/closed_parts.hpp"
 #include "geom/convexity.hpp"
+#include "geom/union_find.hpp"
 #include "geom/validate.hpp"
 #include "geom/weld.hpp"
 
@@ -55,19 +57,14 @@ bool nearly_convex(const geom::Mesh& piece) {
 std::vector<GpuScene::Blocker::Piece> pieces_of(const geom::Mesh& mesh,
                                                 const geom::EdgeAdjacency& adjacency) {
   const size_t faces = mesh.face_count();
-  std::vector<uint32_t> parent(faces);
-  for (uint32_t f = 0; f < faces; ++f) parent[f] = f;
-  auto root = [&](uint32_t f) {
-    while (parent[f] != f) f = parent[f] = parent[parent[f]];
-    return f;
-  };
+  geom::UnionFind joined(faces);
   for (const geom::Edge& e : adjacency.edges) {
-    if (e.face1 != geom::kNoFace) parent[root(e.face0)] = root(e.face1);
+    if (e.face1 != geom::kNoFace) joined.unite(e.face0, e.face1);
   }
   std::vector<GpuScene::Blocker::Piece> pieces;
   std::vector<uint32_t> piece_of(faces, geom::kNoFace);
   for (uint32_t f = 0; f < faces; ++f) {
-    uint32_t& piece = piece_of[root(f)];
+    uint32_t& piece = piece_of[joined.find(f)];
     if (piece == geom::kNoFace) {
       piece = static_cast<uint32_t>(pieces.size());
       pieces.emplace_back();
@@ -75,19 +72,8 @@ std::vector<GpuScene::Blocker::Piece> pieces_of(const geom::Mesh& mesh,
     pieces[piece].faces.push_back(f);
   }
   for (GpuScene::Blocker::Piece& piece : pieces) {
-    geom::Mesh part;
-    std::vector<uint32_t> vertex_of(mesh.vertex_count(), geom::kNoFace);
-    for (uint32_t f : piece.faces) {
-      for (int k = 0; k < 3; ++k) {
-        const uint32_t v = mesh.indices[3 * f + k];
-        if (vertex_of[v] == geom::kNoFace) {
-          vertex_of[v] = static_cast<uint32_t>(part.positions.size());
-          part.positions.push_back(mesh.positions[v]);
-          piece.box.extend(mesh.positions[v]);
-        }
-        part.indices.push_back(vertex_of[v]);
-      }
-    }
+    const geom::Mesh part = geom::submesh(mesh, piece.faces);
+    piece.box = geom::compute_bounds(part);
     const geom::Result<geom::EdgeAdjacency> part_adjacency = geom::build_edge_adjacency(part);
     piece.convex =
         part_adjacency.ok() && (geom::is_convex(part, *part_adjacency) || nearly_convex(part));
@@ -142,11 +128,94 @@ void append_caster_positions(const geom::Mesh& mesh, std::vector<glm::vec4>& out
 
 }  // namespace
 
-geom::Result<GpuScene> GpuScene::create(const geom::Scene& scene, Casters casters) {
+namespace {
+
+// The casters' triangles for the light's depth maps: closed blockers first, then soups.
+struct CasterTriangles {
+  std::vector<glm::vec4> closed, soup;
+};
+
+// What validation said of one mesh, once per mesh (an affine placement keeps every property
+// it checks; world_mesh corrects the winding of mirrored instances).
+struct Verdict {
+  bool valid = false;
+  bool self_intersection_free = false;  // checked, and none found
+  std::string why;                      // geom::shadow_meaning, when not valid
+};
+
+Verdict verdict_of(const geom::Mesh& mesh) {
+  const geom::ValidationReport report = geom::validate(mesh);
+  return {.valid = report.valid_blocker,
+          .self_intersection_free = report.self_intersecting_pair_count.value_or(1) == 0,
+          .why = report.valid_blocker ? std::string() : geom::shadow_meaning(report)};
+}
+
+Verdict verdict_from(const geom::MeshVerdict& known) {
+  return {.valid = known.blocker,
+          .self_intersection_free = known.blocker || known.self_intersection_free,
+          .why = known.reason};
+}
+
+void add_to_blocker_scene(GpuScene& out, const std::string& name, const geom::Mesh& mesh) {
+  out.blocker_scene.meshes.push_back(mesh);
+  out.blocker_scene.instances.push_back(
+      {name, static_cast<uint32_t>(out.blocker_scene.meshes.size() - 1), glm::dmat4(1.0)});
+}
+
+// A closed, outward caster whose edge adjacency built: the silhouette path.
+void add_closed_caster(GpuScene& out, const std::string& name, geom::Mesh mesh,
+                       geom::EdgeAdjacency adjacency, CasterTriangles& triangles) {
+  append_caster_positions(mesh, triangles.closed, out.blocker_bounds);
+  add_to_blocker_scene(out, name, mesh);
+  std::vector<GpuScene::Blocker::Piece> pieces = pieces_of(mesh, adjacency);
+  out.blockers.push_back({name, std::move(mesh), std::move(adjacency), std::move(pieces)});
+}
+
+void add_soup_caster(GpuScene& out, const std::string& name, geom::Mesh mesh,
+                     CasterTriangles& triangles) {
+  if (mesh.face_count() == 0) return;
+  append_caster_positions(mesh, triangles.soup, out.blocker_bounds);
+  add_to_blocker_scene(out, name, mesh);
+  geom::SoupEdges edges = geom::build_soup_edges(mesh);
+  out.soups.push_back({name, std::move(mesh), std::move(edges)});
+}
+
+// A mesh that is not a valid blocker: its closed parts (when `split`) take the silhouette
+// path, the rest casts as a soup.
+CasterPath add_general_caster(GpuScene& out, const std::string& name, const geom::Mesh& welded,
+                              const Verdict& verdict, bool split, CasterTriangles& triangles) {
+  CasterPath path{.name = name, .why = verdict.why};
+  // A part may intersect itself only where the whole mesh was not checked clean: such a
+  // part's silhouette counts could cancel, a soup's cannot.
+  auto keep = [&verdict](const geom::Mesh& part) {
+    return verdict.self_intersection_free ||
+           geom::validate(part).self_intersecting_pair_count.value_or(1) == 0;
+  };
+  geom::ClosedParts parts =
+      split ? geom::split_closed_parts(welded, keep) : geom::ClosedParts{.rest = welded};
+  for (geom::Mesh& part : parts.closed) {
+    geom::Result<geom::EdgeAdjacency> adjacency = geom::build_edge_adjacency(part);
+    if (!adjacency) {  // not expected of a closed part; its faces still cast
+      append_mesh(parts.rest, part);
+      continue;
+    }
+    path.silhouette_faces += part.face_count();
+    add_closed_caster(out, name, std::move(part), std::move(adjacency.value()), triangles);
+  }
+  path.soup_faces = parts.rest.face_count();
+  path.path = path.soup_faces == 0 ? "silhouette" : (path.silhouette_faces == 0 ? "soup" : "mixed");
+  add_soup_caster(out, name, std::move(parts.rest), triangles);
+  return path;
+}
+
+}  // namespace
+
+geom::Result<GpuScene> GpuScene::create(const geom::Scene& scene, Casters casters,
+                                        std::span<const geom::MeshVerdict> known) {
   GpuScene out;
   std::vector<SceneVertex> vertices;
-  std::vector<glm::vec4> closed_positions, soup_positions;
-  std::vector<std::optional<std::string>> verdicts(scene.meshes.size());  // "" = valid blocker
+  CasterTriangles triangles;
+  std::vector<std::optional<Verdict>> verdicts(scene.meshes.size());
   std::vector<uint8_t> warned(scene.meshes.size(), 0);
   for (size_t i = 0; i < scene.instances.size(); ++i) {
     const geom::Instance& instance = scene.instances[i];
@@ -154,50 +223,38 @@ geom::Result<GpuScene> GpuScene::create(const geom::Scene& scene, Casters caster
     geom::Mesh world = geom::world_mesh(scene, instance);
     if (world.face_count() == 0) continue;
     append_scene_vertices(world, albedo_for(i), vertices, out.bounds);
-    // Blocker test: geom::validate of the mesh, once per mesh (an affine placement keeps
-    // every property it checks; world_mesh corrects the winding of mirrored instances).
-    if (!verdicts[instance.mesh] && casters != Casters::kSoup) {
-      const geom::ValidationReport report = geom::validate(scene.meshes[instance.mesh]);
-      verdicts[instance.mesh] = report.valid_blocker ? std::string() : geom::shadow_meaning(report);
+    if (!verdicts[instance.mesh]) {
+      verdicts[instance.mesh] =
+          casters == Casters::kSoup      ? Verdict{.why = "every caster as a soup (--casters soup)"}
+          : instance.mesh < known.size() ? verdict_from(known[instance.mesh])
+                                         : verdict_of(scene.meshes[instance.mesh]);
     }
-    std::string why = casters == Casters::kSoup ? "every caster as a soup (Casters::kSoup)"
-                                                : *verdicts[instance.mesh];
+    Verdict verdict = *verdicts[instance.mesh];
     geom::WeldResult welded = geom::weld(world);
-    geom::Result<geom::EdgeAdjacency> adjacency = geom::EdgeAdjacency{};
-    if (why.empty()) {
-      adjacency = geom::build_edge_adjacency(welded.mesh);
-      if (!adjacency) why = adjacency.error().to_string();
-    }
-    if (why.empty()) {
-      append_caster_positions(welded.mesh, closed_positions, out.blocker_bounds);
-      out.blocker_scene.meshes.push_back(welded.mesh);
-      out.blocker_scene.instances.push_back(
-          {world.name, static_cast<uint32_t>(out.blocker_scene.meshes.size() - 1),
-           glm::dmat4(1.0)});
-      std::vector<GpuScene::Blocker::Piece> pieces = pieces_of(welded.mesh, adjacency.value());
-      out.caster_paths.push_back({world.name, "silhouette", ""});
-      out.blockers.push_back(
-          {world.name, std::move(welded.mesh), std::move(adjacency.value()), std::move(pieces)});
-      continue;
+    if (verdict.valid) {
+      geom::Result<geom::EdgeAdjacency> adjacency = geom::build_edge_adjacency(welded.mesh);
+      if (adjacency) {
+        out.caster_paths.push_back({.name = world.name,
+                                    .path = "silhouette",
+                                    .silhouette_faces = welded.mesh.face_count()});
+        add_closed_caster(out, world.name, std::move(welded.mesh), std::move(adjacency.value()),
+                          triangles);
+        continue;
+      }
+      verdict = {.why = adjacency.error().to_string()};
     }
     if (casters == Casters::kValid) {
       if (!warned[instance.mesh]) {
         const std::string& mesh_name = scene.meshes[instance.mesh].name;
         out.warnings.push_back("mesh '" + (mesh_name.empty() ? world.name : mesh_name) +
-                               "' is drawn as a receiver only (--casters valid): " + why);
+                               "' is drawn as a receiver only (--casters valid): " + verdict.why);
         warned[instance.mesh] = 1;
       }
-      out.caster_paths.push_back({world.name, "none", why});
-      out.receiver_meshes.push_back(std::move(world));
-      continue;
+      out.caster_paths.push_back({.name = world.name, .path = "none", .why = verdict.why});
+    } else {
+      out.caster_paths.push_back(add_general_caster(out, world.name, welded.mesh, verdict,
+                                                    casters != Casters::kSoup, triangles));
     }
-    append_caster_positions(welded.mesh, soup_positions, out.blocker_bounds);
-    out.blocker_scene.meshes.push_back(welded.mesh);
-    out.blocker_scene.instances.push_back(
-        {world.name, static_cast<uint32_t>(out.blocker_scene.meshes.size() - 1), glm::dmat4(1.0)});
-    out.caster_paths.push_back({world.name, "soup", why});
-    geom::SoupEdges edges = geom::build_soup_edges(welded.mesh);
-    out.soups.push_back({world.name, std::move(welded.mesh), std::move(edges)});
     out.receiver_meshes.push_back(std::move(world));
   }
   if (vertices.empty()) {
@@ -218,11 +275,11 @@ geom::Result<GpuScene> GpuScene::create(const geom::Scene& scene, Casters caster
     glVertexArrayAttribFormat(vao, attribs[k], sizes[k], GL_FLOAT, GL_FALSE, offsets[k]);
     glVertexArrayAttribBinding(vao, attribs[k], 0);
   }
-  out.closed_vertex_count_ = static_cast<GLsizei>(closed_positions.size());
-  out.soup_vertex_count_ = static_cast<GLsizei>(soup_positions.size());
-  closed_positions.insert(closed_positions.end(), soup_positions.begin(), soup_positions.end());
-  out.blocker_vertices_ =
-      gl::make_buffer(closed_positions.data(), closed_positions.size() * sizeof(glm::vec4));
+  out.closed_vertex_count_ = static_cast<GLsizei>(triangles.closed.size());
+  out.soup_vertex_count_ = static_cast<GLsizei>(triangles.soup.size());
+  std::vector<glm::vec4>& all = triangles.closed;
+  all.insert(all.end(), triangles.soup.begin(), triangles.soup.end());
+  out.blocker_vertices_ = gl::make_buffer(all.data(), all.size() * sizeof(glm::vec4));
   out.blocker_vao_ = make_position_vao(out.blocker_vertices_, nullptr);
   return out;
 }

@@ -3,12 +3,14 @@
 // (welded world meshes with edge adjacency) that shadow volumes and shadow maps use.
 #pragma once
 
+#include <span>
 #include <string>
 #include <vector>
 
 #include "geom/adjacency.hpp"
 #include "geom/error.hpp"
 #include "geom/mesh.hpp"
+#include "geom/prepared.hpp"
 #include "geom/scene.hpp"
 #include "geom/soup_volume.hpp"
 #include "gl/gl.hpp"
@@ -53,7 +55,10 @@ class GpuScene {
   };
 
   // Uploads `scene`; see Renderer::create for the blocker rule. Errors: no triangles.
-  static geom::Result<GpuScene> create(const geom::Scene& scene, Casters casters = Casters::kAll);
+  // `known`: verdicts already reached (a prepared scene's, by mesh index); meshes past its
+  // end are validated here.
+  static geom::Result<GpuScene> create(const geom::Scene& scene, Casters casters = Casters::kAll,
+                                       std::span<const geom::MeshVerdict> known = {});
 
   // Draws every triangle (attributes 0-2), or the casters' triangles (attribute 0): all, or
   // those of the closed blockers, or those of the soups.

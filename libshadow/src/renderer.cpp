@@ -345,15 +345,36 @@ Renderer::Renderer(Renderer&&) noexcept = default;
 Renderer& Renderer::operator=(Renderer&&) noexcept = default;
 Renderer::~Renderer() = default;
 
-geom::Result<Renderer> Renderer::create(const Context& context, const geom::Scene& scene,
-                                        Casters casters) {
+namespace {
+
+geom::Result<std::unique_ptr<Renderer::State>> make_state(
+    const Context& context, const geom::Scene& scene, Casters casters,
+    std::span<const geom::MeshVerdict> verdicts) {
   context.make_current();
-  geom::Result<GpuScene> gpu = GpuScene::create(scene, casters);
+  geom::Result<GpuScene> gpu = GpuScene::create(scene, casters, verdicts);
   if (!gpu) return gpu.error();
-  auto state = std::make_unique<State>();
+  auto state = std::make_unique<Renderer::State>();
   state->scene = std::move(gpu.value());
   state->warnings = state->scene.warnings;
-  return Renderer(std::move(state));
+  return state;
+}
+
+}  // namespace
+
+geom::Result<Renderer> Renderer::create(const Context& context, const geom::Scene& scene,
+                                        Casters casters) {
+  auto state = make_state(context, scene, casters, {});
+  if (!state) return state.error();
+  return Renderer(std::move(state.value()));
+}
+
+geom::Result<Renderer> Renderer::create(const Context& context, const geom::PreparedScene& prepared,
+                                        Casters casters) {
+  std::vector<geom::MeshVerdict> verdicts;
+  for (const geom::PreparedMesh& pm : prepared.meshes) verdicts.push_back(pm.verdict);
+  auto state = make_state(context, prepared.scene, casters, verdicts);
+  if (!state) return state.error();
+  return Renderer(std::move(state.value()));
 }
 
 const std::vector<std::string>& Renderer::warnings() const {

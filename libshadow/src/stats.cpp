@@ -41,7 +41,11 @@ std::string to_json(const Stats& stats, int indent) {
   if (!stats.casters.empty()) {
     nlohmann::ordered_json casters = nlohmann::ordered_json::array();
     for (const CasterPath& c : stats.casters) {
-      casters.push_back({{"name", c.name}, {"path", c.path}, {"why", c.why}});
+      casters.push_back({{"name", c.name},
+                         {"path", c.path},
+                         {"why", c.why},
+                         {"silhouette_faces", c.silhouette_faces},
+                         {"soup_faces", c.soup_faces}});
     }
     j["casters"] = casters;
   }
@@ -76,15 +80,21 @@ std::string summary(const Stats& stats) {
     out += line;
   }
   if (!stats.casters.empty()) {
-    size_t silhouette = 0, soup = 0;
+    size_t silhouette = 0, soup = 0, mixed = 0;
+    uint64_t silhouette_faces = 0, soup_faces = 0;
     for (const CasterPath& c : stats.casters) {
       silhouette += c.path == "silhouette" ? 1 : 0;
       soup += c.path == "soup" ? 1 : 0;
+      mixed += c.path == "mixed" ? 1 : 0;
+      silhouette_faces += c.silhouette_faces;
+      soup_faces += c.soup_faces;
     }
     std::snprintf(line, sizeof line,
-                  "  casters: %zu on the silhouette path, %zu as triangle soups, %zu receiving "
-                  "only\n",
-                  silhouette, soup, stats.casters.size() - silhouette - soup);
+                  "  casters: %zu on the silhouette path, %zu as triangle soups, %zu mixed, %zu "
+                  "receiving only; faces: %llu by silhouettes, %llu as soups\n",
+                  silhouette, soup, mixed, stats.casters.size() - silhouette - soup - mixed,
+                  static_cast<unsigned long long>(silhouette_faces),
+                  static_cast<unsigned long long>(soup_faces));
     out += line;
   }
   const double pixels = static_cast<double>(stats.width) * stats.height;

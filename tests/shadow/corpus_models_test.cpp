@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "geom/ground.hpp"
 #include "geom/io.hpp"
@@ -63,20 +64,30 @@ struct Case {
 
 class CorpusModel : public ::testing::TestWithParam<Case> {};
 
-TEST_P(CorpusModel, EveryMethodMatchesTheReference) {
-  SHADOWKIT_REQUIRE_GL();
-  const Case& c = GetParam();
-  const fs::path file = model_file(c.model);
-  if (file.empty())
-    SHADOWKIT_SKIP("corpus model " << c.model << " not found (set SHADOWKIT_CORPUS)");
-  geom::Result<geom::Scene> scene = geom::load(file);
-  ASSERT_TRUE(scene.ok()) << scene.error().to_string();
-  // The camera and the light frame the model (not its ground): its shadow falls beside it.
-  const geom::Bounds model = geom::world_bounds(*scene);
-  const glm::dvec3 centre = model.center();
+// The model (its file found) on a ground under a light of the case's kind, and its bounds;
+// nullopt, with a failure, when it does not load.
+std::optional<geom::Scene> model_scene(const Case& c, geom::Bounds& model) {
+  geom::Result<geom::Scene> scene = geom::load(model_file(c.model));
+  EXPECT_TRUE(scene.ok()) << scene.error().to_string();
+  if (!scene) return std::nullopt;
+  model = geom::world_bounds(*scene);
   scene->cameras.clear();
   scene->lights = {light_over(model, c.kind)};
   geom::add_ground(*scene);
+  return std::move(scene.value());
+}
+
+TEST_P(CorpusModel, EveryMethodMatchesTheReference) {
+  SHADOWKIT_REQUIRE_GL();
+  const Case& c = GetParam();
+  if (model_file(c.model).empty()) {
+    SHADOWKIT_SKIP("corpus model " << c.model << " not found (set SHADOWKIT_CORPUS)");
+  }
+  geom::Bounds model;
+  std::optional<geom::Scene> scene = model_scene(c, model);
+  ASSERT_TRUE(scene);
+  // The camera frames the model (not its ground): its shadow falls beside it.
+  const glm::dvec3 centre = model.center();
   auto renderer = Renderer::create(*shared_context(), *scene);
   ASSERT_TRUE(renderer.ok()) << renderer.error().to_string();
   auto frame = make_frame(
@@ -110,6 +121,64 @@ TEST_P(CorpusModel, EveryMethodMatchesTheReference) {
     std::printf(", sm %d %zu", size, differing_pixels(r->mask, rt.mask));
   }
   std::printf(" of %d pixels differ from rt\n", kWidth * kHeight);
+}
+
+// The model lifted off its ground by half its size, the camera under it in its shadow,
+// looking down at the ground: the eye inside the shadow volumes, where only the z-fail
+// methods hold.
+TEST_P(CorpusModel, CameraInsideTheShadowMatchesTheReference) {
+  SHADOWKIT_REQUIRE_GL();
+  const Case& c = GetParam();
+  if (model_file(c.model).empty()) {
+    SHADOWKIT_SKIP("corpus model " << c.model << " not found (set SHADOWKIT_CORPUS)");
+  }
+  geom::Bounds model;
+  std::optional<geom::Scene> scene = model_scene(c, model);
+  ASSERT_TRUE(scene);
+  const double lift = 0.5 * model.diagonal();
+  for (geom::Instance& instance : scene->instances) {
+    if (instance.name.rfind("ground", 0) == 0) continue;
+    instance.world_from_object =
+        glm::translate(glm::dmat4(1.0), glm::dvec3(0.0, lift, 0.0)) * instance.world_from_object;
+  }
+  auto renderer = Renderer::create(*shared_context(), *scene);
+  ASSERT_TRUE(renderer.ok()) << renderer.error().to_string();
+  // The eye on the light's ray through a point of the lifted model, a quarter of the lift
+  // above the ground: through its bounds' centre, or where that is air (a lantern on its
+  // pole), through its vertices' mean.
+  const geom::Light& light = scene->lights[0];
+  glm::dvec3 mean(0.0);
+  size_t vertices = 0;
+  for (const geom::Mesh& mesh : scene->meshes) {
+    if (mesh.name.rfind("ground", 0) == 0) continue;
+    for (const glm::dvec3& p : mesh.positions) mean += p;
+    vertices += mesh.positions.size();
+  }
+  const glm::dvec3 up(0.0, lift, 0.0);
+  std::optional<Frame> frame;
+  std::optional<RenderResult> rt;
+  for (const glm::dvec3& through : {model.center() + up, mean / double(vertices) + up}) {
+    const glm::dvec3 down = c.kind == geom::LightKind::kDirectional
+                                ? glm::normalize(light.direction)
+                                : glm::normalize(through - light.position);
+    const double height = through.y - (model.min.y + 0.25 * lift);
+    const glm::dvec3 eye = through + down * (height / -down.y);
+    auto made = make_frame(*scene, {.width = kWidth,
+                                    .height = kHeight,
+                                    .camera_position = eye,
+                                    .look_at = eye + glm::dvec3(0.5, -1.0, 0.3)});
+    ASSERT_TRUE(made.ok()) << made.error().message;
+    frame = *made;
+    rt = testing::render_or_die(*renderer, *frame, "rt");
+    if (count_value(rt->mask, kMaskShadowed) > 30u) break;
+  }
+  ASSERT_GT(count_value(rt->mask, kMaskShadowed), 30u) << "the eye sees no shadow around it";
+  const size_t budget = static_cast<size_t>(kBudget * kWidth * kHeight);
+  for (const char* method : {"sv-zfail", "cc", "cc-hybrid", "izb"}) {
+    SCOPED_TRACE(method);
+    const RenderResult r = testing::render_or_die(*renderer, *frame, method);
+    EXPECT_LE(differing_pixels(r.mask, rt->mask), budget);
+  }
 }
 
 std::vector<Case> all_cases() {

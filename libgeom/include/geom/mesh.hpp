@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -46,5 +47,12 @@ struct Bounds {
 };
 
 Bounds compute_bounds(const Mesh& mesh);
+
+// The faces `faces` of `mesh` (face ids, in that order) as a mesh of its own: the vertices
+// they use, exact copies, in order of first use; the same name.
+Mesh submesh(const Mesh& mesh, std::span<const uint32_t> faces);
+
+// Appends `from`'s vertices and faces to `to` (indices moved past `to`'s vertices).
+void append_mesh(Mesh& to, const Mesh& from);
 
 }  // namespace geom

@@ -30,6 +30,9 @@ struct MeshVerdict {
   bool blocker = false;   // a closed, oriented 2-manifold: casts shadow volumes
   bool repaired = false;  // made valid by geom::repair (PrepareOptions::repair)
   std::string reason;     // receiver-only: why (the validator's or repair's words)
+  // Self-intersections were looked for and none found (true of every blocker): the
+  // renderer's closed parts of a receiver-only mesh need no check of their own.
+  bool self_intersection_free = false;
 };
 
 // Per mesh of PreparedScene::scene. Blockers have adjacency and split (one sub-object when

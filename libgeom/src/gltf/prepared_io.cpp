@@ -5,6 +5,7 @@
 //   { "version": 1, "checksum": "fnv1a64:<16 hex digits>",
 //     "meshBounds": A(f64 x 6 per mesh: min xyz, max xyz),
 //     "meshes": [ { "blocker": bool, "repaired": bool, "reason": string,
+//                   "self_intersection_free": bool (optional, false when absent),
 //                   blockers only: "edges": A(u32 v0 v1 face0 face1), "faceEdges": A(u32),
 //                   "openEdges": A(u32), "subObjects": A(u32 first_triangle triangle_count
 //                   first_edge edge_count first_shared shared_count, f64 x 6 bounds),
@@ -197,7 +198,8 @@ Status write_prepared(const PreparedScene& prepared, const std::filesystem::path
   for (const PreparedMesh& pm : prepared.meshes) {
     json jm = {{"blocker", pm.verdict.blocker},
                {"repaired", pm.verdict.repaired},
-               {"reason", pm.verdict.reason}};
+               {"reason", pm.verdict.reason},
+               {"self_intersection_free", pm.verdict.self_intersection_free}};
     if (pm.verdict.blocker) {
       Bytes edges;
       for (const Edge& e : pm.adjacency.edges) {
@@ -336,8 +338,10 @@ Result<PreparedScene> read_prepared(const std::filesystem::path& path) {
                  where, "malformed verdict")) {
       return r.error();
     }
+    // Files from before the key have none: their receivers' parts get checked.
+    const json free = jm.value("self_intersection_free", json(false));
     pm.verdict = {jm["blocker"].get<bool>(), jm["repaired"].get<bool>(),
-                  jm["reason"].get<std::string>()};
+                  jm["reason"].get<std::string>(), free.is_boolean() && free.get<bool>()};
     if (!pm.verdict.blocker) continue;
     const size_t faces = mesh.face_count();
     if (!r.array(jm, "edges", 16, c, n, where)) return r.error();

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "geom/error.hpp"
+#include "geom/prepared.hpp"
 #include "geom/scene.hpp"
 #include "shadow/context.hpp"
 #include "shadow/frame.hpp"
@@ -52,6 +53,10 @@ class Renderer {
   // once. caster_paths() says which path each instance took. Errors: a scene without
   // triangles.
   static geom::Result<Renderer> create(const Context& context, const geom::Scene& scene,
+                                       Casters casters = Casters::kAll);
+  // A prepared scene (geom/prepared.hpp): the verdicts come from prep, not validated again
+  // (a mesh added since, such as a ground, is). What prep repaired renders repaired.
+  static geom::Result<Renderer> create(const Context& context, const geom::PreparedScene& scene,
                                        Casters casters = Casters::kAll);
 
   Renderer(Renderer&&) noexcept;

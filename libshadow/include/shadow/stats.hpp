@@ -20,8 +20,12 @@ struct MaskCounts {
 // How one instance casts, for --stats and a user wondering why a frame costs what it does.
 struct CasterPath {
   std::string name;  // the instance's name
-  std::string path;  // "silhouette", "soup" or "none" (receiver only, with --casters valid)
-  std::string why;   // for "soup" and "none": geom::shadow_meaning's reasons
+  // "silhouette", "soup", "mixed" (its closed parts by their silhouettes, the rest as a
+  // soup) or "none" (receiver only, with --casters valid)
+  std::string path;
+  std::string why;  // unless a valid blocker: geom::shadow_meaning's reasons
+  size_t silhouette_faces = 0;
+  size_t soup_faces = 0;
 };
 
 struct Stats {
