@@ -275,6 +275,7 @@ Mesh reorder_triangles(const Mesh& mesh, std::span<const uint32_t> triangle_orde
   for (size_t i = 0; i < triangle_order.size(); ++i)
     for (int c = 0; c < 3; ++c)
       out.indices[3 * i + c] = mesh.indices[3 * size_t(triangle_order[i]) + c];
+  copy_surface_attributes(mesh, triangle_order, out);
   return out;
 }
 

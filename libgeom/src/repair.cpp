@@ -264,6 +264,8 @@ RepairResult repair(const Mesh& input, const RepairOptions& options) {
   WeldResult welded = weld(input, 0.0);
   result.steps.push_back({"weld", welded.merged_vertex_count});
   Mesh soup = std::move(welded.mesh);
+  // The steps below remove and add faces; shading attributes do not follow them.
+  drop_surface_attributes(soup);
   if (options.weld_tolerance > 0.0) {
     WeldResult near = weld(soup, options.weld_tolerance);
     result.steps.push_back({"weld_tolerance", near.merged_vertex_count});

@@ -3,6 +3,7 @@
 
 #include <utility>
 
+#include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/matrix.hpp>
 
@@ -32,10 +33,25 @@ Mesh world_mesh(const Scene& scene, const Instance& instance) {
     world.positions.push_back(glm::dvec3(instance.world_from_object * glm::dvec4(p, 1.0)));
   }
   world.indices = object.indices;
+  if (surface_attributes_consistent(object)) {
+    world.uvs = object.uvs;
+    world.face_materials = object.face_materials;
+    const glm::dmat3 normal_from_object =
+        glm::transpose(glm::inverse(glm::dmat3(instance.world_from_object)));
+    world.normals.reserve(object.normals.size());
+    for (const glm::vec3& n : object.normals) {
+      const glm::dvec3 w = normal_from_object * glm::dvec3(n);
+      const double length = glm::length(w);
+      // A zero normal means "none for this corner" and stays zero.
+      world.normals.push_back(length > 0.0 ? glm::vec3(w / length) : glm::vec3(0.0f));
+    }
+  }
   // A mirroring transform turns counter-clockwise into clockwise: swap two corners back.
   if (glm::determinant(glm::dmat3(instance.world_from_object)) < 0.0) {
     for (size_t i = 0; i + 2 < world.indices.size(); i += 3) {
       std::swap(world.indices[i + 1], world.indices[i + 2]);
+      if (!world.normals.empty()) std::swap(world.normals[i + 1], world.normals[i + 2]);
+      if (!world.uvs.empty()) std::swap(world.uvs[i + 1], world.uvs[i + 2]);
     }
   }
   return world;

@@ -128,6 +128,10 @@ WeldResult weld(const Mesh& mesh, double tolerance) {
   for (size_t i = mesh.positions.size(); i-- > 0;) {
     result.mesh.positions[result.remap[i]] = mesh.positions[i];
   }
+  // Same faces in the same order: their corner attributes stay as they are.
+  result.mesh.normals = mesh.normals;
+  result.mesh.uvs = mesh.uvs;
+  result.mesh.face_materials = mesh.face_materials;
   result.mesh.indices.resize(mesh.indices.size());
   for (size_t i = 0; i < mesh.indices.size(); ++i) {
     result.mesh.indices[i] = result.remap[mesh.indices[i]];

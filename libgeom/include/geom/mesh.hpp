@@ -3,12 +3,17 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 namespace geom {
+
+// A face without a material (Mesh::face_materials), drawn with the renderer's own colours.
+inline constexpr uint32_t kNoMaterial = 0xffffffffu;
 
 // A triangle mesh (or triangle soup: nothing here promises connectivity).
 // Triangle t is (indices[3t], indices[3t+1], indices[3t+2]), counter-clockwise seen from
@@ -17,14 +22,38 @@ namespace geom {
 // converts to float at upload. Indices are 32-bit; meshes of millions of faces are normal.
 // Readers never drop or fix faces: an index out of range is a read error, a repeated index
 // stays (validation reports it as a degenerate face).
+//
+// Surface attributes are optional and for shading only: geometry ignores them. They belong
+// to triangle corners, not to vertices, so that welding positions (which a blocker's edge
+// adjacency needs) never merges the two sides of a normal or texture seam, and code that
+// keeps the faces (weld, reordering, world_mesh) keeps them. Each is empty or complete.
+// Code that adds or removes faces (repair) drops them: drop_surface_attributes.
 struct Mesh {
   std::string name;
   std::vector<glm::dvec3> positions;
   std::vector<uint32_t> indices;
+  std::vector<glm::vec3> normals;        // per index: unit, object space; (0,0,0) = none for it
+  std::vector<glm::vec2> uvs;            // per index: glTF TEXCOORD_0, (0, 0) the image's top left
+  std::vector<uint32_t> face_materials;  // per face: a Scene::materials index or kNoMaterial
 
   size_t vertex_count() const { return positions.size(); }
   size_t face_count() const { return indices.size() / 3; }
+  bool has_normals() const { return !normals.empty(); }
+  bool has_uvs() const { return !uvs.empty(); }
+  uint32_t material_of(size_t face) const {
+    return face_materials.empty() ? kNoMaterial : face_materials[face];
+  }
 };
+
+// Whether every attribute array is empty or has its full size (one per index, one per face).
+bool surface_attributes_consistent(const Mesh& mesh);
+
+// Clears normals, uvs and face materials, for code that changes the faces.
+void drop_surface_attributes(Mesh& mesh);
+
+// The attributes of `from`'s faces in the order `face_order` (face i of `to` is face
+// face_order[i] of `from`), for code that reorders or selects faces.
+void copy_surface_attributes(const Mesh& from, std::span<const uint32_t> face_order, Mesh& to);
 
 // Axis-aligned bounds; empty (min > max) for a mesh without vertices.
 struct Bounds {

@@ -60,6 +60,8 @@ struct RepairResult {
 // apart by ~1e-7 of the diagonal so a position-based check sees them apart. Never fails:
 // empty or non-finite input gives valid_blocker false and a reason; a step that crashes
 // or hangs inside CGAL (the half-edge steps run in a child process) gives failed_step.
+// The repaired mesh has no surface attributes (normals, uvs, face materials): its faces are
+// not the input's. A mesh returned unchanged (no faces, non-finite input) keeps them.
 RepairResult repair(const Mesh& mesh, const RepairOptions& options = {});
 
 }  // namespace geom

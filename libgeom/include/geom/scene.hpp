@@ -6,8 +6,11 @@
 #include <string>
 #include <vector>
 
+#include <cstdint>
+
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include "geom/mesh.hpp"
 
@@ -50,18 +53,70 @@ struct Camera {
   std::optional<double> aspect;  // width / height; the output size decides when absent
 };
 
+// An image a material uses. `encoded` holds the file's bytes (PNG or JPEG) when the load
+// asked for images (LoadOptions) and they could be read; `rgba` the decoded pixels when it
+// asked for them and they decoded. Either may be empty: a material then falls back to its
+// factors, with a warning in Scene::warnings naming the file.
+struct Image {
+  std::string name;
+  std::string uri;        // as the scene named it; empty for embedded images
+  std::string mime_type;  // "image/png", "image/jpeg"
+  std::string encoded;
+  int width = 0;
+  int height = 0;
+  std::vector<uint8_t> rgba;  // width * height * 4 bytes, row 0 the top of the image
+};
+
+// glTF sampler values (OpenGL enums). A filter of 0 is unset: the viewer chooses.
+struct Sampler {
+  int mag_filter = 0;
+  int min_filter = 0;
+  int wrap_s = 10497;  // REPEAT
+  int wrap_t = 10497;
+  bool operator==(const Sampler&) const = default;
+};
+
+inline constexpr uint32_t kNoImage = 0xffffffffu;
+
+struct TextureRef {
+  uint32_t image = kNoImage;  // Scene::images index; kNoImage: no texture
+  Sampler sampler;
+  bool present() const { return image != kNoImage; }
+};
+
+enum class AlphaMode { kOpaque, kMask, kBlend };
+
+// glTF 2.0 metallic-roughness material: what the renderer shades with (base colour factor
+// times texture, both linear; the texture is sRGB-encoded) and what a writer must keep for
+// other viewers to show the same surface. Alpha is loaded and carried, not rendered: every
+// triangle is opaque to the shadow methods.
+struct Material {
+  std::string name;
+  glm::dvec4 base_color_factor{1.0};
+  TextureRef base_color_texture;
+  double metallic_factor = 1.0;
+  double roughness_factor = 1.0;
+  glm::dvec3 emissive_factor{0.0};
+  AlphaMode alpha_mode = AlphaMode::kOpaque;
+  double alpha_cutoff = 0.5;
+  bool double_sided = false;
+};
+
 struct Scene {
   std::vector<Mesh> meshes;
   std::vector<Instance> instances;
   std::vector<Light> lights;
   std::vector<Camera> cameras;
+  std::vector<Material> materials;  // Mesh::face_materials index these
+  std::vector<Image> images;        // TextureRef::image indexes these
   // Things the reader skipped or converted that a user should hear about
   // (non-triangle primitives, polygons triangulated). Never errors.
   std::vector<std::string> warnings;
 };
 
 // The instance's triangles in world space; winding is flipped when the transform mirrors,
-// so that an outward mesh stays outward.
+// so that an outward mesh stays outward. Normals (world space by the inverse transpose,
+// renormalized), uvs and face materials come along, their corners swapped with the winding.
 Mesh world_mesh(const Scene& scene, const Instance& instance);
 
 // Bounds of all instances in world space.
