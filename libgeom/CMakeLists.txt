@@ -11,6 +11,7 @@ add_library(geom STATIC
   src/io/off.cpp
   src/io/stl.cpp
   src/io/gltf.cpp
+  src/io/images.cpp
   src/io/writers.cpp
   src/io/json_depth.cpp
   src/uri.cpp
@@ -39,7 +40,7 @@ add_library(geom STATIC
   src/kd_split.cpp
   src/hierarchy.cpp
 )
-target_include_directories(geom PUBLIC include PRIVATE src)
+target_include_directories(geom PUBLIC include PRIVATE src ${STB_INCLUDE_DIR})
 target_link_libraries(geom
   PUBLIC glm::glm
   PRIVATE shadowkit_warnings CGAL::CGAL OpenMeshCore OpenMeshTools TinyGLTF::TinyGLTF TBB::tbb nlohmann_json::nlohmann_json)

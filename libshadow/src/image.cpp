@@ -9,10 +9,8 @@
 
 #include "geom/files.hpp"
 
-// stb's implementations live in this file only.
-#define STB_IMAGE_IMPLEMENTATION
+// stb's PNG writer lives in this file only; its decoder is libgeom's (io/images.cpp).
 #define STB_IMAGE_WRITE_IMPLEMENTATION
-#define STBI_ONLY_PNG
 #define STBI_NO_STDIO  // we read files ourselves, so errors name the file
 #define STBI_WRITE_NO_STDIO
 #pragma GCC diagnostic push

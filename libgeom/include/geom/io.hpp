@@ -22,7 +22,24 @@ namespace geom {
 // Errors: missing or unreadable file, unknown extension, syntax errors, truncated data,
 // indices out of range, faces with fewer than 3 vertices, non-finite coordinates, a file
 // with no faces; the Error names the file and where ("line N", "byte N (face K)", ...).
-Result<Scene> load(const std::filesystem::path& path);
+//
+// glTF surfaces: NORMAL and TEXCOORD_0 become the mesh's corner attributes (Mesh), each
+// primitive's material its faces' material; materials keep the base colour factor and
+// texture (with its sampler), metallic/roughness/emissive factors, alpha mode and cutoff,
+// doubleSided. A POSITION accessor that several glTF meshes share gives each mesh only the
+// vertices its primitives use. LoadOptions says what to read of the images.
+enum class ImageData {
+  kNone,     // no image is opened or copied: geometry only (check, repair)
+  kEncoded,  // the bytes of every image a material uses, checked to be a PNG or JPEG
+  kDecoded,  // and their RGBA8 pixels (the renderer)
+};
+struct LoadOptions {
+  ImageData images = ImageData::kNone;
+};
+// An image that cannot be read or decoded (missing file, URI outside the scene's folder,
+// not PNG/JPEG, over 256 MiB or 16384 pixels a side) is a warning naming it, never an
+// error: its materials keep their factors.
+Result<Scene> load(const std::filesystem::path& path, const LoadOptions& options = {});
 
 // Writes one mesh, format by extension: .obj, .ply (binary little endian), .off, .stl
 // (binary), .glb. Written to a temporary beside `path`, then renamed: a failed write

@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // glTF 2.0 through tinygltf: meshes in object space, node instances with world matrices,
 // KHR_lights_punctual lights and perspective cameras; and the one-mesh .glb writer.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <system_error>
@@ -14,6 +17,7 @@
 #include <tiny_gltf.h>
 #include <nlohmann/json.hpp>
 
+#include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -28,10 +32,19 @@
 namespace geom::io {
 namespace {
 
-// Images play no part in geometry; skipping their decoding keeps loads fast and keeps a
-// broken or missing texture from failing a scene.
-bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int,
-                const unsigned char*, int, void*) {
+// tinygltf hands over the bytes of data-URI images (and bufferView ones, read later from the
+// buffers instead); nothing is decoded here, so a broken texture never fails a scene. Kept
+// only when the load asked for images.
+struct DataUriImages {
+  bool keep = false;
+  std::map<int, std::string> bytes;
+};
+bool capture_image(tinygltf::Image* image, const int index, std::string*, std::string*, int, int,
+                   const unsigned char* data, int size, void* user) {
+  auto* images = static_cast<DataUriImages*>(user);
+  if (images->keep && image->bufferView < 0 && data != nullptr && size > 0) {
+    images->bytes[index].assign(reinterpret_cast<const char*>(data), static_cast<size_t>(size));
+  }
   return true;
 }
 
@@ -115,13 +128,200 @@ uint32_t index_at(const View& v, size_t i) {
   }
 }
 
-// Appends every triangle primitive of glTF mesh `mi` to `out` (one geom::Mesh).
-Status read_mesh(const Context& ctx, size_t mi, Mesh& out, std::vector<std::string>& warnings) {
+// One triangle primitive as read: its corners as indices into its POSITION accessor, and
+// their attributes (empty where the primitive has none).
+struct PrimitiveCorners {
+  int position_accessor = -1;
+  size_t position_count = 0;
+  std::vector<uint32_t> corners;
+  std::vector<glm::vec3> normals;
+  std::vector<glm::vec2> uvs;
+  uint32_t material = kNoMaterial;
+};
+
+float uv_component(const View& v, size_t i, int k) {
+  const unsigned char* p = v.data + i * v.stride;
+  switch (v.component_type) {
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return p[k] / 255.0f;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+      uint16_t x;
+      std::memcpy(&x, p + 2 * k, 2);
+      return x / 65535.0f;
+    }
+    default: {
+      float x;
+      std::memcpy(&x, p + 4 * k, 4);
+      return x;
+    }
+  }
+}
+
+// The primitive's NORMAL and TEXCOORD_0 at each of its corners.
+Status read_corner_attributes(const Context& ctx, const tinygltf::Primitive& prim,
+                              const std::string& where, PrimitiveCorners& out) {
+  if (auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end()) {
+    auto view = view_accessor(ctx, it->second, TINYGLTF_TYPE_VEC3, where + " NORMAL");
+    if (!view) return view.error();
+    if (view->component_type != TINYGLTF_COMPONENT_TYPE_FLOAT || view->count != out.position_count)
+      return ctx.error(ErrorCode::kFormat, where, "NORMAL must be float VEC3, one per position");
+    for (uint32_t v : out.corners) {
+      float f[3];
+      std::memcpy(f, view->data + v * view->stride, sizeof f);
+      const glm::vec3 n(f[0], f[1], f[2]);
+      const float length = glm::length(n);
+      // A corner without a usable normal is shaded with its face's.
+      out.normals.push_back(std::isfinite(length) && length > 0.0f ? n / length : glm::vec3(0.0f));
+    }
+  }
+  if (auto it = prim.attributes.find("TEXCOORD_0"); it != prim.attributes.end()) {
+    auto view = view_accessor(ctx, it->second, TINYGLTF_TYPE_VEC2, where + " TEXCOORD_0");
+    if (!view) return view.error();
+    const int ct = view->component_type;
+    if ((ct != TINYGLTF_COMPONENT_TYPE_FLOAT && ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+         ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) ||
+        view->count != out.position_count) {
+      return ctx.error(ErrorCode::kFormat, where,
+                       "TEXCOORD_0 must be float or normalized VEC2, one per position");
+    }
+    for (uint32_t v : out.corners) {
+      glm::vec2 uv(uv_component(*view, v, 0), uv_component(*view, v, 1));
+      if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) uv = glm::vec2(0.0f);
+      out.uvs.push_back(uv);
+    }
+  }
+  return {};
+}
+
+// The primitive's vertex sequence (its indices, or 0..count-1) turned into triangle corners.
+Status read_corners(const Context& ctx, const tinygltf::Primitive& prim, int mode,
+                    const std::string& where, PrimitiveCorners& out, size_t& degenerate) {
+  std::vector<uint32_t> seq;
+  if (prim.indices >= 0) {
+    auto idx = view_accessor(ctx, prim.indices, TINYGLTF_TYPE_SCALAR, where);
+    if (!idx) return idx.error();
+    const int ct = idx->component_type;
+    if (ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+        ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+        ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
+      return ctx.error(ErrorCode::kFormat, where,
+                       "index accessor must be an unsigned integer type");
+    }
+    seq.resize(idx->count);
+    for (size_t i = 0; i < idx->count; ++i) {
+      const uint32_t v = index_at(*idx, i);
+      if (v >= out.position_count) {
+        return ctx.error(ErrorCode::kRange, where + ", index " + std::to_string(i),
+                         "vertex index " + std::to_string(v) + " out of range (" +
+                             std::to_string(out.position_count) + " vertices)");
+      }
+      seq[i] = v;
+    }
+  } else {
+    seq.resize(out.position_count);
+    for (size_t i = 0; i < seq.size(); ++i) seq[i] = static_cast<uint32_t>(i);
+  }
+  if (mode == TINYGLTF_MODE_TRIANGLES) {
+    if (seq.size() % 3 != 0) {
+      return ctx.error(
+          ErrorCode::kFormat, where,
+          std::to_string(seq.size()) + " vertices for TRIANGLES is not a multiple of 3");
+    }
+    out.corners = std::move(seq);
+    return {};
+  }
+  if (!seq.empty() && seq.size() < 3) {
+    return ctx.error(ErrorCode::kFormat, where, "strip or fan with fewer than 3 vertices");
+  }
+  for (size_t i = 0; i + 2 < seq.size(); ++i) {
+    uint32_t t[3];
+    if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+      // glTF 2.0 spec 3.7.2.1: p_i = {v_i, v_{i+(1+i%2)}, v_{i+(2-i%2)}}.
+      t[0] = seq[i];
+      t[1] = seq[i + 1 + i % 2];
+      t[2] = seq[i + 2 - i % 2];
+      // Repeated vertices only join strips; they are not faces of the surface.
+      if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
+        ++degenerate;
+        continue;
+      }
+    } else {
+      t[0] = seq[i + 1];
+      t[1] = seq[i + 2];
+      t[2] = seq[0];
+    }
+    out.corners.insert(out.corners.end(), {t[0], t[1], t[2]});
+  }
+  return {};
+}
+
+// Appends the primitives to `out`. Primitives that share a POSITION accessor share its
+// vertices, as the file intends; an accessor that other glTF meshes use too contributes only
+// the vertices this mesh's primitives use, so that each mesh is its own and a writer does
+// not copy the whole accessor into every one of them.
+constexpr uint32_t kUnusedVertex = 0xffffffffu;
+
+Status append_primitives(const Context& ctx, const std::vector<PrimitiveCorners>& prims,
+                         const std::set<int>& shared_positions, const std::string& where,
+                         Mesh& out) {
+  std::map<int, std::vector<uint32_t>> vertex_of;  // POSITION accessor -> its vertex in `out`
+  for (const PrimitiveCorners& p : prims) {
+    auto [it, fresh] = vertex_of.try_emplace(p.position_accessor);
+    if (!fresh) continue;
+    const bool compact = shared_positions.count(p.position_accessor) > 0;
+    std::vector<uint8_t> used(p.position_count, compact ? 0 : 1);
+    for (const PrimitiveCorners& q : prims) {
+      if (compact && q.position_accessor == p.position_accessor)
+        for (uint32_t v : q.corners) used[v] = 1;
+    }
+    auto view = view_accessor(ctx, p.position_accessor, TINYGLTF_TYPE_VEC3, where);
+    if (!view) return view.error();
+    it->second.assign(p.position_count, kUnusedVertex);
+    for (size_t i = 0; i < p.position_count; ++i) {
+      if (!used[i]) continue;
+      if (out.positions.size() >= std::numeric_limits<uint32_t>::max()) {
+        return ctx.error(ErrorCode::kRange, where, "too many vertices for 32-bit indices");
+      }
+      float f[3];
+      std::memcpy(f, view->data + i * view->stride, sizeof f);
+      if (!std::isfinite(f[0]) || !std::isfinite(f[1]) || !std::isfinite(f[2])) {
+        return ctx.error(ErrorCode::kFormat, where + ", vertex " + std::to_string(i),
+                         "non-finite vertex coordinate");
+      }
+      it->second[i] = static_cast<uint32_t>(out.positions.size());
+      out.positions.push_back({f[0], f[1], f[2]});
+    }
+  }
+  bool normals = false, uvs = false, materials = false;
+  for (const PrimitiveCorners& p : prims) {
+    normals |= !p.normals.empty();
+    uvs |= !p.uvs.empty();
+    materials |= p.material != kNoMaterial;
+  }
+  for (const PrimitiveCorners& p : prims) {
+    const std::vector<uint32_t>& map = vertex_of[p.position_accessor];
+    for (uint32_t v : p.corners) out.indices.push_back(map[v]);
+    if (normals) {
+      if (p.normals.empty()) out.normals.resize(out.indices.size(), glm::vec3(0.0f));
+      out.normals.insert(out.normals.end(), p.normals.begin(), p.normals.end());
+    }
+    if (uvs) {
+      if (p.uvs.empty()) out.uvs.resize(out.indices.size(), glm::vec2(0.0f));
+      out.uvs.insert(out.uvs.end(), p.uvs.begin(), p.uvs.end());
+    }
+    if (materials) out.face_materials.resize(out.indices.size() / 3, p.material);
+  }
+  return {};
+}
+
+// Every triangle primitive of glTF mesh `mi` as one geom::Mesh.
+Status read_mesh(const Context& ctx, size_t mi, const std::set<int>& shared_positions, Mesh& out,
+                 std::vector<std::string>& warnings) {
   const tinygltf::Mesh& gm = ctx.model.meshes[mi];
   out.name = gm.name.empty() ? "mesh" + std::to_string(mi) : gm.name;
   size_t skipped_degenerate = 0;
   size_t strips = 0, fans = 0;
-  std::map<int, size_t> base_of;  // POSITION accessor -> first vertex in `out`
+  std::vector<PrimitiveCorners> prims;
   for (size_t pi = 0; pi < gm.primitives.size(); ++pi) {
     const tinygltf::Primitive& prim = gm.primitives[pi];
     const std::string where =
@@ -145,87 +345,20 @@ Status read_mesh(const Context& ctx, size_t mi, Mesh& out, std::vector<std::stri
       return ctx.error(ErrorCode::kUnsupported, where,
                        "quantized (non-float) positions are not supported");
     }
-    // Primitives that share a POSITION accessor share its vertices, as the file intends.
-    auto cached = base_of.find(pos_it->second);
-    const bool fresh = cached == base_of.end();
-    const size_t base = fresh ? out.positions.size() : cached->second;
-    if (fresh) {
-      if (base + pos->count > std::numeric_limits<uint32_t>::max()) {
-        return ctx.error(ErrorCode::kRange, where, "too many vertices for 32-bit indices");
-      }
-      base_of[pos_it->second] = base;
-      for (size_t i = 0; i < pos->count; ++i) {
-        float f[3];
-        std::memcpy(f, pos->data + i * pos->stride, sizeof f);
-        if (!std::isfinite(f[0]) || !std::isfinite(f[1]) || !std::isfinite(f[2])) {
-          return ctx.error(ErrorCode::kFormat, where + ", vertex " + std::to_string(i),
-                           "non-finite vertex coordinate");
-        }
-        out.positions.push_back({f[0], f[1], f[2]});
-      }
+    PrimitiveCorners& p = prims.emplace_back();
+    p.position_accessor = pos_it->second;
+    p.position_count = pos->count;
+    if (prim.material >= 0 && static_cast<size_t>(prim.material) < ctx.model.materials.size()) {
+      p.material = static_cast<uint32_t>(prim.material);
     }
-    // The primitive's vertex sequence: its indices, or 0..count-1 when it has none.
-    std::vector<uint32_t> seq;
-    if (prim.indices >= 0) {
-      auto idx = view_accessor(ctx, prim.indices, TINYGLTF_TYPE_SCALAR, where);
-      if (!idx) return idx.error();
-      const int ct = idx->component_type;
-      if (ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
-          ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
-          ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
-        return ctx.error(ErrorCode::kFormat, where,
-                         "index accessor must be an unsigned integer type");
-      }
-      seq.resize(idx->count);
-      for (size_t i = 0; i < idx->count; ++i) {
-        const uint32_t v = index_at(*idx, i);
-        if (v >= pos->count) {
-          return ctx.error(ErrorCode::kRange, where + ", index " + std::to_string(i),
-                           "vertex index " + std::to_string(v) + " out of range (" +
-                               std::to_string(pos->count) + " vertices)");
-        }
-        seq[i] = v;
-      }
-    } else {
-      seq.resize(pos->count);
-      for (size_t i = 0; i < seq.size(); ++i) seq[i] = static_cast<uint32_t>(i);
-    }
-    const auto b = static_cast<uint32_t>(base);
-    if (mode == TINYGLTF_MODE_TRIANGLES) {
-      if (seq.size() % 3 != 0) {
-        return ctx.error(
-            ErrorCode::kFormat, where,
-            std::to_string(seq.size()) + " vertices for TRIANGLES is not a multiple of 3");
-      }
-      for (uint32_t v : seq) out.indices.push_back(b + v);
-    } else {
-      if (!seq.empty() && seq.size() < 3) {
-        return ctx.error(ErrorCode::kFormat, where, "strip or fan with fewer than 3 vertices");
-      }
-      for (size_t i = 0; i + 2 < seq.size(); ++i) {
-        uint32_t t[3];
-        if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
-          // glTF 2.0 spec 3.7.2.1: p_i = {v_i, v_{i+(1+i%2)}, v_{i+(2-i%2)}}.
-          t[0] = seq[i];
-          t[1] = seq[i + 1 + i % 2];
-          t[2] = seq[i + 2 - i % 2];
-          // Repeated vertices only join strips; they are not faces of the surface.
-          if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
-            ++skipped_degenerate;
-            continue;
-          }
-        } else {
-          t[0] = seq[i + 1];
-          t[1] = seq[i + 2];
-          t[2] = seq[0];
-        }
-        out.indices.insert(out.indices.end(), {b + t[0], b + t[1], b + t[2]});
-      }
-      ++(mode == TINYGLTF_MODE_TRIANGLE_STRIP ? strips : fans);
-    }
+    if (Status s = read_corners(ctx, prim, mode, where, p, skipped_degenerate); !s) return s;
+    if (Status s = read_corner_attributes(ctx, prim, where, p); !s) return s;
+    if (mode != TINYGLTF_MODE_TRIANGLES) ++(mode == TINYGLTF_MODE_TRIANGLE_STRIP ? strips : fans);
   }
+  const std::string where = "mesh " + std::to_string(mi) + " '" + out.name + "'";
+  if (Status s = append_primitives(ctx, prims, shared_positions, where, out); !s) return s;
   if (strips || fans) {
-    std::string w = "mesh " + std::to_string(mi) + " '" + out.name + "': ";
+    std::string w = where + ": ";
     if (strips) w += std::to_string(strips) + " TRIANGLE_STRIP";
     if (strips && fans) w += " and ";
     if (fans) w += std::to_string(fans) + " TRIANGLE_FAN";
@@ -236,6 +369,85 @@ Status read_mesh(const Context& ctx, size_t mi, Mesh& out, std::vector<std::stri
   }
   if (out.indices.empty()) warnings.push_back("mesh '" + out.name + "' has no triangles");
   return {};
+}
+
+// POSITION accessors that more than one glTF mesh reads.
+std::set<int> shared_position_accessors(const tinygltf::Model& model) {
+  std::map<int, size_t> users;
+  for (const tinygltf::Mesh& mesh : model.meshes) {
+    std::set<int> mine;
+    for (const tinygltf::Primitive& prim : mesh.primitives) {
+      if (auto it = prim.attributes.find("POSITION"); it != prim.attributes.end())
+        mine.insert(it->second);
+    }
+    for (int a : mine) ++users[a];
+  }
+  std::set<int> shared;
+  for (const auto& [accessor, count] : users) {
+    if (count > 1) shared.insert(accessor);
+  }
+  return shared;
+}
+
+// glTF materials, textures and samplers (image pixels come later: read_used_images).
+void read_materials(const tinygltf::Model& model, Scene& scene) {
+  for (const tinygltf::Image& gi : model.images) {
+    Image image;
+    image.name = gi.name;
+    if (!tinygltf::IsDataURI(gi.uri) && gi.bufferView < 0) image.uri = gi.uri;
+    scene.images.push_back(std::move(image));
+  }
+  for (const tinygltf::Material& gm : model.materials) {
+    Material m;
+    m.name = gm.name;
+    const auto& pbr = gm.pbrMetallicRoughness;
+    if (pbr.baseColorFactor.size() == 4) {
+      m.base_color_factor = {pbr.baseColorFactor[0], pbr.baseColorFactor[1], pbr.baseColorFactor[2],
+                             pbr.baseColorFactor[3]};
+    }
+    m.metallic_factor = pbr.metallicFactor;
+    m.roughness_factor = pbr.roughnessFactor;
+    if (gm.emissiveFactor.size() == 3)
+      m.emissive_factor = {gm.emissiveFactor[0], gm.emissiveFactor[1], gm.emissiveFactor[2]};
+    m.alpha_mode = gm.alphaMode == "MASK"    ? AlphaMode::kMask
+                   : gm.alphaMode == "BLEND" ? AlphaMode::kBlend
+                                             : AlphaMode::kOpaque;
+    m.alpha_cutoff = gm.alphaCutoff;
+    m.double_sided = gm.doubleSided;
+    const int t = pbr.baseColorTexture.index;
+    // Only TEXCOORD_0 is read, so a texture on another set is left out.
+    if (t >= 0 && static_cast<size_t>(t) < model.textures.size() &&
+        pbr.baseColorTexture.texCoord == 0) {
+      const tinygltf::Texture& texture = model.textures[t];
+      if (texture.source >= 0 && static_cast<size_t>(texture.source) < model.images.size()) {
+        m.base_color_texture.image = static_cast<uint32_t>(texture.source);
+        if (texture.sampler >= 0 && static_cast<size_t>(texture.sampler) < model.samplers.size()) {
+          const tinygltf::Sampler& gs = model.samplers[texture.sampler];
+          m.base_color_texture.sampler = {std::max(gs.magFilter, 0), std::max(gs.minFilter, 0),
+                                          gs.wrapS, gs.wrapT};
+        }
+      }
+    }
+    scene.materials.push_back(std::move(m));
+  }
+}
+
+// The bytes of every image stored in the file itself: bufferView images from the buffers,
+// data-URI ones from what tinygltf decoded (`decoded`).
+std::map<int, std::string> embedded_images(const tinygltf::Model& model,
+                                           std::map<int, std::string> decoded) {
+  for (size_t i = 0; i < model.images.size(); ++i) {
+    const int bv = model.images[i].bufferView;
+    if (bv < 0 || static_cast<size_t>(bv) >= model.bufferViews.size()) continue;
+    const tinygltf::BufferView& view = model.bufferViews[bv];
+    if (view.buffer < 0 || static_cast<size_t>(view.buffer) >= model.buffers.size()) continue;
+    const auto& buffer = model.buffers[view.buffer].data;
+    if (view.byteOffset > buffer.size() || view.byteLength > buffer.size() - view.byteOffset)
+      continue;  // read_used_images then warns that the image has no data
+    const auto* begin = reinterpret_cast<const char*>(buffer.data() + view.byteOffset);
+    decoded[static_cast<int>(i)].assign(begin, view.byteLength);
+  }
+  return decoded;
 }
 
 glm::dmat4 local_transform(const tinygltf::Node& node) {
@@ -367,7 +579,7 @@ bool no_write(std::string*, const std::string&, const std::vector<unsigned char>
 
 }  // namespace
 
-Result<Scene> read_gltf(const std::filesystem::path& path) {
+Result<Scene> read_gltf(const std::filesystem::path& path, const LoadOptions& options) {
   const std::string file = path.string();
   Result<std::string> bytes = read_file(path);
   if (!bytes) return bytes.error();
@@ -384,7 +596,8 @@ Result<Scene> read_gltf(const std::filesystem::path& path) {
   if (!files) return files.error();
 
   tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(skip_image, nullptr);
+  DataUriImages data_uri_images{options.images != ImageData::kNone, {}};
+  loader.SetImageLoader(capture_image, &data_uri_images);
   loader.SetFsCallbacks({guarded_exists, same_path, guarded_read, no_write, &*files});
   tinygltf::Model model;
   std::string err, warn;
@@ -402,9 +615,15 @@ Result<Scene> read_gltf(const std::filesystem::path& path) {
   const Context ctx{model, file};
   Scene scene;
   scene.meshes.resize(model.meshes.size());
+  const std::set<int> shared_positions = shared_position_accessors(model);
   for (size_t mi = 0; mi < model.meshes.size(); ++mi) {
-    Status status = read_mesh(ctx, mi, scene.meshes[mi], scene.warnings);
+    Status status = read_mesh(ctx, mi, shared_positions, scene.meshes[mi], scene.warnings);
     if (!status) return status.error();
+  }
+  read_materials(model, scene);
+  if (options.images != ImageData::kNone) {
+    read_used_images(scene, embedded_images(model, std::move(data_uri_images.bytes)), path,
+                     options.images);
   }
 
   // Roots: the default scene, else scene 0, else every node that is nobody's child.

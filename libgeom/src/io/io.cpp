@@ -38,7 +38,7 @@ std::string extension_of(const std::filesystem::path& path) {
   return ext;
 }
 
-Result<Scene> load(const std::filesystem::path& path) {
+Result<Scene> load(const std::filesystem::path& path, const LoadOptions& options) {
   const std::string file = path.string();
   const std::string ext = extension_of(path);
   if (ext == ".gltf" || ext == ".glb") {
@@ -46,7 +46,7 @@ Result<Scene> load(const std::filesystem::path& path) {
     if (!std::filesystem::is_regular_file(path, ec)) {
       return io::make_error(ErrorCode::kIo, file, "", "no such file");
     }
-    return io::read_gltf(path);
+    return io::read_gltf(path, options);
   }
   using Reader = Result<Scene> (*)(std::string_view, const std::string&);
   Reader reader = nullptr;

@@ -5,10 +5,12 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <string_view>
 
 #include "geom/error.hpp"
+#include "geom/io.hpp"
 #include "geom/mesh.hpp"
 #include "geom/scene.hpp"
 
@@ -23,7 +25,13 @@ Result<Scene> read_obj(std::string_view data, const std::string& file);
 Result<Scene> read_ply(std::string_view data, const std::string& file);
 Result<Scene> read_off(std::string_view data, const std::string& file);
 Result<Scene> read_stl(std::string_view data, const std::string& file);
-Result<Scene> read_gltf(const std::filesystem::path& path);
+Result<Scene> read_gltf(const std::filesystem::path& path, const LoadOptions& options);
+
+// Reads (and with ImageData::kDecoded decodes) the images of `scene` that its materials use,
+// from `embedded` (index -> bytes of bufferView and data-URI images) or from files beside
+// `path`; what fails is a warning, and the image stays empty.
+void read_used_images(Scene& scene, const std::map<int, std::string>& embedded,
+                      const std::filesystem::path& path, ImageData what);
 
 // Writers produce the file's bytes (text or binary); the glb writer writes `path` itself.
 std::string write_obj(const Mesh& mesh);
