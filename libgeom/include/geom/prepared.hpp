@@ -13,6 +13,7 @@
 #include "geom/adjacency.hpp"
 #include "geom/error.hpp"
 #include "geom/hierarchy.hpp"
+#include "geom/io.hpp"
 #include "geom/kd_split.hpp"
 #include "geom/mesh.hpp"
 #include "geom/repair.hpp"
@@ -22,7 +23,8 @@
 namespace geom {
 
 // Version of the SHADOWKIT_prepared layout; a file with another version is refused.
-inline constexpr uint32_t kPreparedVersion = 1;
+// 2: meshes record the vertices written again for their normal and uv seams.
+inline constexpr uint32_t kPreparedVersion = 2;
 inline constexpr const char* kPreparedExtension = "SHADOWKIT_prepared";
 
 // What prepare() decided for one mesh.
@@ -73,14 +75,18 @@ Result<PreparedScene> prepare(const Scene& scene, const PrepareOptions& options 
 // Writes a .glb: the scene as standard glTF 2.0 (as save_scene) plus the SHADOWKIT_prepared
 // extension (in extensionsUsed, not extensionsRequired: other tools still read the scene)
 // whose arrays are bufferViews of the binary buffer, with kPreparedVersion and a checksum.
+// Materials, textures (embedded), normals and uvs are written as save_scene writes them.
 // Temporary file then rename. Errors: those of save_scene, a path not ending in .glb.
 Status write_prepared(const PreparedScene& prepared, const std::filesystem::path& path);
 
 // Reads a file written by write_prepared, restoring every array exactly, without
-// recomputing anything. Errors: unreadable file, not a prepared scene (no extension:
-// run `shadowkit prep`), another version, checksum mismatch (the file was edited after
-// prep), arrays that do not fit the buffer or the meshes.
-Result<PreparedScene> read_prepared(const std::filesystem::path& path);
+// recomputing anything (vertices written again for attribute seams map back onto the
+// mesh's own, so adjacency indices hold); `options` says what to read of the images. Errors:
+// unreadable file, not a prepared scene (no extension: run `shadowkit prep`), another version,
+// checksum mismatch (the file was edited after prep), arrays that do not fit the buffer or the
+// meshes.
+Result<PreparedScene> read_prepared(const std::filesystem::path& path,
+                                    const LoadOptions& options = {});
 
 // Whether a file is a .glb carrying the SHADOWKIT_prepared extension (any version), for
 // tools that accept both raw and prepared scenes. Never fails: unreadable means false.

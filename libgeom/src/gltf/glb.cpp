@@ -5,9 +5,11 @@
 #include "gltf/glb.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <string>
 #include <system_error>
 
@@ -81,11 +83,6 @@ bool finite(const glm::dvec3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
-template <class T>
-std::span<const uint8_t> bytes_of(const std::vector<T>& v) {
-  return {reinterpret_cast<const uint8_t*>(v.data()), v.size() * sizeof(T)};
-}
-
 }  // namespace
 
 bool is_trs(const glm::dmat4& m) {
@@ -116,6 +113,236 @@ int add_buffer_view(Document& doc, std::span<const uint8_t> bytes, size_t align,
   return static_cast<int>(views.size() - 1);
 }
 
+namespace {
+
+// glTF vertices for a mesh whose attributes sit on corners: vertex v is written first with
+// the attributes of its first corner; a corner whose attributes differ gets a vertex of its
+// own after the mesh's vertices (one per distinct set), which `source` maps back to v.
+struct WrittenVertices {
+  std::vector<uint32_t> indices;   // per corner
+  std::vector<uint32_t> source;    // per written vertex: the mesh vertex it repeats
+  std::vector<glm::vec3> normals;  // per written vertex (empty: none written)
+  std::vector<glm::vec2> uvs;
+};
+
+// A corner's normal as written: its own, or its face's where it has none (glTF normals are
+// unit vectors).
+glm::vec3 written_normal(const Mesh& mesh, size_t corner) {
+  const glm::vec3 n = mesh.normals[corner];
+  if (n != glm::vec3(0.0f)) return n;
+  const size_t f = corner / 3;
+  const glm::dvec3& a = mesh.positions[mesh.indices[3 * f]];
+  const glm::dvec3 c = glm::cross(mesh.positions[mesh.indices[3 * f + 1]] - a,
+                                  mesh.positions[mesh.indices[3 * f + 2]] - a);
+  const double length = glm::length(c);
+  return length > 0.0 ? glm::vec3(c / length) : glm::vec3(0.0f, 0.0f, 1.0f);
+}
+
+WrittenVertices written_vertices(const Mesh& mesh) {
+  WrittenVertices out;
+  out.indices = mesh.indices;
+  const size_t n = mesh.vertex_count();
+  out.source.resize(n);
+  for (uint32_t v = 0; v < n; ++v) out.source[v] = v;
+  if (!mesh.has_normals() && !mesh.has_uvs()) return out;
+  if (mesh.has_normals()) out.normals.assign(n, glm::vec3(0.0f, 0.0f, 1.0f));
+  if (mesh.has_uvs()) out.uvs.assign(n, glm::vec2(0.0f));
+  using Key = std::array<uint32_t, 6>;  // mesh vertex, normal and uv bits
+  std::map<Key, uint32_t> written;
+  std::vector<uint8_t> seen(n, 0);
+  for (size_t i = 0; i < mesh.indices.size(); ++i) {
+    const uint32_t v = mesh.indices[i];
+    const glm::vec3 normal = mesh.has_normals() ? written_normal(mesh, i) : glm::vec3(0.0f);
+    const glm::vec2 uv = mesh.has_uvs() ? mesh.uvs[i] : glm::vec2(0.0f);
+    Key key{v, 0, 0, 0, 0, 0};
+    std::memcpy(&key[1], &normal, 12);
+    std::memcpy(&key[4], &uv, 8);
+    auto [it, fresh] = written.try_emplace(key, v);
+    if (fresh && seen[v]) {
+      it->second = static_cast<uint32_t>(out.source.size());
+      out.source.push_back(v);
+      if (mesh.has_normals()) out.normals.push_back(normal);
+      if (mesh.has_uvs()) out.uvs.push_back(uv);
+    } else if (fresh) {
+      seen[v] = 1;
+      if (mesh.has_normals()) out.normals[v] = normal;
+      if (mesh.has_uvs()) out.uvs[v] = uv;
+    }
+    out.indices[i] = it->second;
+  }
+  return out;
+}
+
+template <class T>
+std::span<const uint8_t> bytes_of(const std::vector<T>& v) {
+  return {reinterpret_cast<const uint8_t*>(v.data()), v.size() * sizeof(T)};
+}
+
+Status add_mesh(Document& doc, const Mesh& mesh, size_t m, size_t material_count,
+                const std::string& file, nlohmann::json& meshes, nlohmann::json& accessors) {
+  const std::string where = "mesh " + std::to_string(m) + " '" + mesh.name + "'";
+  if (mesh.face_count() == 0 || mesh.indices.size() % 3 != 0) {
+    return error(ErrorCode::kEmpty, file, where, "no triangles (glTF cannot store an empty mesh)");
+  }
+  if (!surface_attributes_consistent(mesh)) {
+    return error(ErrorCode::kInvalidMesh, file, where,
+                 "normals, uvs or materials do not match its faces");
+  }
+  for (size_t i = 0; i < mesh.indices.size(); ++i) {
+    if (mesh.indices[i] >= mesh.positions.size()) {
+      return error(ErrorCode::kRange, file, where + ", face " + std::to_string(i / 3),
+                   "vertex index " + std::to_string(mesh.indices[i]) + " out of range (" +
+                       std::to_string(mesh.positions.size()) + " vertices)");
+    }
+  }
+  for (uint32_t material : mesh.face_materials) {
+    if (material != kNoMaterial && material >= material_count)
+      return error(ErrorCode::kRange, file, where, "face material out of range");
+  }
+  const WrittenVertices vertices = written_vertices(mesh);
+  std::vector<float> positions;
+  positions.reserve(vertices.source.size() * 3);
+  float lo[3] = {std::numeric_limits<float>::max(), std::numeric_limits<float>::max(),
+                 std::numeric_limits<float>::max()};
+  float hi[3] = {-lo[0], -lo[1], -lo[2]};
+  for (uint32_t v : vertices.source) {
+    if (!finite(mesh.positions[v])) {
+      return error(ErrorCode::kRange, file, where + ", vertex " + std::to_string(v),
+                   "non-finite coordinate");
+    }
+    for (int k = 0; k < 3; ++k) {
+      const float f = static_cast<float>(mesh.positions[v][k]);
+      if (!std::isfinite(f)) {
+        return error(ErrorCode::kRange, file, where + ", vertex " + std::to_string(v),
+                     "coordinate outside the float range");
+      }
+      positions.push_back(f);
+      lo[k] = std::min(lo[k], f);
+      hi[k] = std::max(hi[k], f);
+    }
+  }
+  auto add_accessor = [&](nlohmann::json accessor) {
+    accessors.push_back(std::move(accessor));
+    return accessors.size() - 1;
+  };
+  nlohmann::json attributes = {
+      {"POSITION",
+       add_accessor({{"bufferView", add_buffer_view(doc, bytes_of(positions), 4, kArrayBuffer)},
+                     {"componentType", kFloat},
+                     {"count", vertices.source.size()},
+                     {"type", "VEC3"},
+                     {"min", {lo[0], lo[1], lo[2]}},
+                     {"max", {hi[0], hi[1], hi[2]}}})}};
+  if (!vertices.normals.empty()) {
+    attributes["NORMAL"] = add_accessor(
+        {{"bufferView", add_buffer_view(doc, bytes_of(vertices.normals), 4, kArrayBuffer)},
+         {"componentType", kFloat},
+         {"count", vertices.normals.size()},
+         {"type", "VEC3"}});
+  }
+  if (!vertices.uvs.empty()) {
+    attributes["TEXCOORD_0"] =
+        add_accessor({{"bufferView", add_buffer_view(doc, bytes_of(vertices.uvs), 4, kArrayBuffer)},
+                      {"componentType", kFloat},
+                      {"count", vertices.uvs.size()},
+                      {"type", "VEC2"}});
+  }
+  // One primitive per run of faces with one material, so that face order survives.
+  nlohmann::json primitives = nlohmann::json::array();
+  for (size_t first = 0; first < mesh.face_count();) {
+    const uint32_t material = mesh.material_of(first);
+    size_t end = first + 1;
+    while (end < mesh.face_count() && mesh.material_of(end) == material) ++end;
+    const std::span<const uint32_t> run(vertices.indices.data() + 3 * first, 3 * (end - first));
+    const int view =
+        add_buffer_view(doc, {reinterpret_cast<const uint8_t*>(run.data()), run.size_bytes()}, 4,
+                        kElementArrayBuffer);
+    nlohmann::json primitive = {{"attributes", attributes},
+                                {"indices", add_accessor({{"bufferView", view},
+                                                          {"componentType", kUnsignedInt},
+                                                          {"count", run.size()},
+                                                          {"type", "SCALAR"}})},
+                                {"mode", 4}};
+    if (material != kNoMaterial) primitive["material"] = material;
+    primitives.push_back(std::move(primitive));
+    first = end;
+  }
+  nlohmann::json jm = {{"primitives", std::move(primitives)}};
+  if (!mesh.name.empty()) jm["name"] = mesh.name;
+  meshes.push_back(std::move(jm));
+  doc.split_vertices.emplace_back(
+      vertices.source.begin() + static_cast<std::ptrdiff_t>(mesh.vertex_count()),
+      vertices.source.end());
+  return {};
+}
+
+double unit(double x) {
+  return std::isfinite(x) ? std::clamp(x, 0.0, 1.0) : 1.0;
+}
+
+// Materials, with textures, samplers and images for the base colour textures whose image
+// bytes the scene holds (the others are left out: the material keeps its factor).
+void add_materials(Document& doc, const Scene& scene) {
+  if (scene.materials.empty()) return;
+  nlohmann::json materials = nlohmann::json::array(), textures = nlohmann::json::array(),
+                 samplers = nlohmann::json::array(), images = nlohmann::json::array();
+  std::map<uint32_t, size_t> image_out;
+  std::vector<Sampler> sampler_values;
+  for (const Material& m : scene.materials) {
+    nlohmann::json pbr = {{"baseColorFactor",
+                           {unit(m.base_color_factor.r), unit(m.base_color_factor.g),
+                            unit(m.base_color_factor.b), unit(m.base_color_factor.a)}},
+                          {"metallicFactor", unit(m.metallic_factor)},
+                          {"roughnessFactor", unit(m.roughness_factor)}};
+    const TextureRef& t = m.base_color_texture;
+    if (t.image < scene.images.size() && !scene.images[t.image].encoded.empty()) {
+      const Image& image = scene.images[t.image];
+      auto [it, fresh] = image_out.try_emplace(t.image, images.size());
+      if (fresh) {
+        const int view = add_buffer_view(
+            doc, {reinterpret_cast<const uint8_t*>(image.encoded.data()), image.encoded.size()}, 4,
+            0);
+        nlohmann::json ji = {{"bufferView", view}, {"mimeType", image.mime_type}};
+        if (!image.name.empty()) ji["name"] = image.name;
+        images.push_back(std::move(ji));
+      }
+      size_t sampler = std::find(sampler_values.begin(), sampler_values.end(), t.sampler) -
+                       sampler_values.begin();
+      if (sampler == sampler_values.size()) {
+        sampler_values.push_back(t.sampler);
+        nlohmann::json js = {{"wrapS", t.sampler.wrap_s}, {"wrapT", t.sampler.wrap_t}};
+        if (t.sampler.mag_filter != 0) js["magFilter"] = t.sampler.mag_filter;
+        if (t.sampler.min_filter != 0) js["minFilter"] = t.sampler.min_filter;
+        samplers.push_back(std::move(js));
+      }
+      pbr["baseColorTexture"] = {{"index", textures.size()}};
+      textures.push_back({{"source", it->second}, {"sampler", sampler}});
+    }
+    nlohmann::json jm = {{"pbrMetallicRoughness", std::move(pbr)}};
+    if (!m.name.empty()) jm["name"] = m.name;
+    if (m.emissive_factor != glm::dvec3(0.0)) {
+      jm["emissiveFactor"] = {unit(m.emissive_factor.r), unit(m.emissive_factor.g),
+                              unit(m.emissive_factor.b)};
+    }
+    if (m.alpha_mode == AlphaMode::kMask) {
+      jm["alphaMode"] = "MASK";
+      jm["alphaCutoff"] = std::isfinite(m.alpha_cutoff) ? std::max(m.alpha_cutoff, 0.0) : 0.5;
+    } else if (m.alpha_mode == AlphaMode::kBlend) {
+      jm["alphaMode"] = "BLEND";
+    }
+    if (m.double_sided) jm["doubleSided"] = true;
+    materials.push_back(std::move(jm));
+  }
+  doc.json["materials"] = std::move(materials);
+  if (!textures.empty()) {
+    doc.json["textures"] = std::move(textures);
+    doc.json["samplers"] = std::move(samplers);
+    doc.json["images"] = std::move(images);
+  }
+}
+
+}  // namespace
+
 Result<Document> build_scene_document(const Scene& scene, const std::string& file) {
   Document doc;
   doc.json["asset"] = {{"version", "2.0"}, {"generator", "shadowkit"}};
@@ -123,61 +350,11 @@ Result<Document> build_scene_document(const Scene& scene, const std::string& fil
   nlohmann::json meshes = nlohmann::json::array();
   nlohmann::json accessors = nlohmann::json::array();
   for (size_t m = 0; m < scene.meshes.size(); ++m) {
-    const Mesh& mesh = scene.meshes[m];
-    const std::string where = "mesh " + std::to_string(m) + " '" + mesh.name + "'";
-    if (mesh.face_count() == 0 || mesh.indices.size() % 3 != 0) {
-      return error(ErrorCode::kEmpty, file, where,
-                   "no triangles (glTF cannot store an empty mesh)");
-    }
-    std::vector<float> positions;
-    positions.reserve(mesh.positions.size() * 3);
-    float lo[3] = {std::numeric_limits<float>::max(), std::numeric_limits<float>::max(),
-                   std::numeric_limits<float>::max()};
-    float hi[3] = {-lo[0], -lo[1], -lo[2]};
-    for (size_t v = 0; v < mesh.positions.size(); ++v) {
-      if (!finite(mesh.positions[v])) {
-        return error(ErrorCode::kRange, file, where + ", vertex " + std::to_string(v),
-                     "non-finite coordinate");
-      }
-      for (int k = 0; k < 3; ++k) {
-        const float f = static_cast<float>(mesh.positions[v][k]);
-        if (!std::isfinite(f)) {
-          return error(ErrorCode::kRange, file, where + ", vertex " + std::to_string(v),
-                       "coordinate outside the float range");
-        }
-        positions.push_back(f);
-        lo[k] = std::min(lo[k], f);
-        hi[k] = std::max(hi[k], f);
-      }
-    }
-    uint32_t max_index = 0;
-    for (size_t i = 0; i < mesh.indices.size(); ++i) {
-      if (mesh.indices[i] >= mesh.positions.size()) {
-        return error(ErrorCode::kRange, file, where + ", face " + std::to_string(i / 3),
-                     "vertex index " + std::to_string(mesh.indices[i]) + " out of range (" +
-                         std::to_string(mesh.positions.size()) + " vertices)");
-      }
-      max_index = std::max(max_index, mesh.indices[i]);
-    }
-    const int pos_view = add_buffer_view(doc, bytes_of(positions), 4, kArrayBuffer);
-    const int idx_view = add_buffer_view(doc, bytes_of(mesh.indices), 4, kElementArrayBuffer);
-    accessors.push_back({{"bufferView", pos_view},
-                         {"componentType", kFloat},
-                         {"count", mesh.positions.size()},
-                         {"type", "VEC3"},
-                         {"min", {lo[0], lo[1], lo[2]}},
-                         {"max", {hi[0], hi[1], hi[2]}}});
-    accessors.push_back({{"bufferView", idx_view},
-                         {"componentType", kUnsignedInt},
-                         {"count", mesh.indices.size()},
-                         {"type", "SCALAR"}});
-    nlohmann::json primitive = {{"attributes", {{"POSITION", accessors.size() - 2}}},
-                                {"indices", accessors.size() - 1},
-                                {"mode", 4}};
-    nlohmann::json jm = {{"primitives", nlohmann::json::array({primitive})}};
-    if (!mesh.name.empty()) jm["name"] = mesh.name;
-    meshes.push_back(std::move(jm));
+    Status added =
+        add_mesh(doc, scene.meshes[m], m, scene.materials.size(), file, meshes, accessors);
+    if (!added) return added.error();
   }
+  add_materials(doc, scene);
 
   nlohmann::json nodes = nlohmann::json::array();
   for (size_t i = 0; i < scene.instances.size(); ++i) {

@@ -24,14 +24,21 @@ inline constexpr int kUnsignedInt = 5125;
 struct Document {
   nlohmann::json json = nlohmann::json::object();
   std::vector<uint8_t> bin;  // buffer 0
+  // Per mesh: the mesh vertex that each written vertex past Mesh::vertex_count() repeats.
+  // A vertex whose corners carry different normals or uvs (a seam, once positions are
+  // welded) is written once per distinct set, since glTF attributes belong to vertices.
+  std::vector<std::vector<uint32_t>> split_vertices;
 };
 
 // Appends `bytes` to the buffer, aligned to `align` bytes, and adds a bufferView
 // (with `target` when non-zero). Returns the bufferView index.
 int add_buffer_view(Document& doc, std::span<const uint8_t> bytes, size_t align, int target);
 
-// The JSON and binary data of `scene` (asset, meshes, accessors, nodes, lights, cameras,
-// scene 0). The float positions and uint32 indices written are what a reader gets back.
+// The JSON and binary data of `scene` (asset, meshes, accessors, materials, textures,
+// samplers, images with their bytes in bufferViews, nodes, lights, cameras, scene 0). The
+// float positions and uint32 indices written are what a reader gets back, but for the
+// split vertices above. A mesh is written once however many instances place it; each run of
+// faces with one material is a primitive, all sharing the mesh's vertex accessors.
 Result<Document> build_scene_document(const Scene& scene, const std::string& file);
 
 // Writes .glb or .gltf (buffer as a data URI) by extension, through a temporary + rename.

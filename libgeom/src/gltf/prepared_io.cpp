@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The SHADOWKIT_prepared glTF extension: writing and reading a prepared scene.
 //
-// Layout (version 1). The extension object at the root:
+// Layout (version 2). The extension object at the root:
 //   { "version": 1, "checksum": "fnv1a64:<16 hex digits>",
 //     "meshBounds": A(f64 x 6 per mesh: min xyz, max xyz),
 //     "meshes": [ { "blocker": bool, "repaired": bool, "reason": string,
+//                   "splitVertices": A(u32: the mesh vertex each glTF vertex past the
+//                   mesh's own repeats, written again for a normal or uv seam),
 //                   blockers only: "edges": A(u32 v0 v1 face0 face1), "faceEdges": A(u32),
 //                   "openEdges": A(u32), "subObjects": A(u32 first_triangle triangle_count
 //                   first_edge edge_count first_shared shared_count, f64 x 6 bounds),
@@ -175,6 +177,21 @@ bool all_below(const std::vector<uint32_t>& v, size_t limit) {
   return true;
 }
 
+// Maps the vertices written again for attribute seams (the last split.size() of the mesh)
+// back onto the ones they repeat, which must hold the same position.
+bool join_split_vertices(Mesh& mesh, const std::vector<uint32_t>& split) {
+  if (split.size() > mesh.vertex_count()) return false;
+  const size_t n = mesh.vertex_count() - split.size();
+  for (size_t i = 0; i < split.size(); ++i) {
+    if (split[i] >= n || mesh.positions[n + i] != mesh.positions[split[i]]) return false;
+  }
+  for (uint32_t& index : mesh.indices) {
+    if (index >= n) index = split[index - n];
+  }
+  mesh.positions.resize(n);
+  return true;
+}
+
 }  // namespace
 
 Status write_prepared(const PreparedScene& prepared, const std::filesystem::path& path) {
@@ -194,10 +211,12 @@ Status write_prepared(const PreparedScene& prepared, const std::filesystem::path
   for (const PreparedMesh& pm : prepared.meshes) bounds.bounds(pm.bounds);
   ext["meshBounds"] = add_array(doc, bounds, prepared.meshes.size(), 48);
   json meshes = json::array();
-  for (const PreparedMesh& pm : prepared.meshes) {
+  for (size_t m = 0; m < prepared.meshes.size(); ++m) {
+    const PreparedMesh& pm = prepared.meshes[m];
     json jm = {{"blocker", pm.verdict.blocker},
                {"repaired", pm.verdict.repaired},
-               {"reason", pm.verdict.reason}};
+               {"reason", pm.verdict.reason},
+               {"splitVertices", u32_array(doc, doc.split_vertices[m])}};
     if (pm.verdict.blocker) {
       Bytes edges;
       for (const Edge& e : pm.adjacency.edges) {
@@ -268,7 +287,7 @@ Status write_prepared(const PreparedScene& prepared, const std::filesystem::path
   return gltf::write_document(std::move(doc), path);
 }
 
-Result<PreparedScene> read_prepared(const std::filesystem::path& path) {
+Result<PreparedScene> read_prepared(const std::filesystem::path& path, const LoadOptions& options) {
   const std::string file = path.string();
   Result<gltf::Document> read = gltf::read_glb(path);
   if (!read) return read.error();
@@ -303,7 +322,7 @@ Result<PreparedScene> read_prepared(const std::filesystem::path& path) {
         file, "SHADOWKIT_prepared"};
   }
 
-  Result<Scene> scene = load(path);
+  Result<Scene> scene = load(path, options);
   if (!scene) return scene.error();
   PreparedScene out;
   out.scene = std::move(scene).value();
@@ -338,6 +357,12 @@ Result<PreparedScene> read_prepared(const std::filesystem::path& path) {
     }
     pm.verdict = {jm["blocker"].get<bool>(), jm["repaired"].get<bool>(),
                   jm["reason"].get<std::string>()};
+    std::vector<uint32_t> repeated;
+    if (!r.u32_array(jm, "splitVertices", repeated, where) ||
+        !r.check(join_split_vertices(out.scene.meshes[m], repeated), where,
+                 "splitVertices do not repeat the mesh's vertices")) {
+      return r.error();
+    }
     if (!pm.verdict.blocker) continue;
     const size_t faces = mesh.face_count();
     if (!r.array(jm, "edges", 16, c, n, where)) return r.error();
