@@ -4,6 +4,7 @@ find_library(EGL_LIBRARY EGL REQUIRED)
 # GLSL sources, embedded as string literals into a generated .cpp in the build dir.
 set(SHADOW_SHADERS
   shaders/common.glsl
+  shaders/shading_normal.glsl
   shaders/scene.vert
   shaders/gbuffer.frag
   shaders/fullscreen.vert

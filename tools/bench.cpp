@@ -843,7 +843,7 @@ int run_bench(const BenchArgs& args) {
   if (!methods) return fail(methods.error().message);
   geom::Result<std::vector<int>> sizes = parse_shadow_maps(args.shadow_maps);
   if (!sizes) return fail(sizes.error().message);
-  geom::Result<geom::Scene> scene = geom::load(args.scene);
+  geom::Result<geom::Scene> scene = geom::load(args.scene, {.images = geom::ImageData::kDecoded});
   if (!scene) return fail(scene.error().to_string());
   print_warnings(args.scene, scene->warnings);
   apply_scene_flags(args.view, *scene);

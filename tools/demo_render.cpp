@@ -48,7 +48,8 @@ int run_render_demo(const RenderDemoOptions& options) {
   if (!prepared) return fail(prepared.error());
   if (geom::Status s = geom::write_prepared(*prepared, prepared_path); !s) return fail(s.error());
 
-  geom::Result<geom::Scene> loaded = geom::load(prepared_path);
+  geom::Result<geom::Scene> loaded =
+      geom::load(prepared_path, {.images = geom::ImageData::kDecoded});
   if (!loaded) return fail(loaded.error());
   geom::Result<shadow::Context> context = shadow::Context::create();
   if (!context) return fail(context.error());

@@ -39,7 +39,8 @@ int run_prep(const PrepOptions& opts) {
     std::fprintf(stderr, "shadowkit prep: %s\n", refused->c_str());
     return kExitBadInput;
   }
-  geom::Result<geom::Scene> scene = geom::load(opts.input);
+  // Images as bytes: prep embeds what the materials use, it never looks at pixels.
+  geom::Result<geom::Scene> scene = geom::load(opts.input, {.images = geom::ImageData::kEncoded});
   if (!scene) {
     std::fprintf(stderr, "shadowkit prep: %s\n", scene.error().to_string().c_str());
     return kExitBadInput;

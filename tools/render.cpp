@@ -59,7 +59,7 @@ int run_render(const RenderArgs& args) {
           args.scene, {{"-o", args.image}, {"--mask", args.mask}, {"--stats", args.stats}})) {
     return fail(*refused);
   }
-  geom::Result<geom::Scene> scene = geom::load(args.scene);
+  geom::Result<geom::Scene> scene = geom::load(args.scene, {.images = geom::ImageData::kDecoded});
   if (!scene) return fail(scene.error().to_string());
   for (const std::string& warning : scene->warnings) {
     std::fprintf(stderr, "shadowkit render: %s: warning: %s\n", args.scene.c_str(),

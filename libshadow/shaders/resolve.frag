@@ -4,6 +4,7 @@
 // SHADOW_CUBE, SHADOW_TEXTURE, none (all lit). PCF: 3x3 taps of the hardware 2x2 compare.
 #include "common.glsl"
 #include "shadow_lookup.glsl"
+#include "shading_normal.glsl"
 
 layout(binding = 0) uniform sampler2D u_position;
 layout(binding = 1) uniform sampler2D u_normal;
@@ -72,7 +73,10 @@ void main() {
     return;
   }
   vec3 p = position.xyz;
-  vec3 n = texelFetch(u_normal, pixel, 0).xyz;
+  // The geometric normal decides the mask (facing away or not), the shading normal the colour.
+  vec4 normals = texelFetch(u_normal, pixel, 0);
+  vec3 n = normals.xyz;
+  vec3 shading = decode_shading_normal(normals.w, n);
   vec3 albedo = texelFetch(u_albedo, pixel, 0).rgb;
   vec3 l = to_light(p);
   float n_dot_l = dot(n, l);
@@ -84,8 +88,8 @@ void main() {
     float v = visibility(p);
     o_mask = v < 0.5 ? kMaskShadowed : kMaskLit;
     vec3 h = normalize(l + normalize(u_eye - p));
-    float spec = pow(max(dot(n, h), 0.0), 48.0);
-    color += v * cone * u_light_color * (albedo * n_dot_l + 0.25 * spec);
+    float spec = pow(max(dot(shading, h), 0.0), 48.0);
+    color += v * cone * u_light_color * (albedo * max(dot(shading, l), 0.0) + 0.25 * spec);
   }
   o_color = vec4(pow(clamp(color, 0.0, 1.0), vec3(1.0 / 2.2)), 1.0);
 }

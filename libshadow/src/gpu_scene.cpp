@@ -2,8 +2,10 @@
 #include "gpu_scene.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <optional>
 #include <string>
 
@@ -109,9 +111,21 @@ gl::VertexArray make_position_vao(const gl::Buffer& buffer, const gl::Buffer* in
 
 namespace {
 
-// Appends a world mesh's triangles as flat-shaded G-buffer vertices.
-void append_scene_vertices(const geom::Mesh& world, const glm::vec3& albedo,
-                           std::vector<SceneVertex>& vertices, geom::Bounds& bounds) {
+// The texture slot of a material (its index + 1), or 0 when it has no decoded base colour
+// texture: then its factor alone is its colour.
+uint32_t texture_slot(const geom::Scene& scene, uint32_t material) {
+  if (material >= scene.materials.size()) return 0;
+  const uint32_t image = scene.materials[material].base_color_texture.image;
+  return image < scene.images.size() && !scene.images[image].rgba.empty() ? material + 1 : 0;
+}
+
+// Appends a world mesh's triangles as G-buffer vertices: flat geometric normals, and the
+// material's colour, texture coordinates and vertex normals where the mesh has them (a face
+// without a material takes `palette`).
+void append_scene_vertices(const geom::Scene& scene, const geom::Mesh& world,
+                           const glm::vec3& palette, std::vector<SceneVertex>& vertices,
+                           geom::Bounds& bounds) {
+  const bool attributes = geom::surface_attributes_consistent(world);
   for (size_t t = 0; t < world.face_count(); ++t) {
     const glm::dvec3& a = world.positions[world.indices[3 * t]];
     const glm::dvec3& b = world.positions[world.indices[3 * t + 1]];
@@ -119,14 +133,52 @@ void append_scene_vertices(const geom::Mesh& world, const glm::vec3& albedo,
     glm::dvec3 n = glm::cross(b - a, c - a);
     const double length = glm::length(n);
     n = length > 0.0 ? n / length : glm::dvec3(0.0);
-    for (const glm::dvec3* p : {&a, &b, &c}) {
-      bounds.extend(*p);
+    const uint32_t material = attributes ? world.material_of(t) : geom::kNoMaterial;
+    const glm::vec3 albedo = material < scene.materials.size()
+                                 ? glm::vec3(scene.materials[material].base_color_factor)
+                                 : palette;
+    const uint32_t texture = texture_slot(scene, material);
+    for (size_t k = 0; k < 3; ++k) {
+      const glm::dvec3& p = world.positions[world.indices[3 * t + k]];
+      const glm::vec3 shading =
+          attributes && world.has_normals() ? world.normals[3 * t + k] : glm::vec3(0.0f);
+      const glm::vec2 uv = attributes && world.has_uvs() ? world.uvs[3 * t + k] : glm::vec2(0.0f);
+      bounds.extend(p);
       vertices.push_back(
-          {{static_cast<float>(p->x), static_cast<float>(p->y), static_cast<float>(p->z), 1.0f},
+          {{static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z), 1.0f},
            {static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z)},
-           {albedo.r, albedo.g, albedo.b}});
+           {albedo.r, albedo.g, albedo.b},
+           {shading.x, shading.y, shading.z},
+           {uv.x, uv.y},
+           texture});
     }
   }
+}
+
+// glTF sampler values are GL enums; anything else is the glTF default.
+GLint wrap_mode(int value) {
+  return value == GL_CLAMP_TO_EDGE || value == GL_MIRRORED_REPEAT ? value : GL_REPEAT;
+}
+
+gl::Texture make_base_color_texture(const geom::Image& image, const geom::Sampler& sampler) {
+  gl::Texture texture = gl::Texture::create(GL_TEXTURE_2D);
+  const GLuint id = texture.id();
+  const int levels =
+      1 + static_cast<int>(std::floor(std::log2(std::max(image.width, image.height))));
+  // sRGB storage: sampling returns linear colour, as glTF's base colour texture means.
+  glTextureStorage2D(id, levels, GL_SRGB8_ALPHA8, image.width, image.height);
+  glTextureSubImage2D(id, 0, 0, 0, image.width, image.height, GL_RGBA, GL_UNSIGNED_BYTE,
+                      image.rgba.data());
+  glGenerateTextureMipmap(id);
+  const int min = sampler.min_filter;
+  const bool known_min = min == GL_NEAREST || min == GL_LINEAR ||
+                         (min >= GL_NEAREST_MIPMAP_NEAREST && min <= GL_LINEAR_MIPMAP_LINEAR);
+  glTextureParameteri(id, GL_TEXTURE_MIN_FILTER, known_min ? min : GL_LINEAR_MIPMAP_LINEAR);
+  glTextureParameteri(id, GL_TEXTURE_MAG_FILTER,
+                      sampler.mag_filter == GL_NEAREST ? GL_NEAREST : GL_LINEAR);
+  glTextureParameteri(id, GL_TEXTURE_WRAP_S, wrap_mode(sampler.wrap_s));
+  glTextureParameteri(id, GL_TEXTURE_WRAP_T, wrap_mode(sampler.wrap_t));
+  return texture;
 }
 
 // Appends a caster's triangles (its welded world mesh, the floats the G-buffer drew).
@@ -153,7 +205,7 @@ geom::Result<GpuScene> GpuScene::create(const geom::Scene& scene, Casters caster
     if (instance.mesh >= scene.meshes.size()) continue;
     geom::Mesh world = geom::world_mesh(scene, instance);
     if (world.face_count() == 0) continue;
-    append_scene_vertices(world, albedo_for(i), vertices, out.bounds);
+    append_scene_vertices(scene, world, albedo_for(i), vertices, out.bounds);
     // Blocker test: geom::validate of the mesh, once per mesh (an affine placement keeps
     // every property it checks; world_mesh corrects the winding of mirrored instances).
     if (!verdicts[instance.mesh]) {
@@ -203,16 +255,19 @@ geom::Result<GpuScene> GpuScene::create(const geom::Scene& scene, Casters caster
     return geom::Error{.code = geom::ErrorCode::kEmpty, .message = "the scene has no triangles"};
   }
   out.triangle_count = vertices.size() / 3;
+  out.upload_textures(scene, vertices);
   out.vertices_ = gl::make_buffer(vertices.data(), vertices.size() * sizeof(SceneVertex));
   out.vertex_count_ = static_cast<GLsizei>(vertices.size());
   out.vao_ = gl::VertexArray::create();
   const GLuint vao = out.vao_.id();
   glVertexArrayVertexBuffer(vao, 0, out.vertices_.id(), 0, sizeof(SceneVertex));
-  const GLuint attribs[] = {kAttribPosition, kAttribNormal, kAttribAlbedo};
-  const GLint sizes[] = {4, 3, 3};
+  const GLuint attribs[] = {kAttribPosition, kAttribNormal, kAttribAlbedo, kAttribShadingNormal,
+                            kAttribUv};
+  const GLint sizes[] = {4, 3, 3, 3, 2};
   const GLuint offsets[] = {offsetof(SceneVertex, position), offsetof(SceneVertex, normal),
-                            offsetof(SceneVertex, albedo)};
-  for (int k = 0; k < 3; ++k) {
+                            offsetof(SceneVertex, albedo), offsetof(SceneVertex, shading_normal),
+                            offsetof(SceneVertex, uv)};
+  for (int k = 0; k < 5; ++k) {
     glEnableVertexArrayAttrib(vao, attribs[k]);
     glVertexArrayAttribFormat(vao, attribs[k], sizes[k], GL_FLOAT, GL_FALSE, offsets[k]);
     glVertexArrayAttribBinding(vao, attribs[k], 0);
@@ -226,9 +281,51 @@ geom::Result<GpuScene> GpuScene::create(const geom::Scene& scene, Casters caster
   return out;
 }
 
+void GpuScene::upload_textures(const geom::Scene& scene, std::vector<SceneVertex>& vertices) {
+  const uint8_t white[4] = {255, 255, 255, 255};
+  textures_.clear();
+  textures_.push_back(
+      make_base_color_texture({.width = 1, .height = 1, .rgba = {white, white + 4}}, {}));
+  // Materials that share an image and a sampler share one texture.
+  std::vector<size_t> texture_of_slot(scene.materials.size() + 1, 0);
+  std::vector<std::pair<uint32_t, geom::Sampler>> uploaded;
+  std::vector<uint8_t> used(texture_of_slot.size(), 0);
+  for (const SceneVertex& v : vertices) used[v.texture] = 1;
+  for (size_t slot = 1; slot < texture_of_slot.size(); ++slot) {
+    if (!used[slot]) continue;
+    const geom::TextureRef& ref = scene.materials[slot - 1].base_color_texture;
+    const std::pair<uint32_t, geom::Sampler> key{ref.image, ref.sampler};
+    const size_t found = std::find(uploaded.begin(), uploaded.end(), key) - uploaded.begin();
+    if (found == uploaded.size()) {
+      uploaded.push_back(key);
+      textures_.push_back(make_base_color_texture(scene.images[ref.image], ref.sampler));
+    }
+    texture_of_slot[slot] = found + 1;
+  }
+  for (SceneVertex& v : vertices) v.texture = static_cast<uint32_t>(texture_of_slot[v.texture]);
+  draws_.clear();
+  if (textures_.size() > 1) {
+    // Whole triangles move together: a triangle's corners share their texture.
+    std::vector<std::array<SceneVertex, 3>> triangles(vertices.size() / 3);
+    std::memcpy(triangles.data(), vertices.data(), vertices.size() * sizeof(SceneVertex));
+    std::stable_sort(triangles.begin(), triangles.end(),
+                     [](const auto& a, const auto& b) { return a[0].texture < b[0].texture; });
+    std::memcpy(vertices.data(), triangles.data(), vertices.size() * sizeof(SceneVertex));
+  }
+  for (size_t i = 0; i < vertices.size(); i += 3) {
+    if (draws_.empty() || draws_.back().texture != vertices[i].texture) {
+      draws_.push_back({static_cast<GLint>(i), 0, vertices[i].texture});
+    }
+    draws_.back().count += 3;
+  }
+}
+
 void GpuScene::draw_all() const {
   glBindVertexArray(vao_.id());
-  glDrawArrays(GL_TRIANGLES, 0, vertex_count_);
+  for (const Draw& draw : draws_) {
+    glBindTextureUnit(0, textures_[draw.texture].id());
+    glDrawArrays(GL_TRIANGLES, draw.first, draw.count);
+  }
 }
 
 void GpuScene::draw_casters() const {

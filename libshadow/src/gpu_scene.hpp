@@ -3,6 +3,7 @@
 // (welded world meshes with edge adjacency) that shadow volumes and shadow maps use.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -16,17 +17,23 @@
 
 namespace shadow {
 
-// One vertex of the G-buffer geometry: per triangle corner, flat normal and colour.
+// One vertex of the G-buffer geometry, per triangle corner.
 struct SceneVertex {
-  float position[4];  // world space, w = 1 (vec4 so volumes share the same vertex shader)
-  float normal[3];    // geometric normal of the triangle, counter-clockwise side
-  float albedo[3];
+  float position[4];        // world space, w = 1 (vec4 so volumes share the same vertex shader)
+  float normal[3];          // geometric normal of the triangle, counter-clockwise side: the
+                            // mask's facing test
+  float albedo[3];          // linear: the material's base colour factor, else a palette colour
+  float shading_normal[3];  // the mesh's vertex normal, world space; zero: shade with `normal`
+  float uv[2];              // TEXCOORD_0
+  uint32_t texture;         // base colour texture slot (0: none), sorts the draws; not read
 };
 
 // Attribute locations of scene.vert.
 inline constexpr GLuint kAttribPosition = 0;
 inline constexpr GLuint kAttribNormal = 1;
 inline constexpr GLuint kAttribAlbedo = 2;
+inline constexpr GLuint kAttribShadingNormal = 3;
+inline constexpr GLuint kAttribUv = 4;
 
 class GpuScene {
  public:
@@ -55,7 +62,8 @@ class GpuScene {
   // Uploads `scene`; see Renderer::create for the blocker rule. Errors: no triangles.
   static geom::Result<GpuScene> create(const geom::Scene& scene, Casters casters = Casters::kAll);
 
-  // Draws every triangle (attributes 0-2), or the casters' triangles (attribute 0): all, or
+  // Draws every triangle (attributes 0-4, each base colour texture bound to unit 0 for its
+  // triangles), or the casters' triangles (attribute 0): all, or
   // those of the closed blockers, or those of the soups.
   void draw_all() const;
   void draw_casters() const;
@@ -75,6 +83,17 @@ class GpuScene {
   size_t triangle_count = 0;
 
  private:
+  // Uploads the base colour textures the vertices name and orders the vertices by texture
+  // (stable, so a scene without textures keeps its order), one draw per texture.
+  void upload_textures(const geom::Scene& scene, std::vector<SceneVertex>& vertices);
+
+  struct Draw {
+    GLint first = 0;
+    GLsizei count = 0;
+    size_t texture = 0;  // into textures_
+  };
+  std::vector<gl::Texture> textures_;  // 0: 1x1 white
+  std::vector<Draw> draws_;
   gl::Buffer vertices_;
   gl::VertexArray vao_;
   GLsizei vertex_count_ = 0;
