@@ -3,6 +3,9 @@
 # sanitizer build runs: readers, validation and repair on the corpus, the CLI on bad input.
 shadowkit_add_test(scene_writer_test SOURCES geom/scene_writer_test.cpp LIBS geom test_support
   LABELS parse)
+# Materials, textures, normals and uvs: read from corpus models, kept by save_scene and prep.
+shadowkit_add_test(materials_test SOURCES geom/materials_test.cpp LIBS geom test_support
+  LABELS parse)
 
 # Readers and writers: exact tiny cases, the corpus sweep, and the benchmark against CGAL's
 # polygon-soup reader.
@@ -114,6 +117,9 @@ if(SHADOWKIT_BUILD_RENDERER)
   # make_frame's camera and light overrides (--camera-pos, --light-dir, ...).
   shadowkit_add_test(frame_test SOURCES shadow/frame_test.cpp LIBS shadow samples geom)
   shadowkit_add_test(stencil_volume_test SOURCES shadow/stencil_volume_test.cpp LIBS shadow samples geom)
+  # Shading from materials: base colour textures and vertex normals; masks unchanged.
+  shadowkit_add_test(material_shading_test SOURCES shadow/material_shading_test.cpp
+    LIBS shadow samples geom test_support)
   shadowkit_add_test(hybrid_test SOURCES shadow/hybrid_test.cpp LIBS shadow samples geom)
   # CC shadow volumes (issue 6): culled and clamped volumes, masks equal to sv-zfail's.
   shadowkit_add_test(cc_volume_test SOURCES shadow/cc_volume_test.cpp LIBS shadow samples geom test_meshes)

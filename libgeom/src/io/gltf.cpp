@@ -170,8 +170,13 @@ Status read_corner_attributes(const Context& ctx, const tinygltf::Primitive& pri
       std::memcpy(f, view->data + v * view->stride, sizeof f);
       const glm::vec3 n(f[0], f[1], f[2]);
       const float length = glm::length(n);
-      // A corner without a usable normal is shaded with its face's.
-      out.normals.push_back(std::isfinite(length) && length > 0.0f ? n / length : glm::vec3(0.0f));
+      // A corner without a usable normal is shaded with its face's. A unit normal is kept
+      // bit for bit, so that what a writer stores reads back the same.
+      if (!(std::isfinite(length) && length > 0.0f)) {
+        out.normals.push_back(glm::vec3(0.0f));
+      } else {
+        out.normals.push_back(std::abs(length - 1.0f) <= 1e-5f ? n : n / length);
+      }
     }
   }
   if (auto it = prim.attributes.find("TEXCOORD_0"); it != prim.attributes.end()) {
