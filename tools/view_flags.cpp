@@ -128,8 +128,9 @@ void apply_scene_flags(const ViewFlags& flags, geom::Scene& scene) {
 }
 
 geom::Result<geom::PreparedScene> load_render_scene(const std::string& path) {
-  if (geom::is_prepared_file(path)) return geom::read_prepared(path);
-  geom::Result<geom::Scene> scene = geom::load(path);
+  const geom::LoadOptions decoded{.images = geom::ImageData::kDecoded};
+  if (geom::is_prepared_file(path)) return geom::read_prepared(path, decoded);
+  geom::Result<geom::Scene> scene = geom::load(path, decoded);
   if (!scene) return scene.error();
   return geom::PreparedScene{.scene = std::move(scene.value())};
 }
