@@ -104,8 +104,8 @@ int run_info(const InfoOptions& opts) {
   }
   std::printf("%s: shadowkit prepared scene, format version %u, checksum fnv1a64:%s ok\n",
               opts.input.c_str(), p.version, hex(p.checksum).c_str());
-  std::printf("meshes: %zu (%zu blocker%s, %zu receiver-only)\n", p.meshes.size(), blockers,
-              blockers == 1 ? "" : "s", p.meshes.size() - blockers);
+  std::printf("meshes: %zu (%zu blocker%s, %zu casting as triangle soups)\n", p.meshes.size(),
+              blockers, blockers == 1 ? "" : "s", p.meshes.size() - blockers);
   for (size_t m = 0; m < p.meshes.size(); ++m) {
     const geom::PreparedMesh& pm = p.meshes[m];
     const geom::Mesh& mesh = p.scene.meshes[m];
@@ -117,7 +117,7 @@ int run_info(const InfoOptions& opts) {
                   pm.split.sub_objects.size(), pm.split.sub_objects.size() == 1 ? "" : "s",
                   pm.split.shared_edges.size(), kd_depth(pm.split));
     } else {
-      std::printf("receiver-only: %s\n", pm.verdict.reason.c_str());
+      std::printf("%s\n", pm.verdict.reason.c_str());
     }
   }
   std::printf("instances: %zu, lights: %zu, cameras: %zu\n", p.scene.instances.size(),

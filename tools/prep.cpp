@@ -76,7 +76,7 @@ int run_prep(const PrepOptions& opts) {
       sub_objects += pm.split.sub_objects.size();
       edges += pm.adjacency.edge_count();
     } else {
-      std::fprintf(stderr, "shadowkit prep: warning: mesh %zu '%s' is receiver-only: %s\n", m,
+      std::fprintf(stderr, "shadowkit prep: warning: mesh %zu '%s' is not a valid blocker: %s\n", m,
                    prepared->scene.meshes[m].name.c_str(), pm.verdict.reason.c_str());
     }
   }
@@ -107,7 +107,8 @@ int run_prep(const PrepOptions& opts) {
     std::printf("%s\n", doc.dump(2).c_str());
   } else {
     std::printf(
-        "wrote %s: %zu mesh%s (%zu blocker%s, %zu receiver-only), %zu sub-object%s, "
+        "wrote %s: %zu mesh%s (%zu blocker%s, %zu others casting as triangle soups), %zu "
+        "sub-object%s, "
         "%zu edges, %zu hierarchy nodes\n",
         opts.output.c_str(), meshes, meshes == 1 ? "" : "es", blockers, blockers == 1 ? "" : "s",
         meshes - blockers, sub_objects, sub_objects == 1 ? "" : "s", edges,
@@ -126,7 +127,9 @@ std::function<int()> setup_prep(CLI::App& app) {
       "fail), builds the edge adjacency of each blocker, splits large blockers into k-d\n"
       "sub-objects, builds a BVH over the scene, and writes a .glb that is still standard\n"
       "glTF 2.0 with the precomputed data in the SHADOWKIT_prepared extension. Meshes that\n"
-      "cannot be blockers become receivers-only; prep names each of them.\n\n"
+      "cannot be blockers are named with the reason; the renderer casts them as triangle\n"
+      "soups (their closed parts by their silhouettes). The JSON key receivers_only counts\n"
+      "them.\n\n"
       "Exit codes: 0 written, 2 unreadable input or bad usage.\n\n"
       "Examples:\n"
       "  shadowkit prep scene.gltf -o scene.prepared.glb\n"

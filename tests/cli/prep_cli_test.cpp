@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // `shadowkit prep` and `shadowkit info` as a user and a script see them: the prepared file,
-// the receiver-only warning, one-line errors with exit 2, and the JSON summaries.
+// the not-a-blocker warning, one-line errors with exit 2, and the JSON summaries.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -52,7 +52,7 @@ TEST_F(PrepCli, ReceiverOnlyMeshIsNamedAndRepairFixesIt) {
   const std::string in = write("open.obj", kOpenCube);
   CliResult r = run_cli({"prep", in, "-o", path("open.glb"), "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  EXPECT_NE(r.err.find("receiver-only"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("is not a valid blocker"), std::string::npos) << r.err;
   const nlohmann::json doc = nlohmann::json::parse(r.out);
   EXPECT_EQ(doc["receivers_only"], 1);
   ASSERT_EQ(doc["receiver_only_meshes"].size(), 1u);
