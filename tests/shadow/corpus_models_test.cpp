@@ -62,39 +62,40 @@ struct Case {
   geom::LightKind kind;
 };
 
-class CorpusModel : public ::testing::TestWithParam<Case> {};
+// Each case's model (when its file is found) on a ground under a light of the case's kind.
+class CorpusModel : public ::testing::TestWithParam<Case> {
+ protected:
+  void SetUp() override {
+    SHADOWKIT_REQUIRE_GL();
+    const Case& c = GetParam();
+    const fs::path file = model_file(c.model);
+    if (file.empty()) {
+      SHADOWKIT_SKIP("corpus model " << c.model << " not found (set SHADOWKIT_CORPUS)");
+    }
+    geom::Result<geom::Scene> loaded = geom::load(file);
+    ASSERT_TRUE(loaded.ok()) << loaded.error().to_string();
+    scene_ = std::move(loaded.value());
+    model_ = geom::world_bounds(scene_);
+    scene_.cameras.clear();
+    scene_.lights = {light_over(model_, c.kind)};
+    geom::add_ground(scene_);
+  }
 
-// The model (its file found) on a ground under a light of the case's kind, and its bounds;
-// nullopt, with a failure, when it does not load.
-std::optional<geom::Scene> model_scene(const Case& c, geom::Bounds& model) {
-  geom::Result<geom::Scene> scene = geom::load(model_file(c.model));
-  EXPECT_TRUE(scene.ok()) << scene.error().to_string();
-  if (!scene) return std::nullopt;
-  model = geom::world_bounds(*scene);
-  scene->cameras.clear();
-  scene->lights = {light_over(model, c.kind)};
-  geom::add_ground(*scene);
-  return std::move(scene.value());
-}
+  geom::Scene scene_;
+  geom::Bounds model_;  // the model's, without its ground
+};
 
 TEST_P(CorpusModel, EveryMethodMatchesTheReference) {
-  SHADOWKIT_REQUIRE_GL();
   const Case& c = GetParam();
-  if (model_file(c.model).empty()) {
-    SHADOWKIT_SKIP("corpus model " << c.model << " not found (set SHADOWKIT_CORPUS)");
-  }
-  geom::Bounds model;
-  std::optional<geom::Scene> scene = model_scene(c, model);
-  ASSERT_TRUE(scene);
   // The camera frames the model (not its ground): its shadow falls beside it.
-  const glm::dvec3 centre = model.center();
-  auto renderer = Renderer::create(*shared_context(), *scene);
+  const glm::dvec3 centre = model_.center();
+  auto renderer = Renderer::create(*shared_context(), scene_);
   ASSERT_TRUE(renderer.ok()) << renderer.error().to_string();
   auto frame = make_frame(
-      *scene, {.width = kWidth,
+      scene_, {.width = kWidth,
                .height = kHeight,
-               .camera_position = centre + model.diagonal() * glm::dvec3(-0.5, 0.45, 0.75),
-               .look_at = centre - glm::dvec3(0.0, 0.25 * model.diagonal(), 0.0)});
+               .camera_position = centre + model_.diagonal() * glm::dvec3(-0.5, 0.45, 0.75),
+               .look_at = centre - glm::dvec3(0.0, 0.25 * model_.diagonal(), 0.0)});
   ASSERT_TRUE(frame.ok()) << frame.error().message;
   const RenderResult rt = testing::render_or_die(*renderer, *frame, "rt");
   ASSERT_GT(count_value(rt.mask, kMaskShadowed), 30u) << "the view shows no shadow to compare";
@@ -127,29 +128,22 @@ TEST_P(CorpusModel, EveryMethodMatchesTheReference) {
 // looking down at the ground: the eye inside the shadow volumes, where only the z-fail
 // methods hold.
 TEST_P(CorpusModel, CameraInsideTheShadowMatchesTheReference) {
-  SHADOWKIT_REQUIRE_GL();
   const Case& c = GetParam();
-  if (model_file(c.model).empty()) {
-    SHADOWKIT_SKIP("corpus model " << c.model << " not found (set SHADOWKIT_CORPUS)");
-  }
-  geom::Bounds model;
-  std::optional<geom::Scene> scene = model_scene(c, model);
-  ASSERT_TRUE(scene);
-  const double lift = 0.5 * model.diagonal();
-  for (geom::Instance& instance : scene->instances) {
+  const double lift = 0.5 * model_.diagonal();
+  for (geom::Instance& instance : scene_.instances) {
     if (instance.name.rfind("ground", 0) == 0) continue;
     instance.world_from_object =
         glm::translate(glm::dmat4(1.0), glm::dvec3(0.0, lift, 0.0)) * instance.world_from_object;
   }
-  auto renderer = Renderer::create(*shared_context(), *scene);
+  auto renderer = Renderer::create(*shared_context(), scene_);
   ASSERT_TRUE(renderer.ok()) << renderer.error().to_string();
   // The eye on the light's ray through a point of the lifted model, a quarter of the lift
   // above the ground: through its bounds' centre, or where that is air (a lantern on its
   // pole), through its vertices' mean.
-  const geom::Light& light = scene->lights[0];
+  const geom::Light& light = scene_.lights[0];
   glm::dvec3 mean(0.0);
   size_t vertices = 0;
-  for (const geom::Mesh& mesh : scene->meshes) {
+  for (const geom::Mesh& mesh : scene_.meshes) {
     if (mesh.name.rfind("ground", 0) == 0) continue;
     for (const glm::dvec3& p : mesh.positions) mean += p;
     vertices += mesh.positions.size();
@@ -157,13 +151,13 @@ TEST_P(CorpusModel, CameraInsideTheShadowMatchesTheReference) {
   const glm::dvec3 up(0.0, lift, 0.0);
   std::optional<Frame> frame;
   std::optional<RenderResult> rt;
-  for (const glm::dvec3& through : {model.center() + up, mean / double(vertices) + up}) {
+  for (const glm::dvec3& through : {model_.center() + up, mean / double(vertices) + up}) {
     const glm::dvec3 down = c.kind == geom::LightKind::kDirectional
                                 ? glm::normalize(light.direction)
                                 : glm::normalize(through - light.position);
-    const double height = through.y - (model.min.y + 0.25 * lift);
+    const double height = through.y - (model_.min.y + 0.25 * lift);
     const glm::dvec3 eye = through + down * (height / -down.y);
-    auto made = make_frame(*scene, {.width = kWidth,
+    auto made = make_frame(scene_, {.width = kWidth,
                                     .height = kHeight,
                                     .camera_position = eye,
                                     .look_at = eye + glm::dvec3(0.5, -1.0, 0.3)});
