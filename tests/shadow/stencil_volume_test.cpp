@@ -162,6 +162,49 @@ TEST(StencilVolume, CountsPastTheStencilsRange) {
   }
 }
 
+// The same stack as open sheets, one soup mesh of 300 squares (each two triangles, facing
+// up and down alternately): the count bound must see that 300 soup triangles stack up (the
+// winding number of their sides), so that the count is wide and no ring wraps to lit.
+TEST(StencilVolume, SoupCountsPastTheStencilsRange) {
+  SHADOWKIT_REQUIRE_GL();
+  geom::Scene scene = stacked_slabs();
+  geom::Mesh sheets;
+  sheets.name = "sheets";
+  for (uint32_t i = 1; i < scene.meshes.size(); ++i) {
+    const geom::Bounds b = geom::compute_bounds(scene.meshes[i]);
+    const uint32_t v = static_cast<uint32_t>(sheets.positions.size());
+    for (int k = 0; k < 4; ++k) {
+      sheets.positions.push_back({k & 1 ? b.max.x : b.min.x, b.min.y, k & 2 ? b.max.z : b.min.z});
+    }
+    if (i % 2 == 0) {
+      sheets.indices.insert(sheets.indices.end(), {v, v + 2, v + 3, v, v + 3, v + 1});
+    } else {
+      sheets.indices.insert(sheets.indices.end(), {v, v + 1, v + 3, v, v + 3, v + 2});
+    }
+  }
+  scene.meshes.resize(1);
+  scene.instances.resize(1);
+  add_mesh(scene, sheets);
+  auto renderer = Renderer::create(*shared_context(), scene);
+  ASSERT_TRUE(renderer.ok());
+  ASSERT_EQ(renderer->caster_paths()[1].path, "soup");
+  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
+  ASSERT_TRUE(frame.ok());
+  const RenderResult rt = render_or_die(*renderer, *frame, "rt");
+  ASSERT_GT(count_value(rt.mask, kMaskShadowed), 2000u);
+  for (const char* method : {"sv-zfail", "sv-zpass", "cc"}) {
+    SCOPED_TRACE(method);
+    const RenderResult r = render_or_die(*renderer, *frame, method);
+    double bound = 0.0;
+    for (const auto& [name, value] : r.stats.extra) {
+      if (name == "volume_count_bound") bound = value;
+    }
+    EXPECT_GE(bound, 300.0);
+    EXPECT_EQ(off_boundary(r.mask, rt.mask, rt.mask).pixels, 0u);
+    EXPECT_LE(differing_pixels(r.mask, rt.mask), static_cast<size_t>(kBudget * kWidth * kHeight));
+  }
+}
+
 // A mesh that is not a closed manifold casts as a triangle soup, as rt sees it; with
 // Casters::kValid it receives only, with one warning naming it.
 geom::Scene scene_with_open_box() {

@@ -79,43 +79,6 @@ constexpr int kBoundGrid = 256;  // cells per side of each light view (volume_co
 // holds that part of the caster, which the ray crosses at most once.
 using Layer = std::vector<glm::dvec3>;
 
-// A convex piece is one layer, any other piece's light-facing triangles one each.
-void caster_layers(const GpuScene::Blocker& blocker, glm::dvec4 light_world,
-                   std::vector<Layer>& out) {
-  const geom::Mesh& mesh = blocker.mesh;
-  std::optional<geom::SilhouetteEdges> silhouette;
-  for (const GpuScene::Blocker::Piece& piece : blocker.pieces) {
-    if (piece.convex) {
-      std::vector<uint32_t> vertices;
-      for (uint32_t f : piece.faces) {
-        for (int k = 0; k < 3; ++k) vertices.push_back(mesh.indices[3 * f + k]);
-      }
-      std::sort(vertices.begin(), vertices.end());
-      vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
-      Layer& points = out.emplace_back();
-      for (uint32_t v : vertices) points.push_back(mesh.positions[v]);
-      continue;
-    }
-    if (!silhouette) silhouette = geom::find_silhouette(mesh, blocker.adjacency, light_world);
-    for (uint32_t f : piece.faces) {
-      if (!silhouette->light_facing[f]) continue;
-      out.push_back({mesh.positions[mesh.indices[3 * f]], mesh.positions[mesh.indices[3 * f + 1]],
-                     mesh.positions[mesh.indices[3 * f + 2]]});
-    }
-  }
-}
-
-// Every triangle of a soup with a volume is a layer of its own.
-void soup_layers(const GpuScene::Soup& soup, glm::dvec4 light_world, std::vector<Layer>& out) {
-  const geom::Mesh& mesh = soup.mesh;
-  const std::vector<int8_t> turn = geom::turn_faces_to_light(mesh, light_world);
-  for (size_t f = 0; f < mesh.face_count(); ++f) {
-    if (turn[f] == 0) continue;
-    out.push_back({mesh.positions[mesh.indices[3 * f]], mesh.positions[mesh.indices[3 * f + 1]],
-                   mesh.positions[mesh.indices[3 * f + 2]]});
-  }
-}
-
 // The grid cell of a normalized device coordinate, clamped to the grid.
 int grid_cell(double ndc) {
   return std::clamp(static_cast<int>(std::floor((ndc + 1.0) * 0.5 * kBoundGrid)), 0,
@@ -129,10 +92,10 @@ struct LayerGrid {
       std::vector<int64_t>(static_cast<size_t>(kBoundGrid) * (kBoundGrid + 1));
   int64_t everywhere = 0;
 
-  void add_span(int y, int x0, int x1) {
+  void add_span(int y, int x0, int x1, int64_t weight = 1) {
     int64_t* row = &rows[static_cast<size_t>(y) * (kBoundGrid + 1)];
-    ++row[x0];
-    --row[x1 + 1];
+    row[x0] += weight;
+    row[x1 + 1] -= weight;
   }
 };
 
@@ -214,26 +177,157 @@ void add_layer(const glm::dmat4& clip_from_world, const Layer& layer, LayerGrid&
   }
 }
 
+// The edges that bound a set of triangles counter-clockwise in the light's views (lit, or
+// turned to face the light), each with its multiplicity, directed as the triangles run.
+struct BoundaryEdges {
+  std::vector<glm::dvec3> from, to;
+  std::vector<int64_t> multiplicity;
+
+  void add(const glm::dvec3& a, const glm::dvec3& b, int64_t k) {
+    from.push_back(a);
+    to.push_back(b);
+    multiplicity.push_back(k);
+  }
+};
+
+// What one caster adds to the bound. A volume holds a point once per light-facing triangle
+// of a non-convex caster that the point's ray crosses, at most once per such triangle whose
+// light image covers the point's; being counter-clockwise there, their number at an image
+// point is the winding number of their boundary (a dense surface's inner edges cancel,
+// so this stays near the depth complexity where a layer per triangle would not). Per cell:
+// the winding number at its centre plus the multiplicity of every boundary edge touching the
+// cell (each changes it by that much within). That needs every vertex in front of a view's
+// light plane; other views take the triangles as layers of their own.
+struct CasterBound {
+  std::vector<Layer> convex;     // a layer per convex piece
+  BoundaryEdges boundary;        // of the other light-facing triangles
+  std::vector<Layer> triangles;  // the same triangles, for views the boundary cannot serve
+  const geom::Mesh* mesh = nullptr;
+};
+
+Layer triangle_layer(const geom::Mesh& mesh, size_t f) {
+  return {mesh.positions[mesh.indices[3 * f]], mesh.positions[mesh.indices[3 * f + 1]],
+          mesh.positions[mesh.indices[3 * f + 2]]};
+}
+
+// A blocker: its convex pieces as layers, the lit faces of the others by their silhouette
+// (which runs against the lit faces: geom/silhouette.hpp).
+CasterBound blocker_bound(const GpuScene::Blocker& blocker, glm::dvec4 light_world) {
+  const geom::Mesh& mesh = blocker.mesh;
+  CasterBound out{.mesh = &mesh};
+  std::vector<uint8_t> convex(mesh.face_count(), 0);
+  bool all_convex = true;
+  for (const GpuScene::Blocker::Piece& piece : blocker.pieces) {
+    all_convex &= piece.convex;
+    if (!piece.convex) continue;
+    std::vector<uint32_t> vertices;
+    for (uint32_t f : piece.faces) {
+      convex[f] = 1;
+      for (int k = 0; k < 3; ++k) vertices.push_back(mesh.indices[3 * f + k]);
+    }
+    std::sort(vertices.begin(), vertices.end());
+    vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+    Layer& points = out.convex.emplace_back();
+    for (uint32_t v : vertices) points.push_back(mesh.positions[v]);
+  }
+  if (all_convex) return out;
+  const geom::SilhouetteEdges silhouette =
+      geom::find_silhouette(mesh, blocker.adjacency, light_world);
+  for (const geom::SilhouetteEdge& e : silhouette.edges) {
+    if (convex[blocker.adjacency.edges[e.edge].face0]) continue;
+    out.boundary.add(mesh.positions[e.v1], mesh.positions[e.v0], 1);
+  }
+  for (size_t f = 0; f < mesh.face_count(); ++f) {
+    if (!convex[f] && silhouette.light_facing[f]) out.triangles.push_back(triangle_layer(mesh, f));
+  }
+  return out;
+}
+
+// A soup: its triangles turned to the light, bounded by its side edges (soup_volume.hpp).
+CasterBound soup_bound(const GpuScene::Soup& soup, glm::dvec4 light_world) {
+  const geom::Mesh& mesh = soup.mesh;
+  CasterBound out{.mesh = &mesh};
+  const std::vector<int8_t> turn = geom::turn_faces_to_light(mesh, light_world);
+  for (size_t e = 0; e < soup.edges.edge_count(); ++e) {
+    int m = 0;
+    for (uint32_t i = soup.edges.first[e]; i < soup.edges.first[e + 1]; ++i) {
+      const uint32_t use = soup.edges.uses[i];
+      m += (use & 1u) ? -turn[use / 2] : turn[use / 2];
+    }
+    if (m == 0) continue;
+    const glm::dvec3& a = mesh.positions[soup.edges.v0[e]];
+    const glm::dvec3& b = mesh.positions[soup.edges.v1[e]];
+    out.boundary.add(m > 0 ? a : b, m > 0 ? b : a, std::abs(m));
+  }
+  for (size_t f = 0; f < mesh.face_count(); ++f) {
+    if (turn[f] != 0) out.triangles.push_back(triangle_layer(mesh, f));
+  }
+  return out;
+}
+
+// The winding number of `boundary` at every cell centre, and its slack, added to one view.
+void add_boundary(const glm::dmat4& clip_from_world, const BoundaryEdges& boundary,
+                  LayerGrid& grid) {
+  auto image = [&](const glm::dvec3& p) {
+    const glm::dvec4 c = clip_from_world * glm::dvec4(p, 1.0);
+    return glm::dvec2(c) / c.w;
+  };
+  constexpr double kSlack = 1e-9;
+  for (size_t i = 0; i < boundary.from.size(); ++i) {
+    const glm::dvec2 a = image(boundary.from[i]), b = image(boundary.to[i]);
+    const int64_t k = boundary.multiplicity[i];
+    // An edge crossing a row of centres counts for the cells left of the crossing, +k going
+    // up, -k going down (half-open in y, so that a shared vertex counts once).
+    const double lo = std::min(a.y, b.y), hi = std::max(a.y, b.y);
+    for (int y = grid_cell(lo); y <= grid_cell(hi); ++y) {
+      const double yc = -1.0 + 2.0 * (y + 0.5) / kBoundGrid;
+      if (!(yc >= lo && yc < hi)) continue;
+      const double x = a.x + (yc - a.y) / (b.y - a.y) * (b.x - a.x);
+      // The cells whose centre -1 + 2 (c + 0.5) / n lies left of x.
+      const int end = std::clamp(static_cast<int>(std::ceil((x + 1.0) * 0.5 * kBoundGrid - 0.5)), 0,
+                                 kBoundGrid);
+      if (end > 0) grid.add_span(y, 0, end - 1, b.y > a.y ? k : -k);
+    }
+    if (hi < -1.0 || lo > 1.0) continue;
+    for (int y = grid_cell(lo); y <= grid_cell(hi); ++y) {
+      const double ya = -1.0 + 2.0 * y / kBoundGrid - kSlack;
+      const double yb = -1.0 + 2.0 * (y + 1) / kBoundGrid + kSlack;
+      double x0 = 1e300, x1 = -1e300;
+      band_extent(a, b, ya, yb, x0, x1);
+      if (x0 > x1 || x1 < -1.0 || x0 > 1.0) continue;
+      grid.add_span(y, grid_cell(x0), grid_cell(x1), k);
+    }
+  }
+}
+
+void add_caster(const glm::dmat4& clip_from_world, const CasterBound& caster, LayerGrid& grid) {
+  for (const Layer& layer : caster.convex) add_layer(clip_from_world, layer, grid);
+  if (caster.triangles.empty()) return;
+  const bool in_front = std::all_of(
+      caster.mesh->positions.begin(), caster.mesh->positions.end(),
+      [&](const glm::dvec3& p) { return (clip_from_world * glm::dvec4(p, 1.0)).w > 0.0; });
+  if (in_front) {
+    add_boundary(clip_from_world, caster.boundary, grid);
+  } else {
+    for (const Layer& layer : caster.triangles) add_layer(clip_from_world, layer, grid);
+  }
+}
+
 }  // namespace
 
 uint64_t volume_count_bound(const GpuScene& scene, const geom::Light& light,
                             glm::dvec4 light_world) {
   const size_t closed = scene.blockers.size();
-  std::vector<std::vector<Layer>> layers(closed + scene.soups.size());
-  tbb::parallel_for(size_t{0}, layers.size(), [&](size_t i) {
-    if (i < closed) {
-      caster_layers(scene.blockers[i], light_world, layers[i]);
-    } else {
-      soup_layers(scene.soups[i - closed], light_world, layers[i]);
-    }
+  std::vector<CasterBound> casters(closed + scene.soups.size());
+  tbb::parallel_for(size_t{0}, casters.size(), [&](size_t i) {
+    casters[i] = i < closed ? blocker_bound(scene.blockers[i], light_world)
+                            : soup_bound(scene.soups[i - closed], light_world);
   });
   const LightViews views = light_views(light, scene.bounds, scene.blocker_bounds);
   uint64_t bound = 0;
   for (const glm::dmat4& clip_from_world : views.clip_from_world) {
     LayerGrid grid;
-    for (const std::vector<Layer>& caster : layers) {
-      for (const Layer& layer : caster) add_layer(clip_from_world, layer, grid);
-    }
+    for (const CasterBound& caster : casters) add_caster(clip_from_world, caster, grid);
     for (int y = 0; y < kBoundGrid; ++y) {
       int64_t count = grid.everywhere;
       for (int x = 0; x < kBoundGrid; ++x) {

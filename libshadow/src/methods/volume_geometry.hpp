@@ -73,13 +73,12 @@ inline constexpr uint64_t kStencilRange = 256;
 // An upper bound on the number of `scene`'s shadow volumes for `light` that hold one point,
 // which bounds every stencil count of the frame (z-fail's behind the surface, z-pass's in
 // front, and the clamped volumes', which are parts of these). A volume holds a point as many
-// times as the point's ray to the light crosses the caster's light-facing side: once at most
-// for a convex piece of a caster (GpuScene::Blocker::pieces), once per light-facing triangle
-// for any other, and once per triangle of a soup. Those layers summed where their images overlap in
-// the light's views (a 256x256 grid per view; each layer, the convex hull of its points' images,
-// adds one to every cell it touches): the largest cell. Directions outside a spot's view are
-// outside its cone, where nothing is lit. Measured: cubes 11, cage 74, corridor 231, robots 39,
-// knot 54.
+// times as the point's ray to the light crosses the caster's light-facing side (a soup's
+// turned triangles): once at most for a convex piece of a caster
+// (GpuScene::Blocker::pieces); for the rest, at most the number of light-facing triangles
+// whose light image covers the point's, which is the winding number there of their boundary
+// (volume_geometry.cpp). Summed per cell of a 256x256 grid per light view, the largest cell.
+// Directions outside a spot's view are outside its cone, where nothing is lit.
 uint64_t volume_count_bound(const GpuScene& scene, const geom::Light& light,
                             glm::dvec4 light_world);
 
