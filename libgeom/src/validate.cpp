@@ -10,12 +10,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <span>
 
 #include <glm/common.hpp>
 
 #include "cgal/self_intersections.hpp"
 #include "geom/error.hpp"
+#include "geom/union_find.hpp"
 #include "geom/weld.hpp"
 
 namespace geom {
@@ -54,26 +56,6 @@ bool surely_not_collinear(const glm::dvec3& a, const glm::dvec3& b, const glm::d
 
 bool is_finite(const glm::dvec3& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
-}
-
-// Union-find with path halving; roots are the smaller index, which keeps find() cheap on
-// the spatially coherent face orders real meshes have.
-uint32_t find_root(std::vector<uint32_t>& parent, uint32_t x) {
-  while (parent[x] != x) {
-    parent[x] = parent[parent[x]];
-    x = parent[x];
-  }
-  return x;
-}
-void unite(std::vector<uint32_t>& parent, uint32_t a, uint32_t b) {
-  a = find_root(parent, a);
-  b = find_root(parent, b);
-  if (a == b) return;
-  if (a < b) {
-    parent[b] = a;
-  } else {
-    parent[a] = b;
-  }
 }
 
 // Neumaier's compensated sum: the volume of a large mesh is a sum of millions of terms of
@@ -285,10 +267,11 @@ ValidationReport validate(const Mesh& mesh, const ValidateOptions& options) {
 
   // Pass 2: every edge's uses.
   std::vector<uint32_t> opposite(3 * face_count, kNone);  // partner over a manifold edge
-  std::vector<uint32_t> face_parent(face_count);
-  for (uint32_t f = 0; f < face_count; ++f) face_parent[f] = f;
-  std::vector<uint32_t> boundary_parent;  // vertex union-find, only when there are holes
-  std::vector<uint64_t> scratch;          // (third vertex << 32 | face) of a fan's uses
+  UnionFind face_sets(face_count);
+  // Boundary vertices joined through boundary edges, only when there are holes.
+  std::optional<UnionFind> boundary_sets;
+  std::vector<uint8_t> on_boundary;
+  std::vector<uint64_t> scratch;  // (third vertex << 32 | face) of a fan's uses
   std::vector<uint32_t> duplicates;
   Finding boundary_found, nonmanifold_found, inconsistent_found;
   size_t inconsistent_count = 0;
@@ -315,11 +298,12 @@ ValidationReport validate(const Mesh& mesh, const ValidateOptions& options) {
       if (uses == 1) {
         ++report.boundary_edge_count;
         boundary_found.note(h0, max_samples);
-        if (boundary_parent.empty()) boundary_parent.assign(vertex_count, kNone);
-        for (uint32_t v : {lo, hi}) {
-          if (boundary_parent[v] == kNone) boundary_parent[v] = v;
+        if (!boundary_sets) {
+          boundary_sets.emplace(vertex_count);
+          on_boundary.assign(vertex_count, 0);
         }
-        unite(boundary_parent, lo, hi);
+        on_boundary[lo] = on_boundary[hi] = 1;
+        boundary_sets->unite(lo, hi);
       } else if (uses == 2) {
         const uint32_t h1 = static_cast<uint32_t>(run[1]);
         opposite[h0] = h1;
@@ -328,7 +312,7 @@ ValidationReport validate(const Mesh& mesh, const ValidateOptions& options) {
           ++inconsistent_count;
           inconsistent_found.note(h0, max_samples);
         }
-        unite(face_parent, h0 / 3, h1 / 3);
+        face_sets.unite(h0 / 3, h1 / 3);
         // A face is examined for duplication at its one edge that avoids its largest vertex.
         const uint32_t t0 = third_vertex(h0);
         if (t0 > hi && t0 == third_vertex(h1)) duplicates.push_back(std::max(h0, h1) / 3);
@@ -338,7 +322,7 @@ ValidationReport validate(const Mesh& mesh, const ValidateOptions& options) {
         scratch.clear();
         for (uint64_t* e = run; e < run_end; ++e) {
           const uint32_t h = static_cast<uint32_t>(*e);
-          unite(face_parent, h0 / 3, h / 3);
+          face_sets.unite(h0 / 3, h / 3);
           const uint32_t t = third_vertex(h);
           if (t > hi) scratch.push_back((uint64_t{t} << 32) | (h / 3));
         }
@@ -357,10 +341,10 @@ ValidationReport validate(const Mesh& mesh, const ValidateOptions& options) {
   report.orientation_consistent = inconsistent_count == 0;
 
   for (uint32_t f = 0; f < face_count; ++f) {
-    if (!degenerate[f] && find_root(face_parent, f) == f) ++report.component_count;
+    if (!degenerate[f] && face_sets.find(f) == f) ++report.component_count;
   }
-  for (uint32_t v = 0; v < boundary_parent.size(); ++v) {
-    if (boundary_parent[v] != kNone && find_root(boundary_parent, v) == v) {
+  for (uint32_t v = 0; v < on_boundary.size(); ++v) {
+    if (on_boundary[v] && boundary_sets->find(v) == v) {
       ++report.boundary_loop_count;
     }
   }
