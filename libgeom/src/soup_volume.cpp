@@ -61,14 +61,7 @@ std::vector<int8_t> turn_faces_to_light(const Mesh& mesh, glm::dvec4 light_objec
   return turn;
 }
 
-namespace {
-
-void push_triangle(std::vector<uint32_t>& out, uint32_t a, uint32_t b, uint32_t c) {
-  out.insert(out.end(), {a, b, c});
-}
-
-// The net number of times the turned faces run v0 -> v1 along edge e.
-int multiplicity(const SoupEdges& edges, std::span<const int8_t> turn, size_t e) {
+int edge_multiplicity(const SoupEdges& edges, std::span<const int8_t> turn, size_t e) {
   int m = 0;
   for (uint32_t i = edges.first[e]; i < edges.first[e + 1]; ++i) {
     const uint32_t use = edges.uses[i];
@@ -78,12 +71,18 @@ int multiplicity(const SoupEdges& edges, std::span<const int8_t> turn, size_t e)
   return m;
 }
 
+namespace {
+
+void push_triangle(std::vector<uint32_t>& out, uint32_t a, uint32_t b, uint32_t c) {
+  out.insert(out.end(), {a, b, c});
+}
+
 // Side triangles of the edges [begin, end): per unit of multiplicity one quad running
 // against the turned faces (as build_shadow_volume's sides run against the lit faces).
 void append_sides(const SoupEdges& edges, std::span<const int8_t> turn, size_t begin, size_t end,
                   uint32_t n, bool directional, std::vector<uint32_t>& out) {
   for (size_t e = begin; e < end; ++e) {
-    const int m = multiplicity(edges, turn, e);
+    const int m = edge_multiplicity(edges, turn, e);
     if (m == 0) continue;
     // Turned faces run v0 -> v1 (m > 0): the side runs v1 -> v0.
     const uint32_t a = m > 0 ? edges.v1[e] : edges.v0[e];

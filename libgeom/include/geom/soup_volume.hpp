@@ -42,6 +42,10 @@ SoupEdges build_soup_edges(const Mesh& mesh);
 // away (the volume uses it reversed), 0 when it is edge-on or degenerate (no volume).
 std::vector<int8_t> turn_faces_to_light(const Mesh& mesh, glm::dvec4 light_object);
 
+// The net number of times the turned faces (turn_faces_to_light) run v0 -> v1 along edge
+// `e`: its side quads' count and direction.
+int edge_multiplicity(const SoupEdges& edges, std::span<const int8_t> turn, size_t e);
+
 // The sum of the triangles' volumes, laid out as build_shadow_volume's (positions =
 // [vertices | extruded], the same vertex order), so that both paths share one draw:
 // front caps = every face with a volume, turned to face the light by swapping its last two

@@ -249,11 +249,7 @@ CasterBound soup_bound(const GpuScene::Soup& soup, glm::dvec4 light_world) {
   CasterBound out{.mesh = &mesh};
   const std::vector<int8_t> turn = geom::turn_faces_to_light(mesh, light_world);
   for (size_t e = 0; e < soup.edges.edge_count(); ++e) {
-    int m = 0;
-    for (uint32_t i = soup.edges.first[e]; i < soup.edges.first[e + 1]; ++i) {
-      const uint32_t use = soup.edges.uses[i];
-      m += (use & 1u) ? -turn[use / 2] : turn[use / 2];
-    }
+    const int m = geom::edge_multiplicity(soup.edges, turn, e);
     if (m == 0) continue;
     const glm::dvec3& a = mesh.positions[soup.edges.v0[e]];
     const glm::dvec3& b = mesh.positions[soup.edges.v1[e]];
