@@ -50,7 +50,7 @@ std::string problem_phrase(const geom::ProblemReport& problem) {
     case geom::Problem::kInconsistentOrientation:
       return "inconsistent orientation";
     case geom::Problem::kInwardOrientation:
-      return "oriented inward";
+      return problem.count > 1 ? n + " shells oriented against their nesting" : "oriented inward";
     case geom::Problem::kSelfIntersections:
       return n + " self-intersecting face pairs";
     case geom::Problem::kEmpty:
@@ -82,6 +82,7 @@ nlohmann::json report_json(const geom::ValidationReport& r) {
       {"nonmanifold_vertices", r.nonmanifold_vertex_count},
       {"orientation_consistent", r.orientation_consistent},
       {"outward", r.outward ? nlohmann::json(*r.outward) : nlohmann::json(nullptr)},
+      {"misoriented_shells", r.misoriented_shell_count},
       {"signed_volume", r.signed_volume},
       {"components", r.component_count},
       {"self_intersecting_pairs", r.self_intersecting_pair_count
@@ -137,8 +138,20 @@ void print_report(std::FILE* out, const geom::ValidationReport& r, int indent) {
     }
   }
   row("orientation", orientation);
-  row("outward", !r.outward ? std::string("n/a (not closed and consistent)")
-                            : (*r.outward ? "yes" : "NO (inside out)"));
+  std::string outward = "n/a (not closed and consistent)";
+  if (r.outward == true) outward = "yes";
+  if (r.outward == false) {
+    outward = r.component_count > 1
+                  ? "NO (" + std::to_string(r.misoriented_shell_count) + " of " +
+                        std::to_string(r.component_count) + " shells inside out for their nesting)"
+                  : "NO (inside out)";
+    for (const geom::ProblemReport& p : r.problems) {
+      if (p.kind == geom::Problem::kInwardOrientation && !p.samples.empty()) {
+        outward += "   e.g. face " + format_sample(p.samples.front());
+      }
+    }
+  }
+  row("outward", outward);
   row("components", std::to_string(r.component_count));
   if (r.self_intersecting_pair_count) {
     count_row("self-intersecting pairs", *r.self_intersecting_pair_count,

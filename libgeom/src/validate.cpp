@@ -14,11 +14,13 @@
 #include <span>
 
 #include <glm/common.hpp>
+#include <glm/geometric.hpp>
 
 #include "cgal/self_intersections.hpp"
 #include "geom/error.hpp"
 #include "geom/union_find.hpp"
 #include "geom/weld.hpp"
+#include "geom/winding_number.hpp"
 
 namespace geom {
 namespace {
@@ -169,126 +171,157 @@ const char* problem_name(Problem problem) {
   return "unknown";
 }
 
-ValidationReport validate(const Mesh& mesh, const ValidateOptions& options) {
-  ValidationReport report;
-  report.name = mesh.name;
-  report.vertex_count = mesh.vertex_count();
-  report.face_count = mesh.face_count();
-  const size_t face_count = report.face_count;
-  const size_t max_samples = options.max_samples;
-  // Half-edge ids are 32-bit (3 per face).
-  SHADOWKIT_ASSERT(face_count < kNone / 3);
+namespace {
 
-  // Connectivity by position. Out-of-range indices (the readers reject them, but validate
-  // takes any soup) become kNone so that those faces classify as degenerate below.
-  const bool in_range = std::all_of(mesh.indices.begin(), mesh.indices.begin() + 3 * face_count,
+// The mesh whose connectivity is judged: the caller's, or its exact position weld.
+// Out-of-range indices (the readers reject them, but validate takes any soup) become kNone
+// so that those faces classify as degenerate.
+const Mesh& connectivity_mesh(const Mesh& mesh, bool weld_positions, WeldResult& welded) {
+  if (!weld_positions) return mesh;
+  const size_t corners = 3 * mesh.face_count();
+  const bool in_range = std::all_of(mesh.indices.begin(), mesh.indices.begin() + corners,
                                     [&](uint32_t v) { return v < mesh.positions.size(); });
-  WeldResult welded;
-  const Mesh* work = &mesh;
-  if (options.weld) {
-    if (in_range) {
-      welded = weld(mesh);
-    } else {
-      Mesh positions_only{mesh.name, mesh.positions, {}};
-      welded = weld(positions_only);
-      welded.mesh.indices.resize(3 * face_count);
-      for (size_t i = 0; i < 3 * face_count; ++i) {
-        const uint32_t v = mesh.indices[i];
-        welded.mesh.indices[i] = v < mesh.positions.size() ? welded.remap[v] : kNone;
-      }
-    }
-    report.merged_vertex_count = welded.merged_vertex_count;
-    work = &welded.mesh;
+  if (in_range) {
+    welded = weld(mesh);
+    return welded.mesh;
   }
-  const std::vector<glm::dvec3>& positions = work->positions;
-  const uint32_t* idx = work->indices.data();
-  const size_t vertex_count = positions.size();
+  Mesh positions_only{mesh.name, mesh.positions, {}};
+  welded = weld(positions_only);
+  welded.mesh.indices.resize(corners);
+  for (size_t i = 0; i < corners; ++i) {
+    const uint32_t v = mesh.indices[i];
+    welded.mesh.indices[i] = v < mesh.positions.size() ? welded.remap[v] : kNone;
+  }
+  return welded.mesh;
+}
 
-  // Pass 1: classify faces, sum the volume, count corners per vertex and half-edges per
-  // bucket (the bucket of edge {a, b} is min(a, b)).
-  std::vector<uint8_t> degenerate(face_count, 0);
-  std::vector<uint32_t> corner_count(vertex_count, 0);
-  std::vector<uint32_t> first_corner(vertex_count, kNone);
-  std::vector<uint32_t> bucket_offset(vertex_count + 1, 0);
+bool is_degenerate(const Mesh& work, uint32_t f) {
+  const size_t vertex_count = work.positions.size();
+  const uint32_t* v = &work.indices[3 * size_t{f}];
+  if (v[0] >= vertex_count || v[1] >= vertex_count || v[2] >= vertex_count || v[0] == v[1] ||
+      v[1] == v[2] || v[0] == v[2]) {
+    return true;
+  }
+  const glm::dvec3 &a = work.positions[v[0]], &b = work.positions[v[1]], &c = work.positions[v[2]];
+  if (surely_not_collinear(a, b, c)) return false;
+  // Rare: exact arithmetic settles it. A non-finite corner has no area to speak of.
+  return !is_finite(a) || !is_finite(b) || !is_finite(c) || detail::exact_collinear(a, b, c);
+}
+
+// Six times the signed volume of the tetrahedron (centre, a, b, c) in `frame`, with the
+// corners rotated so the smallest index comes first: a face and its reversed twin then give
+// exactly opposite terms (a . (b x c) = -a . (c x b) in floating point as well).
+double volume_term(const Mesh& work, const VolumeFrame& frame, uint32_t f) {
+  const uint32_t* v = &work.indices[3 * size_t{f}];
+  const int first = v[0] < v[1] ? (v[0] < v[2] ? 0 : 2) : (v[1] < v[2] ? 1 : 2);
+  const glm::dvec3 a = frame.map(work.positions[v[first]]);
+  const glm::dvec3 b = frame.map(work.positions[v[(first + 1) % 3]]);
+  const glm::dvec3 c = frame.map(work.positions[v[(first + 2) % 3]]);
+  return a.x * (b.y * c.z - b.z * c.y) + a.y * (b.z * c.x - b.x * c.z) +
+         a.z * (b.x * c.y - b.y * c.x);
+}
+
+// Pass 1: classify faces, sum the volume, count corners per vertex and half-edges per
+// bucket (the bucket of edge {a, b} is min(a, b)).
+struct FaceScan {
+  std::vector<uint8_t> degenerate;
+  std::vector<uint32_t> corner_count;   // per vertex, of non-degenerate faces
+  std::vector<uint32_t> first_corner;   // per vertex
+  std::vector<uint32_t> bucket_offset;  // vertex_count + 1 half-edge counts
   Finding degenerate_found;
-  const VolumeFrame frame = volume_frame(positions);
+  size_t degenerate_count = 0;
+  VolumeFrame frame;
+  double normalized_volume = 0.0;  // 6 x volume in the frame's units
+};
+
+FaceScan scan_faces(const Mesh& work, size_t max_samples) {
+  const size_t face_count = work.face_count(), vertex_count = work.positions.size();
+  FaceScan scan;
+  scan.degenerate.assign(face_count, 0);
+  scan.corner_count.assign(vertex_count, 0);
+  scan.first_corner.assign(vertex_count, kNone);
+  scan.bucket_offset.assign(vertex_count + 1, 0);
+  scan.frame = volume_frame(work.positions);
   CompensatedSum volume;
-  size_t nondegenerate_count = 0;
   for (uint32_t f = 0; f < face_count; ++f) {
-    uint32_t v[3] = {idx[3 * f], idx[3 * f + 1], idx[3 * f + 2]};
-    bool bad = v[0] >= vertex_count || v[1] >= vertex_count || v[2] >= vertex_count ||
-               v[0] == v[1] || v[1] == v[2] || v[0] == v[2];
-    if (!bad) {
-      const glm::dvec3 &a = positions[v[0]], &b = positions[v[1]], &c = positions[v[2]];
-      if (!surely_not_collinear(a, b, c)) {
-        // Rare: exact arithmetic settles it. A non-finite corner has no area to speak of.
-        bad = !is_finite(a) || !is_finite(b) || !is_finite(c) || detail::exact_collinear(a, b, c);
-      }
-    }
-    if (bad) {
-      degenerate[f] = 1;
-      ++report.degenerate_face_count;
-      degenerate_found.note(3 * f, max_samples);
+    if (is_degenerate(work, f)) {
+      scan.degenerate[f] = 1;
+      ++scan.degenerate_count;
+      scan.degenerate_found.note(3 * f, max_samples);
       continue;
     }
-    ++nondegenerate_count;
-    // Rotate so the smallest index comes first: a face and its reversed twin then give
-    // exactly opposite terms (a . (b x c) = -a . (c x b) in floating point as well).
-    const int first = v[0] < v[1] ? (v[0] < v[2] ? 0 : 2) : (v[1] < v[2] ? 1 : 2);
-    const glm::dvec3 a = frame.map(positions[v[first]]);
-    const glm::dvec3 b = frame.map(positions[v[(first + 1) % 3]]);
-    const glm::dvec3 c = frame.map(positions[v[(first + 2) % 3]]);
-    volume.add(a.x * (b.y * c.z - b.z * c.y) + a.y * (b.z * c.x - b.x * c.z) +
-               a.z * (b.x * c.y - b.y * c.x));
+    volume.add(volume_term(work, scan.frame, f));
+    const uint32_t* v = &work.indices[3 * size_t{f}];
     for (int k = 0; k < 3; ++k) {
-      ++corner_count[v[k]];
-      if (first_corner[v[k]] == kNone) first_corner[v[k]] = 3 * f + k;
-      ++bucket_offset[std::min(v[k], v[(k + 1) % 3])];
+      ++scan.corner_count[v[k]];
+      if (scan.first_corner[v[k]] == kNone) scan.first_corner[v[k]] = 3 * f + k;
+      ++scan.bucket_offset[std::min(v[k], v[(k + 1) % 3])];
     }
   }
-  // The sign is read before scaling back: 1e-160 coordinates give a volume that underflows.
-  const double normalized_volume = volume.value();
-  report.signed_volume = std::ldexp(normalized_volume / 6.0, 3 * frame.exponent);
+  scan.normalized_volume = volume.value();
+  return scan;
+}
 
-  // Counting sort of the half-edges into buckets; entry = (other vertex << 32) | half-edge,
-  // so sorting a bucket groups the uses of one edge.
-  // Inclusive prefix sums make bucket_offset[v] the end of bucket v; the fill decrements
-  // it down to the start, so bucket v ends as [bucket_offset[v], bucket_offset[v + 1]).
+// Counting sort of the half-edges into buckets; entry = (other vertex << 32) | half-edge,
+// so sorting a bucket groups the uses of one edge. Inclusive prefix sums make
+// bucket_offset[v] the end of bucket v; the fill decrements it down to the start, so bucket
+// v ends as [bucket_offset[v], bucket_offset[v + 1]).
+std::vector<uint64_t> bucket_half_edges(const Mesh& work, const std::vector<uint8_t>& degenerate,
+                                        std::vector<uint32_t>& bucket_offset) {
+  const size_t vertex_count = work.positions.size();
   for (size_t v = 1; v < vertex_count; ++v) bucket_offset[v] += bucket_offset[v - 1];
   if (vertex_count > 0) bucket_offset[vertex_count] = bucket_offset[vertex_count - 1];
   std::vector<uint64_t> entries(bucket_offset[vertex_count]);
-  for (uint32_t f = 0; f < face_count; ++f) {
+  const uint32_t* idx = work.indices.data();
+  for (uint32_t f = 0; f < work.face_count(); ++f) {
     if (degenerate[f]) continue;
     for (uint32_t k = 0; k < 3; ++k) {
       const uint32_t a = idx[3 * f + k], b = idx[3 * f + (k + 1) % 3];
       entries[--bucket_offset[std::min(a, b)]] = (uint64_t{std::max(a, b)} << 32) | (3 * f + k);
     }
   }
+  return entries;
+}
 
-  // Pass 2: every edge's uses.
-  std::vector<uint32_t> opposite(3 * face_count, kNone);  // partner over a manifold edge
-  UnionFind face_sets(face_count);
+void sort_bucket(uint64_t* begin, uint64_t* end) {
+  if (end - begin > 16) {
+    std::sort(begin, end);
+    return;
+  }
+  for (uint64_t* i = begin + 1; i < end; ++i) {  // insertion sort: buckets hold ~3
+    const uint64_t key = *i;
+    uint64_t* j = i;
+    for (; j > begin && *(j - 1) > key; --j) *j = *(j - 1);
+    *j = key;
+  }
+}
+
+// Pass 2: every edge's uses.
+struct EdgeScan {
+  std::vector<uint32_t> opposite;  // partner over a manifold edge, per half-edge
+  UnionFind face_sets{0};          // faces joined through edges (any number of uses)
+  size_t boundary_edge_count = 0, boundary_loop_count = 0, nonmanifold_edge_count = 0;
+  size_t inconsistent_count = 0;
+  std::vector<uint32_t> duplicates;
+  Finding boundary_found, nonmanifold_found, inconsistent_found;
+};
+
+EdgeScan scan_edges(const Mesh& work, std::vector<uint64_t>& entries,
+                    const std::vector<uint32_t>& bucket_offset, size_t max_samples) {
+  const size_t vertex_count = work.positions.size();
+  const uint32_t* idx = work.indices.data();
+  EdgeScan scan;
+  scan.opposite.assign(3 * work.face_count(), kNone);
+  scan.face_sets = UnionFind(work.face_count());
   // Boundary vertices joined through boundary edges, only when there are holes.
   std::optional<UnionFind> boundary_sets;
   std::vector<uint8_t> on_boundary;
-  std::vector<uint64_t> scratch;  // (third vertex << 32 | face) of a fan's uses
-  std::vector<uint32_t> duplicates;
-  Finding boundary_found, nonmanifold_found, inconsistent_found;
-  size_t inconsistent_count = 0;
+  std::vector<uint64_t> fan;  // (third vertex << 32 | face) of a non-manifold edge's uses
   auto third_vertex = [&](uint32_t h) { return idx[prev_corner(h)]; };
   for (uint32_t lo = 0; lo < vertex_count; ++lo) {
     uint64_t* begin = entries.data() + bucket_offset[lo];
     uint64_t* end = entries.data() + bucket_offset[lo + 1];
-    if (end - begin > 16) {
-      std::sort(begin, end);
-    } else {
-      for (uint64_t* i = begin + 1; i < end; ++i) {  // insertion sort: buckets hold ~3
-        const uint64_t key = *i;
-        uint64_t* j = i;
-        for (; j > begin && *(j - 1) > key; --j) *j = *(j - 1);
-        *j = key;
-      }
-    }
+    sort_bucket(begin, end);
     for (uint64_t* run = begin; run < end;) {
       const uint32_t hi = static_cast<uint32_t>(*run >> 32);
       uint64_t* run_end = run + 1;
@@ -296,8 +329,8 @@ ValidationReport validate(const Mesh& mesh, const ValidateOptions& options) {
       const size_t uses = static_cast<size_t>(run_end - run);
       const uint32_t h0 = static_cast<uint32_t>(*run);
       if (uses == 1) {
-        ++report.boundary_edge_count;
-        boundary_found.note(h0, max_samples);
+        ++scan.boundary_edge_count;
+        scan.boundary_found.note(h0, max_samples);
         if (!boundary_sets) {
           boundary_sets.emplace(vertex_count);
           on_boundary.assign(vertex_count, 0);
@@ -306,61 +339,61 @@ ValidationReport validate(const Mesh& mesh, const ValidateOptions& options) {
         boundary_sets->unite(lo, hi);
       } else if (uses == 2) {
         const uint32_t h1 = static_cast<uint32_t>(run[1]);
-        opposite[h0] = h1;
-        opposite[h1] = h0;
+        scan.opposite[h0] = h1;
+        scan.opposite[h1] = h0;
         if ((idx[h0] == lo) == (idx[h1] == lo)) {
-          ++inconsistent_count;
-          inconsistent_found.note(h0, max_samples);
+          ++scan.inconsistent_count;
+          scan.inconsistent_found.note(h0, max_samples);
         }
-        face_sets.unite(h0 / 3, h1 / 3);
+        scan.face_sets.unite(h0 / 3, h1 / 3);
         // A face is examined for duplication at its one edge that avoids its largest vertex.
         const uint32_t t0 = third_vertex(h0);
-        if (t0 > hi && t0 == third_vertex(h1)) duplicates.push_back(std::max(h0, h1) / 3);
+        if (t0 > hi && t0 == third_vertex(h1)) scan.duplicates.push_back(std::max(h0, h1) / 3);
       } else {
-        ++report.nonmanifold_edge_count;
-        nonmanifold_found.note(h0, max_samples);
-        scratch.clear();
+        ++scan.nonmanifold_edge_count;
+        scan.nonmanifold_found.note(h0, max_samples);
+        fan.clear();
         for (uint64_t* e = run; e < run_end; ++e) {
           const uint32_t h = static_cast<uint32_t>(*e);
-          face_sets.unite(h0 / 3, h / 3);
+          scan.face_sets.unite(h0 / 3, h / 3);
           const uint32_t t = third_vertex(h);
-          if (t > hi) scratch.push_back((uint64_t{t} << 32) | (h / 3));
+          if (t > hi) fan.push_back((uint64_t{t} << 32) | (h / 3));
         }
-        std::sort(scratch.begin(), scratch.end());
-        for (size_t i = 1; i < scratch.size(); ++i) {
+        std::sort(fan.begin(), fan.end());
+        for (size_t i = 1; i < fan.size(); ++i) {
           // Same third vertex as the previous entry: a copy of an earlier (smaller) face.
-          if ((scratch[i] >> 32) == (scratch[i - 1] >> 32)) {
-            duplicates.push_back(static_cast<uint32_t>(scratch[i]));
+          if ((fan[i] >> 32) == (fan[i - 1] >> 32)) {
+            scan.duplicates.push_back(static_cast<uint32_t>(fan[i]));
           }
         }
       }
       run = run_end;
     }
   }
-  report.duplicate_face_count = duplicates.size();
-  report.orientation_consistent = inconsistent_count == 0;
-
-  for (uint32_t f = 0; f < face_count; ++f) {
-    if (!degenerate[f] && face_sets.find(f) == f) ++report.component_count;
-  }
   for (uint32_t v = 0; v < on_boundary.size(); ++v) {
-    if (on_boundary[v] && boundary_sets->find(v) == v) {
-      ++report.boundary_loop_count;
-    }
+    if (on_boundary[v] && boundary_sets->find(v) == v) ++scan.boundary_loop_count;
   }
+  std::sort(scan.duplicates.begin(), scan.duplicates.end());
+  return scan;
+}
 
-  // Pass 3: fans. The corners at a vertex, linked through manifold edges, form paths and
-  // cycles (each corner has two edges at the vertex, each manifold edge links two corners);
-  // one walk from any corner must reach them all.
-  Finding nonmanifold_vertex_found;
-  for (uint32_t v = 0; v < vertex_count; ++v) {
-    if (corner_count[v] == 0) continue;
-    const uint32_t start = first_corner[v];
+// Pass 3: fans. The corners at a vertex, linked through manifold edges, form paths and
+// cycles (each corner has two edges at the vertex, each manifold edge links two corners);
+// one walk from any corner must reach them all. Returns the vertices with several fans.
+size_t count_nonmanifold_vertices(const Mesh& work, const FaceScan& faces,
+                                  const std::vector<uint32_t>& opposite, size_t max_samples,
+                                  Finding& found) {
+  const uint32_t* idx = work.indices.data();
+  size_t count = 0;
+  for (uint32_t v = 0; v < work.positions.size(); ++v) {
+    const uint32_t corners = faces.corner_count[v];
+    if (corners == 0) continue;
+    const uint32_t start = faces.first_corner[v];
     uint32_t visited = 1;
     // Crossing half-edge x (an edge at v of the current corner's face) lands on the
     // neighbour's corner at v; the walk leaves that corner through its other edge at v.
     auto walk = [&](uint32_t exit) {
-      while (visited <= corner_count[v]) {
+      while (visited <= corners) {
         const uint32_t o = opposite[exit];
         if (o == kNone) return false;
         const bool leaves_v = idx[o] == v;
@@ -372,22 +405,154 @@ ValidationReport validate(const Mesh& mesh, const ValidateOptions& options) {
       return true;
     };
     if (!walk(start)) walk(prev_corner(start));
-    if (visited != corner_count[v]) {
-      ++report.nonmanifold_vertex_count;
-      nonmanifold_vertex_found.note(start, max_samples);
+    if (visited != corners) {
+      ++count;
+      found.note(start, max_samples);
     }
   }
+  return count;
+}
 
-  // Volume is meaningful only for a closed, consistently oriented, edge-manifold surface
-  // (a non-manifold vertex, like two cones touching at their apex, does not change it).
-  const bool closed = report.boundary_edge_count == 0 && nondegenerate_count > 0;
+// A closed shell of faces: its signed volume, bounds, and a point on its surface (the
+// centroid of its largest face) that no other shell passes through unless they intersect.
+struct Shell {
+  std::vector<uint32_t> faces;
+  double normalized_volume = 0.0;
+  Bounds bounds;
+  glm::dvec3 probe{0.0};
+  uint32_t probe_face = 0;
+};
+
+std::vector<Shell> collect_shells(const Mesh& work, const FaceScan& faces, UnionFind& sets) {
+  std::vector<Shell> shells;
+  std::vector<uint32_t> shell_of(work.face_count(), kNone);
+  std::vector<CompensatedSum> volumes;
+  std::vector<double> largest_area;
+  for (uint32_t f = 0; f < work.face_count(); ++f) {
+    if (faces.degenerate[f]) continue;
+    uint32_t& id = shell_of[sets.find(f)];
+    if (id == kNone) {
+      id = static_cast<uint32_t>(shells.size());
+      shells.emplace_back();
+      volumes.emplace_back();
+      largest_area.push_back(-1.0);
+    }
+    Shell& shell = shells[id];
+    shell.faces.push_back(f);
+    volumes[id].add(volume_term(work, faces.frame, f));
+    const uint32_t* v = &work.indices[3 * size_t{f}];
+    const glm::dvec3 &a = work.positions[v[0]], &b = work.positions[v[1]],
+                     &c = work.positions[v[2]];
+    for (const glm::dvec3* p : {&a, &b, &c}) shell.bounds.extend(*p);
+    const double area = glm::length(glm::cross(b - a, c - a));
+    if (area > largest_area[id]) {
+      largest_area[id] = area;
+      shell.probe = (a + b + c) / 3.0;
+      shell.probe_face = f;
+    }
+  }
+  for (size_t s = 0; s < shells.size(); ++s) shells[s].normalized_volume = volumes[s].value();
+  return shells;
+}
+
+// Shells whose orientation disagrees with their nesting: a shell inside an even number of
+// others (none: an outer surface) must enclose positive volume, one inside an odd number
+// (a cavity) negative, so that the winding number is 0 or 1 everywhere. Judging the total
+// volume instead would pass a flipped box beside a larger outward one. Returns the probe
+// faces of the shells that break it.
+std::vector<uint32_t> misoriented_shells(const Mesh& work, const std::vector<Shell>& shells) {
+  // A sweep along x: at each probe, only shells whose x-range holds it are open, so many
+  // small disjoint shells (a soup of tetrahedra) cost n log n rather than n^2 box tests.
+  struct Event {
+    double x;
+    int order;  // 0 opens a shell, 1 is a probe, 2 closes a shell: ties keep the box closed
+    uint32_t shell;
+  };
+  std::vector<Event> events;
+  events.reserve(3 * shells.size());
+  for (uint32_t s = 0; s < shells.size(); ++s) {
+    events.push_back({shells[s].bounds.min.x, 0, s});
+    events.push_back({shells[s].probe.x, 1, s});
+    events.push_back({shells[s].bounds.max.x, 2, s});
+  }
+  std::sort(events.begin(), events.end(), [](const Event& a, const Event& b) {
+    return a.x != b.x ? a.x < b.x : a.order < b.order;
+  });
+  std::vector<uint32_t> open, slot(shells.size(), kNone), depth(shells.size(), 0);
+  for (const Event& e : events) {
+    if (e.order == 0) {
+      slot[e.shell] = static_cast<uint32_t>(open.size());
+      open.push_back(e.shell);
+    } else if (e.order == 2) {
+      const uint32_t last = open.back();
+      open[slot[e.shell]] = last;
+      slot[last] = slot[e.shell];
+      open.pop_back();
+    } else {
+      const Shell& probed = shells[e.shell];
+      for (uint32_t t : open) {
+        if (t == e.shell || !shells[t].bounds.contains(probed.probe)) continue;
+        if (std::abs(winding_number(work, shells[t].faces, probed.probe)) > 0.5) ++depth[e.shell];
+      }
+    }
+  }
+  std::vector<uint32_t> wrong;
+  for (size_t s = 0; s < shells.size(); ++s) {
+    const bool cavity = depth[s] % 2 == 1;
+    const double volume = shells[s].normalized_volume;
+    if (cavity ? !(volume < 0.0) : !(volume > 0.0)) wrong.push_back(shells[s].probe_face);
+  }
+  return wrong;
+}
+
+}  // namespace
+
+ValidationReport validate(const Mesh& mesh, const ValidateOptions& options) {
+  ValidationReport report;
+  report.name = mesh.name;
+  report.vertex_count = mesh.vertex_count();
+  report.face_count = mesh.face_count();
+  const size_t max_samples = options.max_samples;
+  // Half-edge ids are 32-bit (3 per face).
+  SHADOWKIT_ASSERT(report.face_count < kNone / 3);
+
+  WeldResult welded;
+  const Mesh& work = connectivity_mesh(mesh, options.weld, welded);
+  report.merged_vertex_count = welded.merged_vertex_count;
+
+  FaceScan faces = scan_faces(work, max_samples);
+  report.degenerate_face_count = faces.degenerate_count;
+  // The sign is read before scaling back: 1e-160 coordinates give a volume that underflows.
+  report.signed_volume = std::ldexp(faces.normalized_volume / 6.0, 3 * faces.frame.exponent);
+
+  std::vector<uint64_t> entries = bucket_half_edges(work, faces.degenerate, faces.bucket_offset);
+  EdgeScan edges = scan_edges(work, entries, faces.bucket_offset, max_samples);
+  report.boundary_edge_count = edges.boundary_edge_count;
+  report.boundary_loop_count = edges.boundary_loop_count;
+  report.nonmanifold_edge_count = edges.nonmanifold_edge_count;
+  report.duplicate_face_count = edges.duplicates.size();
+  report.orientation_consistent = edges.inconsistent_count == 0;
+  for (uint32_t f = 0; f < report.face_count; ++f) {
+    if (!faces.degenerate[f] && edges.face_sets.find(f) == f) ++report.component_count;
+  }
+
+  Finding nonmanifold_vertex_found;
+  report.nonmanifold_vertex_count = count_nonmanifold_vertices(
+      work, faces, edges.opposite, max_samples, nonmanifold_vertex_found);
+
+  // Orientation is meaningful only for a closed, consistently oriented, edge-manifold
+  // surface (a non-manifold vertex, like two cones touching at their apex, changes nothing).
+  std::vector<uint32_t> misoriented;
+  const bool closed = report.boundary_edge_count == 0 && faces.degenerate_count < report.face_count;
   if (closed && report.orientation_consistent && report.nonmanifold_edge_count == 0) {
-    report.outward = normalized_volume > 0.0;
+    misoriented = misoriented_shells(work, collect_shells(work, faces, edges.face_sets));
+    report.misoriented_shell_count = misoriented.size();
+    report.outward = misoriented.empty();
   }
 
   detail::SelfIntersections intersections;
   if (options.self_intersections) {
-    intersections = detail::count_self_intersections(positions, work->indices, degenerate,
+    intersections = detail::count_self_intersections(work.positions, work.indices, faces.degenerate,
                                                      max_samples, options.parallel);
     report.self_intersecting_pair_count = intersections.pair_count;
   }
@@ -402,35 +567,28 @@ ValidationReport validate(const Mesh& mesh, const ValidateOptions& options) {
     for (uint32_t c : found.corners) samples.push_back(make(mesh, c));
     return samples;
   };
+  auto face_samples = [&](const std::vector<uint32_t>& face_ids) {
+    std::vector<Sample> samples;
+    for (size_t i = 0; i < face_ids.size() && i < max_samples; ++i) {
+      samples.push_back(face_sample(mesh, face_ids[i]));
+    }
+    return samples;
+  };
   {
     std::vector<Sample> samples;
-    for (uint32_t c : degenerate_found.corners) samples.push_back(face_sample(mesh, c / 3));
+    for (uint32_t c : faces.degenerate_found.corners) samples.push_back(face_sample(mesh, c / 3));
     add(Problem::kDegenerateFaces, report.degenerate_face_count, std::move(samples));
   }
-  {
-    std::sort(duplicates.begin(), duplicates.end());
-    std::vector<Sample> samples;
-    for (size_t i = 0; i < duplicates.size() && i < max_samples; ++i) {
-      samples.push_back(face_sample(mesh, duplicates[i]));
-    }
-    add(Problem::kDuplicateFaces, report.duplicate_face_count, std::move(samples));
-  }
+  add(Problem::kDuplicateFaces, report.duplicate_face_count, face_samples(edges.duplicates));
   add(Problem::kBoundaryEdges, report.boundary_edge_count,
-      corner_samples(boundary_found, edge_sample));
+      corner_samples(edges.boundary_found, edge_sample));
   add(Problem::kNonmanifoldEdges, report.nonmanifold_edge_count,
-      corner_samples(nonmanifold_found, edge_sample));
+      corner_samples(edges.nonmanifold_found, edge_sample));
   add(Problem::kNonmanifoldVertices, report.nonmanifold_vertex_count,
       corner_samples(nonmanifold_vertex_found, vertex_sample));
-  add(Problem::kInconsistentOrientation, inconsistent_count,
-      corner_samples(inconsistent_found, edge_sample));
-  if (report.outward == false) {
-    std::vector<Sample> samples;
-    const auto first = std::find(degenerate.begin(), degenerate.end(), 0);
-    if (max_samples > 0) {
-      samples.push_back(face_sample(mesh, static_cast<uint32_t>(first - degenerate.begin())));
-    }
-    add(Problem::kInwardOrientation, 1, std::move(samples));
-  }
+  add(Problem::kInconsistentOrientation, edges.inconsistent_count,
+      corner_samples(edges.inconsistent_found, edge_sample));
+  add(Problem::kInwardOrientation, misoriented.size(), face_samples(misoriented));
   if (report.self_intersecting_pair_count) {
     std::vector<Sample> samples;
     for (const auto& [f, g] : intersections.samples) {
@@ -438,7 +596,7 @@ ValidationReport validate(const Mesh& mesh, const ValidateOptions& options) {
     }
     add(Problem::kSelfIntersections, intersections.pair_count, std::move(samples));
   }
-  if (face_count == 0) add(Problem::kEmpty, 1, {});
+  if (report.face_count == 0) add(Problem::kEmpty, 1, {});
 
   report.valid_blocker = report.closed() && report.nonmanifold_edge_count == 0 &&
                          report.nonmanifold_vertex_count == 0 && report.orientation_consistent &&
@@ -488,7 +646,13 @@ std::string shadow_meaning(const ValidationReport& report) {
     reason("inconsistent orientation", "mixed front and back faces make stencil counts wrong");
   }
   if (report.outward == false) {
-    reason("oriented inward", "its volume is inside out, so its shadow would be inverted");
+    if (report.component_count > 1) {
+      reason(plural(report.misoriented_shell_count, "shell", "shells") +
+                 " oriented against its nesting (outer shells face out, cavities in)",
+             "inside that shell the volume is inside out, so its shadow would be inverted");
+    } else {
+      reason("oriented inward", "its volume is inside out, so its shadow would be inverted");
+    }
   }
   if (report.self_intersecting_pair_count.value_or(0) > 0) {
     reason(plural(*report.self_intersecting_pair_count, "self-intersecting face pair",

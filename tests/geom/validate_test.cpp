@@ -168,6 +168,59 @@ TEST(Validate, InsideOutCubeIsInward) {
   EXPECT_FALSE(is_closed_manifold(test::make_inside_out_cube()));
 }
 
+// Shells judged by their nesting, not by the total volume.
+Mesh shells(const std::vector<std::pair<double, bool>>& nested_boxes) {
+  Mesh mesh;
+  for (const auto& [scale, flipped] : nested_boxes) {
+    Mesh box = test::transformed(flipped ? test::make_inside_out_cube() : make_cube(), scale,
+                                 glm::dvec3(-scale / 2));
+    append_mesh(mesh, box);
+  }
+  return mesh;
+}
+
+TEST(Validate, FlippedBoxBesideALargerOutwardOneIsInward) {
+  Mesh mesh = make_cube();
+  append_mesh(mesh, test::transformed(test::make_inside_out_cube(), 0.5, glm::dvec3(3, 0, 0)));
+  const ValidationReport r = validate(mesh);
+  EXPECT_GT(r.signed_volume, 0.0);  // the total alone would call it outward
+  EXPECT_EQ(r.outward, false);
+  EXPECT_EQ(r.misoriented_shell_count, 1u);
+  EXPECT_FALSE(r.valid_blocker);
+  const ProblemReport* inward = find_problem(r, Problem::kInwardOrientation);
+  ASSERT_NE(inward, nullptr);
+  EXPECT_EQ(inward->count, 1u);
+  ASSERT_EQ(inward->samples.size(), 1u);
+  EXPECT_GT(inward->samples[0].position.x, 2.9);  // on the flipped box
+  EXPECT_NE(shadow_meaning(r).find("1 shell oriented against its nesting"), std::string::npos);
+}
+
+TEST(Validate, CavityMustFaceInwardAndAnIslandInItOutward) {
+  // outer box, cavity, island in the cavity: outward, inward, outward is valid.
+  EXPECT_TRUE(validate(shells({{4.0, false}, {2.0, true}, {1.0, false}})).valid_blocker);
+  EXPECT_TRUE(validate(shells({{4.0, false}, {2.0, true}})).valid_blocker);
+  // A cavity facing out: winding number 2 inside it.
+  const ValidationReport cavity_out = validate(shells({{4.0, false}, {2.0, false}}));
+  EXPECT_EQ(cavity_out.outward, false);
+  EXPECT_EQ(cavity_out.misoriented_shell_count, 1u);
+  // Everything reversed: every shell breaks its nesting.
+  const ValidationReport reversed = validate(shells({{4.0, true}, {2.0, false}, {1.0, true}}));
+  EXPECT_EQ(reversed.misoriented_shell_count, 3u);
+  EXPECT_FALSE(reversed.valid_blocker);
+}
+
+TEST(Validate, ManySmallShellsAreEachJudged) {
+  Mesh mesh;
+  for (int i = 0; i < 400; ++i) {
+    const glm::dvec3 at(2.0 * (i % 20), 2.0 * (i / 20), 0.0);
+    append_mesh(
+        mesh, test::transformed(i % 7 == 3 ? test::make_inside_out_cube() : make_cube(), 1.0, at));
+  }
+  const ValidationReport r = validate(mesh, {.self_intersections = false});
+  EXPECT_EQ(r.component_count, 400u);
+  EXPECT_EQ(r.misoriented_shell_count, 57u);  // i % 7 == 3 for 57 of 0..399
+}
+
 TEST(Validate, TwoIntersectingTrianglesAreOnePair) {
   const ValidationReport r = validate(test::make_two_intersecting_triangles());
   expect_report(r, {.vertices = 6,

@@ -21,7 +21,7 @@ enum class Problem {
   kNonmanifoldEdges,         // "nonmanifold_edges": edge of three or more faces
   kNonmanifoldVertices,      // "nonmanifold_vertices": faces around it form several fans
   kInconsistentOrientation,  // "inconsistent_orientation": edge used twice in one direction
-  kInwardOrientation,        // "inward_orientation": closed, consistent, volume <= 0 (count 1)
+  kInwardOrientation,        // "inward_orientation": shells oriented against their nesting
   kSelfIntersections,        // "self_intersections": pairs of faces that intersect improperly
   kEmpty,                    // "empty": no faces
 };
@@ -53,7 +53,8 @@ struct ValidationReport {
   size_t nonmanifold_edge_count = 0;
   size_t nonmanifold_vertex_count = 0;
   bool orientation_consistent = false;
-  std::optional<bool> outward;  // set only when closed and consistently oriented
+  std::optional<bool> outward;         // set only when closed and consistently oriented
+  size_t misoriented_shell_count = 0;  // shells whose orientation disagrees with their nesting
   double signed_volume = 0.0;
   size_t component_count = 0;                          // edge-connected components of faces
   std::optional<size_t> self_intersecting_pair_count;  // unset when not checked
@@ -91,8 +92,12 @@ struct ValidateOptions {
 //   (non-manifold edges are not judged here; they are their own problem).
 // - signed_volume: sum of tetrahedra against the bounds centre (the enclosed volume when
 //   closed and consistent). outward is set when closed, consistent and without non-manifold
-//   edges (a non-manifold vertex does not change a volume): volume > 0. A zero volume (a face
-//   and its reversed twin) is not outward and reports kInwardOrientation.
+//   edges (a non-manifold vertex does not change a volume), per shell (edge-connected
+//   component): a shell inside an even number of others (an outer surface) must enclose
+//   positive volume, one inside an odd number (a cavity) negative, so the winding number is
+//   0 or 1 everywhere; nesting is the winding number of each other shell at a point of this
+//   one. kInwardOrientation counts the shells that break it (misoriented_shell_count), one
+//   sample each. A zero-volume shell (a face and its reversed twin) is never outward.
 // - components: faces joined through shared edges (any number of uses), degenerate excluded.
 // - self-intersections: CGAL PMP::self_intersections() semantics on vertex indices (touching
 //   in a shared vertex or edge is fine), counted exactly.

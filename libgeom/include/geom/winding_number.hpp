@@ -4,6 +4,8 @@
 // would have to dodge edges and vertices); for a point on the surface, in between.
 #pragma once
 
+#include <span>
+
 #include <glm/vec3.hpp>
 
 #include "geom/mesh.hpp"
@@ -11,5 +13,8 @@
 namespace geom {
 
 double winding_number(const Mesh& mesh, const glm::dvec3& p);
+
+// The same over the faces `faces` of `mesh` (one closed shell of it).
+double winding_number(const Mesh& mesh, std::span<const uint32_t> faces, const glm::dvec3& p);
 
 }  // namespace geom
