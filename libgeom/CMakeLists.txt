@@ -22,6 +22,8 @@ add_library(geom STATIC
   src/cgal/repair_cgal.cpp
   src/cgal/corefinement.cpp
   src/cgal/surface_mesh.cpp
+  src/cgal/fidelity.cpp
+  src/cgal/alpha_wrap.cpp
   src/sys/isolated.cpp
   src/gltf/glb.cpp
   src/gltf/scene_writer.cpp
@@ -55,5 +57,5 @@ if(SHADOWKIT_SANITIZE)
   # several times slower), so these units, which hold little but CGAL calls and run in child
   # processes anyway, are built without instrumentation.
   set_source_files_properties(src/cgal/repair_cgal.cpp src/cgal/corefinement.cpp
-    src/cgal/surface_mesh.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=all;-O3")
+    src/cgal/surface_mesh.cpp src/cgal/fidelity.cpp src/cgal/alpha_wrap.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=all;-O3")
 endif()

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -34,6 +35,9 @@ struct RepairCliOptions {
   double self_intersection_budget = 5.0;
   double self_intersection_envelope = 0.0;
   bool keep_largest = false;
+  double max_deviation = 0.005;
+  bool allow_drop = false;
+  std::optional<std::string> wrap;  // "" (the defaults) or "ALPHA,OFFSET"
   bool json = false;
 };
 
@@ -134,12 +138,53 @@ const char* step_label(const std::string& step) {
       {"split_removal_pinches", "vertices where two refills touch, split"},
       {"orient_outward", "faces flipped to face outward"},
       {"separate_split_vertices", "split vertex copies pulled apart"},
+      {"round_to_float", "vertices rounded to float32 (the output format's precision)"},
+      {"repair_after_rounding", "rounds of the steps again, where rounding broke the mesh"},
+      {"alpha_wrap", "faces of the alpha wrap that replaced the result (--wrap)"},
   };
   auto it = kLabels.find(step);
   return it == kLabels.end() ? "" : it->second;
 }
 
-void print_outcome(const MeshOutcome& o) {
+nlohmann::json fidelity_json(const geom::ShapeFidelity& f) {
+  nlohmann::json parts = nlohmann::json::array();
+  for (const geom::DroppedPart& p : f.dropped_parts) {
+    parts.push_back({{"faces", p.face_count},
+                     {"area_share", p.area_share},
+                     {"position", {p.position.x, p.position.y, p.position.z}}});
+  }
+  return {{"hausdorff", f.hausdorff},
+          {"input_to_output", f.reference_to_result},
+          {"output_to_input", f.result_to_reference},
+          {"error_bound", f.error_bound},
+          {"volume_change", f.volume_change ? nlohmann::json(*f.volume_change) : nullptr},
+          {"area_change", f.area_change},
+          {"dropped_area", f.dropped_area_share},
+          {"dropped_parts", parts}};
+}
+
+std::string percent(double fraction) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%+.2f%%", 100.0 * fraction);
+  return text;
+}
+
+// "shape kept: yes (Hausdorff 0.01% of the diagonal, limit 0.50%; volume +0.10%; ...)"
+std::string shape_line(const geom::RepairResult& r, double max_deviation) {
+  const geom::ShapeFidelity& f = r.fidelity;
+  char text[160];
+  std::snprintf(text, sizeof text, "Hausdorff %.3f%% of the diagonal (limit %.3f%%)",
+                100.0 * f.hausdorff, 100.0 * max_deviation);
+  std::string line = text;
+  if (f.volume_change) line += "; volume " + percent(*f.volume_change);
+  line += "; area " + percent(f.area_change);
+  std::snprintf(text, sizeof text, "; dropped %.2f%% of the area in %zu part(s)",
+                100.0 * f.dropped_area_share, f.dropped_parts.size());
+  line += text;
+  return (r.shape_kept ? "yes (" : "NO (") + line + ")";
+}
+
+void print_outcome(const MeshOutcome& o, double max_deviation) {
   std::printf("mesh \"%s\"\n", o.name.c_str());
   std::printf("  before: %s (%zu vertices, %zu faces)\n", verdict_text(o.before).c_str(),
               o.before.vertex_count, o.before.face_count);
@@ -147,13 +192,51 @@ void print_outcome(const MeshOutcome& o) {
   for (const geom::RepairStep& s : o.result.steps) {
     std::printf("  %-33s %7zu  %s\n", s.step.c_str(), s.count, step_label(s.step));
   }
-  std::printf("  after:  %s (%zu vertices, %zu faces), bounds moved %.3f%% of the diagonal\n",
-              verdict_text(o.result.report).c_str(), o.result.mesh.vertex_count(),
-              o.result.mesh.face_count(), 100.0 * o.result.bounds_change);
-  if (!o.result.valid_blocker) std::printf("  reason: %s\n", o.result.reason.c_str());
+  std::printf("  after:  %s (%zu vertices, %zu faces)%s\n", verdict_text(o.result.report).c_str(),
+              o.result.mesh.vertex_count(), o.result.mesh.face_count(),
+              o.result.wrapped ? ", the alpha wrap of the input (--wrap)" : "");
+  std::printf("  valid blocker: %s\n",
+              o.result.valid_blocker ? "yes" : ("NO (" + o.result.reason + ")").c_str());
+  std::printf("  shape kept:    %s\n", shape_line(o.result, max_deviation).c_str());
+  for (const geom::DroppedPart& p : o.result.fidelity.dropped_parts) {
+    std::printf("    dropped part: %zu faces, %.2f%% of the area, near (%g, %g, %g)\n",
+                p.face_count, 100.0 * p.area_share, p.position.x, p.position.y, p.position.z);
+  }
+  if (!o.result.shape_kept) std::printf("    why: %s\n", o.result.shape_reason.c_str());
 }
 
-int run_repair(const RepairCliOptions& opts) {
+// --wrap's value: empty for the defaults, else "ALPHA,OFFSET" as fractions of the diagonal.
+std::optional<geom::RepairOptions::Wrap> parse_wrap(const std::string& spec, std::string& error) {
+  geom::RepairOptions::Wrap wrap;
+  if (spec.empty()) return wrap;
+  char tail = 0;
+  if (std::sscanf(spec.c_str(), "%lf,%lf%c", &wrap.alpha, &wrap.offset, &tail) != 2 ||
+      !(wrap.alpha > 0.0) || !(wrap.offset > 0.0) || wrap.alpha > 1.0 || wrap.offset > 1.0) {
+    error = "--wrap '" + spec +
+            "': expected ALPHA,OFFSET, two fractions of the bounding-box diagonal in (0, 1]";
+    return std::nullopt;
+  }
+  return wrap;
+}
+
+// `--wrap IN -o OUT`: the optional value CLI11 took for --wrap is the input file.
+RepairCliOptions wrap_value_is_input(RepairCliOptions opts) {
+  std::string not_a_spec;
+  if (opts.input.empty() && opts.wrap && !opts.wrap->empty() &&
+      !parse_wrap(*opts.wrap, not_a_spec)) {
+    opts.input = *opts.wrap;
+    opts.wrap = "";
+  }
+  return opts;
+}
+
+int run_repair(const RepairCliOptions& given) {
+  const RepairCliOptions opts = wrap_value_is_input(given);
+  if (opts.input.empty()) {
+    std::fprintf(stderr,
+                 "shadowkit repair: the input file is missing (shadowkit repair IN -o OUT)\n");
+    return kExitBadInput;
+  }
   const fs::path in = opts.input, out = opts.output;
   if (auto refused = refuse_outputs(opts.input, {{"-o", opts.output}})) {
     std::fprintf(stderr, "shadowkit repair: %s\n", refused->c_str());
@@ -179,13 +262,24 @@ int run_repair(const RepairCliOptions& opts) {
     return kExitBadInput;
   }
 
-  const geom::RepairOptions options{.weld_tolerance = opts.weld_tolerance,
-                                    .max_hole_edges = opts.max_hole_edges,
-                                    .fair_patches = opts.fair,
-                                    .remove_self_intersections = !opts.no_self_intersections,
-                                    .self_intersection_budget_s = opts.self_intersection_budget,
-                                    .self_intersection_envelope = opts.self_intersection_envelope,
-                                    .keep_largest = opts.keep_largest};
+  geom::RepairOptions options{.weld_tolerance = opts.weld_tolerance,
+                              .max_hole_edges = opts.max_hole_edges,
+                              .fair_patches = opts.fair,
+                              .remove_self_intersections = !opts.no_self_intersections,
+                              .self_intersection_budget_s = opts.self_intersection_budget,
+                              .self_intersection_envelope = opts.self_intersection_envelope,
+                              .keep_largest = opts.keep_largest,
+                              .float_positions = geom::stores_float_positions(out),
+                              .max_deviation = opts.max_deviation,
+                              .allow_drop = opts.allow_drop || opts.keep_largest};
+  if (opts.wrap) {
+    std::string error;
+    options.wrap = parse_wrap(*opts.wrap, error);
+    if (!options.wrap) {
+      std::fprintf(stderr, "shadowkit repair: %s\n", error.c_str());
+      return kExitBadInput;
+    }
+  }
   const bool progress = progress_enabled();
   std::vector<MeshOutcome> outcomes;
   for (size_t i = 0; i < scene.meshes.size(); ++i) {
@@ -217,10 +311,7 @@ int run_repair(const RepairCliOptions& opts) {
 
   // Write: scenes keep their meshes apart; single-mesh formats get one merged mesh.
   std::string note;
-  for (size_t i = 0; i < outcomes.size(); ++i) {
-    scene.meshes[i].positions = outcomes[i].result.mesh.positions;
-    scene.meshes[i].indices = outcomes[i].result.mesh.indices;
-  }
+  for (size_t i = 0; i < outcomes.size(); ++i) scene.meshes[i] = outcomes[i].result.mesh;
   geom::Status written;
   if (is_scene_format(out_ext)) {
     written = geom::save_scene(scene, out);
@@ -238,13 +329,17 @@ int run_repair(const RepairCliOptions& opts) {
     return kExitBadInput;
   }
 
-  bool all_valid = true;
-  std::string reason;
+  bool all_valid = true, all_kept = true;
+  std::string reason, shape_reason;
+  auto add_reason = [&](std::string& to, const MeshOutcome& o, const std::string& why) {
+    if (!to.empty()) to += "; ";
+    to += outcomes.size() == 1 ? why : o.name + ": " + why;
+  };
   for (const MeshOutcome& o : outcomes) {
     all_valid = all_valid && o.result.valid_blocker;
-    if (o.result.valid_blocker) continue;
-    if (!reason.empty()) reason += "; ";
-    reason += outcomes.size() == 1 ? o.result.reason : o.name + ": " + o.result.reason;
+    all_kept = all_kept && o.result.shape_kept;
+    if (!o.result.valid_blocker) add_reason(reason, o, o.result.reason);
+    if (!o.result.shape_kept) add_reason(shape_reason, o, o.result.shape_reason);
   }
   // The verdict is about the file written, as `check` will read it: instances merged into
   // one mesh can cross each other, and a format may store less precision than repair used.
@@ -262,6 +357,10 @@ int run_repair(const RepairCliOptions& opts) {
                         {"steps", steps_json(o.result.steps)},
                         {"valid_blocker", o.result.valid_blocker},
                         {"reason", o.result.reason},
+                        {"shape_kept", o.result.shape_kept},
+                        {"shape_reason", o.result.shape_reason},
+                        {"fidelity", fidelity_json(o.result.fidelity)},
+                        {"wrapped", o.result.wrapped},
                         {"bounds_change", o.result.bounds_change},
                         {"before", report_json(o.before)},
                         {"after", report_json(o.result.report)}});
@@ -271,6 +370,8 @@ int run_repair(const RepairCliOptions& opts) {
                           {"steps", steps_json(total_steps(outcomes))},
                           {"valid_blocker", all_valid},
                           {"reason", reason},
+                          {"shape_kept", all_kept},
+                          {"shape_reason", shape_reason},
                           {"meshes", meshes},
                           {"warnings", scene.warnings}};
     if (!note.empty()) doc["note"] = note;
@@ -278,16 +379,16 @@ int run_repair(const RepairCliOptions& opts) {
   } else {
     std::printf("repair %s -> %s\n", opts.input.c_str(), opts.output.c_str());
     for (const std::string& w : scene.warnings) std::printf("  warning: %s\n", w.c_str());
-    for (const MeshOutcome& o : outcomes) print_outcome(o);
+    for (const MeshOutcome& o : outcomes) print_outcome(o, opts.max_deviation);
     if (!note.empty()) std::printf("note: %s\n", note.c_str());
-    if (all_valid) {
-      std::printf("result: valid blocker, written to %s\n", opts.output.c_str());
-    } else {
-      std::printf("result: NOT a valid blocker (%s); written to %s anyway\n", reason.c_str(),
-                  opts.output.c_str());
-    }
+    std::printf("valid blocker: %s\n", all_valid ? "yes" : ("NO (" + reason + ")").c_str());
+    std::printf("shape kept:    %s\n", all_kept ? "yes" : ("NO (" + shape_reason + ")").c_str());
+    std::printf(
+        "result: %s, written to %s\n",
+        all_valid && all_kept ? "repaired" : "NOT accepted (exit 1; see the two lines above)",
+        opts.output.c_str());
   }
-  return all_valid ? kExitOk : kExitInvalid;
+  return all_valid && all_kept ? kExitOk : kExitInvalid;
 }
 
 }  // namespace
@@ -332,22 +433,39 @@ std::function<int()> setup_repair(CLI::App& app) {
       "                       nesting)\n"
       "  separate_split_vertices  pull split vertex copies ~1e-7 of the size apart, so a\n"
       "                       position-based check sees the split\n"
-      "Then the result is validated as `shadowkit check` would, and the bounding box must\n"
-      "not move by more than 1% of its diagonal. --keep-largest drops every component but\n"
-      "the largest (counted); nothing else is deleted without being counted. A glTF with\n"
+      "  round_to_float       for .glb .gltf .stl (float32 positions): round the result as\n"
+      "                       the file will store it; what rounding breaks (collinear\n"
+      "                       faces, surfaces that come to cross) the steps repair again\n"
+      "                       (repair_after_rounding: rounds, at most 3)\n"
+      "  alpha_wrap           with --wrap, when the steps give no valid blocker with the shape\n"
+      "                       kept: CGAL's 3D alpha wrap of the input instead (closed,\n"
+      "                       manifold, outward, free of self-intersections by construction)\n"
+      "Two verdicts, apart, each its own line and JSON key:\n"
+      "  valid blocker  the result as the file stores it passes `shadowkit check`\n"
+      "  shape kept     two-sided Hausdorff distance to the input (CGAL's bounded-error\n"
+      "                 one) within --max-deviation of the diagonal (default 0.5%), and at\n"
+      "                 most 1% of the input's area dropped (every dropped part is listed\n"
+      "                 with its faces and share of the area; --allow-drop accepts them);\n"
+      "                 volume and area change are reported too\n"
+      "--keep-largest drops every component but the largest (counted; implies --allow-drop);\n"
+      "nothing else is deleted without being counted. A glTF with\n"
       "several meshes: each is repaired; .glb/.gltf keep them apart, single-mesh formats\n"
       "get them merged in world space (the report says so). The verdict is `check`'s on the\n"
       "file written: merged instances that cross each other make it NOT a valid blocker.\n"
       "The half-edge steps of each mesh run in a child process, and CGAL's Booleans only on\n"
       "operands that meet their preconditions: a crash or hang inside a step ends the\n"
       "repair with that step named, exit 1, and nothing written.\n\n"
-      "Exit codes: 0 the written file is a valid blocker, 1 it is not (OUT is still written\n"
-      "and the reason printed) or a step crashed (nothing written), 2 unreadable input,\n"
-      "OUT == IN, or bad usage.\n\n"
+      "Exit codes: 0 the written file is a valid blocker and the shape is kept, 1 either is\n"
+      "not (OUT is still written and the reasons printed) or a step crashed (nothing\n"
+      "written), 2 unreadable input, OUT == IN, or bad usage.\n\n"
       "Examples:\n"
       "  shadowkit repair bunny.obj -o bunny_fixed.ply\n"
-      "  shadowkit repair --json --weld-tolerance 1e-5 part.stl -o part_fixed.stl");
-  app.add_option("input", opts->input, "Mesh or scene file to repair")->required();
+      "  shadowkit repair --json --weld-tolerance 1e-5 part.stl -o part_fixed.stl\n"
+      "  shadowkit repair --wrap scene.glb -o blockers.glb        (open surfaces: wrap them)\n"
+      "  shadowkit repair --wrap 0.005,0.001 lamp.gltf -o lamp.glb");
+  // Not required here: `--wrap IN -o OUT` gives --wrap's optional value the input's name
+  // (CLI11 takes it greedily); run_repair hands it back (wrap_value_is_input).
+  app.add_option("input", opts->input, "Mesh or scene file to repair");
   app.add_option("-o,--output", opts->output, "Output file (format by extension)")->required();
   app.add_option("--weld-tolerance", opts->weld_tolerance,
                  "Also merge vertices closer than this (model units; 0: exact only)")
@@ -371,8 +489,21 @@ std::function<int()> setup_repair(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--keep-largest", opts->keep_largest,
                "Keep only the largest connected component (drops are counted)");
+  app.add_option("--max-deviation", opts->max_deviation,
+                 "Largest Hausdorff distance to the input the shape may move, as a fraction of "
+                 "the bounding-box diagonal")
+      ->default_val(0.005)
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--allow-drop", opts->allow_drop,
+               "Accept a result that dropped more than 1% of the input's area (still listed)");
+  app.add_option("--wrap", opts->wrap,
+                 "When the steps fail, alpha-wrap the input instead (CGAL); optional "
+                 "ALPHA,OFFSET as fractions of the diagonal (default 0.01,0.002)")
+      ->expected(0, 1)
+      ->default_str("");
   app.add_flag("--json", opts->json,
-               "Print {input, output, steps, valid_blocker, reason, meshes} as JSON");
+               "Print {input, output, steps, valid_blocker, reason, shape_kept, shape_reason, "
+               "meshes} as JSON");
   return [opts] { return run_repair(*opts); };
 }
 

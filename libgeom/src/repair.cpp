@@ -13,7 +13,9 @@
 
 #include <glm/geometric.hpp>
 
+#include "cgal/alpha_wrap.hpp"
 #include "cgal/repair_cgal.hpp"
+#include "geom/fidelity.hpp"
 #include "geom/union_find.hpp"
 #include "geom/validate.hpp"
 #include "geom/weld.hpp"
@@ -21,8 +23,6 @@
 namespace geom {
 namespace {
 
-// How far (as a fraction of the bounding-box diagonal) repair may move the bounds.
-constexpr double kMaxBoundsChange = 0.01;
 // Split copies of a vertex are pulled apart by this fraction of the diagonal (capped by a
 // fraction of their shortest edge) so that a position-based check sees them as distinct.
 constexpr double kSeparation = 1e-7;
@@ -175,10 +175,31 @@ std::pair<size_t, size_t> keep_largest_component(Mesh& mesh) {
   return {count - 1, dropped_faces};
 }
 
+// Through a volatile: GCC 12 at -O3 with -frounding-math (CGAL's flag) drops the round
+// trip double -> float -> double of the x and y it vectorizes, leaving them unrounded.
+double to_float(double x) {
+  volatile float stored = static_cast<float>(x);
+  return stored;
+}
+glm::dvec3 to_float(const glm::dvec3& p) {
+  return {to_float(p.x), to_float(p.y), to_float(p.z)};
+}
+
+// Rounds every position to float; returns how many moved.
+size_t round_to_float(Mesh& mesh) {
+  size_t moved = 0;
+  for (glm::dvec3& p : mesh.positions) {
+    const glm::dvec3 q = to_float(p);
+    moved += q != p;
+    p = q;
+  }
+  return moved;
+}
+
 // orient_polygon_soup splits non-manifold vertices into copies at one position; a check that
 // judges connectivity by position would join them again. Each copy moves a hair towards the
 // centre of its own fan, which separates fans that only touched. Returns vertices moved.
-size_t separate_coincident_vertices(Mesh& mesh) {
+size_t separate_coincident_vertices(Mesh& mesh, bool float_positions) {
   const WeldResult groups = weld(mesh, 0.0);
   if (groups.merged_vertex_count == 0) return 0;
   std::vector<uint32_t> group_size(groups.mesh.positions.size(), 0);
@@ -208,9 +229,14 @@ size_t separate_coincident_vertices(Mesh& mesh) {
     if (!(length > 0.0)) continue;
     const double step = std::min(kSeparation * diagonal, 0.01 * shortest[v]);
     glm::dvec3 q = p + towards * (step / length);
-    if (q == p) {  // below one ulp: move by the smallest representable amount instead
+    if (float_positions) q = to_float(q);
+    if (q == (float_positions ? to_float(p) : p)) {
+      // Below one step of the stored precision: move by the smallest representable amount.
       for (int c = 0; c < 3; ++c) {
-        if (towards[c] != 0.0) q[c] = std::nextafter(p[c], towards[c] > 0 ? 1e300 : -1e300);
+        if (towards[c] == 0.0) continue;
+        q[c] = float_positions
+                   ? std::nextafter(static_cast<float>(p[c]), towards[c] > 0 ? 1e30f : -1e30f)
+                   : std::nextafter(p[c], towards[c] > 0 ? 1e300 : -1e300);
       }
     }
     mesh.positions[v] = q;
@@ -233,80 +259,117 @@ void append(std::string& reason, const std::string& part) {
   reason += part;
 }
 
-}  // namespace
-
-RepairResult repair(const Mesh& input, const RepairOptions& options) {
-  RepairResult result;
-  result.mesh = input;
-  if (input.face_count() == 0) {
-    result.reason = "empty: the mesh has no faces";
-    result.report = validate(input);
-    return result;
+// Adds `more` into `steps`: counts of a key already there are summed (a step run again
+// after rounding), new keys go at the end.
+void merge_steps(std::vector<RepairStep>& steps, const std::vector<RepairStep>& more) {
+  for (const RepairStep& step : more) {
+    auto it = std::find_if(steps.begin(), steps.end(),
+                           [&](const RepairStep& s) { return s.step == step.step; });
+    if (it == steps.end()) {
+      steps.push_back(step);
+    } else {
+      it->count += step.count;
+    }
   }
+}
+
+// Why the input cannot be repaired at all, or empty.
+std::string unusable_input(const Mesh& input) {
+  if (input.face_count() == 0) return "empty: the mesh has no faces";
   for (uint32_t i : input.indices) {
     if (i >= input.positions.size()) {
-      result.reason = "index " + std::to_string(i) + " out of range (" +
-                      std::to_string(input.positions.size()) + " vertices)";
-      return result;
+      return "index " + std::to_string(i) + " out of range (" +
+             std::to_string(input.positions.size()) + " vertices)";
     }
     const glm::dvec3& p = input.positions[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-      result.reason = "vertex " + std::to_string(i) + " has a non-finite coordinate";
-      return result;
+      return "vertex " + std::to_string(i) + " has a non-finite coordinate";
+    }
+    if (std::abs(p.x) > 3e38 || std::abs(p.y) > 3e38 || std::abs(p.z) > 3e38) {
+      return "vertex " + std::to_string(i) + " lies beyond float range";
     }
   }
+  return {};
+}
 
-  // Soup steps: connectivity by position, then faces that cannot be part of a blocker.
+// The soup steps: connectivity by position, then faces that cannot be part of a blocker.
+// The result is the reference the shape is measured against (internal walls, repeated and
+// zero-area faces are no part of a surface).
+Mesh clean_soup(const Mesh& input, const RepairOptions& options, bool keep_largest,
+                std::vector<RepairStep>& steps) {
   WeldResult welded = weld(input, 0.0);
-  result.steps.push_back({"weld", welded.merged_vertex_count});
+  steps.push_back({"weld", welded.merged_vertex_count});
   Mesh soup = std::move(welded.mesh);
   // The steps below remove and add faces; shading attributes do not follow them.
   drop_surface_attributes(soup);
   if (options.weld_tolerance > 0.0) {
     WeldResult near = weld(soup, options.weld_tolerance);
-    result.steps.push_back({"weld_tolerance", near.merged_vertex_count});
+    steps.push_back({"weld_tolerance", near.merged_vertex_count});
     soup = std::move(near.mesh);
   }
   const FaceDrops drops = drop_degenerate_and_duplicates(soup);
-  result.steps.push_back({"remove_degenerate", drops.degenerate});
-  result.steps.push_back({"remove_duplicate", drops.duplicate});
-  result.steps.push_back({"remove_internal_faces", drops.internal});
-  if (options.keep_largest) {
+  steps.push_back({"remove_degenerate", drops.degenerate});
+  steps.push_back({"remove_duplicate", drops.duplicate});
+  steps.push_back({"remove_internal_faces", drops.internal});
+  if (keep_largest) {
     const auto [components, faces] = keep_largest_component(soup);
-    result.steps.push_back({"drop_components", components});
-    result.steps.push_back({"drop_component_faces", faces});
+    steps.push_back({"drop_components", components});
+    steps.push_back({"drop_component_faces", faces});
   }
-  result.steps.push_back({"remove_unreferenced_vertices", compact_vertices(soup)});
-  if (soup.face_count() == 0) {
-    result.mesh = soup;
-    result.reason = "empty: every face is degenerate";
-    result.report = validate(soup);
-    return result;
-  }
-  const Bounds reference = compute_bounds(soup);
+  steps.push_back({"remove_unreferenced_vertices", compact_vertices(soup)});
+  return soup;
+}
 
-  // CGAL: orient the soup, then the half-edge steps.
+// One run of the CGAL steps on a cleaned soup: orient it, then the half-edge steps (in a
+// child process), then split vertex copies pulled apart.
+struct Attempt {
+  Mesh mesh;
+  std::vector<RepairStep> steps;
+  cgal::HalfEdgeRepair half_edge;  // its mesh moved into `mesh`
+};
+
+Attempt run_cgal_steps(const Mesh& soup, const RepairOptions& options) {
+  Attempt attempt;
   cgal::OrientedSoup oriented = cgal::orient_soup(soup);
-  result.steps.push_back({"orient", oriented.reversed_face_count});
-  result.steps.push_back({"split_nonmanifold", oriented.duplicated_vertex_count});
-  cgal::HalfEdgeRepair half_edge = cgal::repair_half_edge_apart(oriented.mesh, options);
-  if (!half_edge.failed_step.empty()) {
-    // Nothing past the failed step can be trusted: the input comes back, not a half-repair.
-    result.failed_step = half_edge.failed_step;
-    result.reason = "repair step '" + half_edge.failed_step + "' " + half_edge.failure;
-    result.report = validate(input);
-    return result;
+  attempt.steps.push_back({"orient", oriented.reversed_face_count});
+  attempt.steps.push_back({"split_nonmanifold", oriented.duplicated_vertex_count});
+  attempt.half_edge = cgal::repair_half_edge_apart(oriented.mesh, options);
+  if (!attempt.half_edge.failed_step.empty()) return attempt;
+  merge_steps(attempt.steps, attempt.half_edge.steps);
+  attempt.mesh = std::move(attempt.half_edge.mesh);
+  attempt.steps.push_back({"separate_split_vertices",
+                           separate_coincident_vertices(attempt.mesh, options.float_positions)});
+  return attempt;
+}
+
+// With float output: the mesh as the file will store it. Where rounding breaks it (faces
+// that become collinear, surfaces that come to cross), the steps run again on the rounded
+// mesh; the new vertices they make are rounded in turn, a few rounds at most.
+void settle_to_float(Attempt& attempt, const RepairOptions& options) {
+  if (!options.float_positions) return;
+  // Only rounding can be blamed for what breaks in it: a result that is no valid blocker
+  // in double is rounded and left to the final check, not repaired again.
+  const bool valid_in_double = validate(attempt.mesh, {.max_samples = 0}).valid_blocker;
+  size_t moved = round_to_float(attempt.mesh);
+  size_t rounds = 0;
+  for (; valid_in_double && rounds < kSettleRounds && moved > 0; ++rounds) {
+    if (validate(attempt.mesh, {.max_samples = 0}).valid_blocker) break;
+    std::vector<RepairStep> ignored;
+    const Mesh soup = clean_soup(attempt.mesh, options, false, ignored);
+    Attempt again = run_cgal_steps(soup, options);
+    if (!again.half_edge.failed_step.empty() || again.mesh.face_count() == 0) break;
+    merge_steps(attempt.steps, again.steps);
+    attempt.mesh = std::move(again.mesh);
+    attempt.half_edge = std::move(again.half_edge);
+    moved = round_to_float(attempt.mesh);
   }
-  result.steps.insert(result.steps.end(), half_edge.steps.begin(), half_edge.steps.end());
-  result.mesh = std::move(half_edge.mesh);
-  result.steps.push_back({"separate_split_vertices", separate_coincident_vertices(result.mesh)});
+  attempt.steps.push_back({"round_to_float", moved});
+  attempt.steps.push_back({"repair_after_rounding", rounds});
+}
 
-  // Validate again, the way `shadowkit check` will see the written file.
-  result.report = validate(result.mesh);
-  const ValidationReport& report = result.report;
-  result.valid_blocker = report.valid_blocker;
-  result.bounds_change = bounds_change(reference, compute_bounds(result.mesh));
-
+// Why the validated attempt is not a valid blocker, from what the steps left and the check.
+std::string invalid_reason(const cgal::HalfEdgeRepair& half_edge, const ValidationReport& report,
+                           const RepairOptions& options) {
   std::string reason;
   if (half_edge.open_sheet_count > 0) {
     append(reason, "open sheet: cannot bound a volume (" +
@@ -329,24 +392,131 @@ RepairResult repair(const Mesh& input, const RepairOptions& options) {
   }
   // Self-intersections are reported from the final validation: CGAL's count before the
   // split copies are pulled apart also counts faces that merely touch at those copies.
-  if (!report.valid_blocker) {
-    std::string problems;
-    for (const ProblemReport& problem : report.problems) {
-      if (!problems.empty()) problems += ", ";
-      problems += std::string(problem_name(problem.kind)) + " " + std::to_string(problem.count);
-    }
-    append(reason, problems.empty() ? "validation fails" : "validation: " + problems);
+  std::string problems;
+  for (const ProblemReport& problem : report.problems) {
+    if (!problems.empty()) problems += ", ";
+    problems += std::string(problem_name(problem.kind)) + " " + std::to_string(problem.count);
   }
-  if (result.bounds_change > kMaxBoundsChange) {
-    char text[160];
+  append(reason, problems.empty() ? "validation fails" : "validation: " + problems);
+  if (options.float_positions) append(reason, "as rounded to float for the output format");
+  return reason;
+}
+
+// How the shape changed beyond what options allow, or empty when it is kept.
+std::string shape_reason(const ShapeFidelity& fidelity, const RepairOptions& options) {
+  std::string reason;
+  char text[200];
+  // Which way the distance runs says what happened: new surface far from the input (a
+  // patch over a large hole, a refill) or input surface far from the result (dropped).
+  if (fidelity.hausdorff > options.max_deviation) {
+    const bool added = fidelity.result_to_reference >= fidelity.reference_to_result;
     std::snprintf(text, sizeof text,
-                  "shape changed: the bounding box moved by %.2f%% of its diagonal (limit %.0f%%)",
-                  100.0 * result.bounds_change, 100.0 * kMaxBoundsChange);
+                  added ? "the result lies up to %.3f%% of the diagonal from the input (limit "
+                          "%.3f%%: surface added or moved, as a patch over a large hole)"
+                        : "the input lies up to %.3f%% of the diagonal from the result (limit "
+                          "%.3f%%: surface dropped or moved)",
+                  100.0 * fidelity.hausdorff, 100.0 * options.max_deviation);
     append(reason, text);
-    result.valid_blocker = false;
   }
-  if (result.valid_blocker) reason.clear();
-  result.reason = reason;
+  if (!options.allow_drop && fidelity.dropped_area_share > kMaxDroppedArea) {
+    std::snprintf(text, sizeof text,
+                  "%.2f%% of the input's area dropped (limit %.0f%%; %zu part(s) gone)",
+                  100.0 * fidelity.dropped_area_share, 100.0 * kMaxDroppedArea,
+                  fidelity.dropped_parts.size());
+    append(reason, text);
+  }
+  return reason;
+}
+
+// The material every face of `mesh` has, or kNoMaterial when they differ.
+uint32_t uniform_material(const Mesh& mesh) {
+  if (mesh.face_materials.empty()) return kNoMaterial;
+  const uint32_t first = mesh.face_materials.front();
+  for (uint32_t m : mesh.face_materials) {
+    if (m != first) return kNoMaterial;
+  }
+  return first;
+}
+
+// Judges `mesh` (already as stored): the two verdicts and the fidelity to `reference`.
+void judge(RepairResult& result, const Mesh& reference, const Bounds& reference_bounds,
+           const cgal::HalfEdgeRepair& half_edge, const RepairOptions& options) {
+  result.report = validate(result.mesh);
+  result.valid_blocker = result.report.valid_blocker;
+  result.reason =
+      result.valid_blocker ? std::string() : invalid_reason(half_edge, result.report, options);
+  result.bounds_change = bounds_change(reference_bounds, compute_bounds(result.mesh));
+  result.fidelity = measure_fidelity(reference, result.mesh, options.max_deviation);
+  result.shape_reason = shape_reason(result.fidelity, options);
+  result.shape_kept = result.shape_reason.empty();
+}
+
+// options.wrap: CGAL's alpha wrap of the cleaned soup, rounded and judged like the steps'
+// result. Replaces `result` when it gives a valid blocker.
+void wrap_instead(RepairResult& result, const Mesh& reference, const Bounds& reference_bounds,
+                  const RepairOptions& options) {
+  const double diagonal = reference_bounds.diagonal();
+  const double alpha = (options.wrap->alpha > 0.0 ? options.wrap->alpha : kWrapAlpha) * diagonal;
+  const double offset =
+      (options.wrap->offset > 0.0 ? options.wrap->offset : kWrapOffset) * diagonal;
+  RepairResult wrapped;
+  wrapped.mesh = cgal::alpha_wrap(reference, alpha, offset);
+  wrapped.steps = result.steps;
+  wrapped.steps.push_back({"alpha_wrap", wrapped.mesh.face_count()});
+  if (options.float_positions) {
+    wrapped.steps.push_back({"round_to_float", round_to_float(wrapped.mesh)});
+  }
+  judge(wrapped, reference, reference_bounds, {.closed = true, .outward = true}, options);
+  if (!wrapped.valid_blocker) return;
+  wrapped.wrapped = true;
+  result = std::move(wrapped);
+}
+
+}  // namespace
+
+RepairResult repair(const Mesh& input, const RepairOptions& options) {
+  RepairResult result;
+  result.mesh = input;
+  result.reason = unusable_input(input);
+  if (!result.reason.empty()) {
+    if (input.face_count() == 0) result.report = validate(input);
+    return result;
+  }
+  Mesh soup;
+  if (options.float_positions) {
+    Mesh rounded = input;  // the input as a float format holds it
+    round_to_float(rounded);
+    soup = clean_soup(rounded, options, options.keep_largest, result.steps);
+  } else {
+    soup = clean_soup(input, options, options.keep_largest, result.steps);
+  }
+  if (soup.face_count() == 0) {
+    result.mesh = soup;
+    result.reason = "empty: every face is degenerate";
+    result.report = validate(soup);
+    return result;
+  }
+  const Bounds reference_bounds = compute_bounds(soup);
+
+  Attempt attempt = run_cgal_steps(soup, options);
+  if (!attempt.half_edge.failed_step.empty()) {
+    // Nothing past the failed step can be trusted: the input comes back, not a half-repair.
+    result.failed_step = attempt.half_edge.failed_step;
+    result.reason = "repair step '" + result.failed_step + "' " + attempt.half_edge.failure;
+    result.report = validate(input);
+    return result;
+  }
+  settle_to_float(attempt, options);
+  merge_steps(result.steps, attempt.steps);
+  result.mesh = std::move(attempt.mesh);
+  judge(result, soup, reference_bounds, attempt.half_edge, options);
+  if (options.wrap && !(result.valid_blocker && result.shape_kept)) {
+    wrap_instead(result, soup, reference_bounds, options);
+  }
+  result.mesh.name = input.name;
+  const uint32_t material = uniform_material(input);
+  if (material != kNoMaterial)
+    result.mesh.face_materials.assign(result.mesh.face_count(), material);
   return result;
 }
 

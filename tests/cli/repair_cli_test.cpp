@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "geom/io.hpp"
 #include "geom/scene_writer.hpp"
 #include "support/cli_runner.hpp"
 #include "support/obj_texts.hpp"
@@ -32,10 +33,15 @@ const char* kGrid =
 // Each test gets its own empty directory dir_, with path() and write().
 using RepairCli = testing_support::TempDirTest;
 
+// The patch over the open cube's hole (an eighth of a side) lies up to a sixth of the
+// diagonal from any surface the input has: a user accepts that with --max-deviation.
+const char* kAcceptPatch = "--max-deviation";
+const char* kPatchDeviation = "0.5";
+
 TEST_F(RepairCli, RepairableMeshExitsZeroAndTheOutputChecksValid) {
   const std::string in = write("open.obj", kOpenCube);
   const std::string out = path("fixed.ply");
-  CliResult r = run_cli({"repair", in, "-o", out});
+  CliResult r = run_cli({"repair", in, "-o", out, kAcceptPatch, kPatchDeviation});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("fill_holes"), std::string::npos) << r.out;
   ASSERT_TRUE(fs::exists(out));
@@ -46,7 +52,7 @@ TEST_F(RepairCli, RepairableMeshExitsZeroAndTheOutputChecksValid) {
 TEST_F(RepairCli, InputBytesAreUnchanged) {
   const std::string in = write("open.obj", kOpenCube);
   const std::string before = testing_support::read_file(in);
-  CliResult r = run_cli({"repair", in, "-o", path("fixed.obj")});
+  CliResult r = run_cli({"repair", in, "-o", path("fixed.obj"), kAcceptPatch, kPatchDeviation});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(testing_support::read_file(in), before);
 }
@@ -54,7 +60,7 @@ TEST_F(RepairCli, InputBytesAreUnchanged) {
 TEST_F(RepairCli, JsonHasTheDocumentedKeysAndTypes) {
   const std::string in = write("open.obj", kOpenCube);
   const std::string out = path("fixed.stl");
-  CliResult r = run_cli({"repair", "--json", in, "-o", out});
+  CliResult r = run_cli({"repair", "--json", in, "-o", out, kAcceptPatch, kPatchDeviation});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json doc = nlohmann::json::parse(r.out);
   EXPECT_EQ(doc.at("input"), in);
@@ -71,9 +77,83 @@ TEST_F(RepairCli, JsonHasTheDocumentedKeysAndTypes) {
   EXPECT_TRUE(doc.at("valid_blocker").is_boolean());
   EXPECT_TRUE(doc["valid_blocker"].get<bool>());
   EXPECT_TRUE(doc.at("reason").is_string());
+  EXPECT_TRUE(doc.at("shape_kept").get<bool>());
+  EXPECT_EQ(doc.at("shape_reason"), "");
   ASSERT_EQ(doc.at("meshes").size(), 1u);
-  EXPECT_FALSE(doc["meshes"][0].at("before").at("valid_blocker").get<bool>());
-  EXPECT_TRUE(doc["meshes"][0].at("after").at("valid_blocker").get<bool>());
+  const nlohmann::json& mesh = doc["meshes"][0];
+  EXPECT_FALSE(mesh.at("before").at("valid_blocker").get<bool>());
+  EXPECT_TRUE(mesh.at("after").at("valid_blocker").get<bool>());
+  EXPECT_TRUE(mesh.at("shape_kept").get<bool>());
+  EXPECT_FALSE(mesh.at("wrapped").get<bool>());
+  const nlohmann::json& fidelity = mesh.at("fidelity");
+  for (const char* key : {"hausdorff", "input_to_output", "output_to_input", "error_bound",
+                          "area_change", "dropped_area"}) {
+    EXPECT_TRUE(fidelity.at(key).is_number()) << key;
+  }
+  EXPECT_TRUE(fidelity.at("volume_change").is_null());  // the input bounds no volume
+  EXPECT_TRUE(fidelity.at("dropped_parts").is_array());
+  EXPECT_GT(fidelity["hausdorff"].get<double>(), 0.1);
+  EXPECT_EQ(fidelity["input_to_output"].get<double>(), 0.0);
+}
+
+// "Valid blocker" and "shape kept" are two lines and two keys: a patch too far from the
+// input makes a valid blocker that is not accepted (exit 1), and says which way it ran.
+TEST_F(RepairCli, ShapeNotKeptIsItsOwnVerdict) {
+  const std::string in = write("open.obj", kOpenCube);
+  const CliResult text = run_cli({"repair", in, "-o", path("fixed.ply")});
+  EXPECT_EQ(text.exit_code, 1) << text.out;
+  EXPECT_NE(text.out.find("\nvalid blocker: yes\n"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("\nshape kept:    NO (the result lies up to"), std::string::npos)
+      << text.out;
+  const CliResult json = run_cli({"repair", "--json", in, "-o", path("fixed.ply")});
+  EXPECT_EQ(json.exit_code, 1);
+  const nlohmann::json doc = nlohmann::json::parse(json.out);
+  EXPECT_TRUE(doc.at("valid_blocker").get<bool>());
+  EXPECT_EQ(doc.at("reason"), "");
+  EXPECT_FALSE(doc.at("shape_kept").get<bool>());
+  EXPECT_NE(doc.at("shape_reason").get<std::string>().find("0.500%"), std::string::npos);
+  const CliResult checked = run_cli({"check", path("fixed.ply")});
+  EXPECT_EQ(checked.exit_code, 0) << "the written file is a valid blocker: " << checked.out;
+}
+
+// Every output format: exit 0 only for a file `check` accepts as written (float32
+// positions in .stl .glb .gltf, doubles in .obj .ply .off).
+TEST_F(RepairCli, EveryOutputFormatIsAValidBlockerAsWritten) {
+  const std::string in = write("open.obj", kOpenCube);
+  for (const char* ext : {".obj", ".ply", ".off", ".stl", ".glb", ".gltf"}) {
+    const std::string out = path(std::string("fixed") + ext);
+    const CliResult r = run_cli({"repair", "--json", in, "-o", out, kAcceptPatch, kPatchDeviation});
+    ASSERT_EQ(r.exit_code, 0) << ext << r.out << r.err;
+    const CliResult check = run_cli({"check", out});
+    EXPECT_EQ(check.exit_code, 0) << ext << check.out;
+    bool rounded = false;
+    const nlohmann::json doc = nlohmann::json::parse(r.out);
+    for (const nlohmann::json& step : doc.at("steps")) {
+      rounded = rounded || step.at("step") == "round_to_float";
+    }
+    EXPECT_EQ(rounded, geom::stores_float_positions(out)) << ext;
+  }
+}
+
+// --wrap: an open sheet that the steps cannot close becomes its alpha wrap, a valid
+// blocker within the offset of the sheet; `--wrap IN -o OUT` reads IN as the input.
+TEST_F(RepairCli, WrapTurnsAnOpenSheetIntoABlocker) {
+  const std::string in = write("grid.obj", kGrid);
+  const std::string out = path("wrapped.glb");
+  const CliResult r = run_cli({"repair", "--json", "--wrap", in, "-o", out});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const nlohmann::json doc = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(doc.at("valid_blocker").get<bool>());
+  EXPECT_TRUE(doc.at("shape_kept").get<bool>());
+  EXPECT_TRUE(doc.at("meshes")[0].at("wrapped").get<bool>());
+  EXPECT_LE(doc["meshes"][0].at("fidelity").at("hausdorff").get<double>(), 0.005);
+  EXPECT_EQ(run_cli({"check", out}).exit_code, 0);
+  const CliResult sized = run_cli({"repair", in, "--wrap", "0.02,0.003", "-o", out});
+  EXPECT_EQ(sized.exit_code, 0) << sized.out << sized.err;
+  EXPECT_NE(sized.out.find("alpha wrap"), std::string::npos) << sized.out;
+  const CliResult bad = run_cli({"repair", in, "--wrap=0.02", "-o", out});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("ALPHA,OFFSET"), std::string::npos) << bad.err;
 }
 
 TEST_F(RepairCli, OpenSheetExitsOneWithAReasonAndStillWrites) {

@@ -2,12 +2,14 @@
 // `shadowkit repair` on every mesh and scene file of the corpus (the public glTF sample
 // models included), one test each: no crash and no hang (ctest's timeout), an exit code of
 // 0, 1 or 2, a one-line error naming the file for 2, and for 0 an output that `check`
-// calls a valid blocker.
+// calls a valid blocker. The output format turns with the file's place in the sorted list,
+// so the sweep writes every format (float32 ones included) at the cost of one.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <iterator>
 #include <set>
 #include <string>
 #include <vector>
@@ -48,10 +50,17 @@ std::string test_name(const ::testing::TestParamInfo<std::string>& info) {
 
 class RepairSweep : public ::testing::TestWithParam<std::string> {};
 
+std::string output_format(const std::string& file) {
+  static const char* kFormats[] = {".ply", ".glb", ".stl", ".obj", ".gltf", ".off"};
+  const std::vector<std::string> files = corpus_files();
+  const size_t place = std::find(files.begin(), files.end(), file) - files.begin();
+  return kFormats[place % std::size(kFormats)];
+}
+
 TEST_P(RepairSweep, EndsWithAnHonestExitCode) {
   const fs::path input = *testing_support::corpus_dir() / GetParam();
   const testing_support::TempDir dir("repair_sweep");
-  const std::string out = (dir.path() / "out.ply").string();
+  const std::string out = (dir.path() / ("out" + output_format(GetParam()))).string();
   const CliResult r = run_cli({"repair", input.string(), "-o", out});
   ASSERT_EQ(r.signal, 0) << "crashed: " << r.err;
   ASSERT_GE(r.exit_code, 0);

@@ -11,6 +11,7 @@
 
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
 
 #include "geom/repair.hpp"
 #include "geom/validate.hpp"
@@ -83,6 +84,44 @@ void expect_valid(const RepairResult& r) {
   // An independent look at the result, not the report repair carried along.
   EXPECT_TRUE(geom::validate(r.mesh).valid_blocker);
   EXPECT_LE(r.bounds_change, 0.01);
+}
+
+void expect_shape_kept(const RepairResult& r,
+                       double max_deviation = geom::RepairOptions{}.max_deviation) {
+  EXPECT_TRUE(r.shape_kept) << r.shape_reason;
+  EXPECT_TRUE(r.shape_reason.empty());
+  EXPECT_LE(r.fidelity.hausdorff, max_deviation);
+}
+
+// A closed unit cube whose top (z = 1) is a fan around v, a vertex `lift` inside the edge
+// from (1,1,1) to (0,1,1), with the notch closed by a sliver face (6, v, 7): valid in
+// double, but v rounds onto the edge in float, and the sliver becomes collinear.
+Mesh cube_with_sliver(double lift) {
+  Mesh mesh = make_cube();
+  // Drop the two z = 1 triangles (faces 2 and 3), then add the fan and the sliver.
+  mesh.indices.erase(mesh.indices.begin() + 6, mesh.indices.begin() + 12);
+  const uint32_t v = static_cast<uint32_t>(mesh.positions.size());
+  mesh.positions.emplace_back(0.5, 1.0 - lift, 1.0);
+  mesh.indices.insert(mesh.indices.end(), {4, 5, v, 5, 7, v, 6, 4, v, 6, v, 7});
+  return mesh;
+}
+
+// Through a volatile, as repair does: GCC 12 at -O3 with -frounding-math can drop a
+// vectorized double -> float -> double round trip.
+double as_float(double x) {
+  volatile float stored = static_cast<float>(x);
+  return stored;
+}
+
+bool float_exact(const Mesh& mesh) {
+  return std::all_of(mesh.positions.begin(), mesh.positions.end(), [](const glm::dvec3& p) {
+    return p.x == as_float(p.x) && p.y == as_float(p.y) && p.z == as_float(p.z);
+  });
+}
+
+Mesh rounded_to_float(Mesh mesh) {
+  for (glm::dvec3& p : mesh.positions) p = {as_float(p.x), as_float(p.y), as_float(p.z)};
+  return mesh;
 }
 
 TEST(Repair, ClosedCubeNeedsNothing) {
@@ -434,3 +473,141 @@ TEST(Repair, ACrashInsideAStepIsAReportedFailure) {
   EXPECT_TRUE(again.failed_step.empty());
   EXPECT_TRUE(again.valid_blocker) << again.reason;
 }
+
+namespace {
+
+TEST(RepairFloat, WhatRoundingBreaksIsRepairedAgain) {
+  const Mesh mesh = cube_with_sliver(1e-9);
+  ASSERT_TRUE(geom::validate(mesh).valid_blocker);
+  ASSERT_FALSE(geom::validate(rounded_to_float(mesh)).valid_blocker);  // the sliver collapses
+
+  // In double nothing needs doing; stored as float, the result is a valid blocker exactly as
+  // written.
+  const RepairResult in_double = geom::repair(mesh);
+  expect_valid(in_double);
+  EXPECT_EQ(in_double.mesh.face_count(), mesh.face_count());
+  const RepairResult in_float = geom::repair(mesh, {.float_positions = true});
+  expect_valid(in_float);
+  expect_shape_kept(in_float);
+  EXPECT_TRUE(float_exact(in_float.mesh));
+  EXPECT_TRUE(geom::validate(rounded_to_float(in_float.mesh)).valid_blocker);
+}
+
+TEST(RepairFloat, NewVerticesAreRoundedAndStillValid) {
+  Mesh mesh = make_cube(glm::dvec3(1000.1, -0.3, 7.7), 0.37);
+  erase_face(mesh, 3);
+  erase_face(mesh, 9);
+  const RepairResult r = geom::repair(mesh, {.float_positions = true});
+  expect_valid(r);
+  EXPECT_TRUE(float_exact(r.mesh));
+  EXPECT_GE(step_count(r, "round_to_float"), 0);
+  EXPECT_GE(step_count(r, "repair_after_rounding"), 0);
+}
+
+TEST(RepairShells, AFlippedBoxBesideALargerOneIsFlipped) {
+  Mesh flipped = make_cube(glm::dvec3(3, 0, 0), 0.5);
+  for (size_t f = 0; f < flipped.face_count(); ++f) flip_face(flipped, f);
+  const Mesh mesh = append(make_cube(), flipped);
+  ASSERT_EQ(geom::validate(mesh).misoriented_shell_count, 1u);
+  const RepairResult r = geom::repair(mesh);
+  expect_valid(r);
+  EXPECT_EQ(step_count(r, "orient_outward"), 12);
+  EXPECT_EQ(r.report.misoriented_shell_count, 0u);
+}
+
+TEST(Fidelity, IdenticalMeshesAreZeroApart) {
+  const geom::ShapeFidelity f = geom::measure_fidelity(make_cube(), make_cube(), 0.005);
+  EXPECT_EQ(f.hausdorff, 0.0);
+  ASSERT_TRUE(f.volume_change.has_value());
+  EXPECT_NEAR(*f.volume_change, 0.0, 1e-12);
+  EXPECT_NEAR(f.area_change, 0.0, 1e-12);
+  EXPECT_EQ(f.dropped_area_share, 0.0);
+  EXPECT_TRUE(f.dropped_parts.empty());
+}
+
+TEST(Fidelity, AGrownCubeIsItsCornerMoveAway) {
+  // Scaled by 1.002 about its centre: each corner moves 0.001 * sqrt(3) from the cube, a
+  // thousandth of the diagonal; the cube's own points are 0.001 inside the grown one.
+  const Mesh grown = make_cube(glm::dvec3(-0.001), 1.002);
+  const geom::ShapeFidelity f = geom::measure_fidelity(make_cube(), grown, 0.005);
+  EXPECT_NEAR(f.result_to_reference, 0.001, f.error_bound + 1e-9);
+  EXPECT_NEAR(f.reference_to_result, 0.001 / std::sqrt(3.0), f.error_bound + 1e-9);
+  EXPECT_NEAR(f.hausdorff, 0.001, f.error_bound + 1e-9);
+  ASSERT_TRUE(f.volume_change.has_value());
+  EXPECT_NEAR(*f.volume_change, 1.002 * 1.002 * 1.002 - 1.0, 1e-9);
+  EXPECT_TRUE(f.dropped_parts.empty());
+}
+
+TEST(Fidelity, APartTheResultLostIsListed) {
+  // The reference: the cube and a 4 x 4 sheet far above it; the result kept only the cube.
+  Mesh sheet = geom::test::transformed(make_grid(4), 0.25, glm::dvec3(0, 0, 3));
+  const Mesh reference = append(make_cube(), sheet);
+  const geom::ShapeFidelity f = geom::measure_fidelity(reference, make_cube(), 0.005);
+  ASSERT_EQ(f.dropped_parts.size(), 1u);
+  EXPECT_EQ(f.dropped_parts[0].face_count, 32u);
+  EXPECT_NEAR(f.dropped_parts[0].area_share, 1.0 / 7.0, 1e-9);  // 1 of 6 + 1
+  EXPECT_NEAR(f.dropped_area_share, 1.0 / 7.0, 1e-9);
+  EXPECT_GT(f.dropped_parts[0].position.z, 2.9);
+  EXPECT_GT(f.reference_to_result, 0.3);
+  EXPECT_FALSE(f.volume_change.has_value());  // the reference is not closed
+}
+
+TEST(RepairShape, ValidAndShapeKeptAreTwoVerdicts) {
+  // A patch over a hole the size of a cube's face lies far from what the input has there:
+  // a valid blocker, but not the input's shape within 0.5% of the diagonal.
+  Mesh mesh = make_cube();
+  erase_face(mesh, 3);
+  const RepairResult patched = geom::repair(mesh);
+  expect_valid(patched);
+  EXPECT_FALSE(patched.shape_kept);
+  EXPECT_GT(patched.fidelity.result_to_reference, 0.1);
+  EXPECT_EQ(patched.fidelity.reference_to_result, 0.0);
+  EXPECT_NE(patched.shape_reason.find("the result lies up to"), std::string::npos)
+      << patched.shape_reason;
+  // A user who accepts the patch says so.
+  expect_shape_kept(geom::repair(mesh, {.max_deviation = 0.5}), 0.5);
+  // Re-orienting changes no point of the surface.
+  Mesh flipped = make_cube();
+  flip_face(flipped, 4);
+  const RepairResult reoriented = geom::repair(flipped);
+  expect_valid(reoriented);
+  expect_shape_kept(reoriented);
+
+  // A sheet far from a cube: repair cannot close the sheet, and keeps both.
+  Mesh sheet = geom::test::transformed(make_grid(2), 0.5, glm::dvec3(0, 0, 3));
+  const RepairResult open = geom::repair(append(make_cube(), sheet));
+  EXPECT_FALSE(open.valid_blocker);
+  EXPECT_NE(open.reason.find("open sheet"), std::string::npos) << open.reason;
+  EXPECT_TRUE(open.shape_kept) << open.shape_reason;
+  EXPECT_TRUE(open.shape_reason.empty());
+}
+
+TEST(RepairWrap, AnOpenSheetIsWrappedIntoAValidBlockerNearIt) {
+  const Mesh sheet = make_grid(8);
+  const RepairResult plain = geom::repair(sheet);
+  EXPECT_FALSE(plain.valid_blocker);
+  EXPECT_FALSE(plain.wrapped);
+  const RepairResult wrapped = geom::repair(sheet, {.wrap = geom::RepairOptions::Wrap{}});
+  EXPECT_TRUE(wrapped.wrapped);
+  expect_valid(wrapped);
+  EXPECT_GT(step_count(wrapped, "alpha_wrap"), 0);
+  // Within the offset (0.2% of the diagonal) and the error bound of it.
+  EXPECT_LE(wrapped.fidelity.hausdorff, geom::kWrapOffset * 1.5);
+  const RepairResult in_float =
+      geom::repair(sheet, {.float_positions = true, .wrap = geom::RepairOptions::Wrap{}});
+  EXPECT_TRUE(in_float.wrapped);
+  EXPECT_TRUE(float_exact(in_float.mesh));
+  expect_valid(in_float);
+}
+
+TEST(RepairWrap, AValidResultIsNotWrapped) {
+  Mesh mesh = make_cube();
+  flip_face(mesh, 3);
+  const RepairResult r = geom::repair(mesh, {.wrap = geom::RepairOptions::Wrap{}});
+  expect_valid(r);
+  expect_shape_kept(r);
+  EXPECT_FALSE(r.wrapped);
+  EXPECT_EQ(step_count(r, "alpha_wrap"), -1);
+}
+
+}  // namespace

@@ -46,6 +46,11 @@ Result<Scene> load(const std::filesystem::path& path, const LoadOptions& options
 // never leaves a partial file.
 Status save_mesh(const Mesh& mesh, const std::filesystem::path& path);
 
+// Whether the file format of `path` stores positions as float32 (.stl, .glb, .gltf): what
+// is written there is the mesh rounded to float. .obj, .off and .ply as written here keep
+// every double exactly.
+bool stores_float_positions(const std::filesystem::path& path);
+
 // Lower-case extension with the dot (".obj"), the key every reader and writer uses.
 std::string extension_of(const std::filesystem::path& path);
 

@@ -136,3 +136,12 @@ std::string write_stl(const Mesh& mesh) {
 }
 
 }  // namespace geom::io
+
+namespace geom {
+
+bool stores_float_positions(const std::filesystem::path& path) {
+  const std::string ext = extension_of(path);
+  return ext == ".stl" || ext == ".glb" || ext == ".gltf";
+}
+
+}  // namespace geom
