@@ -470,6 +470,23 @@ Result<Document> build_scene_document(const Scene& scene, const std::string& fil
   return doc;
 }
 
+std::string glb_bytes(const Document& doc) {
+  std::string text = doc.json.dump();
+  while (text.size() % 4 != 0) text += ' ';
+  const uint32_t total = 12 + 8 + static_cast<uint32_t>(text.size()) +
+                         (doc.bin.empty() ? 0 : 8 + static_cast<uint32_t>(doc.bin.size()));
+  const uint32_t header[5] = {kGlbMagic, 2, total, static_cast<uint32_t>(text.size()), kChunkJson};
+  const uint32_t bin_header[2] = {static_cast<uint32_t>(doc.bin.size()), kChunkBin};
+  std::string bytes;
+  bytes.append(reinterpret_cast<const char*>(header), sizeof header);
+  bytes += text;
+  if (!doc.bin.empty()) {
+    bytes.append(reinterpret_cast<const char*>(bin_header), sizeof bin_header);
+    bytes.append(reinterpret_cast<const char*>(doc.bin.data()), doc.bin.size());
+  }
+  return bytes;
+}
+
 Status write_document(Document doc, const std::filesystem::path& path) {
   const std::string ext = extension_of(path);
   const std::string file = path.string();
@@ -486,24 +503,7 @@ Status write_document(Document doc, const std::filesystem::path& path) {
       doc.json["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(doc.bin);
     }
   }
-  std::string bytes;
-  if (ext == ".gltf") {
-    bytes = doc.json.dump(1);
-  } else {
-    std::string text = doc.json.dump();
-    while (text.size() % 4 != 0) text += ' ';
-    const uint32_t total = 12 + 8 + static_cast<uint32_t>(text.size()) +
-                           (doc.bin.empty() ? 0 : 8 + static_cast<uint32_t>(doc.bin.size()));
-    const uint32_t header[5] = {kGlbMagic, 2, total, static_cast<uint32_t>(text.size()),
-                                kChunkJson};
-    const uint32_t bin_header[2] = {static_cast<uint32_t>(doc.bin.size()), kChunkBin};
-    bytes.append(reinterpret_cast<const char*>(header), sizeof header);
-    bytes += text;
-    if (!doc.bin.empty()) {
-      bytes.append(reinterpret_cast<const char*>(bin_header), sizeof bin_header);
-      bytes.append(reinterpret_cast<const char*>(doc.bin.data()), doc.bin.size());
-    }
-  }
+  const std::string bytes = ext == ".gltf" ? doc.json.dump(1) : glb_bytes(doc);
   return write_whole_file(path, bytes);
 }
 
@@ -548,11 +548,8 @@ Result<GlbChunks> split_glb(std::string_view bytes, const std::string& file) {
   return chunks;
 }
 
-Result<Document> read_glb(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  Result<std::string> data = io::read_file(path);
-  if (!data) return data.error();
-  Result<GlbChunks> chunks = split_glb(*data, file);
+Result<Document> parse_glb(std::string_view bytes, const std::string& file) {
+  Result<GlbChunks> chunks = split_glb(bytes, file);
   if (!chunks) return chunks.error();
   if (Status depth = io::check_json_depth(chunks->json, file); !depth) return depth.error();
   Document doc;
@@ -562,6 +559,12 @@ Result<Document> read_glb(const std::filesystem::path& path) {
   }
   doc.bin.assign(chunks->bin.begin(), chunks->bin.end());
   return doc;
+}
+
+Result<Document> read_glb(const std::filesystem::path& path) {
+  Result<std::string> data = io::read_file(path);
+  if (!data) return data.error();
+  return parse_glb(*data, path.string());
 }
 
 }  // namespace geom::gltf

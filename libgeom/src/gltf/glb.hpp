@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -54,9 +55,14 @@ struct GlbChunks {
 // Splits a GLB container, checking its header and every chunk length against the bytes.
 Result<GlbChunks> split_glb(std::string_view bytes, const std::string& file);
 
+// The bytes of a .glb container holding doc's JSON and (when not empty) its buffer as is.
+std::string glb_bytes(const Document& doc);
+
 // Reads a .glb container: the JSON chunk parsed, the BIN chunk as bytes. Only for the
 // files we write ourselves (prepared scenes); general glTF reading is geom::load.
+// parse_glb does the same on bytes already in memory; `file` names them in errors.
 Result<Document> read_glb(const std::filesystem::path& path);
+Result<Document> parse_glb(std::string_view bytes, const std::string& file);
 
 // Whether the upper 3x4 of m is translation * rotation * scale (orthogonal columns) with
 // a last row (0,0,0,1), which glTF requires of node matrices.

@@ -28,6 +28,7 @@
 #include "geom/io.hpp"
 #include "geom/prepared.hpp"
 #include "gltf/glb.hpp"
+#include "gltf/prepared_checksum.hpp"
 
 namespace geom {
 namespace {
@@ -285,7 +286,7 @@ Status write_prepared(const PreparedScene& prepared, const std::filesystem::path
   while (doc.bin.size() % 4 != 0) doc.bin.push_back(0);
   doc.json["buffers"][0]["byteLength"] = doc.bin.size();
   doc.json["extensions"][kPreparedExtension]["checksum"] =
-      "fnv1a64:" + hex64(document_checksum(doc.json, doc.bin));
+      gltf::prepared_checksum(doc.json, doc.bin);
   return gltf::write_document(std::move(doc), path);
 }
 
@@ -316,7 +317,7 @@ Result<PreparedScene> read_prepared(const std::filesystem::path& path, const Loa
                      " (run shadowkit prep again)",
                  file, ""};
   }
-  const std::string expected = "fnv1a64:" + hex64(document_checksum(doc.json, doc.bin));
+  const std::string expected = gltf::prepared_checksum(doc.json, doc.bin);
   if (!e.contains("checksum") || !e["checksum"].is_string() || e["checksum"] != expected) {
     return Error{
         ErrorCode::kFormat,
@@ -462,6 +463,10 @@ Result<PreparedScene> read_prepared(const std::filesystem::path& path, const Loa
   }
   if (!r.check(ok, "hierarchy", "arrays out of range")) return r.error();
   return out;
+}
+
+std::string gltf::prepared_checksum(const json& doc, const std::vector<uint8_t>& bin) {
+  return "fnv1a64:" + hex64(document_checksum(doc, bin));
 }
 
 bool is_prepared_file(const std::filesystem::path& path) {
