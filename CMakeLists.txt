@@ -11,6 +11,11 @@ endif()
 
 option(SHADOWKIT_WERROR "Treat warnings as errors" OFF)
 option(SHADOWKIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# libFuzzer harnesses (tests/fuzz), clang only; implies SHADOWKIT_SANITIZE.
+option(SHADOWKIT_FUZZ "Build the libFuzzer harnesses (clang)" OFF)
+if(SHADOWKIT_FUZZ)
+  set(SHADOWKIT_SANITIZE ON CACHE BOOL "" FORCE)
+endif()
 option(SHADOWKIT_BUILD_TESTS "Build the tests" ON)
 option(SHADOWKIT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(SHADOWKIT_BUILD_RENDERER "Build libshadow (OpenGL, Embree) and the render commands" ON)

@@ -17,12 +17,23 @@ if(SHADOWKIT_SANITIZE)
   add_compile_options(-O1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# Coverage instrumentation for libFuzzer in every unit the sanitizers instrument; only the
+# harnesses link libFuzzer's driver (tests/fuzz), so tests and the CLI in the same build
+# tree stay ordinary programs.
+if(SHADOWKIT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SHADOWKIT_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 
-# shadowkit_add_test(NAME SOURCES a.cpp b.cpp [LIBS ...] [LABELS ...])
-# One GoogleTest executable whose cases ctest lists one by one.
+# shadowkit_add_test(NAME SOURCES a.cpp b.cpp [LIBS ...] [LABELS ...] [SANITIZE_SUBSET filter])
+# One GoogleTest executable whose cases ctest lists one by one. SANITIZE_SUBSET (a gtest
+# filter) names the cases that the sanitizer build also lists as sanitize.<case> with label
+# sanitize-render: the renderer's whole suite under ASan is too slow for every CI run.
 function(shadowkit_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "SANITIZE_SUBSET" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main shadowkit_warnings)
   target_compile_definitions(${name} PRIVATE
@@ -46,5 +57,17 @@ function(shadowkit_add_test name)
       add_dependencies(${group} shadowkit)
     endif()
     add_dependencies(${group} ${name})
+  endif()
+  if(SHADOWKIT_SANITIZE AND ARG_SANITIZE_SUBSET)
+    gtest_discover_tests(${name}
+      TEST_PREFIX "sanitize."
+      TEST_FILTER "${ARG_SANITIZE_SUBSET}"
+      PROPERTIES LABELS sanitize-render
+      DISCOVERY_TIMEOUT 60)
+    if(NOT TARGET tests_sanitize-render)
+      add_custom_target(tests_sanitize-render)
+      add_dependencies(tests_sanitize-render shadowkit)
+    endif()
+    add_dependencies(tests_sanitize-render ${name})
   endif()
 endfunction()

@@ -143,3 +143,6 @@ if(SHADOWKIT_BUILD_BENCHMARKS AND SHADOWKIT_BUILD_RENDERER)
 endif()
 shadowkit_add_test(prep_cli_test SOURCES cli/prep_cli_test.cpp
   LIBS test_support nlohmann_json::nlohmann_json LABELS parse)
+if(SHADOWKIT_FUZZ)
+  add_subdirectory(fuzz)
+endif()
