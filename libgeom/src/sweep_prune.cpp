@@ -49,13 +49,9 @@ inline uint64_t make_key(float value, uint64_t is_max, uint32_t id) {
   return (uint64_t{sortable(value)} << 32) | (is_max << 31) | id;
 }
 
-// The same test without short-circuit branches.
-inline bool overlap_bits(const Rect& a, const Rect& b) {
-  return (a.min_x <= b.max_x) & (b.min_x <= a.max_x) & (a.min_y <= b.max_y) & (b.min_y <= a.max_y);
-}
-
 #if defined(__SSE2__)
-// overlap_bits with one packed compare: (a.min, b.min) <= (b.max, a.max) in all four lanes.
+// The rectangle overlap test with one packed compare: (a.min, b.min) <= (b.max, a.max) in all
+// four lanes.
 // The moving box's rectangles are packed once per key, outside the transposition loop.
 using PackedRect = __m128;
 inline PackedRect pack(const Rect& r) {
@@ -72,8 +68,9 @@ using PackedRect = Rect;
 inline PackedRect pack(const Rect& r) {
   return r;
 }
+// The same test without short-circuit branches.
 inline bool overlaps(const PackedRect& a, const Rect& b) {
-  return overlap_bits(a, b);
+  return (a.min_x <= b.max_x) & (b.min_x <= a.max_x) & (a.min_y <= b.max_y) & (b.min_y <= a.max_y);
 }
 #endif
 
@@ -86,7 +83,8 @@ inline size_t slot_of(uint64_t key, size_t mask) {
   return static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> 32) & mask;
 }
 
-inline bool valid_rect(const Rect& r) {
+// Only the preconditions use it, which release builds compile out.
+[[maybe_unused]] inline bool valid_rect(const Rect& r) {
   return std::isfinite(r.min_x) && std::isfinite(r.min_y) && std::isfinite(r.max_x) &&
          std::isfinite(r.max_y) && r.min_x <= r.max_x && r.min_y <= r.max_y;
 }
