@@ -4,6 +4,11 @@ set -euo pipefail
 
 SHADOWKIT_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 JOBS=${JOBS:-$(nproc)}
+# The one sanitizer build (ASan + UBSan, clang for libFuzzer): the parsing tests, the
+# renderer's sanitize-render subset and the fuzz harnesses share it, so that libgeom's
+# CGAL units compile once (scripts/test.sh, scripts/fuzz.sh).
+SANITIZE_BUILD_ARGS=(-DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14
+  -DSHADOWKIT_FUZZ=ON -DSHADOWKIT_WERROR=ON -DSHADOWKIT_BUILD_BENCHMARKS=OFF)
 
 configure_and_build() {
   local build_dir=$1

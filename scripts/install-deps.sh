@@ -6,6 +6,9 @@ set -euo pipefail
 packages=(
   # toolchain
   g++ cmake ninja-build pkg-config git ca-certificates
+  # the sanitizer build and the fuzz harnesses: clang with libFuzzer's runtime (the
+  # clang_rt.fuzzer libraries), llvm-symbolizer for the reports' stacks
+  clang-14 libclang-rt-14-dev llvm-14
   # geometry
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev libopenmesh-dev libglm-dev libtinygltf-dev
   libtbb-dev libeigen3-dev

@@ -101,40 +101,53 @@ if(SHADOWKIT_BUILD_BENCHMARKS AND SHADOWKIT_BUILD_RENDERER)
   add_executable(bench_prep bench/prep_bench.cpp)
   target_link_libraries(bench_prep PRIVATE geom embree benchmark::benchmark shadowkit_warnings)
 endif()
+# The renderer under ASan + UBSan (label sanitize-render in the sanitizer build): per method
+# a small scene's stats and masks, the ray tracer, the context, bench and render of a
+# prepared file. The whole suite there takes too long for every CI run.
 if(SHADOWKIT_BUILD_RENDERER)
   shadowkit_add_test(image_test SOURCES shadow/image_test.cpp LIBS shadow LABELS parse)
-  shadowkit_add_test(ray_traced_test SOURCES shadow/ray_traced_test.cpp LIBS shadow samples geom)
+  shadowkit_add_test(ray_traced_test SOURCES shadow/ray_traced_test.cpp LIBS shadow samples geom
+    SANITIZE_SUBSET "RayTracedMask.PointLight:RayTracedMask.SpotLightCone:RayTracedMask.DirectionalLight")
   shadowkit_add_test(scene_compare_cli_test SOURCES cli/scene_compare_cli_test.cpp
     LIBS shadow geom test_support nlohmann_json::nlohmann_json LABELS parse)
   shadowkit_add_test(bench_cli_test SOURCES cli/bench_cli_test.cpp
-    LIBS shadow geom test_support nlohmann_json::nlohmann_json)
+    LIBS shadow geom test_support nlohmann_json::nlohmann_json
+    SANITIZE_SUBSET "BenchCli.JsonHeaderDescribesTheFrame")
   # --ground, --camera-pos, --look-at, --light-* of render and bench.
   shadowkit_add_test(view_cli_test SOURCES cli/view_cli_test.cpp
     LIBS shadow geom test_support nlohmann_json::nlohmann_json LABELS parse)
   # render reads prep's output: same masks, prep's verdicts.
   shadowkit_add_test(render_prepared_cli_test SOURCES cli/render_prepared_cli_test.cpp
-    LIBS shadow geom test_support nlohmann_json::nlohmann_json)
+    LIBS shadow geom test_support nlohmann_json::nlohmann_json
+    SANITIZE_SUBSET "RenderPreparedCli.APreparedCorpusModelRendersTheMaskOfItsSource")
   # The chart module behind bench's figures (tools/plot.hpp).
   shadowkit_add_test(plot_test SOURCES tools/plot_test.cpp LIBS shadowkit_plot)
   # Renderer core (issue 4): headless context, shadow maps, stencil volumes vs rt.
-  shadowkit_add_test(context_test SOURCES shadow/context_test.cpp LIBS shadow samples geom)
+  shadowkit_add_test(context_test SOURCES shadow/context_test.cpp LIBS shadow samples geom
+    SANITIZE_SUBSET "Context.*:Registry.*:Renderer.*")
   # make_frame's camera and light overrides (--camera-pos, --light-dir, ...).
   shadowkit_add_test(frame_test SOURCES shadow/frame_test.cpp LIBS shadow samples geom)
-  shadowkit_add_test(stencil_volume_test SOURCES shadow/stencil_volume_test.cpp LIBS shadow samples geom)
+  shadowkit_add_test(stencil_volume_test SOURCES shadow/stencil_volume_test.cpp LIBS shadow samples geom
+    SANITIZE_SUBSET "StencilVolume.StatsJsonHasTheContractKeys:StencilVolume.ZFailCorrectWithEyeInsideShadowZPassIsNot:StencilVolume.SoupCountsPastTheStencilsRange")
   # Shading from materials: base colour textures and vertex normals; masks unchanged.
   shadowkit_add_test(material_shading_test SOURCES shadow/material_shading_test.cpp
-    LIBS shadow samples geom test_support)
-  shadowkit_add_test(hybrid_test SOURCES shadow/hybrid_test.cpp LIBS shadow samples geom)
+    LIBS shadow samples geom test_support
+    SANITIZE_SUBSET "MaterialShading.MissingTextureFallsBackToFactor:MaterialShading.VertexNormalsShadeButDoNotMask")
+  shadowkit_add_test(hybrid_test SOURCES shadow/hybrid_test.cpp LIBS shadow samples geom
+    SANITIZE_SUBSET "Hybrid.StatisticsAreConsistent:Hybrid.SilhouetteVizShowsTheFourClasses")
   shadowkit_add_test(corpus_models_test SOURCES shadow/corpus_models_test.cpp
     LIBS shadow samples geom test_support)
   # CC shadow volumes (issue 6): culled and clamped volumes, masks equal to sv-zfail's.
-  shadowkit_add_test(cc_volume_test SOURCES shadow/cc_volume_test.cpp LIBS shadow samples geom test_meshes)
+  shadowkit_add_test(cc_volume_test SOURCES shadow/cc_volume_test.cpp LIBS shadow samples geom test_meshes
+    SANITIZE_SUBSET "CcVolume.StatsJsonHasTheCcKeys:CcVolume.CullsHiddenAndUnseenCastersExactly")
   target_include_directories(cc_volume_test PRIVATE ${PROJECT_SOURCE_DIR}/libshadow/src)
-  shadowkit_add_test(shadow_map_test SOURCES shadow/shadow_map_test.cpp LIBS shadow samples geom)
+  shadowkit_add_test(shadow_map_test SOURCES shadow/shadow_map_test.cpp LIBS shadow samples geom
+    SANITIZE_SUBSET "ShadowMap.SampleScenesReportedAgainstReference")
   # Irregular z-buffer (issue 7): the grid of lists, both back ends vs rt. Its unit tests
   # read the layout header from libshadow/src.
   shadowkit_add_test(irregular_zbuffer_test SOURCES shadow/irregular_zbuffer_test.cpp
-    LIBS shadow samples geom)
+    LIBS shadow samples geom
+    SANITIZE_SUBSET "Izb.TableOneStatsAreConsistent:Izb.BackEndsAgreeWhereOneTriangleCoversMostOfTheGrid")
   target_include_directories(irregular_zbuffer_test PRIVATE ${PROJECT_SOURCE_DIR}/libshadow/src)
 endif()
 if(SHADOWKIT_BUILD_BENCHMARKS AND SHADOWKIT_BUILD_RENDERER)
