@@ -124,8 +124,8 @@ geom::Result<std::vector<uint8_t>> CcSliceQueries::occupied(FrameContext& ctx,
   std::vector<uint32_t> start(cells * view_count + 1, 0);
   std::vector<glm::vec4> grids(kMaxViews, glm::vec4(0.0f, 0.0f, 1.0f, 1.0f));
   // In doubles first: a rectangle near the light's plane reaches far beyond int.
-  auto cell = [g](double f) {
-    return static_cast<int>(std::clamp(std::floor(f), 0.0, static_cast<double>(g - 1)));
+  auto cell = [](double f) {
+    return static_cast<int>(std::clamp(std::floor(f), 0.0, static_cast<double>(kGridCells - 1)));
   };
   auto for_cells = [&](int v, const geom::Rect& r, auto&& visit) {
     const glm::vec4& grid = grids[v];
