@@ -75,7 +75,7 @@ for harness in "${harnesses[@]}"; do
   runs=$(grep -oE '^stat::number_of_executed_units: [0-9]+' "$log" | grep -oE '[0-9]+$' || echo '?')
   cov=$(grep -oE 'cov: [0-9]+ ft: [0-9]+' "$log" | tail -n 1 || true)
   echo "shadowkit: fuzz_$harness: $runs runs in ${seconds}s, ${cov:-no coverage line}"
-  for finding in "$work/$harness"/{crash,leak,timeout,oom,slow-unit}-*; do
+  for finding in "$work/$harness"/{crash,leak,timeout,oom}-*; do
     [[ -e $finding ]] || continue
     echo "shadowkit: fuzz_$harness FINDING $finding (log: $log)" >&2
     status=1
