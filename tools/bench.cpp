@@ -160,11 +160,13 @@ double median(std::vector<double> values) {
 Timings median_passes(const std::vector<shadow::Stats>& frames, Timings shadow::Stats::*member) {
   std::vector<std::pair<std::string, std::vector<double>>> samples;
   for (const shadow::Stats& frame : frames) {
-    for (const auto& [name, ms] : frame.*member) {
+    for (const auto& pass : frame.*member) {
+      // A structured binding here would be captured below, which clang 14 cannot do.
+      const std::string& name = pass.first;
       auto it = std::find_if(samples.begin(), samples.end(),
                              [&](const auto& entry) { return entry.first == name; });
       if (it == samples.end()) it = samples.insert(samples.end(), {name, {}});
-      it->second.push_back(ms);
+      it->second.push_back(pass.second);
     }
   }
   Timings medians;
