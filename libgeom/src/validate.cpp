@@ -281,8 +281,10 @@ ValidationReport validate(const Mesh& mesh, const ValidateOptions& options) {
     uint64_t* end = entries.data() + bucket_offset[lo + 1];
     if (end - begin > 16) {
       std::sort(begin, end);
-    } else {
-      for (uint64_t* i = begin + 1; i < end; ++i) {  // insertion sort: buckets hold ~3
+    } else if (end - begin > 1) {
+      // Insertion sort: buckets hold ~3. Empty ones are skipped, since begin + 1 on an empty
+      // entry array (no edges at all) would step off a null pointer.
+      for (uint64_t* i = begin + 1; i < end; ++i) {
         const uint64_t key = *i;
         uint64_t* j = i;
         for (; j > begin && *(j - 1) > key; --j) *j = *(j - 1);
