@@ -288,6 +288,9 @@ void sort_bucket(uint64_t* begin, uint64_t* end) {
     std::sort(begin, end);
     return;
   }
+  // Empty buckets are left alone: begin + 1 on an empty entry array (no edges at all)
+  // would step off a null pointer.
+  if (end - begin < 2) return;
   for (uint64_t* i = begin + 1; i < end; ++i) {  // insertion sort: buckets hold ~3
     const uint64_t key = *i;
     uint64_t* j = i;
