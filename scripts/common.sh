@@ -4,11 +4,20 @@ set -euo pipefail
 
 SHADOWKIT_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 JOBS=${JOBS:-$(nproc)}
-# The one sanitizer build (ASan + UBSan, clang for libFuzzer): the parsing tests, the
-# renderer's sanitize-render subset and the fuzz harnesses share it, so that libgeom's
-# CGAL units compile once (scripts/test.sh, scripts/fuzz.sh).
+# The sanitizer builds (ASan + UBSan, clang for libFuzzer). CI's: the parsing tests and the
+# fuzz harnesses share one, so that libgeom's CGAL units compile once (scripts/test.sh,
+# scripts/fuzz.sh); the renderer stays out of it, since compiling libshadow, the CLI and the
+# render tests a second time would not fit CI's half hour. scripts/sanitize-render.sh
+# builds the renderer under the sanitizers in a tree of its own.
 SANITIZE_BUILD_ARGS=(-DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14
-  -DSHADOWKIT_FUZZ=ON -DSHADOWKIT_WERROR=ON -DSHADOWKIT_BUILD_BENCHMARKS=OFF)
+  -DSHADOWKIT_FUZZ=ON -DSHADOWKIT_WERROR=ON -DSHADOWKIT_BUILD_BENCHMARKS=OFF
+  -DSHADOWKIT_BUILD_RENDERER=OFF)
+SANITIZE_RENDER_BUILD_ARGS=(-DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14
+  -DSHADOWKIT_SANITIZE=ON -DSHADOWKIT_WERROR=ON -DSHADOWKIT_BUILD_BENCHMARKS=OFF)
+# Mesa (llvmpipe) keeps allocations past exit that LeakSanitizer reports: suppressed by
+# library name, never shadowkit's own.
+SANITIZE_ENV=(ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1
+  "LSAN_OPTIONS=suppressions=$SHADOWKIT_ROOT/tests/sanitize/lsan.supp:print_suppressions=0")
 
 configure_and_build() {
   local build_dir=$1

@@ -582,6 +582,49 @@ TEST(RepairShape, ValidAndShapeKeptAreTwoVerdicts) {
   EXPECT_TRUE(open.shape_reason.empty());
 }
 
+// A cube [0,n]^3 cut into n^3 cells of 6 tetrahedra each (around the cell's main
+// diagonal), written as the soup of every tetrahedron's four outward faces.
+Mesh tetrahedra_cube(int n) {
+  Mesh mesh;
+  auto at = [n](int x, int y, int z) { return uint32_t((z * (n + 1) + y) * (n + 1) + x); };
+  for (int z = 0; z <= n; ++z) {
+    for (int y = 0; y <= n; ++y) {
+      for (int x = 0; x <= n; ++x) mesh.positions.emplace_back(x, y, z);
+    }
+  }
+  const int kAxisOrders[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  for (int cell = 0; cell < n * n * n; ++cell) {
+    for (const auto& order : kAxisOrders) {
+      int c[3] = {cell % n, (cell / n) % n, cell / (n * n)};
+      uint32_t v[4] = {at(c[0], c[1], c[2]), 0, 0, 0};
+      for (int k = 0; k < 3; ++k) {
+        ++c[order[k]];
+        v[k + 1] = at(c[0], c[1], c[2]);
+      }
+      const glm::dvec3 a = mesh.positions[v[0]];
+      if (glm::dot(mesh.positions[v[1]] - a,
+                   glm::cross(mesh.positions[v[2]] - a, mesh.positions[v[3]] - a)) < 0) {
+        std::swap(v[2], v[3]);
+      }
+      mesh.indices.insert(mesh.indices.end(),
+                          {v[0], v[2], v[1], v[0], v[1], v[3], v[0], v[3], v[2], v[1], v[2], v[3]});
+    }
+  }
+  return mesh;
+}
+
+TEST(RepairShells, ACubeWrittenAsTetrahedraBecomesItsSurface) {
+  const Mesh tetrahedra = tetrahedra_cube(4);
+  ASSERT_EQ(tetrahedra.face_count(), 4u * 384u);
+  const RepairResult r = geom::repair(tetrahedra);
+  expect_valid(r);
+  expect_shape_kept(r);
+  EXPECT_EQ(r.mesh.face_count(), 6u * 4u * 4u * 2u);  // the cube's surface grid, no more
+  EXPECT_EQ(r.report.component_count, 1u);
+  EXPECT_NEAR(r.report.signed_volume, 64.0, 1e-9);
+  EXPECT_EQ(step_count(r, "remove_internal_faces"), 4 * 384 - 192);
+}
+
 TEST(RepairWrap, AnOpenSheetIsWrappedIntoAValidBlockerNearIt) {
   const Mesh sheet = make_grid(8);
   const RepairResult plain = geom::repair(sheet);
