@@ -101,7 +101,9 @@ TEST_F(BenchCli, SmRunsOncePerShadowMapSizeAndRtIsNotARun) {
 }
 
 TEST_F(BenchCli, EveryRunHasTheInterfaceKeysWithSaneValues) {
-  for (const json& run : doc()["runs"]) {
+  // Held by name: a range-for over doc()["runs"] would walk a temporary already destroyed.
+  const json runs = doc()["runs"];
+  for (const json& run : runs) {
     SCOPED_TRACE(run.dump());
     for (const char* key :
          {"method", "shadow_map", "gpu_ms", "cpu_ms", "sv_fragments", "overdraw", "stencil_updates",
