@@ -290,11 +290,12 @@ Status write_prepared(const PreparedScene& prepared, const std::filesystem::path
   return gltf::write_document(std::move(doc), path);
 }
 
-Result<PreparedScene> read_prepared(const std::filesystem::path& path, const LoadOptions& options) {
-  const std::string file = path.string();
-  Result<gltf::Document> read = gltf::read_glb(path);
-  if (!read) return read.error();
-  const gltf::Document& doc = read.value();
+namespace {
+
+// The SHADOWKIT_prepared extension of `doc`, its version this reader's and its checksum the
+// document's; else why not.
+Result<const json*> prepared_extension(const gltf::Document& doc, const std::string& file,
+                                       std::string& checksum) {
   const json* ext = nullptr;
   if (doc.json.contains("extensions") && doc.json["extensions"].is_object() &&
       doc.json["extensions"].contains(kPreparedExtension)) {
@@ -317,20 +318,169 @@ Result<PreparedScene> read_prepared(const std::filesystem::path& path, const Loa
                      " (run shadowkit prep again)",
                  file, ""};
   }
-  const std::string expected = gltf::prepared_checksum(doc.json, doc.bin);
-  if (!e.contains("checksum") || !e["checksum"].is_string() || e["checksum"] != expected) {
+  checksum = gltf::prepared_checksum(doc.json, doc.bin);
+  if (!e.contains("checksum") || !e["checksum"].is_string() || e["checksum"] != checksum) {
     return Error{
         ErrorCode::kFormat,
-        "checksum mismatch: the file was changed after shadowkit prep (expected " + expected + ")",
+        "checksum mismatch: the file was changed after shadowkit prep (expected " + checksum + ")",
         file, "SHADOWKIT_prepared"};
   }
+  return ext;
+}
+
+// A blocker's k-d split arrays (sub-objects, nodes, shared edges) from mesh entry `jm`.
+bool read_split(Reader& r, const json& jm, const std::string& where, KdSplit& split) {
+  Cursor c;
+  size_t n = 0;
+  if (!r.u32_array(jm, "triangleOrder", split.triangle_order, where) ||
+      !r.u32_array(jm, "triangleSubObject", split.triangle_sub_object, where) ||
+      !r.u32_array(jm, "subObjectEdges", split.edges, where)) {
+    return false;
+  }
+  if (!r.array(jm, "subObjects", 72, c, n, where)) return false;
+  split.sub_objects.resize(n);
+  for (SubObject& s : split.sub_objects) {
+    s.first_triangle = c.u32();
+    s.triangle_count = c.u32();
+    s.first_edge = c.u32();
+    s.edge_count = c.u32();
+    s.first_shared = c.u32();
+    s.shared_count = c.u32();
+    s.bounds = c.bounds();
+  }
+  if (!r.array(jm, "kdNodes", 72, c, n, where)) return false;
+  split.nodes.resize(n);
+  for (KdNode& node : split.nodes) {
+    node.axis = static_cast<uint8_t>(c.u32());
+    node.left = c.u32();
+    node.right = c.u32();
+    c.u32();
+    node.position = c.f64();
+    node.bounds = c.bounds();
+  }
+  if (!r.array(jm, "sharedEdges", 8, c, n, where)) return false;
+  split.shared_edges.resize(n);
+  for (SharedEdge& s : split.shared_edges) s = {c.u32(), c.u32()};
+  return true;
+}
+
+// Every index of a blocker's adjacency and split in range, so that a consumer can index
+// without checking.
+bool in_range(const PreparedMesh& pm, size_t faces) {
+  const size_t edges = pm.adjacency.edges.size();
+  const KdSplit& split = pm.split;
+  const size_t subs = split.sub_objects.size();
+  bool ok = pm.adjacency.face_edges.size() == 3 * faces &&
+            all_below(pm.adjacency.face_edges, edges) &&
+            all_below(pm.adjacency.open_edges, edges) && split.triangle_order.size() == faces &&
+            all_below(split.triangle_order, faces) && split.triangle_sub_object.size() == faces &&
+            all_below(split.triangle_sub_object, subs) && all_below(split.edges, edges);
+  for (const SubObject& s : split.sub_objects) {
+    ok = ok && size_t{s.first_triangle} + s.triangle_count <= faces &&
+         size_t{s.first_edge} + s.edge_count <= split.edges.size() &&
+         size_t{s.first_shared} + s.shared_count <= split.shared_edges.size();
+  }
+  for (const SharedEdge& s : split.shared_edges) ok = ok && s.edge < edges && s.other < subs;
+  for (const KdNode& node : split.nodes) {
+    ok = ok && node.axis <= 3 &&
+         (node.leaf() ? node.left < subs
+                      : node.left < split.nodes.size() && node.right < split.nodes.size());
+  }
+  return ok;
+}
+
+// One entry of the extension's mesh list: the verdict, the split vertices, and for a
+// blocker its adjacency and k-d split.
+bool read_prepared_mesh(Reader& r, const json& jm, const std::string& where, Mesh& mesh,
+                        PreparedMesh& pm) {
+  if (!r.check(jm.is_object() && jm.value("blocker", json()).is_boolean() &&
+                   jm.value("repaired", json()).is_boolean() &&
+                   jm.value("reason", json()).is_string(),
+               where, "malformed verdict")) {
+    return false;
+  }
+  // Files from before the key have none: their receivers' parts get checked.
+  const json free = jm.value("self_intersection_free", json(false));
+  pm.verdict = {jm["blocker"].get<bool>(), jm["repaired"].get<bool>(),
+                jm["reason"].get<std::string>(), free.is_boolean() && free.get<bool>()};
+  std::vector<uint32_t> repeated;
+  if (!r.u32_array(jm, "splitVertices", repeated, where) ||
+      !r.check(join_split_vertices(mesh, repeated), where,
+               "splitVertices do not repeat the mesh's vertices")) {
+    return false;
+  }
+  if (!pm.verdict.blocker) return true;
+  const size_t faces = mesh.face_count();
+  Cursor c;
+  size_t n = 0;
+  if (!r.array(jm, "edges", 16, c, n, where)) return false;
+  pm.adjacency.edges.resize(n);
+  for (Edge& edge : pm.adjacency.edges) {
+    edge = {c.u32(), c.u32(), c.u32(), c.u32()};
+    if (!r.check(edge.v0 < mesh.vertex_count() && edge.v1 < mesh.vertex_count() &&
+                     edge.face0 < faces && (edge.face1 < faces || edge.face1 == kNoFace),
+                 where, "edge refers to a missing vertex or face")) {
+      return false;
+    }
+  }
+  if (!r.u32_array(jm, "faceEdges", pm.adjacency.face_edges, where) ||
+      !r.u32_array(jm, "openEdges", pm.adjacency.open_edges, where) ||
+      !read_split(r, jm, where, pm.split)) {
+    return false;
+  }
+  return r.check(in_range(pm, faces), where, "arrays out of range");
+}
+
+// The scene hierarchy (items over instances' sub-objects, BVH nodes, item order).
+bool read_hierarchy(Reader& r, const json& e, size_t instance_count, Hierarchy& h) {
+  const json& jh = e.contains("hierarchy") ? e["hierarchy"] : json();
+  if (!r.check(jh.is_object(), "SHADOWKIT_prepared", "missing hierarchy")) return false;
+  Cursor c;
+  size_t n = 0;
+  if (!r.array(jh, "items", 56, c, n, "hierarchy")) return false;
+  h.items.resize(n);
+  for (HierarchyItem& it : h.items) {
+    it.instance = c.u32();
+    it.sub_object = c.u32();
+    it.bounds = c.bounds();
+    if (!r.check(it.instance < instance_count, "hierarchy", "item names a missing instance")) {
+      return false;
+    }
+  }
+  if (!r.array(jh, "nodes", 56, c, n, "hierarchy")) return false;
+  h.nodes.resize(n);
+  for (BvhNode& node : h.nodes) {
+    node.bounds = c.bounds();
+    node.first = c.u32();
+    node.count = c.u32();
+  }
+  if (!r.u32_array(jh, "itemOrder", h.item_order, "hierarchy")) return false;
+  bool ok = all_below(h.item_order, h.items.size());
+  for (const BvhNode& node : h.nodes) {
+    ok = ok && (node.leaf() ? size_t{node.first} + node.count <= h.item_order.size()
+                            : size_t{node.first} + 1 < h.nodes.size());
+  }
+  return r.check(ok, "hierarchy", "arrays out of range");
+}
+
+}  // namespace
+
+Result<PreparedScene> read_prepared(const std::filesystem::path& path, const LoadOptions& options) {
+  const std::string file = path.string();
+  Result<gltf::Document> read = gltf::read_glb(path);
+  if (!read) return read.error();
+  const gltf::Document& doc = read.value();
+  std::string checksum;
+  Result<const json*> ext = prepared_extension(doc, file, checksum);
+  if (!ext) return ext.error();
+  const json& e = **ext;
 
   Result<Scene> scene = load(path, options);
   if (!scene) return scene.error();
   PreparedScene out;
   out.scene = std::move(scene).value();
-  out.version = version;
-  out.checksum = std::stoull(expected.substr(8), nullptr, 16);
+  out.version = kPreparedVersion;
+  out.checksum = std::stoull(checksum.substr(8), nullptr, 16);
 
   Reader r(doc, file);
   const json& meshes = e.contains("meshes") ? e["meshes"] : json();
@@ -349,119 +499,11 @@ Result<PreparedScene> read_prepared(const std::filesystem::path& path, const Loa
   for (PreparedMesh& pm : out.meshes) pm.bounds = c.bounds();
   for (size_t m = 0; m < meshes.size(); ++m) {
     const std::string where = "SHADOWKIT_prepared mesh " + std::to_string(m);
-    const json& jm = meshes[m];
-    PreparedMesh& pm = out.meshes[m];
-    const Mesh& mesh = out.scene.meshes[m];
-    if (!r.check(jm.is_object() && jm.value("blocker", json()).is_boolean() &&
-                     jm.value("repaired", json()).is_boolean() &&
-                     jm.value("reason", json()).is_string(),
-                 where, "malformed verdict")) {
-      return r.error();
-    }
-    // Files from before the key have none: their receivers' parts get checked.
-    const json free = jm.value("self_intersection_free", json(false));
-    pm.verdict = {jm["blocker"].get<bool>(), jm["repaired"].get<bool>(),
-                  jm["reason"].get<std::string>(), free.is_boolean() && free.get<bool>()};
-    std::vector<uint32_t> repeated;
-    if (!r.u32_array(jm, "splitVertices", repeated, where) ||
-        !r.check(join_split_vertices(out.scene.meshes[m], repeated), where,
-                 "splitVertices do not repeat the mesh's vertices")) {
-      return r.error();
-    }
-    if (!pm.verdict.blocker) continue;
-    const size_t faces = mesh.face_count();
-    if (!r.array(jm, "edges", 16, c, n, where)) return r.error();
-    pm.adjacency.edges.resize(n);
-    for (Edge& edge : pm.adjacency.edges) {
-      edge = {c.u32(), c.u32(), c.u32(), c.u32()};
-      if (!r.check(edge.v0 < mesh.vertex_count() && edge.v1 < mesh.vertex_count() &&
-                       edge.face0 < faces && (edge.face1 < faces || edge.face1 == kNoFace),
-                   where, "edge refers to a missing vertex or face")) {
-        return r.error();
-      }
-    }
-    const size_t edges = pm.adjacency.edges.size();
-    KdSplit& split = pm.split;
-    if (!r.u32_array(jm, "faceEdges", pm.adjacency.face_edges, where) ||
-        !r.u32_array(jm, "openEdges", pm.adjacency.open_edges, where) ||
-        !r.u32_array(jm, "triangleOrder", split.triangle_order, where) ||
-        !r.u32_array(jm, "triangleSubObject", split.triangle_sub_object, where) ||
-        !r.u32_array(jm, "subObjectEdges", split.edges, where)) {
-      return r.error();
-    }
-    if (!r.array(jm, "subObjects", 72, c, n, where)) return r.error();
-    split.sub_objects.resize(n);
-    for (SubObject& s : split.sub_objects) {
-      s.first_triangle = c.u32();
-      s.triangle_count = c.u32();
-      s.first_edge = c.u32();
-      s.edge_count = c.u32();
-      s.first_shared = c.u32();
-      s.shared_count = c.u32();
-      s.bounds = c.bounds();
-    }
-    if (!r.array(jm, "kdNodes", 72, c, n, where)) return r.error();
-    split.nodes.resize(n);
-    for (KdNode& node : split.nodes) {
-      node.axis = static_cast<uint8_t>(c.u32());
-      node.left = c.u32();
-      node.right = c.u32();
-      c.u32();
-      node.position = c.f64();
-      node.bounds = c.bounds();
-    }
-    if (!r.array(jm, "sharedEdges", 8, c, n, where)) return r.error();
-    split.shared_edges.resize(n);
-    for (SharedEdge& s : split.shared_edges) s = {c.u32(), c.u32()};
-    // Ranges, so that a consumer can index without checking.
-    const size_t subs = split.sub_objects.size();
-    bool ok = pm.adjacency.face_edges.size() == 3 * faces &&
-              all_below(pm.adjacency.face_edges, edges) &&
-              all_below(pm.adjacency.open_edges, edges) && split.triangle_order.size() == faces &&
-              all_below(split.triangle_order, faces) && split.triangle_sub_object.size() == faces &&
-              all_below(split.triangle_sub_object, subs) && all_below(split.edges, edges);
-    for (const SubObject& s : split.sub_objects) {
-      ok = ok && size_t{s.first_triangle} + s.triangle_count <= faces &&
-           size_t{s.first_edge} + s.edge_count <= split.edges.size() &&
-           size_t{s.first_shared} + s.shared_count <= split.shared_edges.size();
-    }
-    for (const SharedEdge& s : split.shared_edges) ok = ok && s.edge < edges && s.other < subs;
-    for (const KdNode& node : split.nodes) {
-      ok = ok && node.axis <= 3 &&
-           (node.leaf() ? node.left < subs
-                        : node.left < split.nodes.size() && node.right < split.nodes.size());
-    }
-    if (!r.check(ok, where, "arrays out of range")) return r.error();
-  }
-
-  const json& jh = e.contains("hierarchy") ? e["hierarchy"] : json();
-  if (!r.check(jh.is_object(), "SHADOWKIT_prepared", "missing hierarchy")) return r.error();
-  Hierarchy& h = out.hierarchy;
-  if (!r.array(jh, "items", 56, c, n, "hierarchy")) return r.error();
-  h.items.resize(n);
-  for (HierarchyItem& it : h.items) {
-    it.instance = c.u32();
-    it.sub_object = c.u32();
-    it.bounds = c.bounds();
-    if (!r.check(it.instance < out.scene.instances.size(), "hierarchy",
-                 "item names a missing instance")) {
+    if (!read_prepared_mesh(r, meshes[m], where, out.scene.meshes[m], out.meshes[m])) {
       return r.error();
     }
   }
-  if (!r.array(jh, "nodes", 56, c, n, "hierarchy")) return r.error();
-  h.nodes.resize(n);
-  for (BvhNode& node : h.nodes) {
-    node.bounds = c.bounds();
-    node.first = c.u32();
-    node.count = c.u32();
-  }
-  if (!r.u32_array(jh, "itemOrder", h.item_order, "hierarchy")) return r.error();
-  bool ok = all_below(h.item_order, h.items.size());
-  for (const BvhNode& node : h.nodes) {
-    ok = ok && (node.leaf() ? size_t{node.first} + node.count <= h.item_order.size()
-                            : size_t{node.first} + 1 < h.nodes.size());
-  }
-  if (!r.check(ok, "hierarchy", "arrays out of range")) return r.error();
+  if (!read_hierarchy(r, e, out.scene.instances.size(), out.hierarchy)) return r.error();
   return out;
 }
 
