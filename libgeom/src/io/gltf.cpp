@@ -584,6 +584,140 @@ bool no_write(std::string*, const std::string&, const std::vector<unsigned char>
 
 }  // namespace
 
+namespace {
+
+// Roots: the default scene, else scene 0, else every node that is nobody's child.
+Result<std::vector<int>> scene_roots(const tinygltf::Model& model, const std::string& file) {
+  const int scene_index =
+      model.defaultScene >= 0 ? model.defaultScene : (model.scenes.empty() ? -1 : 0);
+  if (scene_index >= 0) {
+    if (static_cast<size_t>(scene_index) >= model.scenes.size()) {
+      return make_error(ErrorCode::kRange, file, "scene",
+                        "default scene " + std::to_string(scene_index) + " does not exist");
+    }
+    return model.scenes[scene_index].nodes;
+  }
+  std::vector<bool> is_child(model.nodes.size(), false);
+  for (const auto& n : model.nodes) {
+    for (int c : n.children) {
+      if (c >= 0 && static_cast<size_t>(c) < is_child.size()) is_child[c] = true;
+    }
+  }
+  std::vector<int> roots;
+  for (size_t i = 0; i < model.nodes.size(); ++i) {
+    if (!is_child[i]) roots.push_back(static_cast<int>(i));
+  }
+  return roots;
+}
+
+// A node's perspective camera (others are skipped with a warning).
+Status read_node_camera(const tinygltf::Model& model, const std::string& file, int ni,
+                        const std::string& name, const glm::dmat4& world, Scene& scene) {
+  const int ci = model.nodes[ni].camera;
+  if (static_cast<size_t>(ci) >= model.cameras.size()) {
+    return make_error(ErrorCode::kRange, file, "node " + std::to_string(ni),
+                      "camera " + std::to_string(ci) + " does not exist");
+  }
+  const tinygltf::Camera& gc = model.cameras[ci];
+  if (gc.type != "perspective") {
+    scene.warnings.push_back("camera " + std::to_string(ci) + " is " + gc.type +
+                             ", skipped (perspective only)");
+    return {};
+  }
+  Camera c;
+  c.name = gc.name.empty() ? name : gc.name;
+  c.world_from_camera = world;
+  c.yfov = gc.perspective.yfov;
+  c.znear = gc.perspective.znear;
+  c.zfar = gc.perspective.zfar;
+  if (gc.perspective.aspectRatio > 0) c.aspect = gc.perspective.aspectRatio;
+  scene.cameras.push_back(std::move(c));
+  return {};
+}
+
+// A node's KHR_lights_punctual light, placed and aimed by the node's world transform.
+Status read_node_light(const tinygltf::Model& model, const std::string& file, int ni, int li,
+                       const std::string& name, const glm::dmat4& world, Scene& scene) {
+  if (static_cast<size_t>(li) >= model.lights.size()) {
+    return make_error(ErrorCode::kRange, file, "node " + std::to_string(ni),
+                      "light " + std::to_string(li) + " does not exist");
+  }
+  const tinygltf::Light& gl = model.lights[li];
+  Light l;
+  l.name = gl.name.empty() ? name : gl.name;
+  if (gl.type == "directional") {
+    l.kind = LightKind::kDirectional;
+  } else if (gl.type == "spot") {
+    l.kind = LightKind::kSpot;
+  } else if (gl.type == "point") {
+    l.kind = LightKind::kPoint;
+  } else {
+    return make_error(ErrorCode::kFormat, file, "light " + std::to_string(li),
+                      "unknown light type '" + gl.type + "'");
+  }
+  l.position = glm::dvec3(world * glm::dvec4(0, 0, 0, 1));
+  const glm::dvec3 d = glm::dmat3(world) * glm::dvec3(0, 0, -1);
+  l.direction = glm::length(d) > 0 ? glm::normalize(d) : glm::dvec3(0, 0, -1);
+  if (gl.color.size() == 3) l.color = {gl.color[0], gl.color[1], gl.color[2]};
+  l.intensity = gl.intensity;
+  l.range = gl.range;
+  if (l.kind == LightKind::kSpot) {
+    l.inner_cone = gl.spot.innerConeAngle;
+    l.outer_cone = gl.spot.outerConeAngle;
+  }
+  scene.lights.push_back(std::move(l));
+  return {};
+}
+
+// The node tree from `roots`, depth-first with an explicit stack: instances, cameras and
+// lights in world space. A node reached twice means a cycle or a node with two parents,
+// both invalid glTF that would otherwise loop forever.
+Status walk_nodes(const tinygltf::Model& model, const std::string& file,
+                  const std::vector<int>& roots, Scene& scene) {
+  std::vector<bool> seen(model.nodes.size(), false);
+  std::vector<std::pair<int, glm::dmat4>> stack;
+  for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.push_back({*it, glm::dmat4(1.0)});
+  while (!stack.empty()) {
+    auto [ni, parent] = stack.back();
+    stack.pop_back();
+    const std::string where = "node " + std::to_string(ni);
+    if (ni < 0 || static_cast<size_t>(ni) >= model.nodes.size()) {
+      return make_error(ErrorCode::kRange, file, where, "node does not exist");
+    }
+    if (seen[ni]) {
+      return make_error(ErrorCode::kFormat, file, where,
+                        "node reached twice (cycle or several parents)");
+    }
+    seen[ni] = true;
+    const tinygltf::Node& node = model.nodes[ni];
+    const glm::dmat4 world = parent * local_transform(node);
+    const std::string name = node.name.empty() ? "node" + std::to_string(ni) : node.name;
+    if (node.mesh >= 0) {
+      if (static_cast<size_t>(node.mesh) >= model.meshes.size()) {
+        return make_error(ErrorCode::kRange, file, where,
+                          "mesh " + std::to_string(node.mesh) + " does not exist");
+      }
+      scene.instances.push_back({name, static_cast<uint32_t>(node.mesh), world});
+    }
+    if (node.camera >= 0) {
+      if (Status status = read_node_camera(model, file, ni, name, world, scene); !status) {
+        return status;
+      }
+    }
+    if (const int li = light_of(node); li >= 0) {
+      if (Status status = read_node_light(model, file, ni, li, name, world, scene); !status) {
+        return status;
+      }
+    }
+    for (auto it = node.children.rbegin(); it != node.children.rend(); ++it) {
+      stack.push_back({*it, world});
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
 Result<Scene> read_gltf(const std::filesystem::path& path, const LoadOptions& options) {
   const std::string file = path.string();
   Result<std::string> bytes = read_file(path);
@@ -630,108 +764,9 @@ Result<Scene> read_gltf(const std::filesystem::path& path, const LoadOptions& op
     read_used_images(scene, embedded_images(model, std::move(data_uri_images.bytes)), path,
                      options.images);
   }
-
-  // Roots: the default scene, else scene 0, else every node that is nobody's child.
-  std::vector<int> roots;
-  const int scene_index =
-      model.defaultScene >= 0 ? model.defaultScene : (model.scenes.empty() ? -1 : 0);
-  if (scene_index >= 0) {
-    if (static_cast<size_t>(scene_index) >= model.scenes.size()) {
-      return make_error(ErrorCode::kRange, file, "scene",
-                        "default scene " + std::to_string(scene_index) + " does not exist");
-    }
-    roots = model.scenes[scene_index].nodes;
-  } else {
-    std::vector<bool> is_child(model.nodes.size(), false);
-    for (const auto& n : model.nodes) {
-      for (int c : n.children) {
-        if (c >= 0 && static_cast<size_t>(c) < is_child.size()) is_child[c] = true;
-      }
-    }
-    for (size_t i = 0; i < model.nodes.size(); ++i) {
-      if (!is_child[i]) roots.push_back(static_cast<int>(i));
-    }
-  }
-
-  // Depth-first with an explicit stack; a node reached twice means a cycle or a node with
-  // two parents, both invalid glTF that would otherwise loop forever.
-  std::vector<bool> seen(model.nodes.size(), false);
-  std::vector<std::pair<int, glm::dmat4>> stack;
-  for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.push_back({*it, glm::dmat4(1.0)});
-  while (!stack.empty()) {
-    auto [ni, parent] = stack.back();
-    stack.pop_back();
-    if (ni < 0 || static_cast<size_t>(ni) >= model.nodes.size()) {
-      return make_error(ErrorCode::kRange, file, "node " + std::to_string(ni),
-                        "node does not exist");
-    }
-    if (seen[ni]) {
-      return make_error(ErrorCode::kFormat, file, "node " + std::to_string(ni),
-                        "node reached twice (cycle or several parents)");
-    }
-    seen[ni] = true;
-    const tinygltf::Node& node = model.nodes[ni];
-    const glm::dmat4 world = parent * local_transform(node);
-    const std::string name = node.name.empty() ? "node" + std::to_string(ni) : node.name;
-    if (node.mesh >= 0) {
-      if (static_cast<size_t>(node.mesh) >= model.meshes.size()) {
-        return make_error(ErrorCode::kRange, file, "node " + std::to_string(ni),
-                          "mesh " + std::to_string(node.mesh) + " does not exist");
-      }
-      scene.instances.push_back({name, static_cast<uint32_t>(node.mesh), world});
-    }
-    if (node.camera >= 0) {
-      if (static_cast<size_t>(node.camera) >= model.cameras.size()) {
-        return make_error(ErrorCode::kRange, file, "node " + std::to_string(ni),
-                          "camera " + std::to_string(node.camera) + " does not exist");
-      }
-      const tinygltf::Camera& gc = model.cameras[node.camera];
-      if (gc.type == "perspective") {
-        Camera c;
-        c.name = gc.name.empty() ? name : gc.name;
-        c.world_from_camera = world;
-        c.yfov = gc.perspective.yfov;
-        c.znear = gc.perspective.znear;
-        c.zfar = gc.perspective.zfar;
-        if (gc.perspective.aspectRatio > 0) c.aspect = gc.perspective.aspectRatio;
-        scene.cameras.push_back(std::move(c));
-      } else {
-        scene.warnings.push_back("camera " + std::to_string(node.camera) + " is " + gc.type +
-                                 ", skipped (perspective only)");
-      }
-    }
-    if (const int li = light_of(node); li >= 0) {
-      if (static_cast<size_t>(li) >= model.lights.size()) {
-        return make_error(ErrorCode::kRange, file, "node " + std::to_string(ni),
-                          "light " + std::to_string(li) + " does not exist");
-      }
-      const tinygltf::Light& gl = model.lights[li];
-      Light l;
-      l.name = gl.name.empty() ? name : gl.name;
-      if (gl.type == "directional")
-        l.kind = LightKind::kDirectional;
-      else if (gl.type == "spot")
-        l.kind = LightKind::kSpot;
-      else if (gl.type == "point")
-        l.kind = LightKind::kPoint;
-      else
-        return make_error(ErrorCode::kFormat, file, "light " + std::to_string(li),
-                          "unknown light type '" + gl.type + "'");
-      l.position = glm::dvec3(world * glm::dvec4(0, 0, 0, 1));
-      const glm::dvec3 d = glm::dmat3(world) * glm::dvec3(0, 0, -1);
-      l.direction = glm::length(d) > 0 ? glm::normalize(d) : glm::dvec3(0, 0, -1);
-      if (gl.color.size() == 3) l.color = {gl.color[0], gl.color[1], gl.color[2]};
-      l.intensity = gl.intensity;
-      l.range = gl.range;
-      if (l.kind == LightKind::kSpot) {
-        l.inner_cone = gl.spot.innerConeAngle;
-        l.outer_cone = gl.spot.outerConeAngle;
-      }
-      scene.lights.push_back(std::move(l));
-    }
-    for (auto it = node.children.rbegin(); it != node.children.rend(); ++it)
-      stack.push_back({*it, world});
-  }
+  Result<std::vector<int>> roots = scene_roots(model, file);
+  if (!roots) return roots.error();
+  if (Status walked = walk_nodes(model, file, *roots, scene); !walked) return walked.error();
 
   size_t triangles = 0;
   for (const auto& inst : scene.instances) triangles += scene.meshes[inst.mesh].face_count();
