@@ -46,23 +46,23 @@ add_library(shadow STATIC
   src/renderer.cpp
   src/light_view.cpp
   src/depth_map.cpp
+  src/image.cpp
+  src/ray_traced.cpp
+  src/volumes/buffers.cpp
+  src/cc/pipeline.cpp
+  src/cc/slicing.cpp
+  src/cc/culling.cpp
+  src/cc/clamping.cpp
+  src/cc/costs.cpp
+  src/cc/volumes.cpp
+  src/izb/grid.cpp
   src/methods/registry.cpp
-  src/methods/volume_geometry.cpp
   src/methods/shadow_map.cpp
   src/methods/stencil_volume.cpp
   src/methods/hybrid.cpp
   src/methods/cc_volume.cpp
-  src/cc_volumes.cpp
-  src/cc_slicing.cpp
-  src/cc_culling.cpp
-  src/cc_clamping.cpp
-  src/cc_costs.cpp
-  src/cc_geometry.cpp
   src/methods/irregular_zbuffer.cpp
-  src/izb_grid.cpp
   src/methods/reference.cpp
-  src/methods/ray_traced.cpp
-  src/image.cpp
 )
 target_include_directories(shadow PUBLIC include PRIVATE src)
 target_link_libraries(shadow

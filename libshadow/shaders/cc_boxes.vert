@@ -1,5 +1,5 @@
 #version 450 core
-// CC culling (cc_culling.cpp): one instanced draw of many bounding boxes, instance i being
+// CC culling (cc/culling.cpp): one instanced draw of many bounding boxes, instance i being
 // box u_items[i]; the 8 corners of box b are corners[8 b, 8 b + 8) and the index buffer
 // holds the 12 triangles over corner ids 0-7.
 layout(std430, binding = 0) readonly buffer Corners { vec4 corners[]; };

@@ -1,5 +1,5 @@
 #version 450 core
-// Discrete clamping's occlusion queries (cc_slicing.cpp, Lloyd et al. 2004 §3.2.2), every
+// Discrete clamping's occlusion queries (cc/slicing.cpp, Lloyd et al. 2004 §3.2.2), every
 // caster and slice at once, per pixel rather than per rasterized box: a grid over the light's
 // image lists the casters whose (grown) light rectangle meets each cell (the border cells
 // also those reaching past the grid). The pixel's surface

@@ -1,4 +1,4 @@
-// The irregular z-buffer's layout and sample test (izb_grid.hpp, izb_grid.cpp): the GL twin
+// The irregular z-buffer's layout and sample test (izb/grid.hpp, izb/grid.cpp): the GL twin
 // of the CPU back end, formula for formula. Included by izb_insert/raster/visibility.comp.
 const uint kEmpty = 0xFFFFFFFFu;
 const uint kInfinityBits = 0x7F800000u;
@@ -36,7 +36,7 @@ uniform int u_views;
 uniform ivec2 u_size;
 uniform mat4 u_clip_from_world[kMaxViews];
 
-// The invocation's sample in tile order (izb_grid.hpp sample_index), for 8x8 work groups
+// The invocation's sample in tile order (izb/grid.hpp sample_index), for 8x8 work groups
 // dispatched over the frame's tiles.
 uint sample_index() {
   return (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * uint(kTile * kTile) +

@@ -19,7 +19,7 @@ void main() {
   if (local < uint(kMaxViews)) s_count[local] = 0u;
   barrier();
   ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
-  // The sample index in tile order (izb_grid.hpp sample_index): one work group per tile.
+  // The sample index in tile order (izb/grid.hpp sample_index): one work group per tile.
   uint i = sample_index();
   znear[i] = kInfinityBits;
   Sample s;

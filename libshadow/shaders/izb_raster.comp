@@ -38,7 +38,7 @@ void main() {
   if (valid && bbox[box_index] != 0xFFFFFFFFu) {
     vec3 v[3] = vec3[3](triangles[3u * t].xyz, triangles[3u * t + 1u].xyz,
                         triangles[3u * t + 2u].xyz);
-    // Footprint: clip, project, bound (izb_grid.cpp footprint()).
+    // Footprint: clip, project, bound (izb/grid.cpp footprint()).
     vec4 clip[3];
     for (int k = 0; k < 3; ++k) clip[k] = u_clip_from_world[view] * vec4(v[k], 1.0);
     vec4 poly[4];
@@ -74,7 +74,7 @@ void main() {
         vec2 a = fv[k], b = fv[(k + 1) % n];
         en[k] = vec2(-orient * (b.y - a.y), orient * (b.x - a.x));
       }
-      // The triangle's edge equations and plane (izb_grid.cpp setup()).
+      // The triangle's edge equations and plane (izb/grid.cpp setup()).
       vec3 edge[3], anchor[3];
       for (int k = 0; k < 3; ++k) {
         vec3 p = v[k], q = v[(k + 1) % 3];

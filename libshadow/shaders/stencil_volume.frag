@@ -2,7 +2,7 @@
 // Shadow-volume fragments. Plain: no outputs (the stencil ops do the work). COUNT: add one
 // per fragment to a per-pixel counter; COUNT_EARLY_DEPTH counts only fragments that pass the
 // depth test (early tests), the others count every rasterized fragment.
-// The 32-bit count for when the stencil could wrap (volume_geometry.hpp, count_volumes_wide):
+// The 32-bit count for when the stencil could wrap (volumes/buffers.hpp, count_volumes_wide):
 // WIDE_COUNT adds u_front for a front face and -u_front for a back face, after the early depth
 // (and stencil) tests; WIDE_MARK, drawn over the frame, passes only where that count is not 0,
 // for the stencil to mark.

@@ -17,9 +17,9 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "cc_clamping.hpp"
-#include "cc_costs.hpp"
-#include "cc_slicing.hpp"
+#include "cc/clamping.hpp"
+#include "cc/costs.hpp"
+#include "cc/slicing.hpp"
 #include "render_test_support.hpp"
 #include "samples/scenes.hpp"
 #include "shadow/frame.hpp"

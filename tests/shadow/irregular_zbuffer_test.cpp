@@ -14,7 +14,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "izb_grid.hpp"
+#include "izb/grid.hpp"
 #include "render_test_support.hpp"
 #include "samples/scenes.hpp"
 #include "shadow/frame.hpp"

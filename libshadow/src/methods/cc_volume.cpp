@@ -6,22 +6,22 @@
 // from the light, with the stencil variant), §3.2.1 continuous clamping to occupied depth
 // intervals (light-space boxes, incremental sweep-and-prune, the V > R merge heuristic with
 // costs measured on this machine), §3.2.2-3.2.3 discrete clamping (--cc discrete|both:
-// slicing planes through the eye, conservative, cc_slicing.cpp), §3.3 clamped volumes with shared
+// slicing planes through the eye, conservative, cc/slicing.cpp), §3.3 clamped volumes with shared
 // sub-object edges merged, §3.4 a point light's six cube faces as CC frusta (standard volumes
 // only for blockers around the light). The volumes are
 // drawn with Everitt-Kilgard z-fail (methods/stencil_volume.cpp), so the mask is sv-zfail's. The
-// per-frame pipeline lives in cc_volumes.cpp (culling: cc_culling.cpp, clamping: cc_clamping.cpp,
-// geometry: cc_geometry.cpp), so that other volume methods can reuse it.
+// per-frame pipeline lives in cc/pipeline.cpp (culling: cc/culling.cpp, clamping: cc/clamping.cpp,
+// geometry: cc/volumes.cpp), so that other volume methods can reuse it.
 #include <algorithm>
 #include <chrono>
 #include <memory>
 
-#include "cc_costs.hpp"
-#include "cc_volumes.hpp"
+#include "cc/costs.hpp"
+#include "cc/pipeline.hpp"
 #include "eye_depth.hpp"
 #include "frame_context.hpp"
-#include "methods/volume_geometry.hpp"
 #include "shadow/method.hpp"
+#include "volumes/buffers.hpp"
 
 namespace shadow {
 namespace {
@@ -58,7 +58,7 @@ constexpr const char* kVolumePassName = "stencil_volumes";  // both groups, time
 // volumes that neither the eye nor its near plane lies in are counted z-pass, in front of
 // the surface, into the same stencil (the paper ran z-pass where it was faster, §4): their
 // near caps on the casters' own lit faces and their caps at infinity are then never crossed
-// on the way to a visible point, and are not drawn (cc_geometry.hpp). Both draws are one
+// on the way to a visible point, and are not drawn (cc/volumes.hpp). Both draws are one
 // timed pass.
 constexpr Pass kPasses[] = {
     {.name = "gbuffer", .group = Group::kNone, .depth_func = eye_depth::kNearer,
@@ -108,7 +108,7 @@ void draw_counted(const VolumeBuffers& volumes) {
 // 10x10, gives an estimate of v. Rendering at high resolution and subtracting v gives an
 // estimate of r." The typical set is the first frame's own volumes, drawn in the z-fail
 // state into a depth-stencil target of their own (the frame's stencil stays untouched).
-// Measured once per machine (GL renderer) and stored (cc_costs.hpp).
+// Measured once per machine (GL renderer) and stored (cc/costs.hpp).
 
 constexpr int kCalibrationSmall = 10;
 constexpr int kCalibrationWidth = 1024;
@@ -257,7 +257,7 @@ class CcVolume final : public Method {
   CcVolumes volumes_;
   VolumeCosts costs_;
   bool calibrated_ = false;
-  bool stored_ = false;  // the costs came from the store (cc_costs.hpp), not this run
+  bool stored_ = false;  // the costs came from the store (cc/costs.hpp), not this run
 };
 
 }  // namespace

@@ -29,12 +29,12 @@
 
 #include <glm/matrix.hpp>
 
-#include "cc_volumes.hpp"
+#include "cc/pipeline.hpp"
 #include "depth_map.hpp"
 #include "eye_depth.hpp"
 #include "frame_context.hpp"
-#include "methods/volume_geometry.hpp"
 #include "shadow/method.hpp"
+#include "volumes/buffers.hpp"
 
 namespace shadow {
 namespace {
@@ -136,7 +136,7 @@ void set_ray_uniforms(const gl::Program& p, const FrameContext& ctx) {
 
 class Hybrid final : public Method {
  public:
-  // `clamped`: draw CC shadow volumes (cc_volumes.hpp, culled and clamped) instead of
+  // `clamped`: draw CC shadow volumes (cc/pipeline.hpp, culled and clamped) instead of
   // the infinite ones: `cc-hybrid`, the two papers' approaches combined.
   Hybrid(const MethodOptions& options, bool clamped) : options_(options), clamped_(clamped) {}
 

@@ -8,7 +8,7 @@
 // conservative rasterization with edge tests per sample), Table 1 (the per-light-view
 // statistics in Stats::light_views), Tables 3-4 (construction per point and rasterization
 // per triangle-sample, as times), Figure 6 (--viz samples).
-// The layout and the CPU back end are izb_grid.hpp/.cpp (its raster step reads a compacted
+// The layout and the CPU back end are izb/grid.hpp/.cpp (its raster step reads a compacted
 // copy of the lists, izb::CellRanges, and stops testing a sample once shadowed: the speed
 // target of 2x rt's time at 1280x1024, scripts/bench-izb.sh); the GL back end is
 // shaders/izb_{insert,raster,visibility}.comp on the same layout: GL 4.5 compute shaders give
@@ -35,7 +35,7 @@
 
 #include "frame_context.hpp"
 #include "gpu_scene.hpp"
-#include "izb_grid.hpp"
+#include "izb/grid.hpp"
 #include "light_view.hpp"
 #include "shadow/method.hpp"
 
@@ -239,7 +239,7 @@ class IrregularZBuffer final : public Method {
     texture_height_ = height;
   }
 
-  // The CPU back end: G-buffer read back in GL row order, then izb_grid.cpp's steps.
+  // The CPU back end: G-buffer read back in GL row order, then izb/grid.cpp's steps.
   void render_cpu(FrameContext& ctx, const izb::Light& light, const izb::GridSize& size,
                   int view_count, Stats& stats, Timings& times) {
     const int w = ctx.width(), h = ctx.height();

@@ -1,15 +1,14 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // `rt`: the ray-traced reference as a method. The G-buffer the rasterized methods use is read
 // back as a SurfaceBuffer, so the reference has exactly their primary visibility; Embree
-// (methods/ray_traced.cpp, the only file that includes it) casts one shadow ray per covered
+// (ray_traced.cpp, the only file that includes it) casts one shadow ray per covered
 // pixel against the blockers. Its mask replaces the resolve's; the image is shaded from it.
 #include <chrono>
 #include <memory>
 
 #include "frame_context.hpp"
 #include "shadow/method.hpp"
-
-#include "methods/ray_traced.hpp"
+#include "shadow/ray_traced.hpp"
 
 namespace shadow {
 namespace {

@@ -4,15 +4,15 @@
 // T. Heidmann 1991 (stencil counting, z-pass); C. Everitt and M. Kilgard, "Practical and
 // Robust Stenciled Shadow Volumes for Hardware-Accelerated Rendering", NVIDIA 2002 (z-fail
 // with front and back caps, infinite far plane, two-sided stencil with wrapping counters).
-// The geometry is built on the CPU from libgeom's silhouettes (methods/volume_geometry.cpp);
+// The geometry is built on the CPU from libgeom's silhouettes (volumes/buffers.cpp);
 // both variants read the G-buffer depth the renderer drew, and shade with the stencil.
 #include <chrono>
 #include <memory>
 
 #include "eye_depth.hpp"
 #include "frame_context.hpp"
-#include "methods/volume_geometry.hpp"
 #include "shadow/method.hpp"
+#include "volumes/buffers.hpp"
 
 namespace shadow {
 namespace {

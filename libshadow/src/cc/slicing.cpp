@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Discrete clamping of CC shadow volumes (Lloyd et al. 2004 §3.2.2, §3.2.3).
-#include "cc_slicing.hpp"
+#include "cc/slicing.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Continuous clamping of CC shadow volumes (Lloyd et al. 2004 §3.2.1).
-#include "cc_clamping.hpp"
+#include "cc/clamping.hpp"
 
 #include <algorithm>
 #include <cmath>

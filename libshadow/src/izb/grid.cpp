@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The irregular z-buffer's grid of lists and its CPU back end (Johnson et al. 2005, §4-§5).
 // izb_common.glsl is the GL twin of the sample test here; keep the two formula for formula.
-#include "izb_grid.hpp"
+#include "izb/grid.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -84,7 +84,7 @@ bool inside(const TriangleTest& t, const glm::vec3& o) {
   return (e0 >= 0.0f && e1 >= 0.0f && e2 >= 0.0f) || (e0 <= 0.0f && e1 <= 0.0f && e2 <= 0.0f);
 }
 
-// Depth of the triangle's plane along the sample's ray (see izb_grid.hpp); +inf when the ray
+// Depth of the triangle's plane along the sample's ray (see izb/grid.hpp); +inf when the ray
 // runs parallel to it.
 float depth_along_ray(const Light& light, const TriangleTest& t, const glm::vec3& o, float zp) {
   const glm::vec3 dir = light.light.w != 0.0f ? glm::vec3(light.light) - o : glm::vec3(light.light);

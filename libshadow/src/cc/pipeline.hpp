@@ -14,16 +14,16 @@
 
 #include <glm/vec4.hpp>
 
-#include "cc_clamping.hpp"
-#include "cc_culling.hpp"
-#include "cc_geometry.hpp"
-#include "cc_slicing.hpp"
+#include "cc/clamping.hpp"
+#include "cc/culling.hpp"
+#include "cc/slicing.hpp"
+#include "cc/volumes.hpp"
 #include "frame_context.hpp"
 #include "geom/error.hpp"
 #include "gpu_scene.hpp"
-#include "methods/volume_geometry.hpp"
 #include "shadow/method.hpp"
 #include "shadow/stats.hpp"
+#include "volumes/buffers.hpp"
 
 namespace shadow {
 
@@ -89,7 +89,7 @@ class CcVolumes {
   // one of those blockers (their cut parts may then be seen); only such frames use it.
   std::vector<uint8_t> item_uncut_;
   // Convex blockers of few faces, and their blockers: they cut receiver tiles (refined
-  // bounds), and z-pass need not cross a cap that lies inside one (cc_geometry.hpp).
+  // bounds), and z-pass need not cross a cap that lies inside one (cc/volumes.hpp).
   std::vector<ConvexSolid> solids_;
   std::vector<uint32_t> cutters_;
   std::vector<geom::Bounds> blocker_boxes_;  // per blocker, padded

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // CC's V > R costs, stored per GL renderer.
-#include "cc_costs.hpp"
+#include "cc/costs.hpp"
 
 #include <unistd.h>
 

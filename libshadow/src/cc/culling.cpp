@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Culling of CC shadow volumes (Lloyd et al. 2004 §3.1).
-#include "cc_culling.hpp"
+#include "cc/culling.hpp"
 
 #include <algorithm>
 #include <array>

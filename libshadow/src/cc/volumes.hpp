@@ -12,14 +12,14 @@
 
 #include <glm/vec4.hpp>
 
-#include "cc_clamping.hpp"
+#include "cc/clamping.hpp"
 #include "geom/kd_split.hpp"
 #include "geom/mesh.hpp"
 #include "geom/occupied_intervals.hpp"
 #include "geom/shadow_volume.hpp"
 #include "geom/silhouette.hpp"
 #include "gpu_scene.hpp"
-#include "methods/volume_geometry.hpp"
+#include "volumes/buffers.hpp"
 
 namespace shadow {
 
@@ -95,7 +95,7 @@ enum class CasterMode : uint8_t {
 
 // Discrete clamping (§3.2.2): the half-spaces {x : dot(plane, (x, 1)) >= 0} a caster's
 // clamped volume is also clamped to, the wedge in front of the eye over its occupied slices
-// (cc_slicing.hpp). count 0: none.
+// (cc/slicing.hpp). count 0: none.
 struct CcWedge {
   glm::dvec4 planes[2] = {glm::dvec4(0.0), glm::dvec4(0.0)};
   uint8_t count = 0;

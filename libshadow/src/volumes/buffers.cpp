@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "methods/volume_geometry.hpp"
+#include "volumes/buffers.hpp"
 
 #include <tbb/parallel_for.h>
 

@@ -77,7 +77,7 @@ inline constexpr uint64_t kStencilRange = 256;
 // turned triangles): once at most for a convex piece of a caster
 // (GpuScene::Blocker::pieces); for the rest, at most the number of light-facing triangles
 // whose light image covers the point's, which is the winding number there of their boundary
-// (volume_geometry.cpp). Summed per cell of a 256x256 grid per light view, the largest cell.
+// (volumes/buffers.cpp). Summed per cell of a 256x256 grid per light view, the largest cell.
 // Directions outside a spot's view are outside its cone, where nothing is lit.
 uint64_t volume_count_bound(const GpuScene& scene, const geom::Light& light,
                             glm::dvec4 light_world);

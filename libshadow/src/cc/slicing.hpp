@@ -4,9 +4,9 @@
 // frustum into strips of equal width on the image; one GPU pass finds, per caster, the slices
 // that hold a visible receiver point inside the caster's shadow region, and the caster's
 // volume is then clamped to the wedge between the first and the last occupied slice's
-// planes (sides projected onto the planes with M = c (x) p - (p.c) I, cc_geometry.cpp). The
+// planes (sides projected onto the planes with M = c (x) p - (p.c) I, cc/volumes.cpp). The
 // paper draws no caps there, since they lie in planes through the eye; here the planes are
-// moved off the eye by the padding and the caps kept (cc_volumes.cpp kSliceOffset: ends
+// moved off the eye by the padding and the caps kept (cc/pipeline.cpp kSliceOffset: ends
 // exactly on such planes left isolated wrong pixels).
 #pragma once
 
@@ -16,7 +16,7 @@
 
 #include <glm/vec4.hpp>
 
-#include "cc_geometry.hpp"
+#include "cc/volumes.hpp"
 #include "frame_context.hpp"
 #include "geom/error.hpp"
 #include "geom/light_space.hpp"

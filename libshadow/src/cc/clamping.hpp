@@ -122,7 +122,7 @@ geom::OccupiedIntervals cc_occupied_intervals(const CcOverlaps& overlaps, const 
 // whose zmax exceeds the caster's zmin, and the caster itself when it is a receiver), from
 // the items' world boxes `world`; empty for the others, which cast shadows that nobody sees
 // (§3.1) and need no volume. No receiver lies beyond a face of that box, so any face the
-// volume's rays leave through can end it (cc_geometry.hpp receiver_boxes).
+// volume's rays leave through can end it (cc/volumes.hpp receiver_boxes).
 std::vector<geom::Bounds> receivers_in_volumes(const CcOverlaps& overlaps, const CcRoles& roles,
                                                std::span<const geom::Bounds> world);
 
@@ -136,7 +136,7 @@ std::vector<geom::Bounds> receivers_in_volumes(const CcOverlaps& overlaps, const
 //
 // A mesh of few distinct face planes (a floor, a wall) is tiled per plane as well: each tile
 // then holds one plane's part of the cell (`plane`, outward), and a frame can drop the tiles
-// that face away from the light or the eye (cc_volumes.cpp).
+// that face away from the light or the eye (cc/pipeline.cpp).
 struct ReceiverTile {
   geom::Bounds bounds;
   std::vector<glm::dvec3> points;

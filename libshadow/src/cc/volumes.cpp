@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // CC shadow-volume geometry (Lloyd et al. 2004 §3.3).
-#include "cc_geometry.hpp"
+#include "cc/volumes.hpp"
 
 #include <tbb/parallel_for.h>
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // CC shadow volumes per frame (Lloyd et al. 2004 §3, §4's order: queries first, then the
 // CPU clamping and the volumes).
-#include "cc_volumes.hpp"
+#include "cc/pipeline.hpp"
 
 #include <tbb/parallel_for.h>
 
@@ -387,7 +387,7 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   }
   // A blocker around the light shadows everything outside it, through whichever face a ray
   // leaves by, lit from inside or not: all its leaves keep standard volumes, closed by
-  // every face at infinity (cc_geometry.hpp).
+  // every face at infinity (cc/volumes.hpp).
   const std::vector<uint8_t> around_light =
       blockers_around_light(scene, blocker_boxes_, ctx.light_world);
   for (size_t i = 0; i < caster_count; ++i) {
@@ -587,7 +587,7 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
     clock.lap();  // GPU time, booked by the pass timer
     // Per blocker, the union of its leaves' occupied slices and (kBoth) of their continuous
     // intervals: one wedge and one list of ranges for all its leaves, so that their shared
-    // edges merge (cc_geometry.hpp). kDiscrete: the whole ray, as sv-zfail's.
+    // edges merge (cc/volumes.hpp). kDiscrete: the whole ray, as sv-zfail's.
     const size_t k = static_cast<size_t>(slicing.count);
     const size_t blocker_count = casters_.splits.size();
     std::vector<uint8_t> blocker_flags(blocker_count * k, 0);
