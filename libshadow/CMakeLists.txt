@@ -54,6 +54,7 @@ add_library(shadow STATIC
   src/cc/culling.cpp
   src/cc/clamping.cpp
   src/cc/costs.cpp
+  src/cc/casters.cpp
   src/cc/volumes.cpp
   src/izb/grid.cpp
   src/methods/registry.cpp

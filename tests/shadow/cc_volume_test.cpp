@@ -529,8 +529,8 @@ TEST(CcVolume, CostsAreMeasuredOnceAndStored) {
   const Stats first = run();
   EXPECT_EQ(stats_extra(first, "cc_costs_stored"), 0.0);
   ASSERT_TRUE(std::filesystem::exists(file));
-  const std::optional<VolumeCosts> stored =
-      load_volume_costs(reinterpret_cast<const char*>(glGetString(GL_RENDERER)));
+  const std::optional<cc::VolumeCosts> stored =
+      cc::load_volume_costs(reinterpret_cast<const char*>(glGetString(GL_RENDERER)));
   ASSERT_TRUE(stored.has_value());
   EXPECT_NEAR(stored->vertex_ms * 1e6, stats_extra(first, "cc_vertex_cost_ns"), 1e-9);
   const Stats second = run();
@@ -542,7 +542,7 @@ TEST(CcVolume, CostsAreMeasuredOnceAndStored) {
   std::ofstream(file) << "{ not json";
   const Stats third = run();
   EXPECT_EQ(stats_extra(third, "cc_costs_stored"), 0.0);
-  EXPECT_TRUE(load_volume_costs(reinterpret_cast<const char*>(glGetString(GL_RENDERER))));
+  EXPECT_TRUE(cc::load_volume_costs(reinterpret_cast<const char*>(glGetString(GL_RENDERER))));
   std::filesystem::remove(file);
   if (before != nullptr) {
     ::setenv("SHADOWKIT_CC_COSTS", saved.c_str(), 1);
@@ -570,7 +570,7 @@ TEST(CcSlicing, PlanesThroughTheEyeFacingTheLight) {
   const glm::dmat4 clip = glm::perspective(1.0, 4.0 / 3.0, 0.1, 100.0) *
                           glm::lookAt(eye, eye + glm::dvec3(0, 0, -1), glm::dvec3(0, 1, 0));
   const glm::dvec4 light(eye + glm::dvec3(50.0, 0.0, -10.0), 1.0);  // far off to the right
-  const CcSlicing slicing = make_slicing(clip, light, 4);
+  const cc::Slicing slicing = cc::make_slicing(clip, light, 4);
   ASSERT_EQ(slicing.planes.size(), 5u);
   EXPECT_NEAR(slicing.direction.x, 1.0, 1e-9);
   for (const glm::dvec4& p : slicing.planes) {
@@ -582,26 +582,26 @@ TEST(CcSlicing, PlanesThroughTheEyeFacingTheLight) {
   EXPECT_GT(glm::dot(slicing.planes[2], ahead), 0.0);
   EXPECT_LT(glm::dot(slicing.planes[3], ahead), 0.0);
   const std::vector<uint8_t> flags = {0, 0, 1, 0};
-  const CcWedge wedge = occupied_wedge(slicing, flags);
+  const cc::Wedge wedge = cc::occupied_wedge(slicing, flags);
   ASSERT_EQ(wedge.count, 2);
   EXPECT_GE(glm::dot(wedge.planes[0], ahead), 0.0);
   EXPECT_GE(glm::dot(wedge.planes[1], ahead), 0.0);
   const glm::dvec4 left(eye + glm::dvec3(-3.0, 0.0, -5.0), 1.0);
   EXPECT_LT(glm::dot(wedge.planes[0], left), 0.0);
-  EXPECT_EQ(occupied_wedge(slicing, std::vector<uint8_t>{0, 0, 0, 0}).count, 0);
-  EXPECT_EQ(occupied_wedge(slicing, std::vector<uint8_t>{1, 1, 1, 1}).count, 0);
+  EXPECT_EQ(cc::occupied_wedge(slicing, std::vector<uint8_t>{0, 0, 0, 0}).count, 0);
+  EXPECT_EQ(cc::occupied_wedge(slicing, std::vector<uint8_t>{1, 1, 1, 1}).count, 0);
 }
 
 // Receiver tiles stand for a big object's surface cell by cell: together they cover it, each
 // holds only surface, and a thin diagonal strip leaves the cells it misses out.
 TEST(CcReceiverTiles, TilesCoverTheSurfaceAndOnlyIt) {
   const geom::Mesh floor = box_mesh("floor", {-6, -0.2, -6}, {6, 0, 6});
-  const std::vector<ReceiverTile> tiles = receiver_tiles(floor, 1.0, 64);
+  const std::vector<cc::ReceiverTile> tiles = cc::receiver_tiles(floor, 1.0, 64);
   // 12 x 1 x 12 cells, one tile per plane in each: top and bottom in every cell, a side in
   // each border cell.
   EXPECT_EQ(tiles.size(), 144u + 144u + 4u * 12u);
   geom::Bounds all;
-  for (const ReceiverTile& tile : tiles) {
+  for (const cc::ReceiverTile& tile : tiles) {
     const geom::Bounds& t = tile.bounds;
     ASSERT_TRUE(tile.has_plane);
     for (const glm::dvec3& p : tile.points)
@@ -622,17 +622,17 @@ TEST(CcReceiverTiles, TilesCoverTheSurfaceAndOnlyIt) {
   geom::Mesh strip;  // one triangle along the diagonal of a 10 x 10 square
   strip.positions = {{0, 0, 0}, {10, 0, 10}, {10, 0, 9.5}};
   strip.indices = {0, 1, 2};
-  const std::vector<ReceiverTile> cells = receiver_tiles(strip, 1.0, 64);
+  const std::vector<cc::ReceiverTile> cells = cc::receiver_tiles(strip, 1.0, 64);
   EXPECT_GE(cells.size(), 10u);
   EXPECT_LT(cells.size(), 30u);  // of the 100 cells of the grid
-  for (const ReceiverTile& tile : cells) {
+  for (const cc::ReceiverTile& tile : cells) {
     const geom::Bounds& c = tile.bounds;
     // A tile holds part of the triangle, which lies within 0.5 of the diagonal x = z.
     EXPECT_LT(c.min.x - c.max.z, 1e-9);
     EXPECT_LT(c.min.z - c.max.x, 0.5 + 1e-9);
   }
   // A small object is its own box.
-  EXPECT_EQ(receiver_tiles(box_mesh("cube", {0, 0, 0}, {0.5, 0.5, 0.5}), 1.0, 64).size(), 1u);
+  EXPECT_EQ(cc::receiver_tiles(box_mesh("cube", {0, 0, 0}, {0.5, 0.5, 0.5}), 1.0, 64).size(), 1u);
 }
 
 }  // namespace
@@ -642,22 +642,24 @@ TEST(CcReceiverTiles, TilesCoverTheSurfaceAndOnlyIt) {
 TEST(CcReceiverTiles, ConvexBlockersCutWhatTheyCover) {
   const geom::Mesh floor = box_mesh("floor", {-6, -0.2, -6}, {6, 0, 6});
   const geom::Mesh wall = box_mesh("wall", {-6, 0, -6}, {6, 3, -5.5});
-  const ConvexSolid solid{geom::compute_bounds(wall),
-                          front_planes(wall, std::vector<uint8_t>(wall.face_count(), 1), 32)};
+  const cc::ConvexSolid solid{
+      geom::compute_bounds(wall),
+      cc::front_planes(wall, std::vector<uint8_t>(wall.face_count(), 1), 32)};
   ASSERT_EQ(solid.planes.size(), 6u);
-  auto top_tiles_under_wall = [](const std::vector<ReceiverTile>& tiles) {
+  auto top_tiles_under_wall = [](const std::vector<cc::ReceiverTile>& tiles) {
     size_t top = 0, under = 0;
-    for (const ReceiverTile& tile : tiles) {
+    for (const cc::ReceiverTile& tile : tiles) {
       if (tile.plane.y < 0.5) continue;  // bottom and sides: not covered
       ++top;
       under += tile.bounds.min.z < -5.5;
     }
     return std::pair(top, under);
   };
-  const std::vector<ReceiverTile> cut = receiver_tiles(floor, 1.0, 64, std::span(&solid, 1), 1e-9);
+  const std::vector<cc::ReceiverTile> cut =
+      cc::receiver_tiles(floor, 1.0, 64, std::span(&solid, 1), 1e-9);
   EXPECT_EQ(cut.size(), 336u);  // the first row's top tiles keep their part beyond the wall
   EXPECT_EQ(top_tiles_under_wall(cut), (std::pair<size_t, size_t>(144u, 0u)));
-  EXPECT_EQ(top_tiles_under_wall(receiver_tiles(floor, 1.0, 64)),
+  EXPECT_EQ(top_tiles_under_wall(cc::receiver_tiles(floor, 1.0, 64)),
             (std::pair<size_t, size_t>(144u, 12u)));
 }
 
@@ -674,11 +676,11 @@ TEST(CcRoles, FrontPlanesAndConvexSolids) {
     const glm::dvec3& c = floor.positions[floor.indices[3 * f + 2]];
     lit[f] = glm::dot(glm::cross(b - a, c - a), light - a) > 0.0;
   }
-  const std::vector<glm::dvec4> planes = front_planes(floor, lit, 8);
+  const std::vector<glm::dvec4> planes = cc::front_planes(floor, lit, 8);
   ASSERT_EQ(planes.size(), 1u);  // two coplanar top triangles, one plane
   EXPECT_NEAR(planes[0].y, 1.0, 1e-12);
   EXPECT_NEAR(planes[0].w, 0.0, 1e-12);
-  EXPECT_TRUE(front_planes(floor, lit, 0).empty());  // more planes than allowed: none
+  EXPECT_TRUE(cc::front_planes(floor, lit, 0).empty());  // more planes than allowed: none
 
   const double pad = 0.01;
   auto grown = [&](glm::dvec3 lo, glm::dvec3 hi) {
@@ -693,19 +695,19 @@ TEST(CcRoles, FrontPlanesAndConvexSolids) {
       grown({2, -0.1, 2}, {3, 1, 3}),      // 2: a box sunk into it
       grown({-6, -0.2, -6}, {0, -0.2, 0})  // 3: a tile of the floor's own underside
   };
-  CcRoles roles;
+  cc::Roles roles;
   roles.front_planes = planes;
   roles.front_offsets = {0, 1, 1, 1, 1};
   roles.world = world;
   roles.world_pad = pad;
   roles.plane_tolerance = 1e-9;
-  EXPECT_FALSE(may_hold(roles, 0, 1));
-  EXPECT_TRUE(may_hold(roles, 0, 2));
-  EXPECT_TRUE(may_hold(roles, 0, 3));  // behind the top: only convexity rules it out
-  roles.solid = {7, CcRoles::kNoSolid, CcRoles::kNoSolid, 7};
-  EXPECT_FALSE(may_hold(roles, 0, 3));
-  EXPECT_TRUE(may_hold(roles, 0, 2));
-  EXPECT_TRUE(may_hold(roles, 1, 0));  // no planes known for item 1: no test
+  EXPECT_FALSE(cc::may_hold(roles, 0, 1));
+  EXPECT_TRUE(cc::may_hold(roles, 0, 2));
+  EXPECT_TRUE(cc::may_hold(roles, 0, 3));  // behind the top: only convexity rules it out
+  roles.solid = {7, cc::Roles::kNoSolid, cc::Roles::kNoSolid, 7};
+  EXPECT_FALSE(cc::may_hold(roles, 0, 3));
+  EXPECT_TRUE(cc::may_hold(roles, 0, 2));
+  EXPECT_TRUE(cc::may_hold(roles, 1, 0));  // no planes known for item 1: no test
 }
 
 }  // namespace shadow

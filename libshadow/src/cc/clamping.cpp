@@ -14,7 +14,7 @@
 
 #include "geom/error.hpp"
 
-namespace shadow {
+namespace shadow::cc {
 
 namespace {
 constexpr float kEverywhere = 1e30f;  // finite, as the sweep-and-prune requires
@@ -56,8 +56,8 @@ geom::LightSpaceBox grown(const geom::LightView& view, geom::LightSpaceBox box, 
 
 }  // namespace
 
-void CcOverlaps::update(const geom::LightView& view, const CcPointSets& items, double pad,
-                        std::span<const uint8_t> active) {
+void Overlaps::update(const geom::LightView& view, const PointSets& items, double pad,
+                      std::span<const uint8_t> active) {
   const size_t count = items.size();
   light_boxes_.resize(count);
   id_of_item_.resize(count, kNone);
@@ -96,7 +96,7 @@ void CcOverlaps::update(const geom::LightView& view, const CcPointSets& items, d
 
 namespace {
 
-std::vector<geom::DepthBox> depth_boxes(const CcOverlaps& overlaps, const CcRoles& roles) {
+std::vector<geom::DepthBox> depth_boxes(const Overlaps& overlaps, const Roles& roles) {
   const auto boxes = overlaps.light_boxes();
   std::vector<geom::DepthBox> out(boxes.size());
   for (size_t i = 0; i < boxes.size(); ++i) {
@@ -112,17 +112,16 @@ std::vector<geom::DepthBox> depth_boxes(const CcOverlaps& overlaps, const CcRole
 
 }  // namespace
 
-geom::OccupiedIntervals cc_occupied_intervals(const CcOverlaps& overlaps, const CcRoles& roles,
-                                              const geom::OccupiedIntervalOptions& options) {
+geom::OccupiedIntervals clamp_intervals(const Overlaps& overlaps, const Roles& roles,
+                                        const geom::OccupiedIntervalOptions& options) {
   const std::vector<geom::DepthBox> boxes = depth_boxes(overlaps, roles);
   geom::OccupiedIntervalOptions finer = options;
   finer.may_hold = [&roles](uint32_t t, uint32_t s) { return may_hold(roles, t, s); };
   return geom::occupied_intervals(boxes, overlaps.pairs(), finer);
 }
 
-bool may_hold(const CcRoles& roles, uint32_t t, uint32_t s) {
-  if (!roles.solid.empty() && roles.solid[t] != CcRoles::kNoSolid &&
-      roles.solid[t] == roles.solid[s])
+bool may_hold(const Roles& roles, uint32_t t, uint32_t s) {
+  if (!roles.solid.empty() && roles.solid[t] != Roles::kNoSolid && roles.solid[t] == roles.solid[s])
     return false;
   if (roles.front_offsets.empty() || roles.world.empty()) return true;
   const uint32_t first = roles.front_offsets[t], last = roles.front_offsets[t + 1];
@@ -177,7 +176,7 @@ std::vector<glm::dvec4> front_planes(const geom::Mesh& mesh, std::span<const uin
   return planes ? std::move(planes->planes) : std::vector<glm::dvec4>();
 }
 
-std::vector<geom::Bounds> receivers_in_volumes(const CcOverlaps& overlaps, const CcRoles& roles,
+std::vector<geom::Bounds> receivers_in_volumes(const Overlaps& overlaps, const Roles& roles,
                                                std::span<const geom::Bounds> world) {
   const auto boxes = overlaps.light_boxes();
   std::vector<geom::Bounds> out(boxes.size());
@@ -367,4 +366,4 @@ double gap_area_pixels(const geom::LightView& view, const geom::Rect& rect, doub
   return std::max(w, 0.0) * std::max(h, 0.0) * 0.25 * full;
 }
 
-}  // namespace shadow
+}  // namespace shadow::cc

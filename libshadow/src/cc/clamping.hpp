@@ -16,14 +16,14 @@
 #include "geom/occupied_intervals.hpp"
 #include "geom/sweep_prune.hpp"
 
-namespace shadow {
+namespace shadow::cc {
 
 // One point set per item: what the light sees of it (a sub-object's vertices, a receiver
 // tile's clipped surface). The paper's overlap tests use "the AABBs of the objects'
 // projection on the light's image plane": the rectangle of the points' images, much
 // tighter than the image of a world box for tilted parts (a truss's diagonals, a slanted
 // roof) seen from an oblique light.
-struct CcPointSets {
+struct PointSets {
   std::vector<glm::dvec3> points;
   std::vector<uint32_t> offsets{0};
 
@@ -39,7 +39,7 @@ struct CcPointSets {
 };
 
 // The overlap state of a fixed set of items, kept from frame to frame.
-class CcOverlaps {
+class Overlaps {
  public:
   // Projects every item's points into `view` and grows the result by `pad` world units
   // (geom::project_points, then every depth by pad and the rectangle by the image of a
@@ -49,7 +49,7 @@ class CcOverlaps {
   // rectangle (their part in front projects without bound), so that their overlaps stay
   // conservative. Items wholly behind a perspective light (zmax <= 0) can be in no clamped
   // volume and are inactive, as are those the caller marks 0 in `active`.
-  void update(const geom::LightView& view, const CcPointSets& items, double pad,
+  void update(const geom::LightView& view, const PointSets& items, double pad,
               std::span<const uint8_t> active);
 
   std::span<const geom::LightSpaceBox> light_boxes() const { return light_boxes_; }
@@ -66,9 +66,9 @@ class CcOverlaps {
   std::vector<geom::BoxPair> pairs_;
 };
 
-// Per item of CcOverlaps: whether it takes a clamped volume (caster) and whether its
+// Per item of Overlaps: whether it takes a clamped volume (caster) and whether its
 // surface may be seen (receiver), plus the heuristic's vertex counts (casters only).
-struct CcRoles {
+struct Roles {
   static constexpr uint32_t kNoSolid = 0xffffffffu;
   std::vector<uint8_t> caster;
   std::vector<uint8_t> receiver;
@@ -94,7 +94,7 @@ struct CcRoles {
 // Whether receiver item s may lie in caster item t's volume, as far as more than the
 // light-view overlap and the depths tell: not when both are parts of one convex solid, nor
 // when s's box lies in front of every plane of t's light-facing faces.
-bool may_hold(const CcRoles& roles, uint32_t t, uint32_t s);
+bool may_hold(const Roles& roles, uint32_t t, uint32_t s);
 
 // The distinct planes of the faces of `mesh` that `included` flags (every face when empty),
 // each through the face's corner farthest along its normal (the face lies on or behind it),
@@ -115,15 +115,15 @@ std::vector<glm::dvec4> front_planes(const geom::Mesh& mesh, std::span<const uin
 
 // The occupied intervals of every caster (geom::occupied_intervals on the light boxes and
 // the sweep-and-prune's pairs). `options` carries v, r and the gap-area estimate.
-geom::OccupiedIntervals cc_occupied_intervals(const CcOverlaps& overlaps, const CcRoles& roles,
-                                              const geom::OccupiedIntervalOptions& options);
+geom::OccupiedIntervals clamp_intervals(const Overlaps& overlaps, const Roles& roles,
+                                        const geom::OccupiedIntervalOptions& options);
 
 // Per caster, the world box of every receiver its volume may hold (a pair with a receiver
 // whose zmax exceeds the caster's zmin, and the caster itself when it is a receiver), from
 // the items' world boxes `world`; empty for the others, which cast shadows that nobody sees
 // (§3.1) and need no volume. No receiver lies beyond a face of that box, so any face the
 // volume's rays leave through can end it (cc/volumes.hpp receiver_boxes).
-std::vector<geom::Bounds> receivers_in_volumes(const CcOverlaps& overlaps, const CcRoles& roles,
+std::vector<geom::Bounds> receivers_in_volumes(const Overlaps& overlaps, const Roles& roles,
                                                std::span<const geom::Bounds> world);
 
 // The boxes that stand for one object as a receiver. The paper localizes large objects by
@@ -132,7 +132,7 @@ std::vector<geom::Bounds> receivers_in_volumes(const CcOverlaps& overlaps, const
 // becomes its triangles clipped to each cell of a grid over its box (about
 // `cell` world units, at most max_cells per axis; empty cells dropped), each holding
 // exactly the object's surface inside that cell. A smaller object gives its bounds.
-// Each tile keeps its clipped surface's corners (deduplicated) for CcOverlaps.
+// Each tile keeps its clipped surface's corners (deduplicated) for Overlaps.
 //
 // A mesh of few distinct face planes (a floor, a wall) is tiled per plane as well: each tile
 // then holds one plane's part of the cell (`plane`, outward), and a frame can drop the tiles
@@ -162,4 +162,4 @@ std::vector<ReceiverTile> receiver_tiles(const geom::Mesh& mesh, double cell, in
 double gap_area_pixels(const geom::LightView& view, const geom::Rect& rect, double z0, double z1,
                        const glm::dmat4& clip_from_world, int width, int height);
 
-}  // namespace shadow
+}  // namespace shadow::cc

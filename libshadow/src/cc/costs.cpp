@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace shadow {
+namespace shadow::cc {
 namespace {
 
 nlohmann::json read_file(const std::filesystem::path& path) {
@@ -73,4 +73,4 @@ bool store_volume_costs(const std::string& renderer, const VolumeCosts& costs) {
   return false;
 }
 
-}  // namespace shadow
+}  // namespace shadow::cc

@@ -9,7 +9,7 @@
 #include <optional>
 #include <string>
 
-namespace shadow {
+namespace shadow::cc {
 
 struct VolumeCosts {
   double vertex_ms = 0.0;  // v, per volume vertex
@@ -30,4 +30,4 @@ std::optional<VolumeCosts> load_volume_costs(const std::string& renderer);
 // file cannot be written (the costs then live for this run only).
 bool store_volume_costs(const std::string& renderer, const VolumeCosts& costs);
 
-}  // namespace shadow
+}  // namespace shadow::cc

@@ -10,7 +10,7 @@
 #include "eye_depth.hpp"
 #include "light_view.hpp"
 
-namespace shadow {
+namespace shadow::cc {
 namespace {
 
 // Occlusion queries sample at texel centres like any rasterization; pulling the query boxes
@@ -31,7 +31,7 @@ glm::dmat4 rows(glm::dvec4 r0, glm::dvec4 r1, glm::dvec4 r2, glm::dvec4 r3) {
 
 // Inside the frustum of clip_from_world unless all corners are beyond one side plane; a
 // corner at or behind the near plane (w small) makes the box reach the eye.
-CcCulling::Eye eye_test(const glm::dmat4& clip_from_world, const geom::Bounds& box, double znear) {
+Culling::Eye eye_test(const glm::dmat4& clip_from_world, const geom::Bounds& box, double znear) {
   std::array<int, 5> outside{};  // -x, +x, -y, +y, near
   bool near_eye = false;
   for (const glm::dvec3& c : corners(box)) {
@@ -44,9 +44,9 @@ CcCulling::Eye eye_test(const glm::dmat4& clip_from_world, const geom::Bounds& b
     near_eye = near_eye || p.w < 2.0 * znear;
   }
   for (int k : outside) {
-    if (k == 8) return CcCulling::kOutside;
+    if (k == 8) return Culling::kOutside;
   }
-  return near_eye ? CcCulling::kVisible : CcCulling::kQuery;
+  return near_eye ? Culling::kVisible : Culling::kQuery;
 }
 
 }  // namespace
@@ -70,7 +70,7 @@ glm::dmat4 light_clip_from_world(const geom::LightView& view, const double znear
               {view.axis, -glm::dot(view.axis, o)});
 }
 
-void CcCulling::prepare(std::span<const geom::Bounds> boxes, int light_size) {
+void Culling::prepare(std::span<const geom::Bounds> boxes, int light_size) {
   boxes_.assign(boxes.begin(), boxes.end());
   const std::vector<glm::vec4> corners_world = box_corners(boxes_);
   const size_t bytes = corners_world.size() * sizeof(glm::vec4);
@@ -91,7 +91,7 @@ void CcCulling::prepare(std::span<const geom::Bounds> boxes, int light_size) {
   glNamedFramebufferReadBuffer(light_target_.id(), GL_NONE);
 }
 
-std::vector<glm::vec4> CcCulling::box_corners(std::span<const geom::Bounds> boxes) {
+std::vector<glm::vec4> Culling::box_corners(std::span<const geom::Bounds> boxes) {
   std::vector<glm::vec4> out;
   out.reserve(8 * boxes.size());
   for (const geom::Bounds& box : boxes) {
@@ -100,8 +100,8 @@ std::vector<glm::vec4> CcCulling::box_corners(std::span<const geom::Bounds> boxe
   return out;
 }
 
-std::vector<uint8_t> CcCulling::draw_boxes(const gl::Program& program, const gl::Buffer& corners,
-                                           std::span<const uint8_t> flagged, bool read) {
+std::vector<uint8_t> Culling::draw_boxes(const gl::Program& program, const gl::Buffer& corners,
+                                         std::span<const uint8_t> flagged, bool read) {
   std::vector<uint32_t> items;
   for (uint32_t i = 0; i < flagged.size(); ++i) {
     if (flagged[i]) items.push_back(i);
@@ -130,7 +130,7 @@ std::vector<uint8_t> CcCulling::draw_boxes(const gl::Program& program, const gl:
   return passed;
 }
 
-std::vector<uint8_t> CcCulling::frustum_test(const Frame& frame) const {
+std::vector<uint8_t> Culling::frustum_test(const Frame& frame) const {
   const glm::dmat4 clip = clip_from_world(frame);
   std::vector<uint8_t> out(boxes_.size());
   for (size_t i = 0; i < boxes_.size(); ++i) {
@@ -139,8 +139,8 @@ std::vector<uint8_t> CcCulling::frustum_test(const Frame& frame) const {
   return out;
 }
 
-geom::Result<std::vector<uint8_t>> CcCulling::eye_visible(FrameContext& ctx,
-                                                          std::span<const uint8_t> frustum) {
+geom::Result<std::vector<uint8_t>> Culling::eye_visible(FrameContext& ctx,
+                                                        std::span<const uint8_t> frustum) {
   auto program = ctx.programs.get(
       {{GL_VERTEX_SHADER, "cc_boxes.vert"}, {GL_FRAGMENT_SHADER, "cc_boxes.frag"}});
   if (!program) return program.error();
@@ -169,11 +169,11 @@ geom::Result<std::vector<uint8_t>> CcCulling::eye_visible(FrameContext& ctx,
   return visible;
 }
 
-geom::Result<std::vector<uint8_t>> CcCulling::light_visible(FrameContext& ctx,
-                                                            const glm::dmat4& light_clip_from_world,
-                                                            std::span<const geom::Bounds> grown,
-                                                            std::span<const uint8_t> candidates,
-                                                            std::span<const uint8_t> psr) {
+geom::Result<std::vector<uint8_t>> Culling::light_visible(FrameContext& ctx,
+                                                          const glm::dmat4& light_clip_from_world,
+                                                          std::span<const geom::Bounds> grown,
+                                                          std::span<const uint8_t> candidates,
+                                                          std::span<const uint8_t> psr) {
   auto depth_program = ctx.programs.get(
       {{GL_VERTEX_SHADER, "shadow_map.vert"}, {GL_FRAGMENT_SHADER, "shadow_map.frag"}});
   auto box_program = ctx.programs.get(
@@ -231,4 +231,4 @@ geom::Result<std::vector<uint8_t>> CcCulling::light_visible(FrameContext& ctx,
   return passed;
 }
 
-}  // namespace shadow
+}  // namespace shadow::cc

@@ -18,13 +18,13 @@
 #include "geom/mesh.hpp"
 #include "gl/gl.hpp"
 
-namespace shadow {
+namespace shadow::cc {
 
 // The light view's clip space for culling queries: perspective over `view.window` (point
 // and spot lights) or orthographic (directional), GL depth over planar depths [znear, zfar].
 glm::dmat4 light_clip_from_world(const geom::LightView& view, double znear, double zfar);
 
-class CcCulling {
+class Culling {
  public:
   // Uploads one box per item (world space) and makes the light-view target (size^2 texels).
   void prepare(std::span<const geom::Bounds> boxes, int light_size);
@@ -77,4 +77,4 @@ class CcCulling {
   gl::Framebuffer light_target_;
 };
 
-}  // namespace shadow
+}  // namespace shadow::cc

@@ -18,7 +18,7 @@
 #include "geom/winding_number.hpp"
 #include "light_view.hpp"
 
-namespace shadow {
+namespace shadow::cc {
 namespace {
 
 // Boxes are enlarged by this fraction of the scene's diagonal (the paper's "slightly
@@ -39,7 +39,7 @@ constexpr double kTexelMargin = 1.5;
 constexpr double kReceiverCell = 1.0 / 32.0;
 constexpr int kMaxReceiverCells = 64;
 // Leaves of at most this many triangles, with at most kMaxFrontPlanes distinct light-facing
-// planes, get the front-plane test (CcRoles::front_planes); a receiver within this fraction
+// planes, get the front-plane test (Roles::front_planes); a receiver within this fraction
 // of the scene's diagonal in front of a plane is in front (objects standing on a floor).
 constexpr size_t kFrontPlaneFaces = 64;
 constexpr size_t kMaxFrontPlanes = 8;
@@ -80,22 +80,22 @@ std::vector<uint8_t> in_spot_cone(const geom::Light& light, std::span<const geom
 }
 
 // Every sub-object's silhouette, from per-blocker face classes (parallel).
-std::vector<CcSilhouette> find_silhouettes(const GpuScene& scene, const CcCasters& casters,
-                                           glm::dvec4 light_world) {
+std::vector<Silhouette> find_silhouettes(const GpuScene& scene, const Casters& casters,
+                                         glm::dvec4 light_world) {
   std::vector<std::vector<uint8_t>> light_facing(scene.blockers.size());
   tbb::parallel_for(size_t{0}, scene.blockers.size(), [&](size_t b) {
     light_facing[b] = geom::classify_faces(scene.blockers[b].mesh, light_world);
   });
-  std::vector<CcSilhouette> out(casters.sub_objects.size());
+  std::vector<Silhouette> out(casters.sub_objects.size());
   tbb::parallel_for(size_t{0}, out.size(), [&](size_t i) {
     const uint32_t b = casters.sub_objects[i].blocker;
-    out[i] = find_cc_silhouette(casters, static_cast<uint32_t>(i), scene.blockers[b].adjacency,
-                                light_facing[b], light_world);
+    out[i] = find_caster_silhouette(casters, static_cast<uint32_t>(i), scene.blockers[b].adjacency,
+                                    light_facing[b], light_world);
   });
   return out;
 }
 
-void add_volume_stats(const CcVolumeCounts& counts, Stats& stats) {
+void add_volume_stats(const BuildCounts& counts, Stats& stats) {
   auto extra = [&](const char* name, double value) { stats.extra.emplace_back(name, value); };
   extra("casters_clamped", static_cast<double>(counts.clamped_casters));
   extra("casters_standard", static_cast<double>(counts.standard_casters));
@@ -107,7 +107,7 @@ void add_volume_stats(const CcVolumeCounts& counts, Stats& stats) {
 
 // Per blocker, the cube face (index into `faces`) that every one of its leaves lies wholly
 // in front of with the largest least depth, or -1 when none does (it surrounds the light).
-std::vector<int> choose_faces(const CcCasters& casters, std::span<const CcOverlaps> faces) {
+std::vector<int> choose_faces(const Casters& casters, std::span<const Overlaps> faces) {
   std::vector<int> out(casters.splits.size(), -1);
   for (size_t b = 0; b < out.size(); ++b) {
     const uint32_t first = casters.first_caster[b];
@@ -185,7 +185,7 @@ class Stopwatch {
 
 }  // namespace
 
-CcOptions cc_options(const MethodOptions& options) {
+Options options_for(const MethodOptions& options) {
   return {
       .light_culling = options.cc_light_culling,
       .leaf_triangles = static_cast<uint32_t>(std::clamp(options.cc_leaf_triangles, 1, 1 << 20)),
@@ -194,9 +194,9 @@ CcOptions cc_options(const MethodOptions& options) {
       .refined = options.cc_refined_bounds};
 }
 
-void CcVolumes::prepare(const GpuScene& scene, const CcOptions& options) {
+void Pipeline::prepare(const GpuScene& scene, const Options& options) {
   options_ = options;
-  casters_ = make_cc_casters(scene, {.max_leaf_triangles = options.leaf_triangles});
+  casters_ = make_casters(scene, {.max_leaf_triangles = options.leaf_triangles});
   const double diagonal = scene.bounds.diagonal();
   const double pad = kPadding * diagonal;
   const double cell = kReceiverCell * diagonal;
@@ -206,7 +206,7 @@ void CcVolumes::prepare(const GpuScene& scene, const CcOptions& options) {
   item_plane_.clear();
   item_uncut_.clear();
   cutters_.clear();
-  shapes_ = CcPointSets();
+  shapes_ = PointSets();
   convex_.assign(scene.blockers.size(), 0);
   blocker_boxes_.assign(scene.blockers.size(), geom::Bounds());
   tbb::parallel_for(size_t{0}, scene.blockers.size(), [&](size_t b) {
@@ -234,7 +234,7 @@ void CcVolumes::prepare(const GpuScene& scene, const CcOptions& options) {
   auto add_receiver = [&](const geom::Mesh& mesh, uint32_t blocker) {
     std::vector<ReceiverTile> whole =
         receiver_tiles(mesh, cell, kMaxReceiverCells, {}, 0.0, options.refined);
-    if (blocker != CcRoles::kNoSolid) {
+    if (blocker != Roles::kNoSolid) {
       receives_.push_back(whole.size() == 1);  // a small caster receives as itself
       if (whole.size() == 1) return;
     }
@@ -259,7 +259,7 @@ void CcVolumes::prepare(const GpuScene& scene, const CcOptions& options) {
     }
     push(whole, cut);
   };
-  for (const CcSubObject& so : casters_.sub_objects) {
+  for (const SubObject& so : casters_.sub_objects) {
     boxes_.push_back(padded(so.bounds, pad));
     shapes_.add(so.mesh.positions);
     item_blocker_.push_back(so.blocker);
@@ -267,7 +267,7 @@ void CcVolumes::prepare(const GpuScene& scene, const CcOptions& options) {
     item_uncut_.push_back(0);
     add_receiver(so.mesh, so.blocker);
   }
-  for (const geom::Mesh& mesh : scene.receiver_meshes) add_receiver(mesh, CcRoles::kNoSolid);
+  for (const geom::Mesh& mesh : scene.receiver_meshes) add_receiver(mesh, Roles::kNoSolid);
   for (size_t i = 0; i < tiles.size(); ++i) {
     boxes_.push_back(padded(tiles[i].bounds, pad));
     shapes_.add(tiles[i].points);
@@ -280,18 +280,18 @@ void CcVolumes::prepare(const GpuScene& scene, const CcOptions& options) {
   // Twice the padding, so every padded box lies inside the directional window.
   region_ = padded(scene.bounds, 2.0 * pad);
   culling_.prepare(boxes_, options.light_size);
-  overlaps_ = CcOverlaps();
+  overlaps_ = Overlaps();
   if (options.clamping != CcClamping::kContinuous) {
     slice_queries_.prepare(casters_.sub_objects.size(), options.slices);
   }
 }
 
-void CcVolumes::set_costs(double vertex_cost, double raster_cost) {
+void Pipeline::set_costs(double vertex_cost, double raster_cost) {
   options_.vertex_cost = vertex_cost;
   options_.raster_cost = raster_cost;
 }
 
-std::vector<geom::Bounds> CcVolumes::grown_for_light(
+std::vector<geom::Bounds> Pipeline::grown_for_light(
     const geom::LightView& view, std::span<const geom::LightSpaceBox> light_boxes) const {
   const geom::Rect& w = view.window;
   const double texel = std::max(double(w.max_x) - w.min_x, double(w.max_y) - w.min_y) /
@@ -306,9 +306,9 @@ std::vector<geom::Bounds> CcVolumes::grown_for_light(
   return grown;
 }
 
-geom::Status CcVolumes::cull_hidden_from_light(FrameContext& ctx, const geom::LightView& view,
-                                               std::span<const uint8_t> psr,
-                                               std::vector<CasterMode>& modes) {
+geom::Status Pipeline::cull_hidden_from_light(FrameContext& ctx, const geom::LightView& view,
+                                              std::span<const uint8_t> psr,
+                                              std::vector<CasterMode>& modes) {
   const auto light_boxes = overlaps_.light_boxes();
   std::vector<uint8_t> candidates(boxes_.size(), 0);
   double near = 1e300, far = 0.0;
@@ -332,13 +332,13 @@ geom::Status CcVolumes::cull_hidden_from_light(FrameContext& ctx, const geom::Li
   return {};
 }
 
-geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& stats) {
+geom::Result<const VolumeBuffers*> Pipeline::build(FrameContext& ctx, Stats& stats) {
   const GpuScene& scene = ctx.scene;
   const size_t caster_count = casters_.sub_objects.size();
   const size_t item_count = boxes_.size();
   Stopwatch clock;
 
-  const std::vector<CcSilhouette> silhouettes = find_silhouettes(scene, casters_, ctx.light_world);
+  const std::vector<Silhouette> silhouettes = find_silhouettes(scene, casters_, ctx.light_world);
   stats.cpu_ms.emplace_back("cc_silhouettes", clock.lap());
 
   // Light-space boxes and their overlaps (incremental).
@@ -402,7 +402,7 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   // only where its plane could be both seen and lit: the eye and the light on its front (a
   // blocker's, the eye outside it), or on one side (seen from behind, the G-buffer normal
   // turns to the eye; the mask calls it facing away unless the light is on that side too).
-  std::vector<uint32_t> solid(item_count, CcRoles::kNoSolid);
+  std::vector<uint32_t> solid(item_count, Roles::kNoSolid);
   std::vector<uint8_t> facing(item_count, 1);
   if (options_.refined) {
     // Clearly behind, by more than rounding (the mask's own test runs in floats); a
@@ -411,7 +411,7 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
     const double light_tol = ctx.light_world.w == 0.0 ? 1e-9 : plane_tolerance_;
     for (size_t i = 0; i < item_count; ++i) {
       const uint32_t b = item_blocker_[i];
-      const bool outside = b != CcRoles::kNoSolid && eye_outside[b];
+      const bool outside = b != Roles::kNoSolid && eye_outside[b];
       if (outside && convex_[b]) solid[i] = b;
       const glm::dvec4& plane = item_plane_[i];
       if (plane == glm::dvec4(0.0)) continue;
@@ -425,7 +425,7 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   if (options_.culling) {
     std::vector<uint8_t> frustum = culling_.frustum_test(ctx.frame);
     for (size_t i = 0; i < item_count; ++i) {
-      if (!receives_[i]) frustum[i] = CcCulling::kOutside;  // its tiles stand for it
+      if (!receives_[i]) frustum[i] = Culling::kOutside;  // its tiles stand for it
     }
     culling_ms += clock.lap();
     geom::Result<std::vector<uint8_t>> eye = culling_.eye_visible(ctx, frustum);
@@ -443,7 +443,7 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   culling_ms += clock.lap();
 
   // Continuous clamping (§3.2.1) over the visible receivers.
-  CcRoles roles;
+  Roles roles;
   roles.caster.assign(item_count, 0);
   roles.receiver.resize(item_count);
   for (size_t i = 0; i < item_count; ++i)
@@ -473,14 +473,14 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   }
   // Per view (the one light view, or each cube face), its casters' roles.
   const int view_count = faces ? 6 : 1;
-  std::vector<CcRoles> view_roles(view_count, roles);
+  std::vector<Roles> view_roles(view_count, roles);
   if (faces) {
     for (int f = 0; f < 6; ++f) {
       for (size_t i = 0; i < caster_count; ++i)
         view_roles[f].caster[i] = roles.caster[i] && face_of(i) == f;
     }
   }
-  auto view_overlaps = [&](int v) -> const CcOverlaps& {
+  auto view_overlaps = [&](int v) -> const Overlaps& {
     return faces ? face_overlaps_[v] : overlaps_;
   };
   // A clamped caster with no visible receiver in its volume casts a shadow nobody sees.
@@ -514,7 +514,7 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
         return gap_area_pixels(lv, boxes[caster].rect, z0, z1, clip, ctx.width(), ctx.height());
       };
     }
-    return cc_occupied_intervals(view_overlaps(v), view_roles[v], interval_options);
+    return clamp_intervals(view_overlaps(v), view_roles[v], interval_options);
   };
   // Continuous clamping (also the ranges of kBoth, and the slice queries' far ends).
   geom::OccupiedIntervals intervals;
@@ -556,11 +556,11 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   auto far_of = [&](size_t caster) { return faces ? face_far[view_of(caster)] : zfar; };
   const double pad = kPadding * scene.bounds.diagonal();
   const bool discrete = options_.clamping != CcClamping::kContinuous;
-  std::vector<CcWedge> wedges;
+  std::vector<Wedge> wedges;
   geom::OccupiedIntervals ranges;
   uint64_t culled_slices = 0, occupied_slices = 0, sliced_casters = 0;
   if (discrete) {
-    const CcSlicing slicing =
+    const Slicing slicing =
         make_slicing(clip_from_world(ctx.frame), ctx.light_world, options_.slices);
     std::vector<uint8_t> candidates(caster_count, 0);
     std::vector<double> far_depths(caster_count);
@@ -666,8 +666,8 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
     if (eye_outside[cutters_[k]]) solids_outside_eye.push_back(solids_[k]);
   }
   const std::vector<geom::VolumeGeometry> soups = build_soup_volumes(scene, ctx.light_world);
-  CcVolumeCounts counts;
-  volumes_ = build_cc_volumes(
+  BuildCounts counts;
+  volumes_ = build_volumes(
       casters_,
       {.light_world = ctx.light_world,
        .depth = depth,
@@ -725,4 +725,4 @@ geom::Result<const VolumeBuffers*> CcVolumes::build(FrameContext& ctx, Stats& st
   return &volumes_;
 }
 
-}  // namespace shadow
+}  // namespace shadow::cc

@@ -25,9 +25,9 @@
 #include "shadow/stats.hpp"
 #include "volumes/buffers.hpp"
 
-namespace shadow {
+namespace shadow::cc {
 
-struct CcOptions {
+struct Options {
   bool culling = true;            // PSR culling (§3.1): receivers and casters nobody sees
   bool light_culling = false;     // PSC culling by light-view occlusion queries
   bool stencil_culling = true;    // with light_culling: only casters over shadowed PSR
@@ -46,14 +46,14 @@ struct CcOptions {
   bool zpass_outside = false;
 };
 
-// The CcOptions of a method's options (the flags cc and cc-hybrid share), values clamped to
+// The Options of a method's options (the flags cc and cc-hybrid share), values clamped to
 // their ranges.
-CcOptions cc_options(const MethodOptions& options);
+Options options_for(const MethodOptions& options);
 
-class CcVolumes {
+class Pipeline {
  public:
   // Splits the blockers into sub-objects and uploads every object's (padded) box.
-  void prepare(const GpuScene& scene, const CcOptions& options);
+  void prepare(const GpuScene& scene, const Options& options);
   void set_costs(double vertex_cost, double raster_cost);
 
   // The frame's volumes, valid until the next build. Adds cpu_ms "cc_silhouettes",
@@ -75,11 +75,11 @@ class CcVolumes {
   std::vector<geom::Bounds> grown_for_light(const geom::LightView& view,
                                             std::span<const geom::LightSpaceBox> light_boxes) const;
 
-  CcOptions options_;
-  CcCasters casters_;
+  Options options_;
+  Casters casters_;
   // Items: the casters, then receiver tiles (of large casters and of receiver-only objects).
   std::vector<geom::Bounds> boxes_;
-  CcPointSets shapes_;                  // per item: what the light sees of it
+  PointSets shapes_;                    // per item: what the light sees of it
   double pad_ = 0.0;                    // world units every item's light-space box grows by
   double plane_tolerance_ = 0.0;        // world units: "on a plane" (kPlaneTolerance)
   std::vector<uint8_t> receives_;       // per item: it stands for a receiver surface
@@ -95,11 +95,11 @@ class CcVolumes {
   std::vector<geom::Bounds> blocker_boxes_;  // per blocker, padded
   std::vector<uint8_t> convex_;              // per blocker: geom::is_convex
   geom::Bounds region_;                      // the light view's region (the scene, padded)
-  CcCulling culling_;
-  CcOverlaps overlaps_;
-  std::array<CcOverlaps, 6> face_overlaps_;  // a point light's cube faces
-  CcSliceQueries slice_queries_;
+  Culling culling_;
+  Overlaps overlaps_;
+  std::array<Overlaps, 6> face_overlaps_;  // a point light's cube faces
+  SliceQueries slice_queries_;
   VolumeBuffers volumes_;
 };
 
-}  // namespace shadow
+}  // namespace shadow::cc

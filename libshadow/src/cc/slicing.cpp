@@ -10,7 +10,7 @@
 
 #include "gl/program.hpp"
 
-namespace shadow {
+namespace shadow::cc {
 namespace {
 
 // Cells per side of the light-image grid that lists the casters for the per-pixel queries.
@@ -27,9 +27,9 @@ constexpr double kRectMargin = 1e-3;
 
 }  // namespace
 
-CcSlicing make_slicing(const glm::dmat4& clip_from_world, const glm::dvec4 light_world,
-                       const int count) {
-  CcSlicing out;
+Slicing make_slicing(const glm::dmat4& clip_from_world, const glm::dvec4 light_world,
+                     const int count) {
+  Slicing out;
   out.count = std::max(count, 1);
   const glm::dvec4 c = clip_from_world * light_world;
   // Shadows run across the image away from the light's image (or, for a light behind the
@@ -52,8 +52,8 @@ CcSlicing make_slicing(const glm::dmat4& clip_from_world, const glm::dvec4 light
   return out;
 }
 
-CcWedge occupied_wedge(const CcSlicing& slicing, std::span<const uint8_t> flags) {
-  CcWedge out;
+Wedge occupied_wedge(const Slicing& slicing, std::span<const uint8_t> flags) {
+  Wedge out;
   int first = -1, last = -1;
   for (int k = 0; k < slicing.count; ++k) {
     if (!flags[static_cast<size_t>(k)]) continue;
@@ -69,7 +69,7 @@ CcWedge occupied_wedge(const CcSlicing& slicing, std::span<const uint8_t> flags)
   return out;
 }
 
-void CcSliceQueries::prepare(size_t caster_count, int slices) {
+void SliceQueries::prepare(size_t caster_count, int slices) {
   caster_count_ = caster_count;
   slices_ = std::max(slices, 1);
   const size_t n = std::max<size_t>(caster_count, 1);
@@ -77,9 +77,8 @@ void CcSliceQueries::prepare(size_t caster_count, int slices) {
   flags_ = gl::make_buffer(nullptr, n * static_cast<size_t>(slices_) * sizeof(uint32_t));
 }
 
-geom::Result<std::vector<uint8_t>> CcSliceQueries::occupied(FrameContext& ctx,
-                                                            const CcSlicing& slicing,
-                                                            const CcSliceQuery& query) {
+geom::Result<std::vector<uint8_t>> SliceQueries::occupied(FrameContext& ctx, const Slicing& slicing,
+                                                          const SliceQuery& query) {
   const size_t k = static_cast<size_t>(slices_);
   std::vector<uint8_t> out(caster_count_ * k, 0);
   auto program = ctx.programs.get({{GL_COMPUTE_SHADER, "cc_slices.comp"}});
@@ -227,4 +226,4 @@ geom::Result<std::vector<uint8_t>> CcSliceQueries::occupied(FrameContext& ctx,
   return out;
 }
 
-}  // namespace shadow
+}  // namespace shadow::cc

@@ -22,11 +22,11 @@
 #include "geom/light_space.hpp"
 #include "gl/gl.hpp"
 
-namespace shadow {
+namespace shadow::cc {
 
 // The slicing planes of one frame: plane k (k = 0..count) is the world plane whose image is
 // the line dot(direction, ndc) = s0 + k ds; slice k lies between planes k and k + 1.
-struct CcSlicing {
+struct Slicing {
   int count = 0;
   glm::dvec2 direction{1.0, 0.0};  // NDC, unit
   double s0 = -1.0;
@@ -36,9 +36,9 @@ struct CcSlicing {
 
 // Planes through the eye facing the light: strips perpendicular to the light's image
 // direction (the direction in which shadows run across the image), covering the NDC square.
-CcSlicing make_slicing(const glm::dmat4& clip_from_world, glm::dvec4 light_world, int count);
+Slicing make_slicing(const glm::dmat4& clip_from_world, glm::dvec4 light_world, int count);
 
-struct CcSliceQuery {
+struct SliceQuery {
   // The light's views (1, or a point light's 6 cube faces) and each caster's view; empty
   // view_of: view 0 for all.
   std::span<const geom::LightView> views;
@@ -56,11 +56,11 @@ struct CcSliceQuery {
 // region per caster; per pixel the work is the casters near the point, not the regions'
 // screen area (measured: corridor close 1280x1024, 2396 ms rasterized -> see the note).
 // Timed as "cc_slice_queries".
-class CcSliceQueries {
+class SliceQueries {
  public:
   void prepare(size_t caster_count, int slices);
-  geom::Result<std::vector<uint8_t>> occupied(FrameContext& ctx, const CcSlicing& slicing,
-                                              const CcSliceQuery& query);
+  geom::Result<std::vector<uint8_t>> occupied(FrameContext& ctx, const Slicing& slicing,
+                                              const SliceQuery& query);
 
  private:
   size_t caster_count_ = 0;
@@ -71,6 +71,6 @@ class CcSliceQueries {
 
 // The wedge of the occupied slices in `flags` (one caster's `count` flags); none when no
 // slice is occupied (the caster casts no visible shadow) or when every slice is.
-CcWedge occupied_wedge(const CcSlicing& slicing, std::span<const uint8_t> flags);
+Wedge occupied_wedge(const Slicing& slicing, std::span<const uint8_t> flags);
 
-}  // namespace shadow
+}  // namespace shadow::cc

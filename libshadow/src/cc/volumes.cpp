@@ -13,7 +13,7 @@
 
 #include "geom/loop_caps.hpp"
 
-namespace shadow {
+namespace shadow::cc {
 namespace {
 
 constexpr double kFar = std::numeric_limits<double>::infinity();
@@ -85,77 +85,20 @@ void push_triangle(std::vector<uint32_t>& out, uint32_t a, uint32_t b, uint32_t 
   out.insert(out.end(), {a, b, c});
 }
 
-std::vector<uint32_t> sorted_unique(std::vector<uint32_t> ids) {
-  std::sort(ids.begin(), ids.end());
-  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-  return ids;
-}
-
-// The corners of a leaf's lit faces, as local vertex ids.
-std::vector<uint32_t> lit_face_vertices(const CcSubObject& so, const CcSilhouette& s) {
-  std::vector<uint32_t> out;
-  for (size_t f = 0; f < s.light_facing.size(); ++f) {
-    if (s.light_facing[f])
-      out.insert(out.end(), &so.mesh.indices[3 * f], &so.mesh.indices[3 * f + 3]);
-  }
-  return out;
-}
-
-// CcSilhouette::loop_cap. The loops run against the silhouette edges (which follow the unlit
-// side), as the lit faces do, and are ear-clipped in the light's image: the plane across the
-// direction from the light to the silhouette vertices' centre, onto which they are projected from
-// the light (a directional light: along its rays). An end plane is the image of that plane
-// under a projection from the light, which keeps every ear an ear.
-std::vector<uint32_t> loop_cap(const geom::Mesh& mesh, const CcSilhouette& s,
-                               const glm::dvec4& light_world) {
-  if (s.lit_faces < 2) return {};
-  std::vector<std::pair<uint32_t, uint32_t>> edges;
-  edges.reserve(s.edges.size());
-  for (const geom::SilhouetteEdge& e : s.edges) edges.emplace_back(e.v1, e.v0);
-  const auto loops = geom::closed_walks(edges);
-  if (!loops) return {};
-  const bool directional = light_world.w == 0.0;
-  const glm::dvec3 light = directional ? glm::dvec3(0.0) : glm::dvec3(light_world) / light_world.w;
-  glm::dvec3 axis = -glm::dvec3(light_world);
-  if (!directional) {
-    glm::dvec3 centre(0.0);
-    for (const geom::SilhouetteEdge& e : s.edges) centre += mesh.positions[e.v0];
-    axis = centre / static_cast<double>(s.edges.size()) - light;
-  }
-  if (glm::length(axis) == 0.0) return {};
-  axis = glm::normalize(axis);
-  const glm::dvec3 helper = std::abs(axis.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
-  const glm::dvec3 e1 = glm::normalize(glm::cross(axis, helper));
-  const glm::dvec3 e2 = glm::cross(axis, e1);
-  std::vector<glm::dvec2> image(mesh.positions.size());
-  for (const geom::SilhouetteEdge& e : s.edges) {
-    const glm::dvec3 q = mesh.positions[e.v0] - light;
-    const double w = directional ? 1.0 : glm::dot(axis, q);
-    if (!(w > 1e-9 * glm::length(q))) return {};  // beside or behind the light
-    image[e.v0] = glm::dvec2(glm::dot(e1, q), glm::dot(e2, q)) / w;
-  }
-  std::vector<uint32_t> cap;
-  for (const std::vector<uint32_t>& loop : *loops) {
-    geom::ear_clip(loop, image, cap);
-    if (cap.size() / 3 >= s.lit_faces) return {};
-  }
-  return cap;
-}
-
 // One caster's part of the buffers, positions local to it.
 struct Part {
   std::vector<glm::vec4> positions;
   std::vector<uint32_t> sides;
   std::vector<uint32_t> caps;
   // Caps that z-pass never crosses on the way to a visible point: near caps on the lit
-  // faces themselves, caps at infinity (build_cc_volumes).
+  // faces themselves, caps at infinity (build_volumes).
   std::vector<uint32_t> zfail_caps;
   uint64_t merged_edges = 0;
   uint64_t buried_caps = 0;  // loop caps left to zfail_caps as they lie inside a solid
 };
 
 // Whether the vertices base + v (v in `vertices`) of `part` all lie inside one of `solids`,
-// by `margin` inside each of its planes (CcVolumeInput::solids).
+// by `margin` inside each of its planes (VolumeInput::solids).
 bool buried(const Part& part, uint32_t base, std::span<const uint32_t> vertices,
             std::span<const ConvexSolid> solids, double margin) {
   if (vertices.empty()) return false;
@@ -177,8 +120,8 @@ bool buried(const Part& part, uint32_t base, std::span<const uint32_t> vertices,
 
 // The leaf's loop cap on the vertices base + v, reversed at a far end, into `list`, or into
 // zfail_caps when it lies inside a solid.
-void push_loop_cap(Part& part, const CcSilhouette& s, const CcVolumeInput& in, uint32_t base,
-                   bool far, std::vector<uint32_t>& list) {
+void push_loop_cap(Part& part, const Silhouette& s, const VolumeInput& in, uint32_t base, bool far,
+                   std::vector<uint32_t>& list) {
   std::vector<uint32_t>* to = &list;
   if (to != &part.zfail_caps &&
       buried(part, base, s.loop_cap_vertices, in.solids, in.solid_margin)) {
@@ -208,7 +151,7 @@ bool clear_of(const Part& part, const geom::Bounds& eye) {
 }
 
 // The intervals a caster's volume spans (none when culled).
-std::span<const geom::DepthInterval> spans(const CcVolumeInput& in, uint32_t caster) {
+std::span<const geom::DepthInterval> spans(const VolumeInput& in, uint32_t caster) {
   switch (in.modes[caster]) {
     case CasterMode::kClamped:
       if (in.intervals == nullptr) return in.ranges->of(caster);
@@ -246,9 +189,8 @@ bool covers(std::span<const geom::DepthInterval> spans, double z0, double z1, do
 // faces it leaves by outnumber those it enters by (lit from inside) by one in every
 // direction, so that far cap adds one to every pixel's z-fail count, and the lit faces'
 // own volumes only add more. Without a lit face, that is sv-zfail's volume.
-Part caster_part(const CcSubObject& so, const CcSilhouette& s, uint32_t caster,
-                 const CcVolumeInput& in, const LightRays& rays, const VertexLeaves& vertex_leaves,
-                 bool encloses_light) {
+Part caster_part(const SubObject& so, const Silhouette& s, uint32_t caster, const VolumeInput& in,
+                 const LightRays& rays, const VertexLeaves& vertex_leaves, bool encloses_light) {
   Part part;
   const std::span<const geom::DepthInterval> mine = spans(in, caster);
   const uint32_t n = static_cast<uint32_t>(so.mesh.positions.size());
@@ -379,7 +321,7 @@ struct EndPlane {
   bool slicing = true;
 };
 
-std::vector<EndPlane> end_planes(const CcWedge& wedge, const geom::Bounds& receivers) {
+std::vector<EndPlane> end_planes(const Wedge& wedge, const geom::Bounds& receivers) {
   std::vector<EndPlane> out;
   for (int k = 0; k < wedge.count; ++k) out.push_back({wedge.planes[k], true});
   if (receivers.empty()) return out;
@@ -403,7 +345,7 @@ std::vector<EndPlane> end_planes(const CcWedge& wedge, const geom::Bounds& recei
 // ends: the paper's projection is only valid where the ray meets the plane beyond the object
 // (§3.2.2); this is the conservative reading of its "extrude from the last plane onto
 // which the object can be projected". Returns false, or fills `out`.
-bool plane_end(const CcSubObject& so, const LightRays& rays, const CcVolumeInput& in,
+bool plane_end(const SubObject& so, const LightRays& rays, const VolumeInput& in,
                const EndPlane& end, bool near, End* out) {
   const glm::dvec4& plane = end.plane;
   const double light_side = glm::dot(plane, in.light_world);
@@ -430,7 +372,7 @@ bool plane_end(const CcSubObject& so, const LightRays& rays, const CcVolumeInput
 }
 
 // The end's lambdas by `choice`: -1 the depth end of `iv`, else end plane `choice`.
-End make_end(const CcSubObject& so, const LightRays& rays, const CcVolumeInput& in,
+End make_end(const SubObject& so, const LightRays& rays, const VolumeInput& in,
              std::span<const EndPlane> planes, const geom::DepthInterval& iv, bool near,
              int choice) {
   End end;
@@ -457,8 +399,8 @@ struct EndChoice {
   int far = -1;
 };
 
-EndChoice choose_ends(const CcCasters& casters, std::span<const uint32_t> leaves,
-                      const CcVolumeInput& in, const LightRays& rays,
+EndChoice choose_ends(const Casters& casters, std::span<const uint32_t> leaves,
+                      const VolumeInput& in, const LightRays& rays,
                       std::span<const EndPlane> planes, size_t range) {
   EndChoice out;
   if (leaves.empty()) return out;
@@ -494,9 +436,8 @@ EndChoice choose_ends(const CcCasters& casters, std::span<const uint32_t> leaves
 // every vertex's ray crosses it past every cut on that ray (the interval starts and inner
 // ends of the leaves holding the vertex, where caster_part puts the ray's vertices), so that
 // no side piece turns inside out.
-int choose_last_end(const CcCasters& casters, std::span<const uint32_t> leaves,
-                    const CcVolumeInput& in, const LightRays& rays,
-                    std::span<const EndPlane> faces) {
+int choose_last_end(const Casters& casters, std::span<const uint32_t> leaves, const VolumeInput& in,
+                    const LightRays& rays, std::span<const EndPlane> faces) {
   if (leaves.empty()) return -1;
   const VertexLeaves& vertex_leaves = casters.vertex_leaves[casters.sub_objects[leaves[0]].blocker];
   auto last_cut_of = [&](uint32_t leaf) {
@@ -518,7 +459,7 @@ int choose_last_end(const CcCasters& casters, std::span<const uint32_t> leaves,
   // Per leaf and local vertex, the lambda its ray must cross the face past.
   std::vector<std::vector<double>> past(leaves.size());
   for (size_t i = 0; i < leaves.size(); ++i) {
-    const CcSubObject& so = casters.sub_objects[leaves[i]];
+    const SubObject& so = casters.sub_objects[leaves[i]];
     for (size_t v = 0; v < so.mesh.positions.size(); ++v) {
       double cut = -kFar;
       for (uint32_t leaf : vertex_leaves.of(so.global_vertices[v])) {
@@ -532,7 +473,7 @@ int choose_last_end(const CcCasters& casters, std::span<const uint32_t> leaves,
     double total = 0.0;
     bool valid = true;
     for (size_t i = 0; valid && i < leaves.size(); ++i) {
-      const CcSubObject& so = casters.sub_objects[leaves[i]];
+      const SubObject& so = casters.sub_objects[leaves[i]];
       End end;
       valid = plane_end(so, rays, in, faces[k], false, &end);
       for (size_t v = 0; valid && v < end.lambda.size(); ++v) {
@@ -554,10 +495,10 @@ int choose_last_end(const CcCasters& casters, std::span<const uint32_t> leaves,
 // reversed); caps are drawn only at ends off the slicing planes. A range that the wedge
 // leaves empty along every ray draws nothing (its leaf's neighbours then meet it in
 // zero-length rays at their shared vertices, which get the same ends).
-void discrete_range(const CcSubObject& so, const CcSilhouette& s, const CcVolumeInput& in,
+void discrete_range(const SubObject& so, const Silhouette& s, const VolumeInput& in,
                     const LightRays& rays, std::span<const EndPlane> planes,
                     const geom::DepthInterval& iv, EndChoice choice, Part& part,
-                    CcVolumeCounts& counts) {
+                    BuildCounts& counts) {
   const uint32_t n = static_cast<uint32_t>(so.mesh.positions.size());
   const uint32_t* idx = so.mesh.indices.data();
   End ends[2] = {make_end(so, rays, in, planes, iv, true, choice.near),
@@ -629,9 +570,9 @@ void discrete_range(const CcSubObject& so, const CcSilhouette& s, const CcVolume
   }
 }
 
-Part discrete_part(const CcSubObject& so, const CcSilhouette& s, uint32_t caster,
-                   const CcVolumeInput& in, const LightRays& rays, std::span<const EndPlane> planes,
-                   std::span<const EndChoice> choices, CcVolumeCounts& counts) {
+Part discrete_part(const SubObject& so, const Silhouette& s, uint32_t caster, const VolumeInput& in,
+                   const LightRays& rays, std::span<const EndPlane> planes,
+                   std::span<const EndChoice> choices, BuildCounts& counts) {
   Part part;
   const std::span<const geom::DepthInterval> ranges = in.ranges->of(caster);
   for (size_t r = 0; r < ranges.size(); ++r) {
@@ -642,103 +583,7 @@ Part discrete_part(const CcSubObject& so, const CcSilhouette& s, uint32_t caster
 
 }  // namespace
 
-CcCasters make_cc_casters(const GpuScene& scene, const geom::KdSplitOptions& options) {
-  CcCasters out;
-  out.splits.resize(scene.blockers.size());
-  tbb::parallel_for(size_t{0}, scene.blockers.size(), [&](size_t b) {
-    out.splits[b] = geom::kd_split(scene.blockers[b].mesh, scene.blockers[b].adjacency, options);
-  });
-  for (uint32_t b = 0; b < scene.blockers.size(); ++b) {
-    out.first_caster.push_back(static_cast<uint32_t>(out.sub_objects.size()));
-    for (uint32_t s = 0; s < out.splits[b].sub_objects.size(); ++s) {
-      out.sub_objects.push_back({.blocker = b, .sub_object = s});
-    }
-  }
-  tbb::parallel_for(size_t{0}, out.sub_objects.size(), [&](size_t i) {
-    CcSubObject& so = out.sub_objects[i];
-    const geom::Mesh& mesh = scene.blockers[so.blocker].mesh;
-    const geom::KdSplit& split = out.splits[so.blocker];
-    const geom::SubObject& leaf = split.sub_objects[so.sub_object];
-    const auto faces =
-        std::span(split.triangle_order).subspan(leaf.first_triangle, leaf.triangle_count);
-    for (uint32_t f : faces) {
-      for (int k = 0; k < 3; ++k) so.global_vertices.push_back(mesh.indices[3 * f + k]);
-    }
-    std::sort(so.global_vertices.begin(), so.global_vertices.end());
-    so.global_vertices.erase(std::unique(so.global_vertices.begin(), so.global_vertices.end()),
-                             so.global_vertices.end());
-    for (uint32_t v : so.global_vertices) {
-      so.mesh.positions.push_back(mesh.positions[v]);
-      so.bounds.extend(mesh.positions[v]);
-    }
-    for (uint32_t f : faces) {
-      for (int k = 0; k < 3; ++k) {
-        const uint32_t v = mesh.indices[3 * f + k];
-        so.mesh.indices.push_back(static_cast<uint32_t>(
-            std::lower_bound(so.global_vertices.begin(), so.global_vertices.end(), v) -
-            so.global_vertices.begin()));
-      }
-    }
-  });
-  // Per blocker, the leaves holding each vertex.
-  out.vertex_leaves.resize(scene.blockers.size());
-  tbb::parallel_for(size_t{0}, scene.blockers.size(), [&](size_t b) {
-    VertexLeaves& vl = out.vertex_leaves[b];
-    const uint32_t first = out.first_caster[b];
-    const uint32_t count = static_cast<uint32_t>(out.splits[b].sub_objects.size());
-    vl.offsets.assign(scene.blockers[b].mesh.positions.size() + 1, 0);
-    for (uint32_t c = first; c < first + count; ++c) {
-      for (uint32_t v : out.sub_objects[c].global_vertices) ++vl.offsets[v + 1];
-    }
-    for (size_t v = 1; v < vl.offsets.size(); ++v) vl.offsets[v] += vl.offsets[v - 1];
-    vl.leaves.resize(vl.offsets.back());
-    std::vector<uint32_t> next(vl.offsets.begin(), vl.offsets.end() - 1);
-    for (uint32_t c = first; c < first + count; ++c) {
-      for (uint32_t v : out.sub_objects[c].global_vertices) vl.leaves[next[v]++] = c;
-    }
-  });
-  return out;
-}
-
-CcSilhouette find_cc_silhouette(const CcCasters& casters, uint32_t caster,
-                                const geom::EdgeAdjacency& adjacency,
-                                std::span<const uint8_t> light_facing, glm::dvec4 light_world) {
-  const CcSubObject& so = casters.sub_objects[caster];
-  const geom::KdSplit& split = casters.splits[so.blocker];
-  const geom::SilhouetteEdges global =
-      geom::find_sub_object_silhouette(adjacency, split, so.sub_object, light_facing);
-  const geom::SubObject& leaf = split.sub_objects[so.sub_object];
-  const auto shared = std::span(split.shared_edges).subspan(leaf.first_shared, leaf.shared_count);
-  auto local = [&](uint32_t v) {
-    return static_cast<uint32_t>(
-        std::lower_bound(so.global_vertices.begin(), so.global_vertices.end(), v) -
-        so.global_vertices.begin());
-  };
-  CcSilhouette out;
-  out.light_facing = global.light_facing;
-  for (uint8_t lit : out.light_facing) out.lit_faces += lit != 0;
-  for (const geom::SilhouetteEdge& e : global.edges) {
-    out.edges.push_back({e.edge, local(e.v0), local(e.v1)});
-    uint32_t neighbour = kNoShared;
-    // Shared lists are in increasing edge id, like the silhouette.
-    auto it = std::lower_bound(shared.begin(), shared.end(), e.edge,
-                               [](const geom::SharedEdge& s, uint32_t id) { return s.edge < id; });
-    if (it != shared.end() && it->edge == e.edge) {
-      const geom::Edge& edge = adjacency.edges[e.edge];
-      const uint32_t other_face =
-          split.triangle_sub_object[edge.face0] == it->other ? edge.face0 : edge.face1;
-      if (light_facing[other_face]) neighbour = casters.first_caster[so.blocker] + it->other;
-    }
-    out.lit_neighbour.push_back(neighbour);
-  }
-  out.lit_vertices = sorted_unique(lit_face_vertices(so, out));
-  out.loop_cap = loop_cap(so.mesh, out, light_world);
-  out.loop_cap_vertices = sorted_unique(out.loop_cap);
-  return out;
-}
-
-VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& input,
-                               CcVolumeCounts& counts) {
+VolumeBuffers build_volumes(const Casters& casters, const VolumeInput& input, BuildCounts& counts) {
   const size_t n = casters.sub_objects.size();
   std::vector<LightRays> blocker_rays;
   blocker_rays.reserve(casters.splits.size());
@@ -765,13 +610,13 @@ VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& in
   // Continuous: a blocker whose receiver box has a face that ends its leaves' last intervals
   // more tightly gets those ends on it (kOnPlane), in a copy of the intervals.
   geom::OccupiedIntervals on_faces;
-  CcVolumeInput in = input;
+  VolumeInput in = input;
   std::vector<uint8_t> on_face(casters.splits.size(), 0);
   if (!discrete && input.intervals != nullptr && !input.receiver_boxes.empty()) {
     on_faces = *input.intervals;
     tbb::parallel_for(size_t{0}, leaves.size(), [&](size_t b) {
       if (leaves[b].empty() || has_standard[b]) return;
-      const std::vector<EndPlane> faces = end_planes(CcWedge{}, input.receiver_boxes[b]);
+      const std::vector<EndPlane> faces = end_planes(Wedge{}, input.receiver_boxes[b]);
       const int k = choose_last_end(casters, leaves[b], input, blocker_rays[b], faces);
       if (k < 0) return;
       blocker_rays[b].end_plane = faces[static_cast<size_t>(k)].plane;
@@ -781,7 +626,7 @@ VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& in
     in.intervals = &on_faces;
   }
   std::vector<Part> parts(n);
-  std::vector<CcVolumeCounts> discrete_counts(n);
+  std::vector<BuildCounts> discrete_counts(n);
   // Per blocker, its candidate end planes and the end choices of each of its ranges (shared
   // by all its leaves).
   std::vector<std::vector<EndPlane>> planes(casters.splits.size());
@@ -800,7 +645,7 @@ VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& in
   }
   tbb::parallel_for(size_t{0}, n, [&](size_t i) {
     const uint32_t c = static_cast<uint32_t>(i);
-    const CcSubObject& so = casters.sub_objects[i];
+    const SubObject& so = casters.sub_objects[i];
     const LightRays& rays = blocker_rays[so.blocker];
     if (discrete && input.modes[i] == CasterMode::kClamped) {
       parts[i] = discrete_part(so, input.silhouettes[i], c, input, rays, planes[so.blocker],
@@ -861,4 +706,4 @@ VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& in
   return upload_volume_buffers(positions, std::move(sides), caps, zpass_triangles);
 }
 
-}  // namespace shadow
+}  // namespace shadow::cc

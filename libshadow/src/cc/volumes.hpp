@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The geometry of CC shadow volumes (Lloyd et al. 2004 §3.3): k-d sub-objects of the
-// blockers as casters of their own, their silhouettes, and their volumes, either clamped to
-// occupied depth intervals (sides between interval planes, caps at interval ends) or standard
-// (extruded to infinity, for casters no CC frustum holds, §3.4). The output is
-// the VolumeBuffers layout [sides | caps] every volume method draws.
+// The geometry of CC shadow volumes (Lloyd et al. 2004 §3.3, rendering clamped volumes): each
+// caster's volume, either clamped to occupied depth intervals (sides between interval planes,
+// caps at interval ends) or standard (extruded to infinity, for casters no CC frustum holds,
+// §3.4). The output is the VolumeBuffers layout [sides | caps] every volume method draws.
 #pragma once
 
 #include <cstdint>
@@ -12,80 +11,13 @@
 
 #include <glm/vec4.hpp>
 
+#include "cc/casters.hpp"
 #include "cc/clamping.hpp"
-#include "geom/kd_split.hpp"
-#include "geom/mesh.hpp"
 #include "geom/occupied_intervals.hpp"
 #include "geom/shadow_volume.hpp"
-#include "geom/silhouette.hpp"
-#include "gpu_scene.hpp"
 #include "volumes/buffers.hpp"
 
-namespace shadow {
-
-// One k-d leaf of a blocker as a caster of its own. `mesh` holds only its vertices (world
-// space, the blocker's positions unchanged) and faces; global_vertices maps a local vertex
-// to the blocker's (sorted, so lower_bound inverts it).
-struct CcSubObject {
-  uint32_t blocker = 0;
-  uint32_t sub_object = 0;  // leaf id in the blocker's KdSplit
-  geom::Mesh mesh;
-  std::vector<uint32_t> global_vertices;
-  geom::Bounds bounds;  // world, exact (unpadded)
-};
-
-// The leaves (caster indices) that hold each vertex of one blocker.
-struct VertexLeaves {
-  std::vector<uint32_t> offsets{0};  // per vertex, and one past the last
-  std::vector<uint32_t> leaves;
-
-  std::span<const uint32_t> of(uint32_t vertex) const {
-    return std::span<const uint32_t>(leaves).subspan(offsets[vertex],
-                                                     offsets[vertex + 1] - offsets[vertex]);
-  }
-};
-
-// Every blocker's leaves, in blocker order; first_caster[b] is the index of blocker b's leaf 0.
-struct CcCasters {
-  std::vector<geom::KdSplit> splits;  // per blocker
-  std::vector<CcSubObject> sub_objects;
-  std::vector<uint32_t> first_caster;       // per blocker
-  std::vector<VertexLeaves> vertex_leaves;  // per blocker
-};
-
-// Splits every blocker of `scene` (geom::kd_split with `options`) and builds the leaves'
-// local meshes. Deterministic.
-CcCasters make_cc_casters(const GpuScene& scene, const geom::KdSplitOptions& options);
-
-// A leaf's silhouette for one light, in local vertex ids: its edges whose own face is lit
-// and whose other face is unlit or in another leaf (geom::find_sub_object_silhouette), each
-// with the leaf on the other side when that face is lit too (a shared edge whose sides the
-// two leaves' volumes would both draw, §3.3), else kNoShared.
-inline constexpr uint32_t kNoShared = 0xffffffffu;
-//
-// loop_cap: the cap of the leaf's volume at an end onto which every vertex of its lit faces
-// is projected, from the silhouette loops alone (geom/loop_caps.hpp), as local triangles in
-// the lit faces' orientation; empty where the lit faces take fewer triangles, or the loops
-// cannot be seen from the light as one image (a vertex beside or behind a point light).
-struct CcSilhouette {
-  std::vector<geom::SilhouetteEdge> edges;
-  std::vector<uint32_t> lit_neighbour;  // per edge: caster index of the lit other side
-  std::vector<uint8_t> light_facing;    // per local face
-  uint32_t lit_faces = 0;
-  std::vector<uint32_t> lit_vertices;  // the lit faces' corners, sorted
-  std::vector<uint32_t> loop_cap;
-  std::vector<uint32_t> loop_cap_vertices;  // sorted
-
-  // Triangles per cap (where the loop cap serves: the ends off the caster).
-  uint32_t cap_triangles() const {
-    return loop_cap.empty() ? lit_faces : static_cast<uint32_t>(loop_cap.size() / 3);
-  }
-};
-
-// light_world: homogeneous (w = 0: directional), for the loop cap.
-CcSilhouette find_cc_silhouette(const CcCasters& casters, uint32_t caster,
-                                const geom::EdgeAdjacency& adjacency,
-                                std::span<const uint8_t> light_facing, glm::dvec4 light_world);
+namespace shadow::cc {
 
 enum class CasterMode : uint8_t {
   kCulled,    // no volume
@@ -96,12 +28,12 @@ enum class CasterMode : uint8_t {
 // Discrete clamping (§3.2.2): the half-spaces {x : dot(plane, (x, 1)) >= 0} a caster's
 // clamped volume is also clamped to, the wedge in front of the eye over its occupied slices
 // (cc/slicing.hpp). count 0: none.
-struct CcWedge {
+struct Wedge {
   glm::dvec4 planes[2] = {glm::dvec4(0.0), glm::dvec4(0.0)};
   uint8_t count = 0;
 };
 
-struct CcVolumeInput {
+struct VolumeInput {
   glm::dvec4 light_world{0.0};  // homogeneous (frame.hpp light_homogeneous)
   geom::LightDepth depth;       // the light view's planar depth
   // Per blocker, when its volumes are clamped in a view of their own (a point light's cube
@@ -110,14 +42,14 @@ struct CcVolumeInput {
   // same depths, so that their volumes meet without T-junctions).
   std::span<const geom::LightDepth> blocker_depths;
   std::span<const CasterMode> modes;
-  std::span<const CcSilhouette> silhouettes;
+  std::span<const Silhouette> silhouettes;
   const geom::OccupiedIntervals* intervals = nullptr;  // indexed by caster (clamped ones)
   // Discrete clamping: per caster, or empty (continuous only); then `intervals` is null and
   // every clamped caster spans the depth ranges ranges->of(caster), each further clamped to
   // its wedge (kBoth: the continuous intervals of its blocker's leaves, merged; kDiscrete:
   // the whole ray). All leaves of a blocker must have the same wedge and ranges (their
   // shared edges merge).
-  std::span<const CcWedge> wedges;
+  std::span<const Wedge> wedges;
   const geom::OccupiedIntervals* ranges = nullptr;
   double receiver_depth = 0.0;  // light depth beyond every receiver (planes beyond: unused)
   std::span<const double> blocker_receiver_depths;  // the same per blocker, in its depth
@@ -152,7 +84,7 @@ struct CcVolumeInput {
 };
 
 // What was built, for the stats.
-struct CcVolumeCounts {
+struct BuildCounts {
   uint64_t clamped_casters = 0;
   uint64_t standard_casters = 0;
   uint64_t intervals = 0;
@@ -184,7 +116,6 @@ struct CcVolumeCounts {
 // no eye ray reaches a visible point through the opaque face they lie on (the G-buffer draws
 // both sides of every face), and so are caps at infinity, which lie behind every visible
 // point. Parallel over casters.
-VolumeBuffers build_cc_volumes(const CcCasters& casters, const CcVolumeInput& input,
-                               CcVolumeCounts& counts);
+VolumeBuffers build_volumes(const Casters& casters, const VolumeInput& input, BuildCounts& counts);
 
-}  // namespace shadow
+}  // namespace shadow::cc

@@ -52,7 +52,7 @@ constexpr const char* kVolumePassName = "stencil_volumes";  // both groups, time
 // clang-format off
 // The culling queries (cc_eye_queries, cc_light_depth, cc_light_queries) and, with discrete
 // clamping, the slice queries (cc_slice_queries) run first, inside
-// CcVolumes::build (§4: occlusion queries make the CPU wait, so they go before the volumes).
+// cc::Pipeline::build (§4: occlusion queries make the CPU wait, so they go before the volumes).
 // Then z-fail exactly as sv-zfail: the clamped volumes are closed, so counting the faces
 // behind the visible surface still gives the winding number of the surface point. The
 // volumes that neither the eye nor its near plane lies in are counted z-pass, in front of
@@ -146,8 +146,8 @@ double time_volumes(const gl::Program& program, const glm::mat4& clip_from_world
   return best;
 }
 
-VolumeCosts calibrate(FrameContext& ctx, const gl::Program& program, const VolumeBuffers& volumes,
-                      uint64_t fragments) {
+cc::VolumeCosts calibrate(FrameContext& ctx, const gl::Program& program,
+                          const VolumeBuffers& volumes, uint64_t fragments) {
   const double small =
       time_volumes(program, ctx.clip_from_world, volumes, kCalibrationSmall, kCalibrationSmall);
   // At one size whatever the frame's, so that the stored r does not depend on the size of
@@ -159,7 +159,7 @@ VolumeCosts calibrate(FrameContext& ctx, const gl::Program& program, const Volum
                                     kCalibrationHeight / ctx.pixels());
   const double vertices = static_cast<double>(volumes.side_index_count + volumes.cap_index_count +
                                               volumes.zpass_index_count);
-  VolumeCosts costs;
+  cc::VolumeCosts costs;
   costs.vertex_ms = vertices > 0.0 ? small / vertices : 0.0;
   costs.pixel_ms =
       fragments > 0 ? std::max(full - small, 0.0) / static_cast<double>(fragments) : 0.0;
@@ -171,10 +171,10 @@ class CcVolume final : public Method {
   explicit CcVolume(const MethodOptions& options) : options_(options) {}
 
   geom::Status prepare(const GpuScene& scene) override {
-    CcOptions cc = cc_options(options_);
-    cc.zpass_outside = !options_.cc_zfail;
-    volumes_.prepare(scene, cc);
-    if (const std::optional<VolumeCosts> stored = load_volume_costs(gl::renderer_name())) {
+    cc::Options cc_options = cc::options_for(options_);
+    cc_options.zpass_outside = !options_.cc_zfail;
+    volumes_.prepare(scene, cc_options);
+    if (const std::optional<cc::VolumeCosts> stored = cc::load_volume_costs(gl::renderer_name())) {
       costs_ = *stored;
       volumes_.set_costs(costs_.vertex_ms, costs_.pixel_ms);
       calibrated_ = true;
@@ -248,14 +248,14 @@ class CcVolume final : public Method {
     costs_ = calibrate(ctx, program, volumes, fragments);
     volumes_.set_costs(costs_.vertex_ms, costs_.pixel_ms);
     calibrated_ = true;
-    (void)store_volume_costs(gl::renderer_name(),
-                             costs_);  // best effort: else measured next run too
+    (void)cc::store_volume_costs(gl::renderer_name(),
+                                 costs_);  // best effort: else measured next run too
     return {};
   }
 
   MethodOptions options_;
-  CcVolumes volumes_;
-  VolumeCosts costs_;
+  cc::Pipeline volumes_;
+  cc::VolumeCosts costs_;
   bool calibrated_ = false;
   bool stored_ = false;  // the costs came from the store (cc/costs.hpp), not this run
 };

@@ -145,9 +145,9 @@ class Hybrid final : public Method {
     // pixels save); v and r stay 0 (no V > R merging): cc calibrates them on its full
     // volume pass.
     if (clamped_) {
-      CcOptions cc = cc_options(options_);
-      cc.clamping = CcClamping::kContinuous;
-      cc_.prepare(scene, cc);
+      cc::Options cc_options = cc::options_for(options_);
+      cc_options.clamping = CcClamping::kContinuous;
+      cc_.prepare(scene, cc_options);
     }
     depth_bounds_ = epoxy_has_gl_extension("GL_EXT_depth_bounds_test");
     rasterized_mask_ = options_.hybrid_mask != HybridMask::kCompute;
@@ -512,7 +512,7 @@ class Hybrid final : public Method {
   DepthMap conservative_map_;   // the same view, every touched texel (hybrid_classify.comp)
   DepthMap conservative_back_;  // and its nearest back faces
   bool clamped_ = false;
-  CcVolumes cc_;                            // clamped_: its volumes
+  cc::Pipeline cc_;                         // clamped_: its volumes
   VolumeBuffers infinite_volumes_;          // otherwise
   const VolumeBuffers* volumes_ = nullptr;  // this frame's
   HybridTargets targets_;
