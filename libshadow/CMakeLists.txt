@@ -40,10 +40,13 @@ add_library(shadow STATIC
   src/gl/context.cpp
   src/gl/gl.cpp
   src/gl/program.cpp
+  src/gl/pass_timer.cpp
+  src/gl/program_cache.cpp
   src/frame.cpp
   src/stats.cpp
   src/gpu_scene.cpp
   src/renderer.cpp
+  src/frame_context.cpp
   src/light_view.cpp
   src/depth_map.cpp
   src/image.cpp

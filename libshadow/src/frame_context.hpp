@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // What a method sees of one frame: the G-buffer, the matrices, the pass timer, the shader
 // cache, and resolve(), the shared shading pass that turns visibility into image and mask.
+// The renderer (renderer.cpp) owns the targets, timer and cache across frames.
 #pragma once
 
-#include <chrono>
 #include <cstdint>
 #include <functional>
-#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -16,7 +15,9 @@
 
 #include "geom/error.hpp"
 #include "gl/gl.hpp"
+#include "gl/pass_timer.hpp"
 #include "gl/program.hpp"
+#include "gl/program_cache.hpp"
 #include "gpu_scene.hpp"
 #include "shadow/frame.hpp"
 #include "shadow/image.hpp"
@@ -24,38 +25,6 @@
 #include "shadow/method.hpp"
 
 namespace shadow {
-
-// Per-pass GPU time: GL_TIME_ELAPSED queries (they cannot nest), read after the frame. On a
-// software rasterizer (llvmpipe) the queries were measured to book one pass's work to a later
-// one (a 14M-fragment volume pass read 0.03 ms, the following full-screen pass 87 ms), since
-// it bins and rasterizes lazily; there each pass is bracketed by glFinish and timed by the
-// wall clock, which on a CPU rasterizer is the device time.
-class PassTimer {
- public:
-  PassTimer();  // needs a current context
-  void begin(const std::string& name);
-  void end();
-  // Blocks until every query has a result; returns (pass, ms) in begin order, summing
-  // passes that share a name.
-  std::vector<std::pair<std::string, double>> collect();
-
- private:
-  std::vector<std::pair<std::string, gl::Query>> queries_;
-  bool primed_ = false;
-  bool software_ = false;
-  std::vector<std::pair<std::string, std::chrono::steady_clock::time_point>> wall_;
-  std::vector<std::pair<std::string, double>> wall_ms_;
-};
-
-// Compiled programs by (stages, defines), kept for the renderer's lifetime.
-class ProgramCache {
- public:
-  geom::Result<const gl::Program*> get(std::initializer_list<gl::Stage> stages,
-                                       const std::vector<std::string>& defines = {});
-
- private:
-  std::map<std::string, gl::Program> programs_;
-};
 
 // Where resolve() takes each pixel's visibility from.
 enum class Visibility {
@@ -99,14 +68,14 @@ struct FrameTargets {
 class FrameContext {
  public:
   FrameContext(const GpuScene& scene, const Frame& frame, const MethodOptions& options,
-               FrameTargets& targets, PassTimer& timer, ProgramCache& programs);
+               FrameTargets& targets, gl::PassTimer& timer, gl::ProgramCache& programs);
 
   const GpuScene& scene;
   const Frame& frame;
   const MethodOptions& options;
   FrameTargets& targets;
-  PassTimer& timer;
-  ProgramCache& programs;
+  gl::PassTimer& timer;
+  gl::ProgramCache& programs;
 
   glm::mat4 clip_from_world{1.0f};  // the camera's, infinite far plane
   glm::dvec4 light_world{0.0};      // homogeneous light (frame.hpp light_homogeneous)
