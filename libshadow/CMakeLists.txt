@@ -52,6 +52,7 @@ add_library(shadow STATIC
   src/image.cpp
   src/ray_traced.cpp
   src/volumes/buffers.cpp
+  src/volumes/passes.cpp
   src/cc/pipeline.cpp
   src/cc/slicing.cpp
   src/cc/culling.cpp

@@ -116,27 +116,19 @@ geom::Status FrameContext::resolve(const ResolveInputs& inputs) {
   glBindTextureUnit(2, targets.albedo.id());
   if (inputs.texture != 0) glBindTextureUnit(3, inputs.texture);
 
-  timer.begin("shade");
+  timer.begin(kShade.name);
   glBindFramebuffer(GL_FRAMEBUFFER, targets.output.id());
   glViewport(0, 0, targets.width, targets.height);
-  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  glDisable(GL_DEPTH_TEST);
-  glDepthMask(GL_FALSE);
-  glDisable(GL_CULL_FACE);
   glUseProgram(p.id());
   glBindVertexArray(targets.empty.id());
   if (inputs.visibility == Visibility::kStencil) {
-    // The shading rows of the stencil methods' pass tables: stencil 0 lit, else shadowed.
-    glEnable(GL_STENCIL_TEST);
-    glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
-    glStencilFunc(GL_EQUAL, 0, inputs.stencil_mask);
-    gl::set_uniform(p, "u_shadowed", 0.0f);
-    glDrawArrays(GL_TRIANGLES, 0, 3);
-    glStencilFunc(GL_NOTEQUAL, 0, inputs.stencil_mask);
-    gl::set_uniform(p, "u_shadowed", 1.0f);
-    glDrawArrays(GL_TRIANGLES, 0, 3);
-    glDisable(GL_STENCIL_TEST);
+    for (int shadowed = 0; shadowed < 2; ++shadowed) {
+      apply(inputs.stencil_shade[shadowed]);
+      gl::set_uniform(p, "u_shadowed", static_cast<float>(shadowed));
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+    }
   } else {
+    apply(kShade);
     glDrawArrays(GL_TRIANGLES, 0, 3);
   }
   timer.end();

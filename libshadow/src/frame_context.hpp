@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -23,6 +24,7 @@
 #include "shadow/image.hpp"
 #include "shadow/mask.hpp"
 #include "shadow/method.hpp"
+#include "volumes/passes.hpp"
 
 namespace shadow {
 
@@ -44,7 +46,9 @@ struct ResolveInputs {
   float cube_far = 100.0f;
   float depth_bias = 0.0f;  // subtracted from the compared depth
   bool pcf = false;
-  GLuint stencil_mask = 0xFF;  // kStencil: the bits that count (the hybrid keeps 2 for its mask)
+  // kStencil: the shading rows, stencil 0 lit and the rest shadowed (the hybrid keeps its
+  // computation-mask bit out).
+  std::span<const PassState, 2> stencil_shade = kStencilShade;
 };
 
 // The framebuffers of one image size: the G-buffer and the output, sharing depth-stencil.

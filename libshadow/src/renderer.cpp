@@ -10,6 +10,7 @@
 #include "eye_depth.hpp"
 #include "frame_context.hpp"
 #include "gpu_scene.hpp"
+#include "volumes/passes.hpp"
 
 namespace shadow {
 
@@ -150,21 +151,14 @@ geom::Result<RenderResult> Renderer::render(const Frame& frame, const RenderOpti
   auto gbuffer =
       s.programs.get({{GL_VERTEX_SHADER, "scene.vert"}, {GL_FRAGMENT_SHADER, "gbuffer.frag"}});
   if (!gbuffer) return gbuffer.error();
-  s.timer.begin("gbuffer");
+  s.timer.begin(kGBuffer.name);
   glBindFramebuffer(GL_FRAMEBUFFER, s.targets->gbuffer.id());
   glViewport(0, 0, frame.width, frame.height);
-  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  glDepthMask(GL_TRUE);
-  glStencilMask(0xFF);
+  apply(kGBuffer);  // its write masks also let the clear reach every buffer
   glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
   glClearDepth(eye_depth::kClear);
   glClearStencil(0);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(eye_depth::kNearer);
-  glDisable(GL_STENCIL_TEST);
-  glDisable(GL_CULL_FACE);
-  glDisable(GL_BLEND);
   glUseProgram((*gbuffer)->id());
   gl::set_uniform(**gbuffer, "u_clip_from_world", ctx.clip_from_world);
   gl::set_uniform(**gbuffer, "u_eye", ctx.eye);
@@ -194,17 +188,11 @@ geom::Result<RenderResult> Renderer::render(const Frame& frame, const RenderOpti
     glBindFramebuffer(GL_FRAMEBUFFER, s.targets->output.id());
     const GLenum color_only[] = {GL_COLOR_ATTACHMENT0, GL_NONE};
     glNamedFramebufferDrawBuffers(s.targets->output.id(), 2, color_only);
-    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(eye_depth::kNearer);
-    glDepthMask(GL_FALSE);
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    apply(kVolumeOverlay);
     glUseProgram((*overlay)->id());
     gl::set_uniform(**overlay, "u_clip_from_world", ctx.clip_from_world);
     gl::set_uniform(**overlay, "u_color", glm::vec4(1.0f, 0.85f, 0.2f, 0.12f));
     ctx.draw_volumes();
-    glDisable(GL_BLEND);
     const GLenum both[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
     glNamedFramebufferDrawBuffers(s.targets->output.id(), 2, both);
   }

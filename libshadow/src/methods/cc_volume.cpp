@@ -22,86 +22,26 @@
 #include "frame_context.hpp"
 #include "shadow/method.hpp"
 #include "volumes/buffers.hpp"
+#include "volumes/passes.hpp"
 
 namespace shadow {
 namespace {
 
-struct StencilFace {
-  GLenum stencil_fail, depth_fail, depth_pass;  // glStencilOpSeparate's three ops
-};
-
-enum class Group {
-  kNone,   // the renderer's G-buffer or shading pass
-  kZFail,  // the volumes the eye may be in: sides and caps
-  kZPass,  // the volumes the eye and its near plane are outside of (VolumeBuffers)
-};
-
-// One GPU pass, all its state in one row (STYLE.md point 5).
-struct Pass {
-  const char* name = "";
-  Group group = Group::kNone;
-  GLenum depth_func = eye_depth::kNearer;
-  bool depth_write = false;
-  bool stencil_test = false;
-  StencilFace front = {GL_KEEP, GL_KEEP, GL_KEEP};  // counter-clockwise in window space
-  StencilFace back = {GL_KEEP, GL_KEEP, GL_KEEP};
-};
-
-constexpr const char* kVolumePassName = "stencil_volumes";  // both groups, timed as one
-
-// clang-format off
 // The culling queries (cc_eye_queries, cc_light_depth, cc_light_queries) and, with discrete
-// clamping, the slice queries (cc_slice_queries) run first, inside
-// cc::Pipeline::build (§4: occlusion queries make the CPU wait, so they go before the volumes).
-// Then z-fail exactly as sv-zfail: the clamped volumes are closed, so counting the faces
-// behind the visible surface still gives the winding number of the surface point. The
-// volumes that neither the eye nor its near plane lies in are counted z-pass, in front of
-// the surface, into the same stencil (the paper ran z-pass where it was faster, §4): their
-// near caps on the casters' own lit faces and their caps at infinity are then never crossed
-// on the way to a visible point, and are not drawn (cc/volumes.hpp). Both draws are one
-// timed pass.
-constexpr Pass kPasses[] = {
-    {.name = "gbuffer", .group = Group::kNone, .depth_func = eye_depth::kNearer,
-     .depth_write = true},
-    {.name = kVolumePassName, .group = Group::kZFail, .depth_func = eye_depth::kNearer,
-     .depth_write = false, .stencil_test = true,
-     .front = {GL_KEEP, GL_DECR_WRAP, GL_KEEP},   // depth fail: -1
-     .back = {GL_KEEP, GL_INCR_WRAP, GL_KEEP}},   // depth fail: +1
-    {.name = kVolumePassName, .group = Group::kZPass, .depth_func = eye_depth::kNearer,
-     .depth_write = false, .stencil_test = true,
-     .front = {GL_KEEP, GL_KEEP, GL_INCR_WRAP},   // depth pass: +1
-     .back = {GL_KEEP, GL_KEEP, GL_DECR_WRAP}},   // depth pass: -1
-    {.name = "shade", .group = Group::kNone},  // stencil EQUAL 0 lit, NOTEQUAL 0 shadowed
-};
-// clang-format on
-
-void apply(const Pass& pass) {
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(pass.depth_func);
-  glDepthMask(pass.depth_write ? GL_TRUE : GL_FALSE);
-  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-  glEnable(GL_STENCIL_TEST);
-  glStencilMask(0xFF);
-  glStencilFunc(GL_ALWAYS, 0, 0xFF);
-  glStencilOpSeparate(GL_FRONT, pass.front.stencil_fail, pass.front.depth_fail,
-                      pass.front.depth_pass);
-  glStencilOpSeparate(GL_BACK, pass.back.stencil_fail, pass.back.depth_fail, pass.back.depth_pass);
-  glDisable(GL_POLYGON_OFFSET_FILL);
-  glDisable(GL_CULL_FACE);  // two-sided stencil needs both faces
-  glFrontFace(GL_CCW);
-}
-
-// The volume passes (both groups), each in its state.
+// clamping, the slice queries (cc_slice_queries) run first, inside cc::Pipeline::build (§4:
+// occlusion queries make the CPU wait, so they go before the volumes). Then z-fail exactly as
+// sv-zfail: the clamped volumes are closed, so counting the faces behind the visible surface
+// still gives the winding number of the surface point. The volumes that neither the eye nor
+// its near plane lies in are counted z-pass, in front of the surface, into the same stencil
+// (the paper ran z-pass where it was faster, §4): their near caps on the casters' own lit
+// faces and their caps at infinity are then never crossed on the way to a visible point, and
+// are not drawn (cc/volumes.hpp). Both draws are one timed pass, in the kZFailVolumes and
+// kZPassVolumes rows of volumes/passes.hpp.
 void draw_counted(const VolumeBuffers& volumes) {
-  for (const Pass& pass : kPasses) {
-    if (pass.group == Group::kNone) continue;
-    apply(pass);
-    if (pass.group == Group::kZFail) {
-      draw_volume_buffers(volumes, true);
-    } else {
-      draw_zpass_volume_buffers(volumes);
-    }
-  }
+  apply(kZFailVolumes);
+  draw_volume_buffers(volumes, true);
+  apply(kZPassVolumes);
+  draw_zpass_volume_buffers(volumes);
 }
 
 // The V > R heuristic's costs, measured as §3.2.1 says: "rendering at a low resolution, e.g.
@@ -142,7 +82,6 @@ double time_volumes(const gl::Program& program, const glm::mat4& clip_from_world
         best, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                   .count());
   }
-  glDisable(GL_STENCIL_TEST);
   return best;
 }
 
@@ -195,19 +134,17 @@ class CcVolume final : public Method {
     gl::set_uniform(**program, "u_clip_from_world", ctx.clip_from_world);
     const bool wide = needs_wide_count(ctx, kStencilRange, stats);
     geom::Status counted;
-    ctx.timer.begin(kVolumePassName);
+    ctx.timer.begin(kZFailVolumes.name);  // both groups, timed as one
     if (wide) {
       const WideDraw draws[] = {
           {.zfail = true, .draw = [&] { draw_volume_buffers(volumes, true); }},
           {.zfail = false, .draw = [&] { draw_zpass_volume_buffers(volumes); }}};
-      counted = count_volumes_wide(ctx, draws, 0xFF);
+      counted = count_volumes_wide(ctx, draws, kWidePasses);
     } else {
       draw_counted(volumes);
     }
     ctx.timer.end();
     if (!counted) return counted;
-    glDisable(GL_STENCIL_TEST);
-    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     stats.volume_triangles = volumes.triangle_count(true);
     geom::Status shaded = ctx.resolve({.visibility = Visibility::kStencil});
     if (!shaded) return shaded;

@@ -24,26 +24,21 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <memory>
 
 #include <glm/matrix.hpp>
 
 #include "cc/pipeline.hpp"
 #include "depth_map.hpp"
-#include "eye_depth.hpp"
 #include "frame_context.hpp"
 #include "shadow/method.hpp"
 #include "volumes/buffers.hpp"
+#include "volumes/passes.hpp"
 
 namespace shadow {
 namespace {
 
 constexpr int kTile = 8;  // pixels per tile side (one work group of the classification)
-// The paper's depth bounds [epsilon, 1] with masked pixels moved to depth 0. The eye's depth
-// is reversed (eye_depth.hpp): 0 is infinity, and every visible surface lies above the
-// smallest positive float (a fixed 1e-3 would drop surfaces 1,000 near planes away).
-constexpr double kDepthBoundsEpsilon = std::numeric_limits<float>::min();
 // A cap counts as behind S when it is at least this fraction of S's distance in front of
 // it (hybrid_raster.comp): 2e-6 missed caps that coincide with the surface on cage, 1e-4
 // counted crossings in front of S on knot (measured against rt at 1024x768).
@@ -400,9 +395,9 @@ class Hybrid final : public Method {
   // The rasterized variant: the computation mask in the stencil (hybrid_mask.frag: bit 7 at
   // map-decided pixels, bit 6 at map-shadowed ones; with EXT_depth_bounds_test also their
   // depth moved out of bounds), then the z-fail volumes under the stencil test, counting in
-  // the low six bits, then the resolve reads every bit but 7. A net count of 64 volumes would
-  // read as 0 (64 stacked slabs): where the frame's count bound allows it, the volumes count
-  // in 32 bits instead and mark the low bits (count_volumes_wide).
+  // the low six bits, then the resolve reads every bit but 7 (the rows of volumes/passes.hpp). A
+  // net count of 64 volumes would read as 0 (64 stacked slabs): where the frame's count bound
+  // allows it, the volumes count in 32 bits instead and mark the low bits (count_volumes_wide).
   geom::Status draw_masked_volumes(FrameContext& ctx, Stats& stats) {
     std::vector<std::string> defines;
     if (depth_bounds_) defines.push_back("DEPTH_BOUNDS");
@@ -417,49 +412,30 @@ class Hybrid final : public Method {
     glUseProgram((*mask)->id());
     glBindTextureUnit(0, targets_.classes.id());
     glBindVertexArray(ctx.targets.empty.id());
-    glDisable(GL_CULL_FACE);
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_ALWAYS);
-    glDepthMask(depth_bounds_ ? GL_TRUE : GL_FALSE);
-    glEnable(GL_STENCIL_TEST);
-    glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+    const PassState* mask_passes = depth_bounds_ ? kComputationMaskWithDepth : kComputationMask;
     for (int select = 0; select < 2; ++select) {
+      apply(mask_passes[select]);
       gl::set_uniform(**mask, "u_select", select);
-      glStencilMask(select == 0 ? 0x80 : 0x40);
-      glStencilFunc(GL_ALWAYS, 0xC0, 0xFF);
       glDrawArrays(GL_TRIANGLES, 0, 3);
     }
     ctx.timer.end();
 
     glUseProgram((*volumes)->id());
     gl::set_uniform(**volumes, "u_clip_from_world", ctx.clip_from_world);
-    glDepthMask(GL_FALSE);
-    glDepthFunc(eye_depth::kNearer);
-    glStencilMask(0x3F);
-    glStencilFunc(GL_EQUAL, 0, 0x80);
-    // Everitt-Kilgard z-fail, as methods/stencil_volume.cpp's kZFailPasses.
-    glStencilOpSeparate(GL_FRONT, GL_KEEP, GL_DECR_WRAP, GL_KEEP);
-    glStencilOpSeparate(GL_BACK, GL_KEEP, GL_INCR_WRAP, GL_KEEP);
-    if (depth_bounds_) {
-      glEnable(GL_DEPTH_BOUNDS_TEST_EXT);
-      glDepthBoundsEXT(kDepthBoundsEpsilon, 1.0);
-    }
+    apply(depth_bounds_ ? kMaskedZFailVolumesDepthBounds : kMaskedZFailVolumes);
     const bool wide = needs_wide_count(ctx, kStencilRange >> 2, stats);  // six bits
     geom::Status counted;
     ctx.timer.begin("stencil_volumes");
     if (wide) {
       const WideDraw draw{.zfail = true, .draw = [this] { draw_volume_buffers(*volumes_, true); }};
-      counted = count_volumes_wide(ctx, {&draw, 1}, 0x3F, true);
+      counted = count_volumes_wide(
+          ctx, {&draw, 1}, depth_bounds_ ? kMaskedWidePassesDepthBounds : kMaskedWidePasses);
     } else {
       draw_volume_buffers(*volumes_, true);
     }
     ctx.timer.end();
     if (!counted) return counted;
-    if (depth_bounds_) glDisable(GL_DEPTH_BOUNDS_TEST_EXT);
-    glStencilMask(0xFF);
-    glDisable(GL_STENCIL_TEST);
-    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-    return ctx.resolve({.visibility = Visibility::kStencil, .stencil_mask = 0x7F});
+    return ctx.resolve({.visibility = Visibility::kStencil, .stencil_shade = kMaskedStencilShade});
   }
 
   // Untimed: the hybrid's own fragment counts, and what plain z-fail would have drawn.

@@ -348,7 +348,7 @@ bool needs_wide_count(const FrameContext& ctx, uint64_t range, Stats& stats) {
 }
 
 geom::Status count_volumes_wide(FrameContext& ctx, std::span<const WideDraw> draws,
-                                GLuint stencil_bits, bool masked) {
+                                const WidePasses& passes) {
   auto counting = ctx.programs.get(
       {{GL_VERTEX_SHADER, "scene.vert"}, {GL_FRAGMENT_SHADER, "stencil_volume.frag"}},
       {"WIDE_COUNT"});
@@ -361,47 +361,24 @@ geom::Status count_volumes_wide(FrameContext& ctx, std::span<const WideDraw> dra
   ctx.clear_and_bind_counts();
   glUseProgram((*counting)->id());
   gl::set_uniform(**counting, "u_clip_from_world", ctx.clip_from_world);
-  glEnable(GL_DEPTH_TEST);
-  glDepthMask(GL_FALSE);
-  if (!masked) glDisable(GL_STENCIL_TEST);
-  glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
-  glDisable(GL_POLYGON_OFFSET_FILL);
-  glDisable(GL_CULL_FACE);  // both faces count, with opposite signs
-  glFrontFace(GL_CCW);
   for (const WideDraw& d : draws) {
-    glDepthFunc(d.zfail ? eye_depth::kFartherOrEqual : eye_depth::kNearer);
-    gl::set_uniform(**counting, "u_front", d.zfail ? -1 : 1);
+    apply(d.zfail ? passes.zfail : passes.zpass);
+    gl::set_uniform(**counting, "u_front", d.zfail ? -1 : 1);  // both faces, opposite signs
     d.draw();
   }
   glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
   glUseProgram((*marking)->id());
-  glDisable(GL_DEPTH_TEST);
-  glEnable(GL_STENCIL_TEST);
-  glStencilFunc(GL_ALWAYS, 0xFF, 0xFF);
-  glStencilMask(stencil_bits);
-  glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+  apply(passes.mark);
   glBindVertexArray(ctx.targets.empty.id());
   glDrawArrays(GL_TRIANGLES, 0, 3);
-  glStencilMask(0xFF);
-  glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
-  glEnable(GL_DEPTH_TEST);
   return {};
 }
 
 namespace {
 
-// Volumes are drawn with depth clamping (Everitt and Kilgard 2002 name it as the alternative
-// to the infinite far plane): no near or far clipping, depths clamped. A cap at infinity whose
-// directions are nearly coplanar (a face whose plane nearly holds a point light subtends
-// almost a hemisphere) is clipped into pieces whose depth rounds past the far plane, and
-// those pieces were lost: measured 1,484 wrong pixels of 19,200 on a cubes view with the
-// light 0.003 off a face. Near the eye nothing changes for z-fail, which counts only depths
-// behind the surface; z-pass now also counts faces between the eye and its near plane.
-void draw_clamped(GLsizei count, size_t first) {
-  glEnable(GL_DEPTH_CLAMP);
+void draw_range(GLsizei count, size_t first) {
   glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT,
                  reinterpret_cast<const void*>(first * sizeof(uint32_t)));
-  glDisable(GL_DEPTH_CLAMP);
 }
 
 }  // namespace
@@ -410,14 +387,14 @@ void draw_volume_buffers(const VolumeBuffers& volumes, bool caps) {
   const GLsizei count = volumes.side_index_count + (caps ? volumes.cap_index_count : 0);
   if (count == 0) return;
   glBindVertexArray(volumes.vao.id());
-  draw_clamped(count, 0);
+  draw_range(count, 0);
 }
 
 void draw_zpass_volume_buffers(const VolumeBuffers& volumes) {
   if (volumes.zpass_index_count == 0) return;
   const size_t first = static_cast<size_t>(volumes.side_index_count + volumes.cap_index_count);
   glBindVertexArray(volumes.vao.id());
-  draw_clamped(volumes.zpass_index_count, first);
+  draw_range(volumes.zpass_index_count, first);
 }
 
 geom::Result<VolumeCounts> count_volume_fragments(FrameContext& ctx, const VolumeBuffers& volumes,
@@ -436,15 +413,7 @@ geom::Result<VolumeCounts> count_volume_fragments(FrameContext& ctx, const Volum
     if (!program) return program.error();
     ctx.bind_gbuffer_for_stencil();
     ctx.clear_and_bind_counts();
-    glDisable(GL_STENCIL_TEST);
-    glDisable(GL_CULL_FACE);
-    glDepthMask(GL_FALSE);
-    if (depth_test) {
-      glEnable(GL_DEPTH_TEST);
-      glDepthFunc(eye_depth::kNearer);
-    } else {
-      glDisable(GL_DEPTH_TEST);
-    }
+    apply(depth_test ? kCountFragmentsInFront : kCountFragments);
     glUseProgram((*program)->id());
     gl::set_uniform(**program, "u_clip_from_world", ctx.clip_from_world);
     if (!zpass_only) draw_volume_buffers(volumes, caps);
@@ -472,7 +441,6 @@ geom::Result<VolumeCounts> count_volume_fragments(FrameContext& ctx, const Volum
         break;
     }
   }
-  glEnable(GL_DEPTH_TEST);
   return counts;
 }
 

@@ -15,6 +15,7 @@
 #include "gl/gl.hpp"
 #include "gpu_scene.hpp"
 #include "shadow/stats.hpp"
+#include "volumes/passes.hpp"
 
 namespace shadow {
 
@@ -60,7 +61,8 @@ VolumeBuffers upload_volume_buffers(const std::vector<glm::vec4>& positions,
                                     std::vector<uint32_t> sides, const std::vector<uint32_t>& caps,
                                     const std::vector<uint32_t>& zpass = {});
 
-// Draws the first group's sides, and its caps when `caps`, with the bound program and state.
+// Draws the first group's sides, and its caps when `caps`, with the bound program and state
+// (a row of volumes/passes.hpp: they need its depth clamp).
 void draw_volume_buffers(const VolumeBuffers& volumes, bool caps);
 // Draws the z-pass group, with the bound program and state.
 void draw_zpass_volume_buffers(const VolumeBuffers& volumes);
@@ -96,11 +98,11 @@ struct WideDraw {
 
 // The wider counter for when the stencil could wrap: the draws counted with atomics in the
 // frame's 32-bit counter image (FrameContext::clear_and_bind_counts) against the G-buffer
-// depth, under the caller's stencil test when `masked` (the hybrid's computation mask; no
-// stencil writes), then `stencil_bits` of the stencil set wherever the count is not 0, so
-// that the usual stencil resolve reads the same classes. Leaves the depth test on.
+// depth, each in its row of `passes` (the hybrid's under its computation mask), then the
+// stencil bits of `passes.mark` set wherever the count is not 0, so that the usual stencil
+// resolve reads the same classes.
 geom::Status count_volumes_wide(FrameContext& ctx, std::span<const WideDraw> draws,
-                                GLuint stencil_bits, bool masked = false);
+                                const WidePasses& passes);
 
 struct VolumeCounts {
   uint64_t fragments = 0;           // every rasterized fragment (depth test off)
