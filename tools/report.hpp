@@ -12,8 +12,8 @@
 
 namespace tools {
 
-// The "meshes" entry of `check --json`: the keys of issue 2's interface, plus
-// "signed_volume" and "meaning".
+// The "meshes" entry of `check --json`: every count and verdict of the ValidationReport under
+// a key that scripts may rely on, plus "signed_volume" and "meaning".
 nlohmann::json report_json(const geom::ValidationReport& report);
 
 // Multi-line readable report of one mesh, indented by `indent` spaces: counts, a few

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The ray-traced reference (DESIGN.md, "Ray-traced reference"): Embree 3 shadow rays from
-// every visible surface point. Everything Embree lives in this file.
+// The ray-traced reference, the ground truth every other method's mask is compared with:
+// Embree 3 shadow rays from every visible surface point. Everything Embree lives in this file.
 #include "shadow/ray_traced.hpp"
 
 #include <bit>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Precomputation for shadow volumes (issue 3), each against a baseline in the same run:
+// Precomputation for shadow volumes, each against a baseline in the same run:
 // - edge adjacency (triangles/s) on closed tori of 1M and 4M triangles, in grid vertex order
 //   and with shuffled vertex ids (no locality), against a std::unordered_map of edges;
 // - silhouette extraction and infinite shadow-volume geometry per light on 1M triangles;

@@ -137,7 +137,8 @@ geom::Camera camera_at(const glm::dvec3& eye, const glm::dvec3& target, const gl
   return camera;
 }
 
-// The pixel whose centre sees world point p (DESIGN.md conventions), nullopt when outside.
+// The pixel whose centre sees world point p (centres at x + 0.5, y + 0.5, row 0 at the top),
+// nullopt when outside.
 std::optional<std::array<int, 2>> pixel_of(const geom::Camera& camera, const glm::dvec3& p, int w,
                                            int h) {
   const glm::dvec3 c(glm::inverse(camera.world_from_camera) * glm::dvec4(p, 1.0));

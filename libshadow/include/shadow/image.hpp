@@ -21,7 +21,7 @@ struct Image {
   std::vector<uint8_t> pixels;
 };
 
-// A mask as a one-channel image (the mask PNG of DESIGN.md).
+// A mask as a one-channel image: the 8-bit grey PNG that `--mask` writes and compare reads.
 Image to_image(const Mask& mask);
 
 // Reads a PNG with its own channel count (16-bit files are reduced to 8 bits), only from a

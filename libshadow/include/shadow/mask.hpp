@@ -9,7 +9,8 @@
 
 namespace shadow {
 
-// Values of the 8-bit grey mask PNG (DESIGN.md, "Shadow masks").
+// Values of the 8-bit grey mask PNG, spaced so that the classes stay apart in a viewer and
+// survive any lossless conversion.
 enum MaskValue : uint8_t {
   kMaskBackground = 0,   // no geometry at this pixel
   kMaskFacingAway = 64,  // the surface faces away from the light, or lies outside a spot cone

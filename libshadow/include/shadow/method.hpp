@@ -89,7 +89,8 @@ struct MethodOptions {
 // which every frame reads afresh; a new field of MethodOptions belongs here too.
 std::string creation_key(const MethodOptions& options);
 
-// Dispatch happens once per frame, so a virtual interface is plenty (STYLE.md point 4).
+// Dispatch happens once per frame, so a virtual interface costs nothing measurable, and keeps
+// each method one small file behind the registry.
 class Method {
  public:
   virtual ~Method() = default;

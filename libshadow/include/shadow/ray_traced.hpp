@@ -32,7 +32,7 @@ struct RayTraceOptions {
 Mask trace_shadow_mask(const geom::Scene& scene, const geom::Light& light,
                        const SurfaceBuffer& surface, const RayTraceOptions& options = {});
 
-// Primary visibility by ray casting, following DESIGN.md's image conventions: the ray of
+// Primary visibility by ray casting, in the image conventions every mask shares: the ray of
 // pixel (x, y) passes through its centre (x + 0.5, y + 0.5) from the top-left, the camera
 // looks down its -Z with +Y up, row 0 is the top; the vertical field of view is yfov and
 // the aspect is camera.aspect or width / height. Hits nearer than znear (view depth) are

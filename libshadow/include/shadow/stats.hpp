@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// What one rendered frame cost and what it produced: the stats JSON of DESIGN.md.
+// What one rendered frame cost and what it produced, as `--stats` writes it (JSON): per-pass
+// times, volume fill and overdraw, stencil updates, mask class counts.
 #pragma once
 
 #include <cstdint>

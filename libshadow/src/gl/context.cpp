@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // EGL headless context. <epoxy/egl.h> rather than <EGL/egl.h>, so that epoxy's GL header and
-// its EGL dispatch agree (DESIGN.md, facts checked on these machines).
+// its EGL dispatch agree (checked with Debian 12's packages: <EGL/egl.h> next to epoxy's GL
+// header does not).
 #include "shadow/context.hpp"
 
 #include <epoxy/egl.h>

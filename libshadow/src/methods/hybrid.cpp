@@ -12,8 +12,9 @@
 //   where the driver has the extension. On llvmpipe at 1024x768 with a 512 map it cut the
 //   volume pass of cubes from 274 to 156 ms (overdraw 81) but not that of cage or knot
 //   (overdraw 24 and 5), and every frame came out faster than with the compute mask.
-// - compute: skip the work before rasterization (DESIGN.md: on llvmpipe a stencil-bit mask
-//   saved about 25% and scissored tiles were 25 times slower). Classify pixels and mark the
+// - compute: skip the work before rasterization (measured on llvmpipe, a full-screen pass
+//   under a stencil-bit mask of 5% of its tiles saved only about 25%, and one scissored draw
+//   per run of tiles was 25 times slower: draw calls dominate). Classify pixels and mark the
 //   8x8 tiles that hold silhouette pixels (§6.2's tile granularity), bin each volume
 //   triangle into the marked tiles its edges may touch, then test each silhouette pixel of a
 //   binned tile exactly against the triangle and add the z-fail +-1 to an integer "stencil"
