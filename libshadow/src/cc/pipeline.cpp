@@ -332,78 +332,144 @@ geom::Status Pipeline::cull_hidden_from_light(FrameContext& ctx, const geom::Lig
   return {};
 }
 
-geom::Result<const VolumeBuffers*> Pipeline::build(FrameContext& ctx, Stats& stats) {
-  const GpuScene& scene = ctx.scene;
-  const size_t caster_count = casters_.sub_objects.size();
-  const size_t item_count = boxes_.size();
+// One build's working state, filled phase by phase (§3's order, §4's: the GPU queries
+// before the CPU clamping). A point light clamps in its six cube faces (§3.4 with six
+// frusta), any other light in its one view: every per-view step runs over `views`.
+struct Pipeline::BuildState {
+  std::vector<Silhouette> silhouettes;
+  geom::LightView view;  // the light's own (the light-view culling queries; clamping if not cube)
+  std::array<geom::LightView, 6> face_views;
+  bool cube = false;
+  std::span<const geom::LightView> views;     // the clamping views: `view`, or `face_views`
+  std::span<const Overlaps> overlaps;         // per clamping view
+  std::vector<int> face_of_blocker;           // cube: per blocker, its face, or -1 (none holds it)
+  std::vector<geom::LightDepth> face_depths;  // cube: per blocker, its face's planar depth
+  double zfar = 0.0;        // the light depth beyond every receiver, in the light's own view
+  std::vector<double> far;  // the same per clamping view
+
+  std::vector<uint8_t> lit;  // per item: it may meet the light's cone (a spot's)
+  glm::dvec3 eye{0.0};
+  geom::Bounds eye_reach;            // the eye and its near plane
+  std::vector<uint8_t> eye_outside;  // per blocker: eye_reach stays outside its box
+  std::vector<uint8_t> around_light;
+  std::vector<CasterMode> modes;             // per caster
+  std::vector<uint8_t> psr;                  // per item: visible from the eye
+  std::vector<uint32_t> solid;               // per item: Roles::solid
+  std::vector<uint8_t> facing;               // per item: its plane can be both seen and lit
+  Roles roles;                               // over every view
+  std::vector<Roles> view_roles;             // per clamping view: its casters only
+  std::vector<geom::Bounds> receiver_boxes;  // per blocker
+  geom::OccupiedIntervals intervals;         // continuous clamping, per caster
+  std::vector<Wedge> wedges;                 // discrete clamping, per caster
+  geom::OccupiedIntervals ranges;
+
+  uint64_t culled_light = 0, culled_unseen = 0, culled_slices = 0;
+  uint64_t occupied_slices = 0, sliced_casters = 0;
   Stopwatch clock;
+  double culling_ms = 0.0, clamping_ms = 0.0;
+  BuildCounts counts;
 
-  const std::vector<Silhouette> silhouettes = find_silhouettes(scene, casters_, ctx.light_world);
-  stats.cpu_ms.emplace_back("cc_silhouettes", clock.lap());
+  // The caster's clamping view: its blocker's face (cube), else the one view.
+  int view_of(const Casters& casters, size_t caster) const {
+    return cube ? std::max(face_of_blocker[casters.sub_objects[caster].blocker], 0) : 0;
+  }
+};
 
+geom::Result<const VolumeBuffers*> Pipeline::build(FrameContext& ctx, Stats& stats) {
+  BuildState f;
+  f.silhouettes = find_silhouettes(ctx.scene, casters_, ctx.light_world);
+  stats.cpu_ms.emplace_back("cc_silhouettes", f.clock.lap());
+  view_light(ctx, f);
+  f.clamping_ms += f.clock.lap();
+  if (geom::Status s = cull(ctx, f); !s) return s.error();
+  find_receivers(f);
+  clamp_continuous(ctx, f);
+  f.clamping_ms += f.clock.lap();
+  if (geom::Status s = clamp_discrete(ctx, f); !s) return s.error();
+  f.clamping_ms += f.clock.lap();
+  build_volumes_of(ctx, f);
+  stats.cpu_ms.emplace_back("cc_culling", f.culling_ms);
+  stats.cpu_ms.emplace_back("cc_clamping", f.clamping_ms);
+  stats.cpu_ms.emplace_back("cc_volume_geometry", f.clock.lap());
+  add_stats(f, stats);
+  return &volumes_;
+}
+
+void Pipeline::view_light(const FrameContext& ctx, BuildState& f) {
+  const geom::Light& light = ctx.frame.light;
   // Light-space boxes and their overlaps (incremental).
-  const geom::LightView view = geom::make_light_view(ctx.frame.light, region_);
-  std::vector<uint8_t> lit = in_spot_cone(ctx.frame.light, boxes_);
+  f.view = geom::make_light_view(light, region_);
+  f.lit = in_spot_cone(light, boxes_);
   // Per blocker: the eye, and the near plane with it, stays outside its box.
-  const glm::dvec3 eye(ctx.frame.camera.world_from_camera[3]);
-  const geom::Bounds eye_reach = eye_box(ctx);
-  const std::vector<uint8_t> eye_outside = outside_of(blocker_boxes_, eye_reach);
+  f.eye = glm::dvec3(ctx.frame.camera.world_from_camera[3]);
+  f.eye_reach = eye_box(ctx);
+  f.eye_outside = outside_of(blocker_boxes_, f.eye_reach);
   // Tiles as no convex blocker cut them stand in for the cut ones while the eye is inside
   // one of the cutting blockers.
   const bool eye_in_cutter =
-      std::any_of(cutters_.begin(), cutters_.end(), [&](uint32_t b) { return !eye_outside[b]; });
-  for (size_t i = 0; i < item_count; ++i) {
-    if (item_uncut_[i] && !eye_in_cutter) lit[i] = 0;
+      std::any_of(cutters_.begin(), cutters_.end(), [&](uint32_t b) { return !f.eye_outside[b]; });
+  for (size_t i = 0; i < boxes_.size(); ++i) {
+    if (item_uncut_[i] && !eye_in_cutter) f.lit[i] = 0;
   }
   // A point light clamps every blocker in the cube face it lies deepest in front of (§3.4
   // with six frusta): only blockers around the light keep standard volumes. The one view
   // then serves the light-view culling queries alone.
-  const bool faces = ctx.frame.light.kind == geom::LightKind::kPoint;
-  if (!faces || options_.light_culling) overlaps_.update(view, shapes_, pad_, lit);
-  const auto light_boxes = overlaps_.light_boxes();
-  std::vector<int> face_of_blocker;
-  std::vector<geom::LightDepth> face_depths;
-  const std::array<geom::LightView, 6> face_views = geom::cube_face_views(ctx.frame.light);
-  if (faces) {
-    for (int f = 0; f < 6; ++f) face_overlaps_[f].update(face_views[f], shapes_, pad_, lit);
-    face_of_blocker = choose_faces(casters_, face_overlaps_);
-    for (int f : face_of_blocker) face_depths.push_back(face_views[std::max(f, 0)].depth());
+  f.cube = light.kind == geom::LightKind::kPoint;
+  if (!f.cube || options_.light_culling) overlaps_.update(f.view, shapes_, pad_, f.lit);
+  f.face_views = geom::cube_face_views(light);
+  if (f.cube) {
+    for (int k = 0; k < 6; ++k) face_overlaps_[k].update(f.face_views[k], shapes_, pad_, f.lit);
+    f.face_of_blocker = choose_faces(casters_, face_overlaps_);
+    for (int k : f.face_of_blocker) f.face_depths.push_back(f.face_views[std::max(k, 0)].depth());
+    f.views = f.face_views;
+    f.overlaps = face_overlaps_;
+  } else {
+    f.views = std::span(&f.view, 1);
+    f.overlaps = std::span(&overlaps_, 1);
   }
-  auto face_of = [&](size_t caster) {
-    return face_of_blocker[casters_.sub_objects[caster].blocker];
+  auto far_in = [&](const geom::LightView& v) {
+    double out = -1e300;
+    for (const glm::dvec3& c : corners(region_)) out = std::max(out, v.depth().z(c));
+    return out;
   };
-  double clamping_ms = clock.lap();
+  f.zfar = far_in(f.view);
+  for (const geom::LightView& v : f.views) f.far.push_back(far_in(v));
+}
 
-  // Culling (§3.1). A spot light's PSC and PSR start with its cone: outside it every pixel
-  // is "outside the cone" whatever the stencil says, and a caster outside it casts only
-  // there. Casters partly behind the light keep standard volumes (§3.4).
-  std::vector<CasterMode> modes(caster_count, CasterMode::kClamped);
+// Culling (§3.1). A spot light's PSC and PSR start with its cone: outside it every pixel is
+// "outside the cone" whatever the stencil says, and a caster outside it casts only there.
+// Casters partly behind the light (in no cube face) keep standard volumes (§3.4).
+geom::Status Pipeline::cull(FrameContext& ctx, BuildState& f) {
+  const size_t caster_count = casters_.sub_objects.size();
+  const size_t item_count = boxes_.size();
+  const auto light_boxes = overlaps_.light_boxes();
+  f.modes.assign(caster_count, CasterMode::kClamped);
   for (size_t i = 0; i < caster_count; ++i) {
-    if (!lit[i]) {
-      modes[i] = CasterMode::kCulled;
-    } else if (faces ? face_of(i) < 0 : !light_boxes[i].in_front) {
-      modes[i] = CasterMode::kStandard;
+    const bool in_a_view =
+        f.cube ? f.face_of_blocker[casters_.sub_objects[i].blocker] >= 0 : light_boxes[i].in_front;
+    if (!f.lit[i]) {
+      f.modes[i] = CasterMode::kCulled;
+    } else if (!in_a_view) {
+      f.modes[i] = CasterMode::kStandard;
     }
   }
   // A blocker around the light shadows everything outside it, through whichever face a ray
   // leaves by, lit from inside or not: all its leaves keep standard volumes, closed by
   // every face at infinity (cc/volumes.hpp).
-  const std::vector<uint8_t> around_light =
-      blockers_around_light(scene, blocker_boxes_, ctx.light_world);
+  f.around_light = blockers_around_light(ctx.scene, blocker_boxes_, ctx.light_world);
   for (size_t i = 0; i < caster_count; ++i) {
-    if (around_light[casters_.sub_objects[i].blocker] && modes[i] != CasterMode::kCulled)
-      modes[i] = CasterMode::kStandard;
+    if (f.around_light[casters_.sub_objects[i].blocker] && f.modes[i] != CasterMode::kCulled)
+      f.modes[i] = CasterMode::kStandard;
   }
-  std::vector<uint8_t> psr(item_count, 1);
-  double culling_ms = 0.0;
+  f.psr.assign(item_count, 1);
   // While the eye, and the near plane with it, stays outside a blocker (inside, the near
   // plane would show its faces from behind), a convex one never shadows its own visible
   // surface, and its faces seen from behind are hidden. A planar tile counts as a receiver
   // only where its plane could be both seen and lit: the eye and the light on its front (a
   // blocker's, the eye outside it), or on one side (seen from behind, the G-buffer normal
   // turns to the eye; the mask calls it facing away unless the light is on that side too).
-  std::vector<uint32_t> solid(item_count, Roles::kNoSolid);
-  std::vector<uint8_t> facing(item_count, 1);
+  f.solid.assign(item_count, Roles::kNoSolid);
+  f.facing.assign(item_count, 1);
   if (options_.refined) {
     // Clearly behind, by more than rounding (the mask's own test runs in floats); a
     // directional light's side is a cosine.
@@ -411,15 +477,15 @@ geom::Result<const VolumeBuffers*> Pipeline::build(FrameContext& ctx, Stats& sta
     const double light_tol = ctx.light_world.w == 0.0 ? 1e-9 : plane_tolerance_;
     for (size_t i = 0; i < item_count; ++i) {
       const uint32_t b = item_blocker_[i];
-      const bool outside = b != Roles::kNoSolid && eye_outside[b];
-      if (outside && convex_[b]) solid[i] = b;
+      const bool outside = b != Roles::kNoSolid && f.eye_outside[b];
+      if (outside && convex_[b]) f.solid[i] = b;
       const glm::dvec4& plane = item_plane_[i];
       if (plane == glm::dvec4(0.0)) continue;
-      const double seen = glm::dot(plane, glm::dvec4(eye, 1.0));
+      const double seen = glm::dot(plane, glm::dvec4(f.eye, 1.0));
       const double lit_side = glm::dot(plane, ctx.light_world);  // light_world.w is 0 or 1
-      facing[i] = outside ? seen > -eye_tol && lit_side > -light_tol
-                          : !((seen < -eye_tol && lit_side > light_tol) ||
-                              (seen > eye_tol && lit_side < -light_tol));
+      f.facing[i] = outside ? seen > -eye_tol && lit_side > -light_tol
+                            : !((seen < -eye_tol && lit_side > light_tol) ||
+                                (seen > eye_tol && lit_side < -light_tol));
     }
   }
   if (options_.culling) {
@@ -427,38 +493,45 @@ geom::Result<const VolumeBuffers*> Pipeline::build(FrameContext& ctx, Stats& sta
     for (size_t i = 0; i < item_count; ++i) {
       if (!receives_[i]) frustum[i] = Culling::kOutside;  // its tiles stand for it
     }
-    culling_ms += clock.lap();
+    f.culling_ms += f.clock.lap();
     geom::Result<std::vector<uint8_t>> eye = culling_.eye_visible(ctx, frustum);
     if (!eye) return eye.error();
-    psr = std::move(eye.value());
-    clock.lap();  // GPU time, booked by the pass timer
+    f.psr = std::move(eye.value());
+    f.clock.lap();  // GPU time, booked by the pass timer
   }
   if (options_.light_culling) {
-    geom::Status culled = cull_hidden_from_light(ctx, view, psr, modes);
+    geom::Status culled = cull_hidden_from_light(ctx, f.view, f.psr, f.modes);
     if (!culled) return culled.error();
-    clock.lap();
+    f.clock.lap();
   }
-  uint64_t culled_light = 0;
-  for (CasterMode m : modes) culled_light += m == CasterMode::kCulled;
-  culling_ms += clock.lap();
+  for (CasterMode m : f.modes) f.culled_light += m == CasterMode::kCulled;
+  f.culling_ms += f.clock.lap();
+  return {};
+}
 
-  // Continuous clamping (§3.2.1) over the visible receivers.
-  Roles roles;
+// The receivers of continuous clamping (§3.2.1): the visible, lit, facing items, and the
+// casters' roles per view. A clamped caster with no visible receiver in its volume casts a
+// shadow nobody sees, and is culled (§3.1's PSR test, made per volume); per blocker, the
+// box of the receivers in its leaves' volumes bounds where they may end.
+void Pipeline::find_receivers(BuildState& f) const {
+  const size_t caster_count = casters_.sub_objects.size();
+  const size_t item_count = boxes_.size();
+  Roles& roles = f.roles;
   roles.caster.assign(item_count, 0);
   roles.receiver.resize(item_count);
   for (size_t i = 0; i < item_count; ++i)
-    roles.receiver[i] = psr[i] && receives_[i] && lit[i] && facing[i];
+    roles.receiver[i] = f.psr[i] && receives_[i] && f.lit[i] && f.facing[i];
   roles.cap_vertices.assign(item_count, 0);
   roles.silhouette_vertices.assign(item_count, 0);
-  roles.solid = std::move(solid);
+  roles.solid = std::move(f.solid);
   // Small leaves (floors, walls, boxes) get their light-facing planes: the volume of a floor
   // lies below it, whatever its light-view rectangle overlaps.
   roles.front_offsets.assign(1, 0);
   for (size_t i = 0; i < item_count; ++i) {
-    if (options_.refined && i < caster_count && modes[i] != CasterMode::kCulled &&
+    if (options_.refined && i < caster_count && f.modes[i] != CasterMode::kCulled &&
         casters_.sub_objects[i].mesh.face_count() <= kFrontPlaneFaces) {
-      const std::vector<glm::dvec4> planes =
-          front_planes(casters_.sub_objects[i].mesh, silhouettes[i].light_facing, kMaxFrontPlanes);
+      const std::vector<glm::dvec4> planes = front_planes(
+          casters_.sub_objects[i].mesh, f.silhouettes[i].light_facing, kMaxFrontPlanes);
       roles.front_planes.insert(roles.front_planes.end(), planes.begin(), planes.end());
     }
     roles.front_offsets.push_back(static_cast<uint32_t>(roles.front_planes.size()));
@@ -467,46 +540,45 @@ geom::Result<const VolumeBuffers*> Pipeline::build(FrameContext& ctx, Stats& sta
   roles.world_pad = pad_;
   roles.plane_tolerance = plane_tolerance_;
   for (size_t i = 0; i < caster_count; ++i) {
-    roles.caster[i] = modes[i] == CasterMode::kClamped;
-    roles.cap_vertices[i] = 3 * silhouettes[i].cap_triangles();
-    roles.silhouette_vertices[i] = 2 * static_cast<uint32_t>(silhouettes[i].edges.size());
+    roles.caster[i] = f.modes[i] == CasterMode::kClamped;
+    roles.cap_vertices[i] = 3 * f.silhouettes[i].cap_triangles();
+    roles.silhouette_vertices[i] = 2 * static_cast<uint32_t>(f.silhouettes[i].edges.size());
   }
-  // Per view (the one light view, or each cube face), its casters' roles.
-  const int view_count = faces ? 6 : 1;
-  std::vector<Roles> view_roles(view_count, roles);
-  if (faces) {
-    for (int f = 0; f < 6; ++f) {
+  f.view_roles.assign(f.views.size(), roles);
+  if (f.cube) {
+    for (size_t v = 0; v < f.views.size(); ++v) {
       for (size_t i = 0; i < caster_count; ++i)
-        view_roles[f].caster[i] = roles.caster[i] && face_of(i) == f;
+        f.view_roles[v].caster[i] =
+            roles.caster[i] && f.face_of_blocker[casters_.sub_objects[i].blocker] == int(v);
     }
   }
-  auto view_overlaps = [&](int v) -> const Overlaps& {
-    return faces ? face_overlaps_[v] : overlaps_;
-  };
-  // A clamped caster with no visible receiver in its volume casts a shadow nobody sees.
-  // Per blocker, the box of the receivers in its leaves' volumes (discrete end planes).
-  uint64_t culled_unseen = 0;
-  std::vector<geom::Bounds> receiver_boxes(casters_.splits.size());
-  for (int v = 0; v < view_count; ++v) {
+  f.receiver_boxes.assign(casters_.splits.size(), geom::Bounds());
+  for (size_t v = 0; v < f.views.size(); ++v) {
     const std::vector<geom::Bounds> seen =
-        receivers_in_volumes(view_overlaps(v), view_roles[v], boxes_);
+        receivers_in_volumes(f.overlaps[v], f.view_roles[v], boxes_);
     for (size_t i = 0; i < caster_count; ++i) {
-      if (!view_roles[v].caster[i]) continue;
+      if (!f.view_roles[v].caster[i]) continue;
       if (seen[i].empty()) {
-        modes[i] = CasterMode::kCulled;
-        roles.caster[i] = view_roles[v].caster[i] = 0;
-        ++culled_unseen;
+        f.modes[i] = CasterMode::kCulled;
+        roles.caster[i] = f.view_roles[v].caster[i] = 0;
+        ++f.culled_unseen;
       } else {
-        geom::Bounds& box = receiver_boxes[casters_.sub_objects[i].blocker];
+        geom::Bounds& box = f.receiver_boxes[casters_.sub_objects[i].blocker];
         box.extend(seen[i].min);
         box.extend(seen[i].max);
       }
     }
   }
+}
+
+// Continuous clamping (§3.2.1), per view over its casters; also the ranges of kBoth, and
+// the slice queries' far ends.
+void Pipeline::clamp_continuous(const FrameContext& ctx, BuildState& f) const {
   const glm::dmat4 clip = clip_from_world(ctx.frame);
-  auto clamp_in_view = [&](int v) {
-    const geom::LightView& lv = faces ? face_views[v] : view;
-    const auto boxes = view_overlaps(v).light_boxes();
+  std::vector<geom::OccupiedIntervals> per_view;
+  for (size_t v = 0; v < f.views.size(); ++v) {
+    const geom::LightView& lv = f.views[v];
+    const auto boxes = f.overlaps[v].light_boxes();
     geom::OccupiedIntervalOptions interval_options{.vertex_cost = options_.vertex_cost,
                                                    .raster_cost = options_.raster_cost};
     if (options_.vertex_cost > 0.0 && options_.raster_cost > 0.0) {
@@ -514,215 +586,195 @@ geom::Result<const VolumeBuffers*> Pipeline::build(FrameContext& ctx, Stats& sta
         return gap_area_pixels(lv, boxes[caster].rect, z0, z1, clip, ctx.width(), ctx.height());
       };
     }
-    return clamp_intervals(view_overlaps(v), view_roles[v], interval_options);
-  };
-  // Continuous clamping (also the ranges of kBoth, and the slice queries' far ends).
-  geom::OccupiedIntervals intervals;
-  {
-    if (!faces) {
-      intervals = clamp_in_view(0);
-    } else {
-      std::vector<geom::OccupiedIntervals> per_face;
-      for (int f = 0; f < 6; ++f) per_face.push_back(clamp_in_view(f));
-      intervals.offsets.assign(1, 0);
-      for (size_t i = 0; i < item_count; ++i) {
-        if (i < caster_count && face_of(i) >= 0) {
-          const auto mine = per_face[face_of(i)].of(static_cast<uint32_t>(i));
-          intervals.intervals.insert(intervals.intervals.end(), mine.begin(), mine.end());
-        }
-        intervals.offsets.push_back(static_cast<uint32_t>(intervals.intervals.size()));
-      }
-    }
+    per_view.push_back(clamp_intervals(f.overlaps[v], f.view_roles[v], interval_options));
   }
-  clamping_ms += clock.lap();
-  // Discrete clamping (§3.2.2): the occupied slices of every clamped caster.
-  const geom::LightDepth depth = view.depth();
-  // The light depth beyond every receiver, per view (the one view, or each face).
-  auto far_in = [&](const geom::LightView& v) {
-    double out = -1e300;
-    for (const glm::dvec3& c : corners(region_)) out = std::max(out, v.depth().z(c));
-    return out;
-  };
-  const double zfar = far_in(view);
-  std::array<double, 6> face_far{};
-  if (faces) {
-    for (int f = 0; f < 6; ++f) face_far[f] = far_in(face_views[f]);
+  if (!f.cube) {
+    f.intervals = std::move(per_view[0]);
+    return;
   }
-  // Per caster: its view, its light box there, the depth beyond its receivers.
-  auto view_of = [&](size_t caster) { return faces ? std::max(face_of(caster), 0) : 0; };
-  auto box_of = [&](size_t caster) -> const geom::LightSpaceBox& {
-    return faces ? face_overlaps_[view_of(caster)].light_boxes()[caster] : light_boxes[caster];
-  };
-  auto far_of = [&](size_t caster) { return faces ? face_far[view_of(caster)] : zfar; };
-  const double pad = kPadding * scene.bounds.diagonal();
-  const bool discrete = options_.clamping != CcClamping::kContinuous;
-  std::vector<Wedge> wedges;
-  geom::OccupiedIntervals ranges;
-  uint64_t culled_slices = 0, occupied_slices = 0, sliced_casters = 0;
-  if (discrete) {
-    const Slicing slicing =
-        make_slicing(clip_from_world(ctx.frame), ctx.light_world, options_.slices);
-    std::vector<uint8_t> candidates(caster_count, 0);
-    std::vector<double> far_depths(caster_count);
-    std::vector<int> caster_views(caster_count);
-    std::vector<geom::LightSpaceBox> caster_boxes(caster_count);
-    for (size_t i = 0; i < caster_count; ++i) {
-      candidates[i] = roles.caster[i];
-      caster_views[i] = view_of(i);
-      caster_boxes[i] = box_of(i);
-      const auto mine = intervals.of(static_cast<uint32_t>(i));
-      // No receiver in the volume beyond its last interval.
-      far_depths[i] = mine.empty() ? far_of(i) : mine.back().z1;
+  const size_t caster_count = casters_.sub_objects.size();
+  f.intervals.offsets.assign(1, 0);
+  for (size_t i = 0; i < boxes_.size(); ++i) {
+    if (i < caster_count && f.face_of_blocker[casters_.sub_objects[i].blocker] >= 0) {
+      const auto mine = per_view[f.view_of(casters_, i)].of(static_cast<uint32_t>(i));
+      f.intervals.intervals.insert(f.intervals.intervals.end(), mine.begin(), mine.end());
     }
-    const std::span<const geom::LightView> views =
-        faces ? std::span<const geom::LightView>(face_views) : std::span(&view, 1);
-    geom::Result<std::vector<uint8_t>> flags = slice_queries_.occupied(ctx, slicing,
-                                                                       {.views = views,
-                                                                        .view_of = caster_views,
-                                                                        .light_boxes = caster_boxes,
-                                                                        .candidates = candidates,
-                                                                        .far_depths = far_depths,
-                                                                        .depth_margin = pad});
-    if (!flags) return flags.error();
-    clock.lap();  // GPU time, booked by the pass timer
-    // Per blocker, the union of its leaves' occupied slices and (kBoth) of their continuous
-    // intervals: one wedge and one list of ranges for all its leaves, so that their shared
-    // edges merge (cc/volumes.hpp). kDiscrete: the whole ray, as sv-zfail's.
-    const size_t k = static_cast<size_t>(slicing.count);
-    const size_t blocker_count = casters_.splits.size();
-    std::vector<uint8_t> blocker_flags(blocker_count * k, 0);
-    constexpr double kInf = std::numeric_limits<double>::infinity();
-    std::vector<std::vector<geom::DepthInterval>> unions(blocker_count);
-    for (size_t i = 0; i < caster_count; ++i) {
-      if (!candidates[i]) continue;
-      const std::span<const uint8_t> mine = std::span(*flags).subspan(i * k, k);
-      uint64_t occupied = 0;
-      for (uint8_t f : mine) occupied += f;
-      occupied_slices += occupied;
-      ++sliced_casters;
-      if (occupied == 0) {
-        // No visible surface point lies in the caster's shadow region (§3.1's PSR test
-        // made per pixel): its volume changes no pixel.
-        modes[i] = CasterMode::kCulled;
-        ++culled_slices;
-        continue;
-      }
-      const uint32_t b = casters_.sub_objects[i].blocker;
-      for (size_t s = 0; s < k; ++s) blocker_flags[b * k + s] |= mine[s];
-      if (options_.clamping == CcClamping::kBoth) {
-        const auto mine = intervals.of(static_cast<uint32_t>(i));
-        unions[b].insert(unions[b].end(), mine.begin(), mine.end());
-      }
-    }
-    for (std::vector<geom::DepthInterval>& u : unions) {
-      std::sort(u.begin(), u.end(), [](const auto& a, const auto& b) { return a.z0 < b.z0; });
-      std::vector<geom::DepthInterval> merged;
-      for (const geom::DepthInterval& iv : u) {
-        if (!merged.empty() && iv.z0 <= merged.back().z1) {
-          merged.back().z1 = std::max(merged.back().z1, iv.z1);
-        } else {
-          merged.push_back(iv);
-        }
-      }
-      u = std::move(merged);
-    }
-    wedges.resize(caster_count);
-    ranges.offsets.assign(1, 0);
-    const geom::DepthInterval whole_ray{-kInf, kInf};
-    for (size_t i = 0; i < caster_count; ++i) {
-      if (modes[i] == CasterMode::kClamped) {
-        const uint32_t b = casters_.sub_objects[i].blocker;
-        wedges[i] = occupied_wedge(slicing, std::span(blocker_flags).subspan(b * k, k));
-        for (int j = 0; j < wedges[i].count; ++j) wedges[i].planes[j].w += kSliceOffset * pad;
-        if (options_.clamping == CcClamping::kBoth && !unions[b].empty()) {
-          ranges.intervals.insert(ranges.intervals.end(), unions[b].begin(), unions[b].end());
-        } else {
-          ranges.intervals.push_back(whole_ray);
-        }
-      }
-      ranges.offsets.push_back(static_cast<uint32_t>(ranges.intervals.size()));
-    }
+    f.intervals.offsets.push_back(static_cast<uint32_t>(f.intervals.intervals.size()));
   }
-  clamping_ms += clock.lap();
+}
 
-  // The volumes (§3.3).
-  std::vector<double> receiver_depths;
-  if (faces) {
-    for (int f : face_of_blocker) receiver_depths.push_back(face_far[std::max(f, 0)] + 2.0 * pad);
+// Discrete clamping (§3.2.2): the occupied slices of every clamped caster, then per blocker
+// one wedge and one list of ranges for all its leaves.
+geom::Status Pipeline::clamp_discrete(FrameContext& ctx, BuildState& f) {
+  if (options_.clamping == CcClamping::kContinuous) return {};
+  const size_t caster_count = casters_.sub_objects.size();
+  const double pad = kPadding * ctx.scene.bounds.diagonal();
+  const Slicing slicing =
+      make_slicing(clip_from_world(ctx.frame), ctx.light_world, options_.slices);
+  std::vector<uint8_t> candidates(caster_count, 0);
+  std::vector<double> far_depths(caster_count);
+  std::vector<int> caster_views(caster_count);
+  std::vector<geom::LightSpaceBox> caster_boxes(caster_count);
+  for (size_t i = 0; i < caster_count; ++i) {
+    candidates[i] = f.roles.caster[i];
+    caster_views[i] = f.view_of(casters_, i);
+    caster_boxes[i] = f.overlaps[caster_views[i]].light_boxes()[i];
+    const auto mine = f.intervals.of(static_cast<uint32_t>(i));
+    // No receiver in the volume beyond its last interval.
+    far_depths[i] = mine.empty() ? f.far[caster_views[i]] : mine.back().z1;
   }
-  // The z-pass group: casters whose light rays miss the eye and its near plane.
+  geom::Result<std::vector<uint8_t>> flags = slice_queries_.occupied(ctx, slicing,
+                                                                     {.views = f.views,
+                                                                      .view_of = caster_views,
+                                                                      .light_boxes = caster_boxes,
+                                                                      .candidates = candidates,
+                                                                      .far_depths = far_depths,
+                                                                      .depth_margin = pad});
+  if (!flags) return flags.error();
+  f.clock.lap();  // GPU time, booked by the pass timer
+  // Per blocker, the union of its leaves' occupied slices and (kBoth) of their continuous
+  // intervals: one wedge and one list of ranges for all its leaves, so that their shared
+  // edges merge (cc/volumes.hpp). kDiscrete: the whole ray, as sv-zfail's.
+  const size_t k = static_cast<size_t>(slicing.count);
+  const size_t blocker_count = casters_.splits.size();
+  std::vector<uint8_t> blocker_flags(blocker_count * k, 0);
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::vector<std::vector<geom::DepthInterval>> unions(blocker_count);
+  for (size_t i = 0; i < caster_count; ++i) {
+    if (!candidates[i]) continue;
+    const std::span<const uint8_t> mine = std::span(*flags).subspan(i * k, k);
+    uint64_t occupied = 0;
+    for (uint8_t flag : mine) occupied += flag;
+    f.occupied_slices += occupied;
+    ++f.sliced_casters;
+    if (occupied == 0) {
+      // No visible surface point lies in the caster's shadow region (§3.1's PSR test
+      // made per pixel): its volume changes no pixel.
+      f.modes[i] = CasterMode::kCulled;
+      ++f.culled_slices;
+      continue;
+    }
+    const uint32_t b = casters_.sub_objects[i].blocker;
+    for (size_t s = 0; s < k; ++s) blocker_flags[b * k + s] |= mine[s];
+    if (options_.clamping == CcClamping::kBoth) {
+      const auto intervals = f.intervals.of(static_cast<uint32_t>(i));
+      unions[b].insert(unions[b].end(), intervals.begin(), intervals.end());
+    }
+  }
+  for (std::vector<geom::DepthInterval>& u : unions) {
+    std::sort(u.begin(), u.end(), [](const auto& a, const auto& b) { return a.z0 < b.z0; });
+    std::vector<geom::DepthInterval> merged;
+    for (const geom::DepthInterval& iv : u) {
+      if (!merged.empty() && iv.z0 <= merged.back().z1) {
+        merged.back().z1 = std::max(merged.back().z1, iv.z1);
+      } else {
+        merged.push_back(iv);
+      }
+    }
+    u = std::move(merged);
+  }
+  f.wedges.resize(caster_count);
+  f.ranges.offsets.assign(1, 0);
+  const geom::DepthInterval whole_ray{-kInf, kInf};
+  for (size_t i = 0; i < caster_count; ++i) {
+    if (f.modes[i] == CasterMode::kClamped) {
+      const uint32_t b = casters_.sub_objects[i].blocker;
+      f.wedges[i] = occupied_wedge(slicing, std::span(blocker_flags).subspan(b * k, k));
+      for (int j = 0; j < f.wedges[i].count; ++j) f.wedges[i].planes[j].w += kSliceOffset * pad;
+      if (options_.clamping == CcClamping::kBoth && !unions[b].empty()) {
+        f.ranges.intervals.insert(f.ranges.intervals.end(), unions[b].begin(), unions[b].end());
+      } else {
+        f.ranges.intervals.push_back(whole_ray);
+      }
+    }
+    f.ranges.offsets.push_back(static_cast<uint32_t>(f.ranges.intervals.size()));
+  }
+  return {};
+}
+
+// The volumes (§3.3), with the z-pass group: casters whose light rays miss the eye and its
+// near plane.
+void Pipeline::build_volumes_of(const FrameContext& ctx, BuildState& f) {
+  const GpuScene& scene = ctx.scene;
+  const size_t caster_count = casters_.sub_objects.size();
+  const double pad = kPadding * scene.bounds.diagonal();
+  std::vector<double> receiver_depths;
+  if (f.cube) {
+    for (int k : f.face_of_blocker) receiver_depths.push_back(f.far[std::max(k, 0)] + 2.0 * pad);
+  }
   std::vector<uint8_t> eye_off_rays;
   if (options_.zpass_outside) {
     std::array<geom::LightSpaceBox, 6> eye_in_view;
-    for (int v = 0; v < view_count; ++v)
-      eye_in_view[v] = geom::project_bounds(faces ? face_views[v] : view, eye_reach);
+    for (size_t v = 0; v < f.views.size(); ++v)
+      eye_in_view[v] = geom::project_bounds(f.views[v], f.eye_reach);
     eye_off_rays.resize(caster_count);
-    for (size_t i = 0; i < caster_count; ++i)
-      eye_off_rays[i] = off_rays(box_of(i), eye_in_view[view_of(i)]);
+    for (size_t i = 0; i < caster_count; ++i) {
+      const int v = f.view_of(casters_, i);
+      eye_off_rays[i] = off_rays(f.overlaps[v].light_boxes()[i], eye_in_view[v]);
+    }
   }
   // The convex blockers that the eye and its near plane stay outside of.
   std::vector<ConvexSolid> solids_outside_eye;
   for (size_t k = 0; k < solids_.size() && options_.zpass_outside; ++k) {
-    if (eye_outside[cutters_[k]]) solids_outside_eye.push_back(solids_[k]);
+    if (f.eye_outside[cutters_[k]]) solids_outside_eye.push_back(solids_[k]);
   }
+  const bool discrete = options_.clamping != CcClamping::kContinuous;
   const std::vector<geom::VolumeGeometry> soups = build_soup_volumes(scene, ctx.light_world);
-  BuildCounts counts;
   volumes_ = build_volumes(
       casters_,
       {.light_world = ctx.light_world,
-       .depth = depth,
-       .blocker_depths = face_depths,
-       .modes = modes,
-       .silhouettes = silhouettes,
-       .intervals = discrete ? nullptr : &intervals,
-       .wedges = wedges,
-       .ranges = &ranges,
-       .receiver_depth = zfar + 2.0 * pad,
+       .depth = f.view.depth(),
+       .blocker_depths = f.face_depths,
+       .modes = f.modes,
+       .silhouettes = f.silhouettes,
+       .intervals = discrete ? nullptr : &f.intervals,
+       .wedges = f.wedges,
+       .ranges = &f.ranges,
+       .receiver_depth = f.zfar + 2.0 * pad,
        .blocker_receiver_depths = receiver_depths,
-       .receiver_boxes = options_.refined ? std::span<const geom::Bounds>(receiver_boxes)
+       .receiver_boxes = options_.refined ? std::span<const geom::Bounds>(f.receiver_boxes)
                                           : std::span<const geom::Bounds>(),
        .planes_through_eye = kSliceOffset == 0.0,
-       .eye = options_.zpass_outside ? eye_reach : geom::Bounds(),
+       .eye = options_.zpass_outside ? f.eye_reach : geom::Bounds(),
        .eye_off_rays = eye_off_rays,
-       .around_light = around_light,
+       .around_light = f.around_light,
        .solids = solids_outside_eye,
        .solid_margin = kSolidMargin * scene.bounds.diagonal(),
        .soups = soups},
-      counts);
-  stats.cpu_ms.emplace_back("cc_culling", culling_ms);
-  stats.cpu_ms.emplace_back("cc_clamping", clamping_ms);
-  stats.cpu_ms.emplace_back("cc_volume_geometry", clock.lap());
+      f.counts);
+}
 
+void Pipeline::add_stats(const BuildState& f, Stats& stats) const {
+  const size_t caster_count = casters_.sub_objects.size();
   uint64_t receivers_visible = 0;
-  for (uint8_t v : roles.receiver) receivers_visible += v;
+  for (uint8_t v : f.roles.receiver) receivers_visible += v;
   auto extra = [&](const char* name, double value) { stats.extra.emplace_back(name, value); };
   extra("casters", static_cast<double>(caster_count));
-  extra("casters_culled", static_cast<double>(culled_light + culled_unseen + culled_slices));
-  extra("casters_culled_light", static_cast<double>(culled_light));  // spot cone, PSC queries
-  extra("casters_culled_unseen", static_cast<double>(culled_unseen));
-  add_volume_stats(counts, stats);
+  extra("casters_culled", static_cast<double>(f.culled_light + f.culled_unseen + f.culled_slices));
+  extra("casters_culled_light", static_cast<double>(f.culled_light));  // spot cone, PSC queries
+  extra("casters_culled_unseen", static_cast<double>(f.culled_unseen));
+  add_volume_stats(f.counts, stats);
   if (options_.clamping != CcClamping::kContinuous) {
     extra("slices", static_cast<double>(options_.slices));
     extra("slices_occupied_per_caster",
-          static_cast<double>(occupied_slices) /
-              static_cast<double>(std::max<uint64_t>(sliced_casters, 1)));
-    extra("casters_culled_slices", static_cast<double>(culled_slices));
-    extra("plane_ends", static_cast<double>(counts.plane_ends));
-    extra("depth_ends", static_cast<double>(counts.depth_ends));
+          static_cast<double>(f.occupied_slices) /
+              static_cast<double>(std::max<uint64_t>(f.sliced_casters, 1)));
+    extra("casters_culled_slices", static_cast<double>(f.culled_slices));
+    extra("plane_ends", static_cast<double>(f.counts.plane_ends));
+    extra("depth_ends", static_cast<double>(f.counts.depth_ends));
   }
-  extra("box_ends", static_cast<double>(counts.box_ends));
-  extra("casters_zpass", static_cast<double>(counts.zpass_casters));
-  extra("caps_buried", static_cast<double>(counts.buried_caps));
-  extra("receiver_tiles", static_cast<double>(item_count - caster_count));
+  extra("box_ends", static_cast<double>(f.counts.box_ends));
+  extra("casters_zpass", static_cast<double>(f.counts.zpass_casters));
+  extra("caps_buried", static_cast<double>(f.counts.buried_caps));
+  extra("receiver_tiles", static_cast<double>(boxes_.size() - caster_count));
   extra("receivers_visible", static_cast<double>(receivers_visible));
   uint64_t sap_pairs = 0, sap_swaps = 0;
-  for (int v = 0; v < view_count; ++v) {
-    sap_pairs += view_overlaps(v).pairs().size();
-    sap_swaps += view_overlaps(v).sweep_stats().swaps;
+  for (const Overlaps& o : f.overlaps) {
+    sap_pairs += o.pairs().size();
+    sap_swaps += o.sweep_stats().swaps;
   }
   extra("sap_pairs", static_cast<double>(sap_pairs));
   extra("sap_swaps", static_cast<double>(sap_swaps));
-  return &volumes_;
 }
 
 }  // namespace shadow::cc

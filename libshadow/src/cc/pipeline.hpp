@@ -75,6 +75,22 @@ class Pipeline {
   std::vector<geom::Bounds> grown_for_light(const geom::LightView& view,
                                             std::span<const geom::LightSpaceBox> light_boxes) const;
 
+  // build's phases, in order, over one frame's working state (pipeline.cpp).
+  struct BuildState;
+  // The light's views (§3.4: a point light's six cube faces), boxes and overlaps in each.
+  void view_light(const FrameContext& ctx, BuildState& f);
+  // §3.1: casters outside the light's cone, PSR by occlusion queries, PSC optionally.
+  geom::Status cull(FrameContext& ctx, BuildState& f);
+  // The receivers and each view's casters; casters with no receiver in their volume culled.
+  void find_receivers(BuildState& f) const;
+  // §3.2.1: the occupied depth intervals of every clamped caster, in its view.
+  void clamp_continuous(const FrameContext& ctx, BuildState& f) const;
+  // §3.2.2-3.2.3 (with --cc discrete|both): the occupied slices, a wedge per blocker.
+  geom::Status clamp_discrete(FrameContext& ctx, BuildState& f);
+  // §3.3: the clamped and standard volumes, uploaded into volumes_.
+  void build_volumes_of(const FrameContext& ctx, BuildState& f);
+  void add_stats(const BuildState& f, Stats& stats) const;
+
   Options options_;
   Casters casters_;
   // Items: the casters, then receiver tiles (of large casters and of receiver-only objects).
