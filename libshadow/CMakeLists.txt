@@ -1,4 +1,22 @@
 # libshadow: the renderer (OpenGL 4.5 through EGL, Embree reference). One source file per line.
+#
+# Layout (methods/ use cc/, izb/ and volumes/; nothing outside methods/ includes a method):
+#   include/shadow/  public: renderer, frame, method registry, stats, image and mask, ray_traced
+#   src/             the frame loop: renderer.cpp (Renderer), frame_context.* (FrameTargets,
+#                    FrameContext, the shading resolve), gpu_scene, light_view, depth_map,
+#                    eye_depth, and the sources of the public headers (frame, image, stats,
+#                    ray_traced: everything Embree)
+#   src/gl/          context (EGL headless, GLFW window), object handles, programs and shader
+#                    sources, the pass timer, the program cache
+#   src/volumes/     the shared shadow-volume buffers and their counting passes (buffers.*), and
+#                    passes.hpp: one pass-state row per stencil-volume pass of every method
+#   src/cc/          CC shadow volumes (Lloyd et al. 2004), by the paper's sections: casters (k-d
+#                    sub-objects and silhouettes), culling (3.1), clamping (3.2.1), slicing
+#                    (3.2.2-3.2.3), volumes (3.3), pipeline (one frame, in 4's order), costs (V > R)
+#   src/izb/         the irregular z-buffer's grid of lists (Johnson et al. 2005) and its CPU back end
+#   src/methods/     one file per method, and the registry: shadow_map, stencil_volume, hybrid,
+#                    cc_volume, irregular_zbuffer, reference (rt)
+#   shaders/         GLSL, embedded into the library at build time
 find_library(EGL_LIBRARY EGL REQUIRED)
 
 # GLSL sources, embedded as string literals into a generated .cpp in the build dir.
