@@ -77,6 +77,20 @@ inline constexpr GLuint kMapDecidedBit = 0x80;
 inline constexpr GLuint kMapShadowedBit = 0x40;
 inline constexpr GLuint kMaskedCountBits = 0x3F;
 
+// A row with one state changed, for the variants below.
+constexpr PassState with_depth_write(PassState pass) {
+  pass.depth_write = true;
+  return pass;
+}
+constexpr PassState with_depth_bounds(PassState pass) {
+  pass.depth_bounds = true;
+  return pass;
+}
+constexpr PassState reading_stencil(PassState pass, GLuint read_mask) {
+  pass.stencil_read_mask = read_mask;
+  return pass;
+}
+
 // clang-format off
 
 // Primary visibility for every method, and the depth the volume passes test against; the
@@ -120,15 +134,7 @@ inline constexpr PassState kComputationMask[2] = {
      .front = {GL_KEEP, GL_KEEP, GL_REPLACE}, .back = {GL_KEEP, GL_KEEP, GL_REPLACE}},
 };
 inline constexpr PassState kComputationMaskWithDepth[2] = {
-    {.name = "computation_mask", .depth_test = true, .depth_func = GL_ALWAYS,
-     .depth_write = true, .stencil_test = true, .stencil_func = GL_ALWAYS, .stencil_ref = 0xC0,
-     .stencil_write_mask = kMapDecidedBit,
-     .front = {GL_KEEP, GL_KEEP, GL_REPLACE}, .back = {GL_KEEP, GL_KEEP, GL_REPLACE}},
-    {.name = "computation_mask", .depth_test = true, .depth_func = GL_ALWAYS,
-     .depth_write = true, .stencil_test = true, .stencil_func = GL_ALWAYS, .stencil_ref = 0xC0,
-     .stencil_write_mask = kMapShadowedBit,
-     .front = {GL_KEEP, GL_KEEP, GL_REPLACE}, .back = {GL_KEEP, GL_KEEP, GL_REPLACE}},
-};
+    with_depth_write(kComputationMask[0]), with_depth_write(kComputationMask[1])};
 
 // The hybrid's volumes: z-fail where the map does not decide (bit 7 clear), counting in the
 // low six bits; with the extension also inside the depth bounds (the paper's mask).
@@ -137,11 +143,8 @@ inline constexpr PassState kMaskedZFailVolumes = {
     .depth_clamp = kVolumeDepthClamp, .stencil_test = true, .stencil_func = GL_EQUAL,
     .stencil_read_mask = kMapDecidedBit, .stencil_write_mask = kMaskedCountBits,
     .front = kZFailVolumes.front, .back = kZFailVolumes.back};
-inline constexpr PassState kMaskedZFailVolumesDepthBounds = {
-    .name = "stencil_volumes", .depth_test = true, .depth_func = eye_depth::kNearer,
-    .depth_clamp = kVolumeDepthClamp, .stencil_test = true, .stencil_func = GL_EQUAL,
-    .stencil_read_mask = kMapDecidedBit, .stencil_write_mask = kMaskedCountBits,
-    .front = kZFailVolumes.front, .back = kZFailVolumes.back, .depth_bounds = true};
+inline constexpr PassState kMaskedZFailVolumesDepthBounds =
+    with_depth_bounds(kMaskedZFailVolumes);
 
 // The 32-bit recount for when the stencil could wrap (count_volumes_wide): the volumes add
 // +-1 with image atomics where z-fail's depth test fails or z-pass's passes (no stencil
@@ -170,16 +173,9 @@ inline constexpr WidePasses kMaskedWidePasses = {
              .front = {GL_KEEP, GL_KEEP, GL_REPLACE}, .back = {GL_KEEP, GL_KEEP, GL_REPLACE}},
 };
 inline constexpr WidePasses kMaskedWidePassesDepthBounds = {
-    .zfail = {.name = "wide_count", .depth_test = true, .depth_func = eye_depth::kFartherOrEqual,
-              .depth_clamp = kVolumeDepthClamp, .stencil_test = true, .stencil_func = GL_EQUAL,
-              .stencil_read_mask = kMapDecidedBit, .stencil_write_mask = kMaskedCountBits,
-              .depth_bounds = true},
+    .zfail = with_depth_bounds(kMaskedWidePasses.zfail),
     .zpass = {},
-    .mark = {.name = "wide_mark", .stencil_test = true, .stencil_func = GL_ALWAYS,
-             .stencil_ref = 0xFF, .stencil_write_mask = kMaskedCountBits,
-             .front = {GL_KEEP, GL_KEEP, GL_REPLACE}, .back = {GL_KEEP, GL_KEEP, GL_REPLACE},
-             .depth_bounds = true},
-};
+    .mark = with_depth_bounds(kMaskedWidePasses.mark)};
 
 // Untimed fragment counts (count_volume_fragments): every fragment, then those in front of
 // the visible surface; the stencil is left alone.
@@ -197,11 +193,8 @@ inline constexpr PassState kStencilShade[2] = {
     {.name = "shade", .color_write = true, .stencil_test = true, .stencil_func = GL_NOTEQUAL},
 };
 inline constexpr PassState kMaskedStencilShade[2] = {
-    {.name = "shade", .color_write = true, .stencil_test = true, .stencil_func = GL_EQUAL,
-     .stencil_read_mask = 0xFF & ~kMapDecidedBit},
-    {.name = "shade", .color_write = true, .stencil_test = true, .stencil_func = GL_NOTEQUAL,
-     .stencil_read_mask = 0xFF & ~kMapDecidedBit},
-};
+    reading_stencil(kStencilShade[0], 0xFF & ~kMapDecidedBit),
+    reading_stencil(kStencilShade[1], 0xFF & ~kMapDecidedBit)};
 
 // --viz volumes: the volumes blended over the image, hidden by the scene.
 inline constexpr PassState kVolumeOverlay = {
