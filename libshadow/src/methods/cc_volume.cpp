@@ -6,109 +6,49 @@
 // from the light, with the stencil variant), §3.2.1 continuous clamping to occupied depth
 // intervals (light-space boxes, incremental sweep-and-prune, the V > R merge heuristic with
 // costs measured on this machine), §3.2.2-3.2.3 discrete clamping (--cc discrete|both:
-// slicing planes through the eye, conservative, cc_slicing.cpp), §3.3 clamped volumes with shared
+// slicing planes through the eye, conservative, cc/slicing.cpp), §3.3 clamped volumes with shared
 // sub-object edges merged, §3.4 a point light's six cube faces as CC frusta (standard volumes
 // only for blockers around the light). The volumes are
 // drawn with Everitt-Kilgard z-fail (methods/stencil_volume.cpp), so the mask is sv-zfail's. The
-// per-frame pipeline lives in cc_volumes.cpp (culling: cc_culling.cpp, clamping: cc_clamping.cpp,
-// geometry: cc_geometry.cpp), so that other volume methods can reuse it.
+// per-frame pipeline lives in cc/pipeline.cpp (culling: cc/culling.cpp, clamping: cc/clamping.cpp,
+// geometry: cc/volumes.cpp), so that other volume methods can reuse it.
 #include <algorithm>
 #include <chrono>
 #include <memory>
 
-#include "cc_costs.hpp"
-#include "cc_volumes.hpp"
+#include "cc/costs.hpp"
+#include "cc/pipeline.hpp"
 #include "eye_depth.hpp"
 #include "frame_context.hpp"
-#include "methods/volume_geometry.hpp"
 #include "shadow/method.hpp"
+#include "volumes/buffers.hpp"
+#include "volumes/passes.hpp"
 
 namespace shadow {
 namespace {
 
-struct StencilFace {
-  GLenum stencil_fail, depth_fail, depth_pass;  // glStencilOpSeparate's three ops
-};
-
-enum class Group {
-  kNone,   // the renderer's G-buffer or shading pass
-  kZFail,  // the volumes the eye may be in: sides and caps
-  kZPass,  // the volumes the eye and its near plane are outside of (VolumeBuffers)
-};
-
-// One GPU pass, all its state in one row (STYLE.md point 5).
-struct Pass {
-  const char* name = "";
-  Group group = Group::kNone;
-  GLenum depth_func = eye_depth::kNearer;
-  bool depth_write = false;
-  bool stencil_test = false;
-  StencilFace front = {GL_KEEP, GL_KEEP, GL_KEEP};  // counter-clockwise in window space
-  StencilFace back = {GL_KEEP, GL_KEEP, GL_KEEP};
-};
-
-constexpr const char* kVolumePassName = "stencil_volumes";  // both groups, timed as one
-
-// clang-format off
 // The culling queries (cc_eye_queries, cc_light_depth, cc_light_queries) and, with discrete
-// clamping, the slice queries (cc_slice_queries) run first, inside
-// CcVolumes::build (§4: occlusion queries make the CPU wait, so they go before the volumes).
-// Then z-fail exactly as sv-zfail: the clamped volumes are closed, so counting the faces
-// behind the visible surface still gives the winding number of the surface point. The
-// volumes that neither the eye nor its near plane lies in are counted z-pass, in front of
-// the surface, into the same stencil (the paper ran z-pass where it was faster, §4): their
-// near caps on the casters' own lit faces and their caps at infinity are then never crossed
-// on the way to a visible point, and are not drawn (cc_geometry.hpp). Both draws are one
-// timed pass.
-constexpr Pass kPasses[] = {
-    {.name = "gbuffer", .group = Group::kNone, .depth_func = eye_depth::kNearer,
-     .depth_write = true},
-    {.name = kVolumePassName, .group = Group::kZFail, .depth_func = eye_depth::kNearer,
-     .depth_write = false, .stencil_test = true,
-     .front = {GL_KEEP, GL_DECR_WRAP, GL_KEEP},   // depth fail: -1
-     .back = {GL_KEEP, GL_INCR_WRAP, GL_KEEP}},   // depth fail: +1
-    {.name = kVolumePassName, .group = Group::kZPass, .depth_func = eye_depth::kNearer,
-     .depth_write = false, .stencil_test = true,
-     .front = {GL_KEEP, GL_KEEP, GL_INCR_WRAP},   // depth pass: +1
-     .back = {GL_KEEP, GL_KEEP, GL_DECR_WRAP}},   // depth pass: -1
-    {.name = "shade", .group = Group::kNone},  // stencil EQUAL 0 lit, NOTEQUAL 0 shadowed
-};
-// clang-format on
-
-void apply(const Pass& pass) {
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(pass.depth_func);
-  glDepthMask(pass.depth_write ? GL_TRUE : GL_FALSE);
-  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-  glEnable(GL_STENCIL_TEST);
-  glStencilMask(0xFF);
-  glStencilFunc(GL_ALWAYS, 0, 0xFF);
-  glStencilOpSeparate(GL_FRONT, pass.front.stencil_fail, pass.front.depth_fail,
-                      pass.front.depth_pass);
-  glStencilOpSeparate(GL_BACK, pass.back.stencil_fail, pass.back.depth_fail, pass.back.depth_pass);
-  glDisable(GL_POLYGON_OFFSET_FILL);
-  glDisable(GL_CULL_FACE);  // two-sided stencil needs both faces
-  glFrontFace(GL_CCW);
-}
-
-// The volume passes (both groups), each in its state.
+// clamping, the slice queries (cc_slice_queries) run first, inside cc::Pipeline::build (§4:
+// occlusion queries make the CPU wait, so they go before the volumes). Then z-fail exactly as
+// sv-zfail: the clamped volumes are closed, so counting the faces behind the visible surface
+// still gives the winding number of the surface point. The volumes that neither the eye nor
+// its near plane lies in are counted z-pass, in front of the surface, into the same stencil
+// (the paper ran z-pass where it was faster, §4): their near caps on the casters' own lit
+// faces and their caps at infinity are then never crossed on the way to a visible point, and
+// are not drawn (cc/volumes.hpp). Both draws are one timed pass, in the kZFailVolumes and
+// kZPassVolumes rows of volumes/passes.hpp.
 void draw_counted(const VolumeBuffers& volumes) {
-  for (const Pass& pass : kPasses) {
-    if (pass.group == Group::kNone) continue;
-    apply(pass);
-    if (pass.group == Group::kZFail) {
-      draw_volume_buffers(volumes, true);
-    } else {
-      draw_zpass_volume_buffers(volumes);
-    }
-  }
+  apply(kZFailVolumes);
+  draw_volume_buffers(volumes, true);
+  apply(kZPassVolumes);
+  draw_zpass_volume_buffers(volumes);
 }
 
 // The V > R heuristic's costs, measured as §3.2.1 says: "rendering at a low resolution, e.g.
 // 10x10, gives an estimate of v. Rendering at high resolution and subtracting v gives an
 // estimate of r." The typical set is the first frame's own volumes, drawn in the z-fail
 // state into a depth-stencil target of their own (the frame's stencil stays untouched).
-// Measured once per machine (GL renderer) and stored (cc_costs.hpp).
+// Measured once per machine (GL renderer) and stored (cc/costs.hpp).
 
 constexpr int kCalibrationSmall = 10;
 constexpr int kCalibrationWidth = 1024;
@@ -142,12 +82,11 @@ double time_volumes(const gl::Program& program, const glm::mat4& clip_from_world
         best, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                   .count());
   }
-  glDisable(GL_STENCIL_TEST);
   return best;
 }
 
-VolumeCosts calibrate(FrameContext& ctx, const gl::Program& program, const VolumeBuffers& volumes,
-                      uint64_t fragments) {
+cc::VolumeCosts calibrate(FrameContext& ctx, const gl::Program& program,
+                          const VolumeBuffers& volumes, uint64_t fragments) {
   const double small =
       time_volumes(program, ctx.clip_from_world, volumes, kCalibrationSmall, kCalibrationSmall);
   // At one size whatever the frame's, so that the stored r does not depend on the size of
@@ -159,7 +98,7 @@ VolumeCosts calibrate(FrameContext& ctx, const gl::Program& program, const Volum
                                     kCalibrationHeight / ctx.pixels());
   const double vertices = static_cast<double>(volumes.side_index_count + volumes.cap_index_count +
                                               volumes.zpass_index_count);
-  VolumeCosts costs;
+  cc::VolumeCosts costs;
   costs.vertex_ms = vertices > 0.0 ? small / vertices : 0.0;
   costs.pixel_ms =
       fragments > 0 ? std::max(full - small, 0.0) / static_cast<double>(fragments) : 0.0;
@@ -171,10 +110,10 @@ class CcVolume final : public Method {
   explicit CcVolume(const MethodOptions& options) : options_(options) {}
 
   geom::Status prepare(const GpuScene& scene) override {
-    CcOptions cc = cc_options(options_);
-    cc.zpass_outside = !options_.cc_zfail;
-    volumes_.prepare(scene, cc);
-    if (const std::optional<VolumeCosts> stored = load_volume_costs(gl::renderer_name())) {
+    cc::Options cc_options = cc::options_for(options_);
+    cc_options.zpass_outside = !options_.cc_zfail;
+    volumes_.prepare(scene, cc_options);
+    if (const std::optional<cc::VolumeCosts> stored = cc::load_volume_costs(gl::renderer_name())) {
       costs_ = *stored;
       volumes_.set_costs(costs_.vertex_ms, costs_.pixel_ms);
       calibrated_ = true;
@@ -195,19 +134,17 @@ class CcVolume final : public Method {
     gl::set_uniform(**program, "u_clip_from_world", ctx.clip_from_world);
     const bool wide = needs_wide_count(ctx, kStencilRange, stats);
     geom::Status counted;
-    ctx.timer.begin(kVolumePassName);
+    ctx.timer.begin(kZFailVolumes.name);  // both groups, timed as one
     if (wide) {
       const WideDraw draws[] = {
           {.zfail = true, .draw = [&] { draw_volume_buffers(volumes, true); }},
           {.zfail = false, .draw = [&] { draw_zpass_volume_buffers(volumes); }}};
-      counted = count_volumes_wide(ctx, draws, 0xFF);
+      counted = count_volumes_wide(ctx, draws, kWidePasses);
     } else {
       draw_counted(volumes);
     }
     ctx.timer.end();
     if (!counted) return counted;
-    glDisable(GL_STENCIL_TEST);
-    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     stats.volume_triangles = volumes.triangle_count(true);
     geom::Status shaded = ctx.resolve({.visibility = Visibility::kStencil});
     if (!shaded) return shaded;
@@ -248,16 +185,16 @@ class CcVolume final : public Method {
     costs_ = calibrate(ctx, program, volumes, fragments);
     volumes_.set_costs(costs_.vertex_ms, costs_.pixel_ms);
     calibrated_ = true;
-    (void)store_volume_costs(gl::renderer_name(),
-                             costs_);  // best effort: else measured next run too
+    (void)cc::store_volume_costs(gl::renderer_name(),
+                                 costs_);  // best effort: else measured next run too
     return {};
   }
 
   MethodOptions options_;
-  CcVolumes volumes_;
-  VolumeCosts costs_;
+  cc::Pipeline volumes_;
+  cc::VolumeCosts costs_;
   bool calibrated_ = false;
-  bool stored_ = false;  // the costs came from the store (cc_costs.hpp), not this run
+  bool stored_ = false;  // the costs came from the store (cc/costs.hpp), not this run
 };
 
 }  // namespace

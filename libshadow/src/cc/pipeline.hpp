@@ -14,20 +14,20 @@
 
 #include <glm/vec4.hpp>
 
-#include "cc_clamping.hpp"
-#include "cc_culling.hpp"
-#include "cc_geometry.hpp"
-#include "cc_slicing.hpp"
+#include "cc/clamping.hpp"
+#include "cc/culling.hpp"
+#include "cc/slicing.hpp"
+#include "cc/volumes.hpp"
 #include "frame_context.hpp"
 #include "geom/error.hpp"
 #include "gpu_scene.hpp"
-#include "methods/volume_geometry.hpp"
 #include "shadow/method.hpp"
 #include "shadow/stats.hpp"
+#include "volumes/buffers.hpp"
 
-namespace shadow {
+namespace shadow::cc {
 
-struct CcOptions {
+struct Options {
   bool culling = true;            // PSR culling (§3.1): receivers and casters nobody sees
   bool light_culling = false;     // PSC culling by light-view occlusion queries
   bool stencil_culling = true;    // with light_culling: only casters over shadowed PSR
@@ -46,14 +46,14 @@ struct CcOptions {
   bool zpass_outside = false;
 };
 
-// The CcOptions of a method's options (the flags cc and cc-hybrid share), values clamped to
+// The Options of a method's options (the flags cc and cc-hybrid share), values clamped to
 // their ranges.
-CcOptions cc_options(const MethodOptions& options);
+Options options_for(const MethodOptions& options);
 
-class CcVolumes {
+class Pipeline {
  public:
   // Splits the blockers into sub-objects and uploads every object's (padded) box.
-  void prepare(const GpuScene& scene, const CcOptions& options);
+  void prepare(const GpuScene& scene, const Options& options);
   void set_costs(double vertex_cost, double raster_cost);
 
   // The frame's volumes, valid until the next build. Adds cpu_ms "cc_silhouettes",
@@ -75,11 +75,27 @@ class CcVolumes {
   std::vector<geom::Bounds> grown_for_light(const geom::LightView& view,
                                             std::span<const geom::LightSpaceBox> light_boxes) const;
 
-  CcOptions options_;
-  CcCasters casters_;
+  // build's phases, in order, over one frame's working state (pipeline.cpp).
+  struct BuildState;
+  // The light's views (§3.4: a point light's six cube faces), boxes and overlaps in each.
+  void view_light(const FrameContext& ctx, BuildState& f);
+  // §3.1: casters outside the light's cone, PSR by occlusion queries, PSC optionally.
+  geom::Status cull(FrameContext& ctx, BuildState& f);
+  // The receivers and each view's casters; casters with no receiver in their volume culled.
+  void find_receivers(BuildState& f) const;
+  // §3.2.1: the occupied depth intervals of every clamped caster, in its view.
+  void clamp_continuous(const FrameContext& ctx, BuildState& f) const;
+  // §3.2.2-3.2.3 (with --cc discrete|both): the occupied slices, a wedge per blocker.
+  geom::Status clamp_discrete(FrameContext& ctx, BuildState& f);
+  // §3.3: the clamped and standard volumes, uploaded into volumes_.
+  void build_volumes_of(const FrameContext& ctx, BuildState& f);
+  void add_stats(const BuildState& f, Stats& stats) const;
+
+  Options options_;
+  Casters casters_;
   // Items: the casters, then receiver tiles (of large casters and of receiver-only objects).
   std::vector<geom::Bounds> boxes_;
-  CcPointSets shapes_;                  // per item: what the light sees of it
+  PointSets shapes_;                    // per item: what the light sees of it
   double pad_ = 0.0;                    // world units every item's light-space box grows by
   double plane_tolerance_ = 0.0;        // world units: "on a plane" (kPlaneTolerance)
   std::vector<uint8_t> receives_;       // per item: it stands for a receiver surface
@@ -89,17 +105,17 @@ class CcVolumes {
   // one of those blockers (their cut parts may then be seen); only such frames use it.
   std::vector<uint8_t> item_uncut_;
   // Convex blockers of few faces, and their blockers: they cut receiver tiles (refined
-  // bounds), and z-pass need not cross a cap that lies inside one (cc_geometry.hpp).
+  // bounds), and z-pass need not cross a cap that lies inside one (cc/volumes.hpp).
   std::vector<ConvexSolid> solids_;
   std::vector<uint32_t> cutters_;
   std::vector<geom::Bounds> blocker_boxes_;  // per blocker, padded
   std::vector<uint8_t> convex_;              // per blocker: geom::is_convex
   geom::Bounds region_;                      // the light view's region (the scene, padded)
-  CcCulling culling_;
-  CcOverlaps overlaps_;
-  std::array<CcOverlaps, 6> face_overlaps_;  // a point light's cube faces
-  CcSliceQueries slice_queries_;
+  Culling culling_;
+  Overlaps overlaps_;
+  std::array<Overlaps, 6> face_overlaps_;  // a point light's cube faces
+  SliceQueries slice_queries_;
   VolumeBuffers volumes_;
 };
 
-}  // namespace shadow
+}  // namespace shadow::cc
