@@ -3,7 +3,8 @@
 # build: replays the kept findings, then runs each harness SECONDS (default 10) from seeds
 # picked at run time among the corpus's small files, JOBS harnesses at a time.
 # Usage: scripts/fuzz.sh [SECONDS [HARNESS...]]   (harnesses: obj ply off stl gltf prepared
-# validate_repair). SHADOWKIT_FUZZ_NO_BUILD=1 uses the build as it is (scripts/test.sh).
+# validate_repair). SHADOWKIT_FUZZ_NO_BUILD=1 uses the build as it is (scripts/test.sh);
+# FUZZ_SEED=N fixes libFuzzer's seed, so that a short run retraces the same inputs (CI).
 # A finding fails the run and is left in build-sanitize/fuzz/<harness>/ (crash-*, leak-*,
 # timeout-*, oom-*): fix it and keep the input in tests/fuzz/regressions/<harness>/.
 source "$(dirname "$0")/common.sh"
@@ -54,7 +55,8 @@ run_harness() {
   seed "$harness" "$dir/seeds"
   # Leaks are findings; UBSan aborts (-fno-sanitize-recover) and prints where.
   UBSAN_OPTIONS=print_stacktrace=1 nice -n "${FUZZ_NICE:-0}" "$build/tests/fuzz/fuzz_$harness" \
-    -max_total_time="$seconds" -timeout=30 -rss_limit_mb=3072 -max_len=65536 \
+    -max_total_time="$seconds" ${FUZZ_SEED:+-seed=$FUZZ_SEED} -timeout=30 -rss_limit_mb=3072 \
+    -max_len=65536 \
     -print_final_stats=1 -artifact_prefix="$dir/" "$dir/corpus" "$dir/seeds" >"$dir/log" 2>&1
 }
 

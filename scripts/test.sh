@@ -23,5 +23,6 @@ configure_and_build "$SHADOWKIT_ROOT/build-sanitize" "${SANITIZE_BUILD_ARGS[@]}"
   tests_parse fuzzers
 (export "${SANITIZE_ENV[@]}"
   run_ctest --test-dir "$SHADOWKIT_ROOT/build-sanitize" --output-on-failure -j "$JOBS" -L parse --timeout 900)
-# The kept findings, then a short run of every harness; longer runs: scripts/fuzz.sh 600.
-SHADOWKIT_FUZZ_NO_BUILD=1 bash "$SHADOWKIT_ROOT/scripts/fuzz.sh" 10
+# The kept findings, then a short run of every harness, seeded so that CI retraces the runs
+# made before landing; longer, unseeded runs: scripts/fuzz.sh 600.
+SHADOWKIT_FUZZ_NO_BUILD=1 FUZZ_SEED=1 bash "$SHADOWKIT_ROOT/scripts/fuzz.sh" 10

@@ -452,7 +452,8 @@ void judge(RepairResult& result, const Mesh& reference, const Bounds& reference_
 }
 
 // options.wrap: CGAL's alpha wrap of the cleaned soup, rounded and judged like the steps'
-// result. Replaces `result` when it gives a valid blocker.
+// result. Replaces `result` when it gives a valid blocker and the result was none, or the
+// wrap keeps the shape, or lies nearer the input.
 void wrap_instead(RepairResult& result, const Mesh& reference, const Bounds& reference_bounds,
                   const RepairOptions& options) {
   const double diagonal = reference_bounds.diagonal();
@@ -467,7 +468,10 @@ void wrap_instead(RepairResult& result, const Mesh& reference, const Bounds& ref
     wrapped.steps.push_back({"round_to_float", round_to_float(wrapped.mesh)});
   }
   judge(wrapped, reference, reference_bounds, {.closed = true, .outward = true}, options);
-  if (!wrapped.valid_blocker) return;
+  // A valid result of the steps gives way only to a wrap that is nearer the input.
+  const bool better = !result.valid_blocker || wrapped.shape_kept ||
+                      wrapped.fidelity.hausdorff < result.fidelity.hausdorff;
+  if (!wrapped.valid_blocker || !better) return;
   wrapped.wrapped = true;
   result = std::move(wrapped);
 }

@@ -37,7 +37,8 @@ struct RepairOptions {
   double max_deviation = 0.005;
   bool allow_drop = false;
   // When set and the steps give no valid blocker with the shape kept: CGAL's 3D alpha
-  // wrapping of the input instead, alpha and offset as fractions of the diagonal (0: the
+  // wrapping of the input instead (when it is valid and the steps' result is not, or it is
+  // nearer the input), alpha and offset as fractions of the diagonal (0: the
   // defaults, kWrapAlpha and kWrapOffset). The wrap is closed, manifold, outward and free of
   // self-intersections by construction; its Hausdorff distance is reported like any result.
   struct Wrap {

@@ -15,6 +15,17 @@
 #include <cstdlib>
 #include <cstring>
 
+#if defined(__SANITIZE_ADDRESS__)
+#define SHADOWKIT_SANITIZER_RUNTIME 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SHADOWKIT_SANITIZER_RUNTIME 1
+#endif
+#endif
+#ifdef SHADOWKIT_SANITIZER_RUNTIME
+#include <sanitizer/common_interface_defs.h>
+#endif
+
 namespace geom::sys {
 namespace {
 
@@ -106,6 +117,11 @@ IsolatedOutcome run_isolated_traced(
   }
   if (child == 0) {
     g_step_page = page.data;
+#ifdef SHADOWKIT_SANITIZER_RUNTIME
+    // A crash here is what the child is for: the parent reports it as the step's failure.
+    // A fuzzer's death callback (inherited through fork) would file it as its own crash.
+    __sanitizer_set_death_callback(nullptr);
+#endif
     ::close(fds[0]);
     std::optional<std::vector<uint8_t>> out;
     try {
