@@ -22,12 +22,10 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "half_edges.hpp"
+
 namespace geom {
 namespace {
-
-inline uint32_t next_corner(uint32_t h) {
-  return h % 3 == 2 ? h - 2 : h + 1;
-}
 
 std::string format_point(const glm::dvec3& p) {
   char buf[96];
@@ -40,34 +38,11 @@ std::string edge_location(const Mesh& mesh, uint32_t a, uint32_t b) {
          format_point(mesh.positions[a]) + "-" + format_point(mesh.positions[b]);
 }
 
-// Bucket entries sort by (other endpoint, half-edge id): equal edges become neighbours and
-// the lower half-edge comes first, which fixes face0 deterministically.
-inline uint64_t entry(uint32_t other, uint32_t h) {
-  return (uint64_t(other) << 32) | h;
-}
-inline uint32_t entry_other(uint64_t e) {
-  return uint32_t(e >> 32);
-}
-inline uint32_t entry_halfedge(uint64_t e) {
-  return uint32_t(e);
-}
-
-void sort_bucket(uint64_t* begin, uint64_t* end) {
-  // Buckets hold about six entries on typical meshes: insertion sort beats std::sort there.
-  if (end - begin > 24) {
-    std::sort(begin, end);
-    return;
-  }
-  for (uint64_t* i = begin + 1; i < end; ++i) {
-    const uint64_t v = *i;
-    uint64_t* j = i;
-    while (j > begin && *(j - 1) > v) {
-      *j = *(j - 1);
-      --j;
-    }
-    *j = v;
-  }
-}
+using half_edges::entry;
+using half_edges::entry_halfedge;
+using half_edges::entry_other;
+using half_edges::next_corner;
+using half_edges::sort_bucket;
 
 // Counting-sort scatter: bucket v (by the smaller endpoint) receives entry(larger, h) for
 // each of its half-edges, in half-edge order. `offsets` are the bucket starts.

@@ -21,18 +21,16 @@
 #include "geom/union_find.hpp"
 #include "geom/weld.hpp"
 #include "geom/winding_number.hpp"
+#include "half_edges.hpp"
 
 namespace geom {
 namespace {
 
 constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
 
-uint32_t next_corner(uint32_t c) {
-  return c % 3 == 2 ? c - 2 : c + 1;
-}
-uint32_t prev_corner(uint32_t c) {
-  return c % 3 == 0 ? c + 2 : c - 1;
-}
+using half_edges::next_corner;
+using half_edges::prev_corner;
+using half_edges::sort_bucket;
 
 // Shewchuk's error bound for a 2x2 orientation determinant evaluated in double
 // ("Adaptive Precision Floating-Point Arithmetic", 1997, ccwerrboundA): if |det| exceeds it,
@@ -277,26 +275,10 @@ std::vector<uint64_t> bucket_half_edges(const Mesh& work, const std::vector<uint
     if (degenerate[f]) continue;
     for (uint32_t k = 0; k < 3; ++k) {
       const uint32_t a = idx[3 * f + k], b = idx[3 * f + (k + 1) % 3];
-      entries[--bucket_offset[std::min(a, b)]] = (uint64_t{std::max(a, b)} << 32) | (3 * f + k);
+      entries[--bucket_offset[std::min(a, b)]] = half_edges::entry(std::max(a, b), 3 * f + k);
     }
   }
   return entries;
-}
-
-void sort_bucket(uint64_t* begin, uint64_t* end) {
-  if (end - begin > 16) {
-    std::sort(begin, end);
-    return;
-  }
-  // Empty buckets are left alone: begin + 1 on an empty entry array (no edges at all)
-  // would step off a null pointer.
-  if (end - begin < 2) return;
-  for (uint64_t* i = begin + 1; i < end; ++i) {  // insertion sort: buckets hold ~3
-    const uint64_t key = *i;
-    uint64_t* j = i;
-    for (; j > begin && *(j - 1) > key; --j) *j = *(j - 1);
-    *j = key;
-  }
 }
 
 // Pass 2: every edge's uses.
