@@ -40,6 +40,9 @@ add_library(geom STATIC
   src/shadow_volume.cpp
   src/soup_volume.cpp
   src/closed_parts.cpp
+  src/pieces.cpp
+  src/shadow_proxy.cpp
+  src/openmesh/decimate.cpp
   src/kd_split.cpp
   src/hierarchy.cpp
 )

@@ -92,6 +92,9 @@ shadowkit_add_test(convexity_test SOURCES geom/convexity_test.cpp LIBS geom)
 shadowkit_add_test(shadow_volume_test SOURCES geom/shadow_volume_test.cpp LIBS geom)
 shadowkit_add_test(soup_volume_test SOURCES geom/soup_volume_test.cpp LIBS geom)
 shadowkit_add_test(closed_parts_test SOURCES geom/closed_parts_test.cpp LIBS geom)
+# Shadow proxies: OpenMesh's decimation kept inside the blocker, through the prepared file.
+shadowkit_add_test(shadow_proxy_test SOURCES geom/shadow_proxy_test.cpp
+  LIBS geom test_meshes test_support)
 shadowkit_add_test(kd_split_test SOURCES geom/kd_split_test.cpp LIBS geom)
 shadowkit_add_test(hierarchy_test SOURCES geom/hierarchy_test.cpp LIBS geom)
 shadowkit_add_test(prep_corpus_test SOURCES geom/prep_corpus_test.cpp LIBS geom test_support
@@ -118,7 +121,7 @@ if(SHADOWKIT_BUILD_RENDERER)
     LIBS shadow geom test_support nlohmann_json::nlohmann_json LABELS parse)
   # render reads prep's output: same masks, prep's verdicts.
   shadowkit_add_test(render_prepared_cli_test SOURCES cli/render_prepared_cli_test.cpp
-    LIBS shadow geom test_support nlohmann_json::nlohmann_json
+    LIBS shadow geom test_support test_meshes nlohmann_json::nlohmann_json
     SANITIZE_SUBSET "RenderPreparedCli.APreparedCorpusModelRendersTheMaskOfItsSource")
   # The chart module behind bench's figures (tools/plot.hpp).
   shadowkit_add_test(plot_test SOURCES tools/plot_test.cpp LIBS shadowkit_plot)
@@ -153,6 +156,10 @@ endif()
 if(SHADOWKIT_BUILD_BENCHMARKS AND SHADOWKIT_BUILD_RENDERER)
   add_executable(bench_ray_traced bench/ray_traced_bench.cpp)
   target_link_libraries(bench_ray_traced PRIVATE shadow samples geom benchmark::benchmark shadowkit_warnings)
+  # render's start: a raw corpus model against the same model prepared.
+  add_executable(bench_startup bench/startup_bench.cpp)
+  target_link_libraries(bench_startup PRIVATE shadow geom test_support benchmark::benchmark
+    shadowkit_warnings)
 endif()
 shadowkit_add_test(prep_cli_test SOURCES cli/prep_cli_test.cpp
   LIBS test_support nlohmann_json::nlohmann_json LABELS parse)

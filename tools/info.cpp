@@ -59,6 +59,10 @@ std::string hex(uint64_t v) {
   return buf;
 }
 
+size_t count_set(const std::vector<uint8_t>& flags) {
+  return static_cast<size_t>(std::count(flags.begin(), flags.end(), uint8_t{1}));
+}
+
 int run_info(const InfoOptions& opts) {
   geom::Result<geom::PreparedScene> read = geom::read_prepared(opts.input);
   if (!read) {
@@ -74,16 +78,24 @@ int run_info(const InfoOptions& opts) {
     for (size_t m = 0; m < p.meshes.size(); ++m) {
       const geom::PreparedMesh& pm = p.meshes[m];
       const geom::Mesh& mesh = p.scene.meshes[m];
-      meshes.push_back({{"name", mesh.name},
-                        {"blocker", pm.verdict.blocker},
-                        {"repaired", pm.verdict.repaired},
-                        {"reason", pm.verdict.reason},
-                        {"triangles", mesh.face_count()},
-                        {"vertices", mesh.vertex_count()},
-                        {"edges", pm.adjacency.edge_count()},
-                        {"sub_objects", pm.split.sub_objects.size()},
-                        {"shared_edges", pm.split.shared_edges.size()},
-                        {"kd_depth", kd_depth(pm.split)}});
+      meshes.push_back(
+          {{"name", mesh.name},
+           {"blocker", pm.verdict.blocker},
+           {"repaired", pm.verdict.repaired},
+           {"reason", pm.verdict.reason},
+           {"triangles", mesh.face_count()},
+           {"vertices", mesh.vertex_count()},
+           {"edges", pm.adjacency.edge_count()},
+           {"sub_objects", pm.split.sub_objects.size()},
+           {"shared_edges", pm.split.shared_edges.size()},
+           {"kd_depth", kd_depth(pm.split)},
+           {"pieces", pm.pieces.faces.size()},
+           {"convex_pieces", count_set(pm.pieces.convex)},
+           {"closed_parts", pm.closed_parts.parts.size()},
+           {"closed_part_triangles", pm.closed_parts.parts.faces.size()},
+           {"proxy_triangles",
+            pm.proxy ? nlohmann::json(pm.proxy->mesh.face_count()) : nlohmann::json()},
+           {"proxy_deviation", pm.proxy ? nlohmann::json(pm.proxy->deviation) : nlohmann::json()}});
     }
     const nlohmann::json doc = {{"file", opts.input},
                                 {"version", p.version},
@@ -95,6 +107,7 @@ int run_info(const InfoOptions& opts) {
                                 {"instances", p.scene.instances.size()},
                                 {"lights", p.scene.lights.size()},
                                 {"cameras", p.scene.cameras.size()},
+                                {"kd_leaf_triangles", p.kd.max_leaf_triangles},
                                 {"hierarchy",
                                  {{"items", p.hierarchy.items.size()},
                                   {"nodes", p.hierarchy.nodes.size()},
@@ -104,26 +117,40 @@ int run_info(const InfoOptions& opts) {
   }
   std::printf("%s: shadowkit prepared scene, format version %u, checksum fnv1a64:%s ok\n",
               opts.input.c_str(), p.version, hex(p.checksum).c_str());
-  std::printf("meshes: %zu (%zu blocker%s, %zu casting as triangle soups)\n", p.meshes.size(),
-              blockers, blockers == 1 ? "" : "s", p.meshes.size() - blockers);
+  std::printf(
+      "meshes: %zu (%zu blocker%s, %zu others: closed parts by silhouette, the rest as triangle "
+      "soups)\n",
+      p.meshes.size(), blockers, blockers == 1 ? "" : "s", p.meshes.size() - blockers);
   for (size_t m = 0; m < p.meshes.size(); ++m) {
     const geom::PreparedMesh& pm = p.meshes[m];
     const geom::Mesh& mesh = p.scene.meshes[m];
     std::printf("  %zu '%s': %zu triangles, %zu vertices, ", m, mesh.name.c_str(),
                 mesh.face_count(), mesh.vertex_count());
     if (pm.verdict.blocker) {
-      std::printf("blocker%s, %zu edges, %zu sub-object%s (%zu shared edges, k-d depth %zu)\n",
-                  pm.verdict.repaired ? " (repaired)" : "", pm.adjacency.edge_count(),
-                  pm.split.sub_objects.size(), pm.split.sub_objects.size() == 1 ? "" : "s",
-                  pm.split.shared_edges.size(), kd_depth(pm.split));
+      std::printf(
+          "blocker%s, %zu edges, %zu sub-object%s (%zu shared edges, k-d depth %zu), %zu "
+          "piece%s (%zu convex)\n",
+          pm.verdict.repaired ? " (repaired)" : "", pm.adjacency.edge_count(),
+          pm.split.sub_objects.size(), pm.split.sub_objects.size() == 1 ? "" : "s",
+          pm.split.shared_edges.size(), kd_depth(pm.split), pm.pieces.faces.size(),
+          pm.pieces.faces.size() == 1 ? "" : "s", count_set(pm.pieces.convex));
+      if (pm.proxy) {
+        std::printf(
+            "      cast by its shadow proxy: %zu triangles, within %.3g%% of the diagonal\n",
+            pm.proxy->mesh.face_count(), 100.0 * pm.proxy->deviation);
+      }
+    } else if (!pm.closed_parts.parts.empty()) {
+      std::printf("%s; its %zu closed part%s (%zu triangles) cast by their silhouettes\n",
+                  pm.verdict.reason.c_str(), pm.closed_parts.parts.size(),
+                  pm.closed_parts.parts.size() == 1 ? "" : "s", pm.closed_parts.parts.faces.size());
     } else {
       std::printf("%s\n", pm.verdict.reason.c_str());
     }
   }
   std::printf("instances: %zu, lights: %zu, cameras: %zu\n", p.scene.instances.size(),
               p.scene.lights.size(), p.scene.cameras.size());
-  std::printf("hierarchy: %zu items, %zu nodes, depth %zu\n", p.hierarchy.items.size(),
-              p.hierarchy.nodes.size(), depth);
+  std::printf("hierarchy: %zu items, %zu nodes, depth %zu; k-d leaves of at most %u triangles\n",
+              p.hierarchy.items.size(), p.hierarchy.nodes.size(), depth, p.kd.max_leaf_triangles);
   return kExitOk;
 }
 

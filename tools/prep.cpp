@@ -24,7 +24,37 @@ struct PrepOptions {
   uint32_t leaf_triangles = geom::KdSplitOptions{}.max_leaf_triangles;
   bool json = false;
   bool no_self_intersections = false;
+  bool proxy = false;
+  geom::ProxyOptions proxy_options;
 };
+
+// A blocker's proxy, or why it has none, for the summary.
+nlohmann::json proxy_json(const geom::PreparedScene& prepared, size_t m) {
+  const geom::PreparedMesh& pm = prepared.meshes[m];
+  nlohmann::json j = {{"index", m},
+                      {"name", prepared.scene.meshes[m].name},
+                      {"faces", prepared.scene.meshes[m].face_count()}};
+  if (pm.proxy) {
+    j["proxy_faces"] = pm.proxy->mesh.face_count();
+    j["deviation"] = pm.proxy->deviation;
+  } else {
+    j["reason"] = pm.proxy_reason;
+  }
+  return j;
+}
+
+void print_proxy(const nlohmann::json& p) {
+  if (p.contains("proxy_faces")) {
+    std::printf(
+        "  mesh %zu '%s': shadow proxy of %zu of %zu faces, within %.3g%% of the diagonal\n",
+        p["index"].get<size_t>(), p["name"].get<std::string>().c_str(),
+        p["proxy_faces"].get<size_t>(), p["faces"].get<size_t>(),
+        100.0 * p["deviation"].get<double>());
+  } else {
+    std::printf("  mesh %zu '%s': %s\n", p["index"].get<size_t>(),
+                p["name"].get<std::string>().c_str(), p["reason"].get<std::string>().c_str());
+  }
+}
 
 // Below this many triangles prep is quick enough that progress would only flicker.
 constexpr size_t kProgressTriangles = 200000;
@@ -51,6 +81,7 @@ int run_prep(const PrepOptions& opts) {
   options.repair = opts.repair;
   options.kd.max_leaf_triangles = opts.leaf_triangles;
   options.validate_options.self_intersections = !opts.no_self_intersections;
+  if (opts.proxy) options.proxy = opts.proxy_options;
   const bool progress = progress_enabled() && triangles >= kProgressTriangles;
   if (progress) {
     options.progress = [](size_t done, size_t total) {
@@ -86,6 +117,10 @@ int run_prep(const PrepOptions& opts) {
     return kExitBadInput;
   }
   const size_t meshes = prepared->meshes.size();
+  nlohmann::json proxies = nlohmann::json::array();
+  for (size_t m = 0; opts.proxy && m < meshes; ++m) {
+    if (prepared->meshes[m].verdict.blocker) proxies.push_back(proxy_json(*prepared, m));
+  }
   if (opts.json) {
     nlohmann::json doc = {{"input", opts.input},
                           {"output", opts.output},
@@ -96,6 +131,7 @@ int run_prep(const PrepOptions& opts) {
                           {"edges", edges},
                           {"hierarchy_nodes", prepared->hierarchy.nodes.size()},
                           {"receiver_only_meshes", nlohmann::json::array()}};
+    if (opts.proxy) doc["proxies"] = proxies;
     for (size_t m = 0; m < meshes; ++m) {
       const geom::PreparedMesh& pm = prepared->meshes[m];
       if (!pm.verdict.blocker) {
@@ -107,12 +143,12 @@ int run_prep(const PrepOptions& opts) {
     std::printf("%s\n", doc.dump(2).c_str());
   } else {
     std::printf(
-        "wrote %s: %zu mesh%s (%zu blocker%s, %zu others casting as triangle soups), %zu "
-        "sub-object%s, "
-        "%zu edges, %zu hierarchy nodes\n",
+        "wrote %s: %zu mesh%s (%zu blocker%s, %zu others casting by their closed parts "
+        "and as soups), %zu sub-object%s, %zu edges, %zu hierarchy nodes\n",
         opts.output.c_str(), meshes, meshes == 1 ? "" : "es", blockers, blockers == 1 ? "" : "s",
         meshes - blockers, sub_objects, sub_objects == 1 ? "" : "s", edges,
         prepared->hierarchy.nodes.size());
+    for (const nlohmann::json& p : proxies) print_proxy(p);
   }
   return kExitOk;
 }
@@ -130,10 +166,17 @@ std::function<int()> setup_prep(CLI::App& app) {
       "cannot be blockers are named with the reason; the renderer casts them as triangle\n"
       "soups (their closed parts by their silhouettes). The JSON key receivers_only counts\n"
       "them.\n\n"
+      "With --proxy, each blocker also gets a shadow proxy: OpenMesh's edge collapses (in\n"
+      "quadric-error order, each original vertex kept within half the deviation) to about\n"
+      "--proxy-ratio of its faces, moved inward until it lies inside the blocker, kept only\n"
+      "when it is a valid blocker within --proxy-deviation. The renderer casts the proxy in\n"
+      "the blocker's place (its shadows are the blocker's up to that deviation, and never\n"
+      "fall on the blocker's own lit surface); the blocker itself still receives.\n\n"
       "Exit codes: 0 written, 2 unreadable input or bad usage.\n\n"
       "Examples:\n"
       "  shadowkit prep scene.gltf -o scene.prepared.glb\n"
-      "  shadowkit prep --repair --leaf-triangles 2048 robots.glb -o robots.prepared.glb");
+      "  shadowkit prep --repair --leaf-triangles 2048 robots.glb -o robots.prepared.glb\n"
+      "  shadowkit prep --proxy --proxy-ratio 0.1 bunny.ply -o bunny.prepared.glb");
   app.add_option("scene", opts->input, "Scene or mesh file (.gltf .glb .obj .ply .off .stl)")
       ->required();
   app.add_option("-o,--output", opts->output, "The prepared scene to write (.glb)")->required();
@@ -144,6 +187,18 @@ std::function<int()> setup_prep(CLI::App& app) {
       ->check(CLI::Range(1u, 1u << 30));
   app.add_flag("--no-self-intersections", opts->no_self_intersections,
                "Skip the self-intersection test when validating (faster; less strict)");
+  app.add_flag("--proxy", opts->proxy,
+               "Give every blocker a shadow proxy: a lighter mesh (OpenMesh edge collapses) "
+               "that stays a valid blocker inside it and casts its shadow in its place");
+  app.add_option("--proxy-ratio", opts->proxy_options.face_ratio,
+                 "With --proxy: the share of faces to keep")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0001, 0.75));
+  app.add_option("--proxy-deviation", opts->proxy_options.max_deviation,
+                 "With --proxy: the largest Hausdorff distance of a proxy from its blocker, as a "
+                 "fraction of the blocker's diagonal")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-6, 0.5));
   app.add_flag("--json", opts->json, "Print the summary as JSON");
   return [opts] { return run_prep(*opts); };
 }

@@ -261,4 +261,13 @@ Result<EdgeAdjacency> build_edge_adjacency(const Mesh& mesh, const AdjacencyOpti
   return build_general(mesh, offsets.data(), buckets.get(), options);
 }
 
+EdgeAdjacency with_reversed_winding(EdgeAdjacency adjacency) {
+  for (Edge& e : adjacency.edges) std::swap(e.v0, e.v1);
+  // Corners (a, b, c) become (a, c, b): edge a-b moves from slot 0 to slot 2, c-a from 2 to 0.
+  for (size_t f = 0; f + 2 < adjacency.face_edges.size(); f += 3) {
+    std::swap(adjacency.face_edges[f], adjacency.face_edges[f + 2]);
+  }
+  return adjacency;
+}
+
 }  // namespace geom

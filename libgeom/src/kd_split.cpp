@@ -303,4 +303,35 @@ SilhouetteEdges find_sub_object_silhouette(const EdgeAdjacency& adjacency, const
   return out;
 }
 
+namespace {
+
+Bounds refit_node(KdSplit& split, uint32_t node) {
+  KdNode& n = split.nodes[node];
+  if (n.leaf()) {
+    n.bounds = split.sub_objects[n.left].bounds;
+  } else {
+    Bounds b = refit_node(split, n.left);
+    const Bounds right = refit_node(split, split.nodes[node].right);
+    if (!right.empty()) {
+      b.extend(right.min);
+      b.extend(right.max);
+    }
+    split.nodes[node].bounds = b;
+  }
+  return split.nodes[node].bounds;
+}
+
+}  // namespace
+
+void refit_bounds(KdSplit& split, const Mesh& mesh) {
+  for (SubObject& so : split.sub_objects) {
+    so.bounds = Bounds();
+    for (uint32_t i = so.first_triangle; i < so.first_triangle + so.triangle_count; ++i) {
+      const uint32_t f = split.triangle_order[i];
+      for (int k = 0; k < 3; ++k) so.bounds.extend(mesh.positions[mesh.indices[3 * f + k]]);
+    }
+  }
+  if (!split.nodes.empty()) refit_node(split, 0);
+}
+
 }  // namespace geom

@@ -78,4 +78,29 @@ void append_mesh(Mesh& to, const Mesh& from) {
   drop_surface_attributes(to);
 }
 
+namespace {
+
+// Through a volatile: GCC 12 at -O3 with -frounding-math (CGAL's flag) drops the round
+// trip double -> float -> double of the x and y it vectorizes, leaving them unrounded.
+double to_float(double x) {
+  volatile float stored = static_cast<float>(x);
+  return stored;
+}
+
+}  // namespace
+
+glm::dvec3 to_float(const glm::dvec3& p) {
+  return {to_float(p.x), to_float(p.y), to_float(p.z)};
+}
+
+size_t round_to_float(Mesh& mesh) {
+  size_t moved = 0;
+  for (glm::dvec3& p : mesh.positions) {
+    const glm::dvec3 q = to_float(p);
+    moved += q != p;
+    p = q;
+  }
+  return moved;
+}
+
 }  // namespace geom

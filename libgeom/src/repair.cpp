@@ -175,27 +175,6 @@ std::pair<size_t, size_t> keep_largest_component(Mesh& mesh) {
   return {count - 1, dropped_faces};
 }
 
-// Through a volatile: GCC 12 at -O3 with -frounding-math (CGAL's flag) drops the round
-// trip double -> float -> double of the x and y it vectorizes, leaving them unrounded.
-double to_float(double x) {
-  volatile float stored = static_cast<float>(x);
-  return stored;
-}
-glm::dvec3 to_float(const glm::dvec3& p) {
-  return {to_float(p.x), to_float(p.y), to_float(p.z)};
-}
-
-// Rounds every position to float; returns how many moved.
-size_t round_to_float(Mesh& mesh) {
-  size_t moved = 0;
-  for (glm::dvec3& p : mesh.positions) {
-    const glm::dvec3 q = to_float(p);
-    moved += q != p;
-    p = q;
-  }
-  return moved;
-}
-
 // orient_polygon_soup splits non-manifold vertices into copies at one position; a check that
 // judges connectivity by position would join them again. Each copy moves a hair towards the
 // centre of its own fan, which separates fans that only touched. Returns vertices moved.

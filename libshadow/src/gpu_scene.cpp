@@ -6,15 +6,13 @@
 #include <cmath>
 #include <cstddef>
 #include <cstring>
+#include <numeric>
 #include <optional>
 #include <string>
 
 #include <glm/geometric.hpp>
 
 #include "geom/closed_parts.hpp"
-#include "geom/convexity.hpp"
-#include "geom/union_find.hpp"
-#include "geom/validate.hpp"
 #include "geom/weld.hpp"
 
 namespace shadow {
@@ -28,59 +26,20 @@ glm::vec3 albedo_for(size_t index) {
   return kPalette[index % (sizeof(kPalette) / sizeof(kPalette[0]))];
 }
 
-// Whether every vertex of a closed piece lies behind or within rounding on every face's plane:
-// then its light-facing side is crossed once by a ray, as a convex piece's. geom::is_convex
-// compares exactly, and the sample scenes' frusta and spheres, placed in the world in float
-// positions, fail it by rounding (a robot: 3 of its 8 pieces convex). The tolerance is some
-// float ULPs of the coordinates. Small pieces only: the test is quadratic.
-constexpr size_t kNearlyConvexFaces = 512;
-bool nearly_convex(const geom::Mesh& piece) {
-  if (piece.face_count() > kNearlyConvexFaces) return false;
-  double extent = 0.0;
-  for (const glm::dvec3& p : piece.positions) {
-    extent = std::max({extent, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
-  }
-  const double tolerance = 1e-6 * extent;
-  for (size_t f = 0; f < piece.face_count(); ++f) {
-    const glm::dvec3& a = piece.positions[piece.indices[3 * f]];
-    const glm::dvec3 n = glm::cross(piece.positions[piece.indices[3 * f + 1]] - a,
-                                    piece.positions[piece.indices[3 * f + 2]] - a);
-    const double length = glm::length(n);
-    if (!(length > 0.0)) return false;
-    for (const glm::dvec3& p : piece.positions) {
-      if (glm::dot(n, p - a) / length > tolerance) return false;
+// A closed mesh's pieces as the renderer holds them: world-space boxes, the prepared
+// convexity.
+std::vector<GpuScene::Blocker::Piece> world_pieces(const geom::Mesh& mesh,
+                                                   const geom::Pieces& pieces) {
+  std::vector<GpuScene::Blocker::Piece> out(pieces.faces.size());
+  for (size_t p = 0; p < out.size(); ++p) {
+    const std::span<const uint32_t> faces = pieces.faces[p];
+    out[p].faces.assign(faces.begin(), faces.end());
+    out[p].convex = pieces.convex[p] != 0;
+    for (uint32_t f : faces) {
+      for (int k = 0; k < 3; ++k) out[p].box.extend(mesh.positions[mesh.indices[3 * f + k]]);
     }
   }
-  return true;
-}
-
-// The edge-connected pieces of a closed blocker (union-find over faces through edges), each
-// with its bounding box and whether it is convex on its own.
-std::vector<GpuScene::Blocker::Piece> pieces_of(const geom::Mesh& mesh,
-                                                const geom::EdgeAdjacency& adjacency) {
-  const size_t faces = mesh.face_count();
-  geom::UnionFind joined(faces);
-  for (const geom::Edge& e : adjacency.edges) {
-    if (e.face1 != geom::kNoFace) joined.unite(e.face0, e.face1);
-  }
-  std::vector<GpuScene::Blocker::Piece> pieces;
-  std::vector<uint32_t> piece_of(faces, geom::kNoFace);
-  for (uint32_t f = 0; f < faces; ++f) {
-    uint32_t& piece = piece_of[joined.find(f)];
-    if (piece == geom::kNoFace) {
-      piece = static_cast<uint32_t>(pieces.size());
-      pieces.emplace_back();
-    }
-    pieces[piece].faces.push_back(f);
-  }
-  for (GpuScene::Blocker::Piece& piece : pieces) {
-    const geom::Mesh part = geom::submesh(mesh, piece.faces);
-    piece.box = geom::compute_bounds(part);
-    const geom::Result<geom::EdgeAdjacency> part_adjacency = geom::build_edge_adjacency(part);
-    piece.convex =
-        part_adjacency.ok() && (geom::is_convex(part, *part_adjacency) || nearly_convex(part));
-  }
-  return pieces;
+  return out;
 }
 
 }  // namespace
@@ -187,40 +146,17 @@ struct CasterTriangles {
   std::vector<glm::vec4> closed, soup;
 };
 
-// What validation said of one mesh, once per mesh (an affine placement keeps every property
-// it checks; world_mesh corrects the winding of mirrored instances).
-struct Verdict {
-  bool valid = false;
-  bool self_intersection_free = false;  // checked, and none found
-  std::string why;                      // geom::shadow_meaning, when not valid
-};
-
-Verdict verdict_of(const geom::Mesh& mesh) {
-  const geom::ValidationReport report = geom::validate(mesh);
-  return {.valid = report.valid_blocker,
-          .self_intersection_free = report.self_intersecting_pair_count.value_or(1) == 0,
-          .why = report.valid_blocker ? std::string() : geom::shadow_meaning(report)};
-}
-
-Verdict verdict_from(const geom::MeshVerdict& known) {
-  return {.valid = known.blocker,
-          .self_intersection_free = known.blocker || known.self_intersection_free,
-          .why = known.reason};
-}
-
 void add_to_blocker_scene(GpuScene& out, const std::string& name, const geom::Mesh& mesh) {
   out.blocker_scene.meshes.push_back(mesh);
   out.blocker_scene.instances.push_back(
       {name, static_cast<uint32_t>(out.blocker_scene.meshes.size() - 1), glm::dmat4(1.0)});
 }
 
-// A closed, outward caster whose edge adjacency built: the silhouette path.
-void add_closed_caster(GpuScene& out, const std::string& name, geom::Mesh mesh,
-                       geom::EdgeAdjacency adjacency, CasterTriangles& triangles) {
-  append_caster_positions(mesh, triangles.closed, out.blocker_bounds);
-  add_to_blocker_scene(out, name, mesh);
-  std::vector<GpuScene::Blocker::Piece> pieces = pieces_of(mesh, adjacency);
-  out.blockers.push_back({name, std::move(mesh), std::move(adjacency), std::move(pieces)});
+// A closed, outward caster with its edge adjacency: the silhouette path.
+void add_closed_caster(GpuScene& out, GpuScene::Blocker blocker, CasterTriangles& triangles) {
+  append_caster_positions(blocker.mesh, triangles.closed, out.blocker_bounds);
+  add_to_blocker_scene(out, blocker.name, blocker.mesh);
+  out.blockers.push_back(std::move(blocker));
 }
 
 void add_soup_caster(GpuScene& out, const std::string& name, geom::Mesh mesh,
@@ -232,42 +168,114 @@ void add_soup_caster(GpuScene& out, const std::string& name, geom::Mesh mesh,
   out.soups.push_back({name, std::move(mesh), std::move(edges)});
 }
 
-// A mesh that is not a valid blocker: its closed parts (when `split`) take the silhouette
-// path, the rest casts as a soup.
-CasterPath add_general_caster(GpuScene& out, const std::string& name, const geom::Mesh& welded,
-                              const Verdict& verdict, bool split, CasterTriangles& triangles) {
-  CasterPath path{.name = name, .why = verdict.why};
-  // A part may intersect itself only where the whole mesh was not checked clean: such a
-  // part's silhouette counts could cancel, a soup's cannot.
-  auto keep = [&verdict](const geom::Mesh& part) {
-    return verdict.self_intersection_free ||
-           geom::validate(part).self_intersecting_pair_count.value_or(1) == 0;
-  };
-  geom::ClosedParts parts =
-      split ? geom::split_closed_parts(welded, keep) : geom::ClosedParts{.rest = welded};
-  for (geom::Mesh& part : parts.closed) {
+// A valid blocker placed in the world: the prepared adjacency (turned with a mirroring
+// instance, as world_mesh turns the faces), pieces and k-d split. `world` is the prepared
+// welded mesh placed, so its vertices are shared by index as the adjacency's.
+GpuScene::Blocker placed_blocker(const geom::PreparedMesh& pm, bool mirrored, geom::Mesh world) {
+  GpuScene::Blocker blocker{.name = world.name};
+  blocker.adjacency = mirrored ? geom::with_reversed_winding(pm.adjacency) : pm.adjacency;
+  blocker.pieces = world_pieces(world, pm.pieces);
+  blocker.split = pm.split;
+  geom::refit_bounds(*blocker.split, world);
+  blocker.mesh = std::move(world);
+  return blocker;
+}
+
+// The blocker's shadow proxy placed where `instance` places the blocker: it casts in the
+// blocker's place (k-d split on demand), and the blocker's own surface only receives.
+GpuScene::Blocker placed_proxy(const geom::ShadowProxy& proxy, const geom::Instance& instance,
+                               bool mirrored, const std::string& name) {
+  GpuScene::Blocker blocker{.name = name,
+                            .mesh = geom::placed(proxy.mesh, instance.world_from_object)};
+  blocker.mesh.name = name;
+  blocker.adjacency = mirrored ? geom::with_reversed_winding(proxy.adjacency) : proxy.adjacency;
+  blocker.pieces = world_pieces(blocker.mesh, proxy.pieces);
+  return blocker;
+}
+
+void add_blocker(GpuScene& out, const geom::PreparedMesh& pm, const geom::Instance& instance,
+                 geom::Mesh world, CasterTriangles& triangles) {
+  const bool mirrored = glm::determinant(glm::dmat3(instance.world_from_object)) < 0.0;
+  CasterPath path{.name = world.name, .path = "silhouette"};
+  if (pm.proxy) {
+    path.silhouette_faces = pm.proxy->mesh.face_count();
+    path.why = "cast by its shadow proxy (" + std::to_string(pm.proxy->mesh.face_count()) + " of " +
+               std::to_string(world.face_count()) + " faces)";
+    add_closed_caster(out, placed_proxy(*pm.proxy, instance, mirrored, world.name), triangles);
+    out.receiver_meshes.push_back(std::move(world));
+  } else {
+    path.silhouette_faces = world.face_count();
+    add_closed_caster(out, placed_blocker(pm, mirrored, std::move(world)), triangles);
+  }
+  out.caster_paths.push_back(std::move(path));
+}
+
+// A mesh that is not a valid blocker: its prepared closed parts (unless `soup_only`) take
+// the silhouette path, the rest casts as a soup.
+CasterPath add_general_caster(GpuScene& out, const geom::PreparedMesh& pm, const geom::Mesh& world,
+                              bool soup_only, const std::string& why, CasterTriangles& triangles) {
+  CasterPath path{.name = world.name, .why = why};
+  const geom::Mesh welded = geom::weld(world).mesh;
+  geom::ClosedParts parts = soup_only ? geom::ClosedParts{.rest = welded}
+                                      : geom::cut_closed_parts(welded, pm.closed_parts);
+  for (size_t p = 0; p < parts.closed.size(); ++p) {
+    geom::Mesh& part = parts.closed[p];
     geom::Result<geom::EdgeAdjacency> adjacency = geom::build_edge_adjacency(part);
     if (!adjacency) {  // not expected of a closed part; its faces still cast
       append_mesh(parts.rest, part);
       continue;
     }
     path.silhouette_faces += part.face_count();
-    add_closed_caster(out, name, std::move(part), std::move(adjacency.value()), triangles);
+    GpuScene::Blocker blocker{.name = world.name, .adjacency = std::move(adjacency.value())};
+    blocker.pieces.push_back({.box = geom::compute_bounds(part),
+                              .convex = pm.convex_parts[p] != 0,
+                              .faces = std::vector<uint32_t>(part.face_count())});
+    std::iota(blocker.pieces[0].faces.begin(), blocker.pieces[0].faces.end(), 0u);
+    blocker.mesh = std::move(part);
+    add_closed_caster(out, std::move(blocker), triangles);
   }
   path.soup_faces = parts.rest.face_count();
   path.path = path.soup_faces == 0 ? "silhouette" : (path.silhouette_faces == 0 ? "soup" : "mixed");
-  add_soup_caster(out, name, std::move(parts.rest), triangles);
+  add_soup_caster(out, world.name, std::move(parts.rest), triangles);
   return path;
+}
+
+// One instance's casting, as the prepared scene decided and `casters` asks.
+void add_caster(GpuScene& out, const geom::PreparedScene& prepared, const geom::Instance& instance,
+                Casters casters, const geom::Mesh& world, std::vector<uint8_t>& warned,
+                CasterTriangles& triangles) {
+  const geom::PreparedMesh& pm = prepared.meshes[instance.mesh];
+  if (casters == Casters::kSoup) {
+    out.caster_paths.push_back(add_general_caster(
+        out, pm, world, true, "every caster as a soup (--casters soup)", triangles));
+  } else if (pm.verdict.blocker) {
+    add_blocker(out, pm, instance, world, triangles);
+    return;
+  } else if (casters == Casters::kValid) {
+    if (!warned[instance.mesh]) {
+      const std::string& mesh_name = prepared.scene.meshes[instance.mesh].name;
+      out.warnings.push_back(
+          "mesh '" + (mesh_name.empty() ? world.name : mesh_name) +
+          "' is drawn as a receiver only (--casters valid): " + pm.verdict.reason);
+      warned[instance.mesh] = 1;
+    }
+    out.caster_paths.push_back({.name = world.name, .path = "none", .why = pm.verdict.reason});
+  } else {
+    out.caster_paths.push_back(
+        add_general_caster(out, pm, world, false, pm.verdict.reason, triangles));
+  }
+  out.receiver_meshes.push_back(world);
 }
 
 }  // namespace
 
-geom::Result<GpuScene> GpuScene::create(const geom::Scene& scene, Casters casters,
-                                        std::span<const geom::MeshVerdict> known) {
+geom::Result<GpuScene> GpuScene::create(const geom::PreparedScene& prepared, Casters casters) {
+  const geom::Scene& scene = prepared.scene;
+  SHADOWKIT_ASSERT(prepared.meshes.size() == scene.meshes.size());
   GpuScene out;
+  out.kd = prepared.kd;
   std::vector<SceneVertex> vertices;
   CasterTriangles triangles;
-  std::vector<std::optional<Verdict>> verdicts(scene.meshes.size());
   std::vector<uint8_t> warned(scene.meshes.size(), 0);
   for (size_t i = 0; i < scene.instances.size(); ++i) {
     const geom::Instance& instance = scene.instances[i];
@@ -275,39 +283,7 @@ geom::Result<GpuScene> GpuScene::create(const geom::Scene& scene, Casters caster
     geom::Mesh world = geom::world_mesh(scene, instance);
     if (world.face_count() == 0) continue;
     append_scene_vertices(scene, world, albedo_for(i), vertices, out.bounds);
-    if (!verdicts[instance.mesh]) {
-      verdicts[instance.mesh] =
-          casters == Casters::kSoup      ? Verdict{.why = "every caster as a soup (--casters soup)"}
-          : instance.mesh < known.size() ? verdict_from(known[instance.mesh])
-                                         : verdict_of(scene.meshes[instance.mesh]);
-    }
-    Verdict verdict = *verdicts[instance.mesh];
-    geom::WeldResult welded = geom::weld(world);
-    if (verdict.valid) {
-      geom::Result<geom::EdgeAdjacency> adjacency = geom::build_edge_adjacency(welded.mesh);
-      if (adjacency) {
-        out.caster_paths.push_back({.name = world.name,
-                                    .path = "silhouette",
-                                    .silhouette_faces = welded.mesh.face_count()});
-        add_closed_caster(out, world.name, std::move(welded.mesh), std::move(adjacency.value()),
-                          triangles);
-        continue;
-      }
-      verdict = {.why = adjacency.error().to_string()};
-    }
-    if (casters == Casters::kValid) {
-      if (!warned[instance.mesh]) {
-        const std::string& mesh_name = scene.meshes[instance.mesh].name;
-        out.warnings.push_back("mesh '" + (mesh_name.empty() ? world.name : mesh_name) +
-                               "' is drawn as a receiver only (--casters valid): " + verdict.why);
-        warned[instance.mesh] = 1;
-      }
-      out.caster_paths.push_back({.name = world.name, .path = "none", .why = verdict.why});
-    } else {
-      out.caster_paths.push_back(add_general_caster(out, world.name, welded.mesh, verdict,
-                                                    casters != Casters::kSoup, triangles));
-    }
-    out.receiver_meshes.push_back(std::move(world));
+    add_caster(out, prepared, instance, casters, world, warned, triangles);
   }
   if (vertices.empty()) {
     return geom::Error{.code = geom::ErrorCode::kEmpty, .message = "the scene has no triangles"};

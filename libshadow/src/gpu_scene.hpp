@@ -4,12 +4,14 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "geom/adjacency.hpp"
 #include "geom/error.hpp"
+#include "geom/kd_split.hpp"
 #include "geom/mesh.hpp"
 #include "geom/prepared.hpp"
 #include "geom/scene.hpp"
@@ -51,6 +53,10 @@ class GpuScene {
       std::vector<uint32_t> faces;  // face ids of `mesh`
     };
     std::vector<Piece> pieces;
+    // The prepared scene's k-d split of the mesh (made with GpuScene::kd, bounds in world
+    // space), for methods that split with those options; none for a closed part of another
+    // mesh.
+    std::optional<geom::KdSplit> split;
   };
 
   // Any other caster (open, non-manifold, inconsistently oriented, self-intersecting): its
@@ -61,11 +67,10 @@ class GpuScene {
     geom::SoupEdges edges;
   };
 
-  // Uploads `scene`; see Renderer::create for the blocker rule. Errors: no triangles.
-  // `known`: verdicts already reached (a prepared scene's, by mesh index); meshes past its
-  // end are validated here.
-  static geom::Result<GpuScene> create(const geom::Scene& scene, Casters casters = Casters::kAll,
-                                       std::span<const geom::MeshVerdict> known = {});
+  // Uploads a prepared scene (every mesh prepared: geom::prepare_added_meshes), casting as
+  // it decided; see Renderer::create. Errors: no triangles.
+  static geom::Result<GpuScene> create(const geom::PreparedScene& prepared,
+                                       Casters casters = Casters::kAll);
 
   // Draws every triangle (attributes 0-4, each base colour texture bound to unit 0 for its
   // triangles), or the casters' triangles (attribute 0): all, or
@@ -76,6 +81,7 @@ class GpuScene {
   void draw_soup_casters() const;
 
   std::vector<Blocker> blockers;  // valid closed blockers: the silhouette path
+  geom::KdSplitOptions kd;        // what Blocker::split was made with
   std::vector<Soup> soups;        // every other caster (none with Casters::kValid)
   geom::Scene blocker_scene;      // every caster as a scene of world-space meshes (for rt)
   geom::Bounds bounds;            // of everything

@@ -79,11 +79,11 @@ Renderer::~Renderer() = default;
 
 namespace {
 
-geom::Result<std::unique_ptr<Renderer::State>> make_state(
-    const Context& context, const geom::Scene& scene, Casters casters,
-    std::span<const geom::MeshVerdict> verdicts) {
+geom::Result<std::unique_ptr<Renderer::State>> make_state(const Context& context,
+                                                          const geom::PreparedScene& prepared,
+                                                          Casters casters) {
   context.make_current();
-  geom::Result<GpuScene> gpu = GpuScene::create(scene, casters, verdicts);
+  geom::Result<GpuScene> gpu = GpuScene::create(prepared, casters);
   if (!gpu) return gpu.error();
   auto state = std::make_unique<Renderer::State>();
   state->scene = std::move(gpu.value());
@@ -95,16 +95,21 @@ geom::Result<std::unique_ptr<Renderer::State>> make_state(
 
 geom::Result<Renderer> Renderer::create(const Context& context, const geom::Scene& scene,
                                         Casters casters) {
-  auto state = make_state(context, scene, casters, {});
-  if (!state) return state.error();
-  return Renderer(std::move(state.value()));
+  geom::Result<geom::PreparedScene> prepared = geom::prepare(scene);
+  if (!prepared) return prepared.error();
+  return create(context, *prepared, casters);
 }
 
 geom::Result<Renderer> Renderer::create(const Context& context, const geom::PreparedScene& prepared,
                                         Casters casters) {
-  std::vector<geom::MeshVerdict> verdicts;
-  for (const geom::PreparedMesh& pm : prepared.meshes) verdicts.push_back(pm.verdict);
-  auto state = make_state(context, prepared.scene, casters, verdicts);
+  std::optional<geom::PreparedScene> completed;
+  if (prepared.meshes.size() != prepared.scene.meshes.size()) {
+    completed = prepared;
+    if (geom::Status s = geom::prepare_added_meshes(*completed, {.kd = prepared.kd}); !s) {
+      return s.error();
+    }
+  }
+  auto state = make_state(context, completed ? *completed : prepared, casters);
   if (!state) return state.error();
   return Renderer(std::move(state.value()));
 }

@@ -39,7 +39,7 @@ TEST_F(PrepCli, PreparesABlockerAndInfoReadsItBack) {
   CliResult json = run_cli({"info", "--json", out});
   ASSERT_EQ(json.exit_code, 0) << json.err;
   const nlohmann::json doc = nlohmann::json::parse(json.out);
-  EXPECT_EQ(doc["version"], 2);  // geom::kPreparedVersion
+  EXPECT_EQ(doc["version"], 3);  // geom::kPreparedVersion
   EXPECT_EQ(doc["checksum_ok"], true);
   ASSERT_EQ(doc["meshes"].size(), 1u);
   EXPECT_EQ(doc["meshes"][0]["blocker"], true);

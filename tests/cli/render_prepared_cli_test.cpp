@@ -7,11 +7,16 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "geom/mesh.hpp"
+#include "geom/scene_writer.hpp"
 #include "shadow/context.hpp"
 #include "support/cli_runner.hpp"
 #include "support/obj_texts.hpp"
 #include "support/skip.hpp"
 #include "support/temp_dir.hpp"
+#include "test_meshes.hpp"
 
 namespace {
 
@@ -36,9 +41,15 @@ class RenderPreparedCli : public testing_support::TempDirTest {
     return r.exit_code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json();
   }
 
-  static void expect_same_pixels(const std::string& a, const std::string& b) {
+  // Pixels in which two masks differ (`compare` prints "N of 19200 pixels differ ...").
+  static int differing_pixels(const std::string& a, const std::string& b) {
     const CliResult r = run_cli({"compare", a, b});
-    EXPECT_EQ(r.out.rfind("0 of 19200 pixels differ", 0), 0u) << r.out << r.err;
+    EXPECT_NE(r.out.find(" of 19200 pixels differ"), std::string::npos) << r.out << r.err;
+    return std::stoi(r.out);
+  }
+
+  static void expect_same_pixels(const std::string& a, const std::string& b) {
+    EXPECT_EQ(differing_pixels(a, b), 0) << a << " against " << b;
   }
 };
 
@@ -72,6 +83,80 @@ TEST_F(RenderPreparedCli, WhatPrepRepairedRendersRepaired) {
   EXPECT_EQ(repaired["casters"][0]["path"], "silhouette");
   EXPECT_EQ(repaired["casters"][1]["name"], "ground");
   EXPECT_GT(repaired["counts"]["shadowed"].get<int>(), 100);
+}
+
+// A torus placed twice, once mirrored, and a cube with a stray sheet (a mesh that is no
+// blocker but whose closed part casts by its silhouette).
+geom::Scene mirrored_and_mixed() {
+  geom::Mesh mixed = geom::test::make_cube();
+  geom::append_mesh(mixed, geom::test::transformed(geom::test::make_grid_sheet(1), 0.8,
+                                                   glm::dvec3(0.1, 0.1, 1.6)));
+  mixed.name = "mixed";
+  geom::Mesh torus = geom::test::make_torus(24, 12);
+  torus.name = "torus";
+  const glm::dmat4 lift = glm::translate(glm::dmat4(1.0), glm::dvec3(0.0, 0.7, 0.0));
+  geom::Scene scene;
+  scene.meshes = {torus, mixed};
+  scene.instances = {
+      {"torus", 0, glm::scale(lift, glm::dvec3(0.5))},
+      {"mirrored", 0,
+       glm::scale(glm::translate(lift, glm::dvec3(1.4, 0.0, 0.2)), glm::dvec3(-0.5, 0.5, 0.5))},
+      {"mixed", 1,
+       glm::scale(glm::translate(glm::dmat4(1.0), glm::dvec3(-0.2, 0.0, 1.0)), glm::dvec3(0.5))}};
+  return scene;
+}
+
+TEST_F(RenderPreparedCli, MirroredInstancesAndClosedPartsCastFromTheFile) {
+  const std::string source = path("scene.gltf");
+  ASSERT_TRUE(geom::save_scene(mirrored_and_mixed(), source).ok());
+  const std::string prepared = path("scene.glb");
+  // Leaves smaller than the torus, so that cc takes the file's k-d split of many leaves.
+  const CliResult prep = run_cli({"prep", source, "--leaf-triangles", "32", "-o", prepared});
+  ASSERT_EQ(prep.exit_code, 0) << prep.err;
+  const nlohmann::json reference = render(prepared, "rt", path("rt.png"));
+  ASSERT_GT(reference["counts"]["shadowed"].get<int>(), 500);
+  for (const char* method : {"sv-zfail", "cc"}) {
+    SCOPED_TRACE(method);
+    const nlohmann::json stats = render(prepared, method, path("prepared.png"));
+    EXPECT_LE(differing_pixels(path("prepared.png"), path("rt.png")), 19);  // 0.1%
+    ASSERT_EQ(stats["casters"].size(), 4u);
+    EXPECT_EQ(stats["casters"][0]["path"], "silhouette");
+    EXPECT_EQ(stats["casters"][1]["path"], "silhouette");
+    EXPECT_EQ(stats["casters"][2]["path"], "mixed");
+    EXPECT_EQ(stats["casters"][2]["silhouette_faces"], 12);
+    render(source, method, path("raw.png"));
+    expect_same_pixels(path("raw.png"), path("prepared.png"));
+  }
+}
+
+TEST_F(RenderPreparedCli, AShadowProxyCastsInItsBlockersPlace) {
+  geom::Mesh torus = geom::test::make_torus(96, 48);
+  torus.name = "torus";
+  geom::Scene scene;
+  scene.meshes = {torus};
+  scene.instances = {
+      {"torus", 0,
+       glm::scale(glm::translate(glm::dmat4(1.0), glm::dvec3(0.5, 0.6, 0.5)), glm::dvec3(0.6))}};
+  const std::string source = path("torus.gltf");
+  ASSERT_TRUE(geom::save_scene(scene, source).ok());
+  const std::string plain = path("plain.glb"), proxied = path("proxied.glb");
+  ASSERT_EQ(run_cli({"prep", source, "-o", plain}).exit_code, 0);
+  const CliResult prep = run_cli({"prep", source, "--proxy", "-o", proxied});
+  ASSERT_EQ(prep.exit_code, 0) << prep.err;
+  EXPECT_NE(prep.out.find("shadow proxy of"), std::string::npos) << prep.out;
+  render(plain, "rt", path("rt-plain.png"));
+  render(proxied, "rt", path("rt.png"));
+  // The proxy's shadow is the torus's, up to the deviation.
+  EXPECT_LE(differing_pixels(path("rt.png"), path("rt-plain.png")), 192);  // 1%
+  for (const char* method : {"sv-zfail", "cc"}) {
+    SCOPED_TRACE(method);
+    const nlohmann::json stats = render(proxied, method, path("proxy.png"));
+    EXPECT_LE(differing_pixels(path("proxy.png"), path("rt.png")), 19);  // 0.1%
+    ASSERT_EQ(stats["casters"].size(), 2u);
+    EXPECT_NE(stats["casters"][0]["why"].get<std::string>().find("shadow proxy"),
+              std::string::npos);
+    EXPECT_LT(stats["casters"][0]["silhouette_faces"].get<size_t>(), 96u * 48 * 2 * 3 / 4);
+  }
 }
 
 }  // namespace

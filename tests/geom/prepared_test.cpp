@@ -192,6 +192,87 @@ TEST(Prepare, WriteThenReadRestoresEveryArray) {
   EXPECT_EQ(e1, e2);
 }
 
+// Two cubes apart (a blocker of two convex pieces); a cube with a stray triangle and an
+// inside-out cube beside a sheet (not blockers: two closed parts, the second turned).
+geom::Scene parts_scene() {
+  geom::Mesh two = grid_cube(1);
+  geom::Mesh far = grid_cube(1);
+  for (glm::dvec3& p : far.positions) p += glm::dvec3(3, 0, 0);
+  geom::append_mesh(two, far);
+  two.name = "two_cubes";
+  geom::Mesh mixed = grid_cube(2);
+  geom::Mesh inward = grid_cube(1);
+  for (glm::dvec3& p : inward.positions) p += glm::dvec3(0, 3, 0);
+  for (size_t f = 0; f < inward.face_count(); ++f) {
+    std::swap(inward.indices[3 * f + 1], inward.indices[3 * f + 2]);
+  }
+  geom::append_mesh(mixed, inward);
+  geom::append_mesh(mixed, sheet());
+  mixed.name = "mixed";
+  geom::Scene s;
+  s.meshes = {two, mixed};
+  s.instances = {{"two", 0, glm::dmat4(1.0)}, {"mixed", 1, glm::dmat4(1.0)}};
+  return s;
+}
+
+TEST(Prepare, PiecesOfBlockersAndClosedPartsOfOthers) {
+  geom::Result<geom::PreparedScene> p = geom::prepare(parts_scene());
+  ASSERT_TRUE(p.ok()) << p.error().to_string();
+  const geom::PreparedMesh& two = p->meshes[0];
+  ASSERT_TRUE(two.verdict.blocker) << two.verdict.reason;
+  ASSERT_EQ(two.pieces.faces.size(), 2u);
+  EXPECT_EQ(two.pieces.faces[0].size(), 12u);
+  EXPECT_EQ(two.pieces.convex, (std::vector<uint8_t>{1, 1}));
+  EXPECT_TRUE(two.closed_parts.parts.empty());
+
+  const geom::PreparedMesh& mixed = p->meshes[1];
+  ASSERT_FALSE(mixed.verdict.blocker);
+  EXPECT_TRUE(mixed.pieces.faces.empty());
+  ASSERT_EQ(mixed.closed_parts.parts.size(), 2u);
+  EXPECT_EQ(mixed.closed_parts.parts[0].size(), 48u);
+  EXPECT_EQ(mixed.closed_parts.parts[1].size(), 12u);
+  EXPECT_EQ(mixed.closed_parts.reversed, (std::vector<uint8_t>{0, 1}));
+  EXPECT_EQ(mixed.convex_parts, (std::vector<uint8_t>{1, 1}));
+  const geom::ClosedParts cut = geom::cut_closed_parts(p->scene.meshes[1], mixed.closed_parts);
+  EXPECT_EQ(cut.rest.face_count(), 2u);  // the sheet
+}
+
+TEST(Prepare, PiecesClosedPartsAndKdOptionsSurviveTheFile) {
+  geom::PrepareOptions options;
+  options.kd = {.max_leaf_triangles = 8, .max_depth = 5, .method = geom::KdSplitMethod::kSah};
+  geom::Result<geom::PreparedScene> in = geom::prepare(parts_scene(), options);
+  ASSERT_TRUE(in.ok()) << in.error().to_string();
+  const fs::path path = temp_path("parts.glb");
+  ASSERT_TRUE(geom::write_prepared(*in, path).ok());
+  geom::Result<geom::PreparedScene> out = geom::read_prepared(path);
+  ASSERT_TRUE(out.ok()) << out.error().to_string();
+  EXPECT_TRUE(out->kd == options.kd);
+  for (size_t m = 0; m < in->meshes.size(); ++m) {
+    SCOPED_TRACE(m);
+    const geom::PreparedMesh& a = in->meshes[m];
+    const geom::PreparedMesh& b = out->meshes[m];
+    EXPECT_EQ(b.pieces.faces.first, a.pieces.faces.first);
+    EXPECT_EQ(b.pieces.faces.faces, a.pieces.faces.faces);
+    EXPECT_EQ(b.pieces.convex, a.pieces.convex);
+    EXPECT_EQ(b.closed_parts.parts.first, a.closed_parts.parts.first);
+    EXPECT_EQ(b.closed_parts.parts.faces, a.closed_parts.parts.faces);
+    EXPECT_EQ(b.closed_parts.reversed, a.closed_parts.reversed);
+    EXPECT_EQ(b.convex_parts, a.convex_parts);
+  }
+}
+
+TEST(Prepare, AddedMeshesArePreparedLikeTheOthers) {
+  geom::Result<geom::PreparedScene> p = geom::prepare(parts_scene());
+  ASSERT_TRUE(p.ok());
+  p->scene.meshes.push_back(grid_cube(1));
+  p->scene.instances.push_back({"added", 2, glm::dmat4(1.0)});
+  ASSERT_TRUE(geom::prepare_added_meshes(*p).ok());
+  ASSERT_EQ(p->meshes.size(), 3u);
+  EXPECT_TRUE(p->meshes[2].verdict.blocker);
+  EXPECT_EQ(p->meshes[2].pieces.faces.size(), 1u);
+  EXPECT_EQ(p->hierarchy.items.size(), 3u);
+}
+
 TEST(Prepare, EditedFileFailsTheChecksum) {
   const fs::path path = temp_path("edited.glb");
   ASSERT_TRUE(geom::write_prepared(prepared_sample(), path).ok());

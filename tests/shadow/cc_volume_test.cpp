@@ -125,7 +125,7 @@ TEST_P(CcVolumeLights, EverySampleSceneAndCameraMatchesZFail) {
         "  %-34s differing %zu (off boundary %zu); --cc-light-culling %zu (%zu); "
         "casters %g culled %g (%g) clamped %g standard %g, intervals/caster %.2f\n",
         name.c_str(), c.differing, c.off_boundary, l.differing, l.off_boundary,
-        stats_extra(c.cc, "casters"), stats_extra(c.cc, "casters_culled"),
+        stats_extra(c.cc, "casters_total"), stats_extra(c.cc, "casters_culled"),
         stats_extra(l.cc, "casters_culled"), stats_extra(c.cc, "casters_clamped"),
         stats_extra(c.cc, "casters_standard"), stats_extra(c.cc, "intervals_per_caster"));
     expect_close(c, name);

@@ -58,4 +58,9 @@ struct AdjacencyOptions {
 // silhouettes stay closed loops. An empty mesh gives kEmpty.
 Result<EdgeAdjacency> build_edge_adjacency(const Mesh& mesh, const AdjacencyOptions& options = {});
 
+// The adjacency of the same mesh with every face's second and third corners swapped, as
+// world_mesh places a mirrored instance: the same edges under the same ids (so that k-d
+// edge lists still hold), each running the other way.
+EdgeAdjacency with_reversed_winding(EdgeAdjacency adjacency);
+
 }  // namespace geom

@@ -8,6 +8,7 @@
 #include <functional>
 #include <vector>
 
+#include "geom/face_groups.hpp"
 #include "geom/mesh.hpp"
 
 namespace geom {
@@ -26,5 +27,21 @@ struct ClosedParts {
 // exact copies, so their triangles rasterize on the mesh's own pixels.
 ClosedParts split_closed_parts(const Mesh& mesh,
                                const std::function<bool(const Mesh& part)>& keep = {});
+
+// What split_closed_parts decides, without the meshes: each closed part's faces (in face
+// order) and whether it was turned outward. A prepared scene stores it, so that the renderer
+// cuts the same parts out again without deciding anew (`keep` may be a costly check).
+struct ClosedPartFaces {
+  FaceGroups parts;
+  std::vector<uint8_t> reversed;  // per part: oriented inward in the mesh
+};
+ClosedPartFaces find_closed_parts(const Mesh& mesh,
+                                  const std::function<bool(const Mesh& part)>& keep = {});
+
+// The parts `found` names, cut out of `mesh` and turned as recorded, and the rest: every
+// other face with three distinct corners. split_closed_parts(m, keep) is
+// cut_closed_parts(m, find_closed_parts(m, keep)). Precondition: found.parts is well formed
+// for `mesh` (FaceGroups::well_formed) and found.reversed has one flag per part.
+ClosedParts cut_closed_parts(const Mesh& mesh, const ClosedPartFaces& found);
 
 }  // namespace geom

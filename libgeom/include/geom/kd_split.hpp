@@ -20,10 +20,16 @@ enum class KdSplitMethod {
   kSah,     // binned surface-area heuristic over the three axes (32 bins)
 };
 
+// CC's sub-object size: small enough that culling and clamping pay, large enough that the
+// leaves' silhouettes stay few (measured on the sample scenes).
+inline constexpr uint32_t kDefaultLeafTriangles = 256;
+
 struct KdSplitOptions {
-  uint32_t max_leaf_triangles = 4096;  // a node with at most this many triangles is a leaf
-  uint32_t max_depth = 24;             // nodes at this depth become leaves regardless
+  uint32_t max_leaf_triangles = kDefaultLeafTriangles;  // a node with at most this many
+                                                        // triangles is a leaf
+  uint32_t max_depth = 24;  // nodes at this depth become leaves regardless
   KdSplitMethod method = KdSplitMethod::kMedian;
+  bool operator==(const KdSplitOptions&) const = default;
 };
 
 // An edge on the border between two sub-objects: `edge` indexes EdgeAdjacency::edges,
@@ -78,6 +84,11 @@ struct KdSplit {
 // lists, naming the other. Deterministic; O(n log n), parallel with TBB.
 KdSplit kd_split(const Mesh& mesh, const EdgeAdjacency& adjacency,
                  const KdSplitOptions& options = {});
+
+// The sub-objects' and nodes' bounds again, from `mesh`: the same faces placed elsewhere (a
+// prepared object's split on one of its instances, in world space). Precondition: `split`
+// was made of a mesh with mesh's faces.
+void refit_bounds(KdSplit& split, const Mesh& mesh);
 
 // The mesh with its triangles in `triangle_order` (each sub-object a contiguous range);
 // positions unchanged. Adjacency face ids refer to the ORIGINAL order; map them with

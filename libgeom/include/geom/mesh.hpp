@@ -55,6 +55,12 @@ void drop_surface_attributes(Mesh& mesh);
 // face_order[i] of `from`), for code that reorders or selects faces.
 void copy_surface_attributes(const Mesh& from, std::span<const uint32_t> face_order, Mesh& to);
 
+// `p` rounded to float, each coordinate the float nearest it (what glTF and STL store).
+glm::dvec3 to_float(const glm::dvec3& p);
+
+// Rounds every position to float; returns how many moved.
+size_t round_to_float(Mesh& mesh);
+
 // Axis-aligned bounds; empty (min > max) for a mesh without vertices.
 struct Bounds {
   glm::dvec3 min{1e300};

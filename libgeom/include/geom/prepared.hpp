@@ -7,24 +7,29 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "geom/adjacency.hpp"
+#include "geom/closed_parts.hpp"
 #include "geom/error.hpp"
 #include "geom/hierarchy.hpp"
 #include "geom/io.hpp"
 #include "geom/kd_split.hpp"
 #include "geom/mesh.hpp"
+#include "geom/pieces.hpp"
 #include "geom/repair.hpp"
 #include "geom/scene.hpp"
+#include "geom/shadow_proxy.hpp"
 #include "geom/validate.hpp"
 
 namespace geom {
 
 // Version of the SHADOWKIT_prepared layout; a file with another version is refused.
 // 2: meshes record the vertices written again for their normal and uv seams.
-inline constexpr uint32_t kPreparedVersion = 2;
+// 3: the k-d options; blockers' pieces; other meshes' closed parts.
+inline constexpr uint32_t kPreparedVersion = 3;
 inline constexpr const char* kPreparedExtension = "SHADOWKIT_prepared";
 
 // What prepare() decided for one mesh.
@@ -37,13 +42,24 @@ struct MeshVerdict {
   bool self_intersection_free = false;
 };
 
-// Per mesh of PreparedScene::scene. Blockers have adjacency and split (one sub-object when
-// the mesh has at most KdSplitOptions::max_leaf_triangles triangles); receivers only bounds.
+// Per mesh of PreparedScene::scene: everything the renderer needs to cast its shadow, so
+// that it decides nothing again. Blockers have adjacency, split (one sub-object when the
+// mesh has at most KdSplitOptions::max_leaf_triangles triangles) and pieces; other meshes
+// their closed parts, which cast through their silhouettes while the rest casts as a soup.
 struct PreparedMesh {
   MeshVerdict verdict;
   Bounds bounds;  // object space
   EdgeAdjacency adjacency;
   KdSplit split;
+  Pieces pieces;
+  // Of the mesh welded (geom::weld keeps the faces, so face ids hold for the mesh as stored);
+  // each part is one piece, convex_parts says which are convex.
+  ClosedPartFaces closed_parts;
+  std::vector<uint8_t> convex_parts;
+  // Blockers prepared with PrepareOptions::proxy: the lighter stand-in that casts the
+  // shadow in the mesh's place (shadow_proxy.hpp), or why there is none.
+  std::optional<ShadowProxy> proxy;
+  std::string proxy_reason;
 };
 
 struct PreparedScene {
@@ -54,6 +70,7 @@ struct PreparedScene {
   std::vector<PreparedMesh> meshes;  // parallel to scene.meshes
   // Over every instance: blockers by sub-object, receivers whole; world-space bounds.
   Hierarchy hierarchy;
+  KdSplitOptions kd;  // what the blockers were split with
   uint32_t version = kPreparedVersion;
   uint64_t checksum = 0;  // FNV-1a 64 of the written file's JSON (sans checksum) and buffer
 };
@@ -64,6 +81,7 @@ struct PrepareOptions {
   ValidateOptions validate_options;
   KdSplitOptions kd;
   BvhOptions bvh;
+  std::optional<ProxyOptions> proxy;  // make a shadow proxy of every blocker
   // Called after each mesh (done of total), from the calling thread; may be empty.
   std::function<void(size_t done, size_t total)> progress;
 };
@@ -74,6 +92,10 @@ struct PrepareOptions {
 // it becomes receiver-only with the reason. Errors: a scene without meshes (kEmpty), an
 // instance naming a missing mesh (kRange).
 Result<PreparedScene> prepare(const Scene& scene, const PrepareOptions& options = {});
+
+// Prepares the meshes of prepared.scene past prepared.meshes (added after prep, such as a
+// ground) as prepare() does, and builds the hierarchy again. Errors: as prepare().
+Status prepare_added_meshes(PreparedScene& prepared, const PrepareOptions& options = {});
 
 // Writes a .glb: the scene as standard glTF 2.0 (as save_scene) plus the SHADOWKIT_prepared
 // extension (in extensionsUsed, not extensionsRequired: other tools still read the scene)

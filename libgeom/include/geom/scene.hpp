@@ -119,6 +119,9 @@ struct Scene {
 // renormalized), uvs and face materials come along, their corners swapped with the winding.
 Mesh world_mesh(const Scene& scene, const Instance& instance);
 
+// `object` placed by `world_from_object` as world_mesh places an instance's mesh.
+Mesh placed(const Mesh& object, const glm::dmat4& world_from_object);
+
 // Bounds of all instances in world space.
 Bounds world_bounds(const Scene& scene);
 

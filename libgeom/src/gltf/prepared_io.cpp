@@ -1,21 +1,29 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The SHADOWKIT_prepared glTF extension: writing and reading a prepared scene.
 //
-// Layout (version 2). The extension object at the root:
-//   { "version": 1, "checksum": "fnv1a64:<16 hex digits>",
+// Layout (version 3). The extension object at the root:
+//   { "version": 3, "checksum": "fnv1a64:<16 hex digits>",
+//     "kd": { "maxLeafTriangles": n, "maxDepth": n, "method": "median" | "sah" },
 //     "meshBounds": A(f64 x 6 per mesh: min xyz, max xyz),
 //     "meshes": [ { "blocker": bool, "repaired": bool, "reason": string,
 //                   "self_intersection_free": bool (optional, false when absent),
 //                   "splitVertices": A(u32: the mesh vertex each glTF vertex past the
 //                   mesh's own repeats, written again for a normal or uv seam),
-//                   blockers only: "edges": A(u32 v0 v1 face0 face1), "faceEdges": A(u32),
+//                   blockers: "edges": A(u32 v0 v1 face0 face1), "faceEdges": A(u32),
 //                   "openEdges": A(u32), "subObjects": A(u32 first_triangle triangle_count
 //                   first_edge edge_count first_shared shared_count, f64 x 6 bounds),
 //                   "kdNodes": A(u32 axis left right 0, f64 position, f64 x 6 bounds),
 //                   "triangleOrder": A(u32), "triangleSubObject": A(u32),
-//                   "subObjectEdges": A(u32), "sharedEdges": A(u32 edge other) } ],
+//                   "subObjectEdges": A(u32), "sharedEdges": A(u32 edge other),
+//                   "pieceFirst": A(u32), "pieceFaces": A(u32), "convexPieces": A(u32 0|1),
+//                   optional "proxy": { "positions": A(f32 x 3), "indices": A(u32),
+//                   "deviation": number, and its own edges, faceEdges, openEdges and
+//                   pieces as above }, optional "proxyReason": string;
+//                   other meshes: "partFirst": A(u32), "partFaces": A(u32),
+//                   "reversedParts": A(u32 0|1), "convexParts": A(u32 0|1) } ],
 //     "hierarchy": { "items": A(u32 instance sub_object, f64 x 6), "nodes": A(f64 x 6, u32
 //                    first count), "itemOrder": A(u32) } }
+// (*First, *Faces: geom::FaceGroups, one flag per group.)
 // where A(...) is {"bufferView": i, "count": n, "stride": bytes}: n little-endian records
 // in bufferView i of buffer 0, no padding (an empty array has no bufferView: glTF forbids
 // empty ones). The checksum is FNV-1a 64 over the whole JSON
@@ -62,6 +70,7 @@ struct Bytes {
   std::vector<uint8_t> data;
   void u32(uint32_t v) { put(&v, 4); }
   void f64(double v) { put(&v, 8); }
+  void f32(float v) { put(&v, 4); }
   void bounds(const Bounds& b) {
     for (int k = 0; k < 3; ++k) f64(b.min[k]);
     for (int k = 0; k < 3; ++k) f64(b.max[k]);
@@ -86,6 +95,103 @@ json u32_array(gltf::Document& doc, const std::vector<uint32_t>& v) {
   return add_array(doc, b, v.size(), 4);
 }
 
+json flags_array(gltf::Document& doc, const std::vector<uint8_t>& flags) {
+  return u32_array(doc, std::vector<uint32_t>(flags.begin(), flags.end()));
+}
+
+void add_groups(gltf::Document& doc, const FaceGroups& groups, const char* first, const char* faces,
+                json& jm) {
+  jm[first] = u32_array(doc, groups.first);
+  jm[faces] = u32_array(doc, groups.faces);
+}
+
+const char* kd_method_name(KdSplitMethod method) {
+  return method == KdSplitMethod::kSah ? "sah" : "median";
+}
+
+void add_adjacency(gltf::Document& doc, const EdgeAdjacency& adjacency, json& jm) {
+  Bytes edges;
+  for (const Edge& e : adjacency.edges) {
+    edges.u32(e.v0);
+    edges.u32(e.v1);
+    edges.u32(e.face0);
+    edges.u32(e.face1);
+  }
+  jm["edges"] = add_array(doc, edges, adjacency.edges.size(), 16);
+  jm["faceEdges"] = u32_array(doc, adjacency.face_edges);
+  jm["openEdges"] = u32_array(doc, adjacency.open_edges);
+}
+
+void add_split(gltf::Document& doc, const KdSplit& split, json& jm) {
+  Bytes subs;
+  for (const SubObject& s : split.sub_objects) {
+    for (uint32_t v : {s.first_triangle, s.triangle_count, s.first_edge, s.edge_count,
+                       s.first_shared, s.shared_count}) {
+      subs.u32(v);
+    }
+    subs.bounds(s.bounds);
+  }
+  jm["subObjects"] = add_array(doc, subs, split.sub_objects.size(), 72);
+  Bytes nodes;
+  for (const KdNode& n : split.nodes) {
+    nodes.u32(n.axis);
+    nodes.u32(n.left);
+    nodes.u32(n.right);
+    nodes.u32(0);
+    nodes.f64(n.position);
+    nodes.bounds(n.bounds);
+  }
+  jm["kdNodes"] = add_array(doc, nodes, split.nodes.size(), 72);
+  jm["triangleOrder"] = u32_array(doc, split.triangle_order);
+  jm["triangleSubObject"] = u32_array(doc, split.triangle_sub_object);
+  jm["subObjectEdges"] = u32_array(doc, split.edges);
+  Bytes shared;
+  for (const SharedEdge& s : split.shared_edges) {
+    shared.u32(s.edge);
+    shared.u32(s.other);
+  }
+  jm["sharedEdges"] = add_array(doc, shared, split.shared_edges.size(), 8);
+}
+
+void add_pieces(gltf::Document& doc, const Pieces& pieces, json& j) {
+  add_groups(doc, pieces.faces, "pieceFirst", "pieceFaces", j);
+  j["convexPieces"] = flags_array(doc, pieces.convex);
+}
+
+json proxy_json(gltf::Document& doc, const ShadowProxy& proxy) {
+  Bytes positions;
+  for (const glm::dvec3& p : proxy.mesh.positions) {
+    for (int k = 0; k < 3; ++k) positions.f32(static_cast<float>(p[k]));
+  }
+  json j = {{"positions", add_array(doc, positions, proxy.mesh.positions.size(), 12)},
+            {"indices", u32_array(doc, proxy.mesh.indices)},
+            {"deviation", proxy.deviation}};
+  add_adjacency(doc, proxy.adjacency, j);
+  add_pieces(doc, proxy.pieces, j);
+  return j;
+}
+
+// One entry of the extension's mesh list.
+json prepared_mesh_json(gltf::Document& doc, const PreparedMesh& pm, size_t m) {
+  json jm = {{"blocker", pm.verdict.blocker},
+             {"repaired", pm.verdict.repaired},
+             {"reason", pm.verdict.reason},
+             {"self_intersection_free", pm.verdict.self_intersection_free},
+             {"splitVertices", u32_array(doc, doc.split_vertices[m])}};
+  if (pm.verdict.blocker) {
+    add_adjacency(doc, pm.adjacency, jm);
+    add_split(doc, pm.split, jm);
+    add_pieces(doc, pm.pieces, jm);
+    if (pm.proxy) jm["proxy"] = proxy_json(doc, *pm.proxy);
+    if (!pm.proxy_reason.empty()) jm["proxyReason"] = pm.proxy_reason;
+  } else {
+    add_groups(doc, pm.closed_parts.parts, "partFirst", "partFaces", jm);
+    jm["reversedParts"] = flags_array(doc, pm.closed_parts.reversed);
+    jm["convexParts"] = flags_array(doc, pm.convex_parts);
+  }
+  return jm;
+}
+
 // Reading: a cursor over one array's bytes.
 struct Cursor {
   const uint8_t* p = nullptr;
@@ -99,6 +205,12 @@ struct Cursor {
     double v;
     std::memcpy(&v, p, 8);
     p += 8;
+    return v;
+  }
+  double f32() {
+    float v;
+    std::memcpy(&v, p, 4);
+    p += 4;
     return v;
   }
   Bounds bounds() {
@@ -208,60 +320,17 @@ Status write_prepared(const PreparedScene& prepared, const std::filesystem::path
   if (!built) return built.error();
   gltf::Document doc = std::move(built).value();
 
-  json ext = {{"version", kPreparedVersion}};
+  json ext = {{"version", kPreparedVersion},
+              {"kd",
+               {{"maxLeafTriangles", prepared.kd.max_leaf_triangles},
+                {"maxDepth", prepared.kd.max_depth},
+                {"method", kd_method_name(prepared.kd.method)}}}};
   Bytes bounds;
   for (const PreparedMesh& pm : prepared.meshes) bounds.bounds(pm.bounds);
   ext["meshBounds"] = add_array(doc, bounds, prepared.meshes.size(), 48);
   json meshes = json::array();
   for (size_t m = 0; m < prepared.meshes.size(); ++m) {
-    const PreparedMesh& pm = prepared.meshes[m];
-    json jm = {{"blocker", pm.verdict.blocker},
-               {"repaired", pm.verdict.repaired},
-               {"reason", pm.verdict.reason},
-               {"self_intersection_free", pm.verdict.self_intersection_free},
-               {"splitVertices", u32_array(doc, doc.split_vertices[m])}};
-    if (pm.verdict.blocker) {
-      Bytes edges;
-      for (const Edge& e : pm.adjacency.edges) {
-        edges.u32(e.v0);
-        edges.u32(e.v1);
-        edges.u32(e.face0);
-        edges.u32(e.face1);
-      }
-      jm["edges"] = add_array(doc, edges, pm.adjacency.edges.size(), 16);
-      jm["faceEdges"] = u32_array(doc, pm.adjacency.face_edges);
-      jm["openEdges"] = u32_array(doc, pm.adjacency.open_edges);
-      const KdSplit& split = pm.split;
-      Bytes subs;
-      for (const SubObject& s : split.sub_objects) {
-        for (uint32_t v : {s.first_triangle, s.triangle_count, s.first_edge, s.edge_count,
-                           s.first_shared, s.shared_count}) {
-          subs.u32(v);
-        }
-        subs.bounds(s.bounds);
-      }
-      jm["subObjects"] = add_array(doc, subs, split.sub_objects.size(), 72);
-      Bytes nodes;
-      for (const KdNode& n : split.nodes) {
-        nodes.u32(n.axis);
-        nodes.u32(n.left);
-        nodes.u32(n.right);
-        nodes.u32(0);
-        nodes.f64(n.position);
-        nodes.bounds(n.bounds);
-      }
-      jm["kdNodes"] = add_array(doc, nodes, split.nodes.size(), 72);
-      jm["triangleOrder"] = u32_array(doc, split.triangle_order);
-      jm["triangleSubObject"] = u32_array(doc, split.triangle_sub_object);
-      jm["subObjectEdges"] = u32_array(doc, split.edges);
-      Bytes shared;
-      for (const SharedEdge& s : split.shared_edges) {
-        shared.u32(s.edge);
-        shared.u32(s.other);
-      }
-      jm["sharedEdges"] = add_array(doc, shared, split.shared_edges.size(), 8);
-    }
-    meshes.push_back(std::move(jm));
+    meshes.push_back(prepared_mesh_json(doc, prepared.meshes[m], m));
   }
   ext["meshes"] = std::move(meshes);
   const Hierarchy& h = prepared.hierarchy;
@@ -366,13 +435,17 @@ bool read_split(Reader& r, const json& jm, const std::string& where, KdSplit& sp
 
 // Every index of a blocker's adjacency and split in range, so that a consumer can index
 // without checking.
+bool adjacency_in_range(const EdgeAdjacency& adjacency, size_t faces) {
+  const size_t edges = adjacency.edges.size();
+  return adjacency.face_edges.size() == 3 * faces && all_below(adjacency.face_edges, edges) &&
+         all_below(adjacency.open_edges, edges);
+}
+
 bool in_range(const PreparedMesh& pm, size_t faces) {
   const size_t edges = pm.adjacency.edges.size();
   const KdSplit& split = pm.split;
   const size_t subs = split.sub_objects.size();
-  bool ok = pm.adjacency.face_edges.size() == 3 * faces &&
-            all_below(pm.adjacency.face_edges, edges) &&
-            all_below(pm.adjacency.open_edges, edges) && split.triangle_order.size() == faces &&
+  bool ok = adjacency_in_range(pm.adjacency, faces) && split.triangle_order.size() == faces &&
             all_below(split.triangle_order, faces) && split.triangle_sub_object.size() == faces &&
             all_below(split.triangle_sub_object, subs) && all_below(split.edges, edges);
   for (const SubObject& s : split.sub_objects) {
@@ -389,8 +462,95 @@ bool in_range(const PreparedMesh& pm, size_t faces) {
   return ok;
 }
 
+// Groups `first` and `faces` of mesh entry `jm`, well formed for `face_count` faces, with
+// no face in two groups.
+bool read_groups(Reader& r, const json& jm, const char* first, const char* faces, size_t face_count,
+                 const std::string& where, FaceGroups& groups) {
+  if (!r.u32_array(jm, first, groups.first, where) ||
+      !r.u32_array(jm, faces, groups.faces, where)) {
+    return false;
+  }
+  bool ok = groups.well_formed(face_count);
+  std::vector<uint8_t> seen(ok ? face_count : 0, 0);
+  for (size_t i = 0; ok && i < groups.faces.size(); ++i) ok = seen[groups.faces[i]]++ == 0;
+  return r.check(ok, where, std::string(first) + " and " + faces + " are not groups of faces");
+}
+
+// One flag (0 or 1) per group.
+bool read_flags(Reader& r, const json& jm, const char* key, size_t count, const std::string& where,
+                std::vector<uint8_t>& flags) {
+  std::vector<uint32_t> values;
+  if (!r.u32_array(jm, key, values, where)) return false;
+  bool ok = values.size() == count;
+  for (uint32_t v : values) ok = ok && v <= 1;
+  flags.assign(values.begin(), values.end());
+  return r.check(ok, where, std::string(key) + ": not one 0 or 1 per group");
+}
+
+// A blocker's pieces hold each face once: they bound its stencil counts.
+bool read_pieces(Reader& r, const json& jm, size_t faces, const std::string& where,
+                 Pieces& pieces) {
+  return read_groups(r, jm, "pieceFirst", "pieceFaces", faces, where, pieces.faces) &&
+         r.check(pieces.faces.faces.size() == faces, where, "pieces do not hold every face") &&
+         read_flags(r, jm, "convexPieces", pieces.faces.size(), where, pieces.convex);
+}
+
+// A receiver's closed parts: faces, turn and convexity of each.
+bool read_closed_parts(Reader& r, const json& jm, size_t faces, const std::string& where,
+                       PreparedMesh& pm) {
+  ClosedPartFaces& parts = pm.closed_parts;
+  return read_groups(r, jm, "partFirst", "partFaces", faces, where, parts.parts) &&
+         read_flags(r, jm, "reversedParts", parts.parts.size(), where, parts.reversed) &&
+         read_flags(r, jm, "convexParts", parts.parts.size(), where, pm.convex_parts);
+}
+
+// Edge adjacency arrays of `j` ("edges", "faceEdges", "openEdges") over `mesh`.
+bool read_adjacency(Reader& r, const json& j, const Mesh& mesh, const std::string& where,
+                    EdgeAdjacency& adjacency) {
+  const size_t faces = mesh.face_count();
+  Cursor c;
+  size_t n = 0;
+  if (!r.array(j, "edges", 16, c, n, where)) return false;
+  adjacency.edges.resize(n);
+  for (Edge& edge : adjacency.edges) {
+    edge = {c.u32(), c.u32(), c.u32(), c.u32()};
+    if (!r.check(edge.v0 < mesh.vertex_count() && edge.v1 < mesh.vertex_count() &&
+                     edge.face0 < faces && (edge.face1 < faces || edge.face1 == kNoFace),
+                 where, "edge refers to a missing vertex or face")) {
+      return false;
+    }
+  }
+  return r.u32_array(j, "faceEdges", adjacency.face_edges, where) &&
+         r.u32_array(j, "openEdges", adjacency.open_edges, where) &&
+         r.check(adjacency_in_range(adjacency, faces), where, "adjacency out of range");
+}
+
+// A blocker's shadow proxy: its own mesh (float positions), adjacency, pieces, deviation.
+bool read_proxy(Reader& r, const json& j, const std::string& where, ShadowProxy& proxy) {
+  if (!r.check(j.is_object() && j.value("deviation", json()).is_number(), where,
+               "malformed proxy")) {
+    return false;
+  }
+  Cursor c;
+  size_t n = 0;
+  if (!r.array(j, "positions", 12, c, n, where)) return false;
+  proxy.mesh.positions.resize(n);
+  for (glm::dvec3& p : proxy.mesh.positions) {
+    for (int k = 0; k < 3; ++k) p[k] = c.f32();
+  }
+  if (!r.u32_array(j, "indices", proxy.mesh.indices, where) ||
+      !r.check(proxy.mesh.indices.size() % 3 == 0 && !proxy.mesh.indices.empty() &&
+                   all_below(proxy.mesh.indices, n),
+               where, "proxy indices out of range")) {
+    return false;
+  }
+  proxy.deviation = j["deviation"].get<double>();
+  return read_adjacency(r, j, proxy.mesh, where, proxy.adjacency) &&
+         read_pieces(r, j, proxy.mesh.face_count(), where, proxy.pieces);
+}
+
 // One entry of the extension's mesh list: the verdict, the split vertices, and for a
-// blocker its adjacency and k-d split.
+// blocker its adjacency, k-d split and pieces, for another mesh its closed parts.
 bool read_prepared_mesh(Reader& r, const json& jm, const std::string& where, Mesh& mesh,
                         PreparedMesh& pm) {
   if (!r.check(jm.is_object() && jm.value("blocker", json()).is_boolean() &&
@@ -409,26 +569,30 @@ bool read_prepared_mesh(Reader& r, const json& jm, const std::string& where, Mes
                "splitVertices do not repeat the mesh's vertices")) {
     return false;
   }
-  if (!pm.verdict.blocker) return true;
   const size_t faces = mesh.face_count();
-  Cursor c;
-  size_t n = 0;
-  if (!r.array(jm, "edges", 16, c, n, where)) return false;
-  pm.adjacency.edges.resize(n);
-  for (Edge& edge : pm.adjacency.edges) {
-    edge = {c.u32(), c.u32(), c.u32(), c.u32()};
-    if (!r.check(edge.v0 < mesh.vertex_count() && edge.v1 < mesh.vertex_count() &&
-                     edge.face0 < faces && (edge.face1 < faces || edge.face1 == kNoFace),
-                 where, "edge refers to a missing vertex or face")) {
-      return false;
-    }
-  }
-  if (!r.u32_array(jm, "faceEdges", pm.adjacency.face_edges, where) ||
-      !r.u32_array(jm, "openEdges", pm.adjacency.open_edges, where) ||
-      !read_split(r, jm, where, pm.split)) {
+  if (!pm.verdict.blocker) return read_closed_parts(r, jm, faces, where, pm);
+  if (!read_adjacency(r, jm, mesh, where, pm.adjacency) || !read_split(r, jm, where, pm.split) ||
+      !read_pieces(r, jm, faces, where, pm.pieces) ||
+      !r.check(in_range(pm, faces), where, "arrays out of range")) {
     return false;
   }
-  return r.check(in_range(pm, faces), where, "arrays out of range");
+  pm.proxy_reason = jm.value("proxyReason", std::string());
+  if (!jm.contains("proxy")) return true;
+  pm.proxy.emplace();
+  return read_proxy(r, jm["proxy"], where + " proxy", *pm.proxy);
+}
+
+// The k-d options the blockers were split with.
+bool read_kd_options(Reader& r, const json& e, KdSplitOptions& kd) {
+  const json& j = e.contains("kd") ? e["kd"] : json();
+  const bool ok = j.is_object() && j.value("maxLeafTriangles", json()).is_number_unsigned() &&
+                  j.value("maxDepth", json()).is_number_unsigned() &&
+                  (j.value("method", json()) == "median" || j.value("method", json()) == "sah");
+  if (!r.check(ok, "SHADOWKIT_prepared", "missing or malformed kd options")) return false;
+  kd.max_leaf_triangles = j["maxLeafTriangles"].get<uint32_t>();
+  kd.max_depth = j["maxDepth"].get<uint32_t>();
+  kd.method = j["method"] == "sah" ? KdSplitMethod::kSah : KdSplitMethod::kMedian;
+  return r.check(kd.max_leaf_triangles > 0, "SHADOWKIT_prepared", "kd maxLeafTriangles is 0");
 }
 
 // The scene hierarchy (items over instances' sub-objects, BVH nodes, item order).
@@ -503,7 +667,10 @@ Result<PreparedScene> read_prepared(const std::filesystem::path& path, const Loa
       return r.error();
     }
   }
-  if (!read_hierarchy(r, e, out.scene.instances.size(), out.hierarchy)) return r.error();
+  if (!read_hierarchy(r, e, out.scene.instances.size(), out.hierarchy) ||
+      !read_kd_options(r, e, out.kd)) {
+    return r.error();
+  }
   return out;
 }
 

@@ -6,6 +6,7 @@
 #define STBI_ONLY_JPEG
 #define STBI_NO_STDIO  // bytes come through read_whole_file, so that every rule on files holds
 #include <stb/stb_image.h>
+#include <tbb/parallel_for.h>
 
 #include <string>
 #include <vector>
@@ -67,15 +68,17 @@ void read_used_images(Scene& scene, const std::map<int, std::string>& embedded,
   for (const Material& m : scene.materials) {
     if (m.base_color_texture.image < used.size()) used[m.base_color_texture.image] = 1;
   }
+  // The bytes first, in order; then the decoding, which dominates a textured model's load,
+  // one image per thread.
+  std::vector<std::string> why(scene.images.size());
   for (size_t i = 0; i < scene.images.size(); ++i) {
     if (!used[i]) continue;
     Image& image = scene.images[i];
-    std::string why;
     if (const auto it = embedded.find(static_cast<int>(i)); it != embedded.end()) {
-      if (it->second.size() > kMaxImageBytes) why = "more than 256 MiB";
+      if (it->second.size() > kMaxImageBytes) why[i] = "more than 256 MiB";
       image.encoded = it->second;
     } else if (image.uri.empty()) {
-      why = "no image data";
+      why[i] = "no image data";
     } else {
       Result<std::filesystem::path> file = resolve_uri(path, image.uri, image_label(image, i));
       Result<std::string> bytes =
@@ -83,15 +86,19 @@ void read_used_images(Scene& scene, const std::map<int, std::string>& embedded,
       if (bytes) {
         image.encoded = std::move(bytes).value();
       } else {
-        why = bytes.error().message;
+        why[i] = bytes.error().message;
       }
     }
-    if (why.empty()) why = check_and_decode(image, what);
-    if (!why.empty()) {
-      image = Image{image.name, image.uri, {}, {}, 0, 0, {}};
-      scene.warnings.push_back(image_label(image, i) + ": " + why +
-                               "; its materials use their base colour factor alone");
-    }
+  }
+  tbb::parallel_for(size_t{0}, scene.images.size(), [&](size_t i) {
+    if (used[i] && why[i].empty()) why[i] = check_and_decode(scene.images[i], what);
+  });
+  for (size_t i = 0; i < scene.images.size(); ++i) {
+    if (why[i].empty()) continue;
+    Image& image = scene.images[i];
+    image = Image{image.name, image.uri, {}, {}, 0, 0, {}};
+    scene.warnings.push_back(image_label(image, i) + ": " + why[i] +
+                             "; its materials use their base colour factor alone");
   }
 }
 

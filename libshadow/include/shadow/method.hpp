@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "geom/error.hpp"
+#include "geom/kd_split.hpp"
 #include "shadow/stats.hpp"
 
 namespace shadow {
@@ -71,7 +72,7 @@ struct MethodOptions {
   CcClamping cc_clamping = CcClamping::kContinuous;
   int cc_slices = 8;
   // Triangles per k-d sub-object (the casters CC culls and clamps one by one).
-  int cc_leaf_triangles = 256;
+  int cc_leaf_triangles = static_cast<int>(geom::kDefaultLeafTriangles);
   // Bounds finer than the paper's (false: its rectangles, depths and ends alone): a receiver
   // counts for no volume of its own convex blocker, nor for a small caster's volume when it
   // lies in front of every light-facing plane of that caster; planar receivers are tiled per

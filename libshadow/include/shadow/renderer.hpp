@@ -44,19 +44,19 @@ struct RenderResult {
 // outlives it. Move-only.
 class Renderer {
  public:
-  // Uploads every instance (world space, float) and decides how each mesh casts: a mesh
-  // whose geom::validate verdict is a valid blocker (checked once per mesh,
-  // self-intersections included) and whose welded edge adjacency builds takes the
-  // silhouette path of the volume methods; every other mesh casts as a triangle soup
+  // Uploads every instance (world space, float) and casts as the prepared scene decided
+  // (geom/prepared.hpp, the one place that decides): a valid blocker takes the silhouette
+  // path of the volume methods with its prepared adjacency, pieces and k-d split; another
+  // mesh's closed parts take it too, and the rest of it casts as a triangle soup
   // (geom/soup_volume.hpp). Shadow maps, izb and rt draw every caster's triangles alike.
-  // Casters::kValid makes the others receivers only, and warnings() names each such mesh
-  // once. caster_paths() says which path each instance took. Errors: a scene without
-  // triangles.
-  static geom::Result<Renderer> create(const Context& context, const geom::Scene& scene,
-                                       Casters casters = Casters::kAll);
-  // A prepared scene (geom/prepared.hpp): the verdicts come from prep, not validated again
-  // (a mesh added since, such as a ground, is). What prep repaired renders repaired.
+  // Casters::kValid makes the meshes that are not valid blockers receivers only, and
+  // warnings() names each such mesh once; Casters::kSoup casts every mesh as a soup.
+  // caster_paths() says which path each instance took. A mesh added to the scene after
+  // prep (a ground) is prepared here. Errors: a scene without triangles.
   static geom::Result<Renderer> create(const Context& context, const geom::PreparedScene& scene,
+                                       Casters casters = Casters::kAll);
+  // Prepares `scene` in memory (geom::prepare, no repair) first.
+  static geom::Result<Renderer> create(const Context& context, const geom::Scene& scene,
                                        Casters casters = Casters::kAll);
 
   Renderer(Renderer&&) noexcept;

@@ -77,7 +77,10 @@ Casters make_casters(const GpuScene& scene, const geom::KdSplitOptions& options)
   Casters out;
   out.splits.resize(scene.blockers.size());
   tbb::parallel_for(size_t{0}, scene.blockers.size(), [&](size_t b) {
-    out.splits[b] = geom::kd_split(scene.blockers[b].mesh, scene.blockers[b].adjacency, options);
+    const GpuScene::Blocker& blocker = scene.blockers[b];
+    out.splits[b] = blocker.split && scene.kd == options
+                        ? *blocker.split
+                        : geom::kd_split(blocker.mesh, blocker.adjacency, options);
   });
   for (uint32_t b = 0; b < scene.blockers.size(); ++b) {
     out.first_caster.push_back(static_cast<uint32_t>(out.sub_objects.size()));

@@ -49,8 +49,8 @@ struct Casters {
   std::vector<VertexLeaves> vertex_leaves;  // per blocker
 };
 
-// Splits every blocker of `scene` (geom::kd_split with `options`) and builds the leaves'
-// local meshes. Deterministic.
+// Splits every blocker of `scene` (its prepared split when made with `options`, else
+// geom::kd_split with them) and builds the leaves' local meshes. Deterministic.
 Casters make_casters(const GpuScene& scene, const geom::KdSplitOptions& options);
 
 // A leaf's silhouette for one light, in local vertex ids: its edges whose own face is lit

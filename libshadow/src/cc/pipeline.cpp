@@ -749,7 +749,8 @@ void Pipeline::add_stats(const BuildState& f, Stats& stats) const {
   uint64_t receivers_visible = 0;
   for (uint8_t v : f.roles.receiver) receivers_visible += v;
   auto extra = [&](const char* name, double value) { stats.extra.emplace_back(name, value); };
-  extra("casters", static_cast<double>(caster_count));
+  // Not "casters": that is the per-instance path list every method reports.
+  extra("casters_total", static_cast<double>(caster_count));
   extra("casters_culled", static_cast<double>(f.culled_light + f.culled_unseen + f.culled_slices));
   extra("casters_culled_light", static_cast<double>(f.culled_light));  // spot cone, PSC queries
   extra("casters_culled_unseen", static_cast<double>(f.culled_unseen));

@@ -20,6 +20,7 @@
 #include "cc/volumes.hpp"
 #include "frame_context.hpp"
 #include "geom/error.hpp"
+#include "geom/kd_split.hpp"
 #include "gpu_scene.hpp"
 #include "shadow/method.hpp"
 #include "shadow/stats.hpp"
@@ -28,11 +29,11 @@
 namespace shadow::cc {
 
 struct Options {
-  bool culling = true;            // PSR culling (§3.1): receivers and casters nobody sees
-  bool light_culling = false;     // PSC culling by light-view occlusion queries
-  bool stencil_culling = true;    // with light_culling: only casters over shadowed PSR
-  int light_size = 1024;          // light-view texels per side for the PSC queries
-  uint32_t leaf_triangles = 256;  // k-d leaf size of the sub-objects
+  bool culling = true;          // PSR culling (§3.1): receivers and casters nobody sees
+  bool light_culling = false;   // PSC culling by light-view occlusion queries
+  bool stencil_culling = true;  // with light_culling: only casters over shadowed PSR
+  int light_size = 1024;        // light-view texels per side for the PSC queries
+  uint32_t leaf_triangles = geom::kDefaultLeafTriangles;  // k-d leaf size of the sub-objects
   // The V > R merge heuristic's costs (ms per vertex, ms per pixel); 0 turns it off.
   double vertex_cost = 0.0;
   double raster_cost = 0.0;
