@@ -18,6 +18,8 @@ packages=(
   libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libglfw3-dev libembree-dev
   # benchmark peers
   libbullet-dev
+  # bench's figures: tools/plot_bench.py draws them with matplotlib
+  python3-matplotlib
 )
 # The Khronos glTF-Validator runs on Node.js (scripts/install-gltf-validator.sh installs the
 # npm package); a machine that already has node and npm keeps its own.

@@ -120,8 +120,6 @@ if(SHADOWKIT_BUILD_RENDERER)
   shadowkit_add_test(render_prepared_cli_test SOURCES cli/render_prepared_cli_test.cpp
     LIBS shadow geom test_support nlohmann_json::nlohmann_json
     SANITIZE_SUBSET "RenderPreparedCli.APreparedCorpusModelRendersTheMaskOfItsSource")
-  # The chart module behind bench's figures (tools/plot.hpp).
-  shadowkit_add_test(plot_test SOURCES tools/plot_test.cpp LIBS shadowkit_plot)
   # Renderer core (issue 4): headless context, shadow maps, stencil volumes vs rt.
   shadowkit_add_test(context_test SOURCES shadow/context_test.cpp LIBS shadow samples geom
     SANITIZE_SUBSET "Context.*:Registry.*:Renderer.*")

@@ -1,4 +1,5 @@
 # The single shadowkit CLI: main.cpp walks the table in commands.cpp; one file per subcommand.
+include(GNUInstallDirs)
 add_executable(shadowkit
   main.cpp
   commands.cpp
@@ -20,13 +21,17 @@ if(SHADOWKIT_BUILD_RENDERER)
   target_sources(shadowkit PRIVATE compare.cpp)
   target_sources(shadowkit PRIVATE render.cpp)
   target_sources(shadowkit PRIVATE demo_render.cpp)
-  target_sources(shadowkit PRIVATE bench.cpp)
+  target_sources(shadowkit PRIVATE bench.cpp bench_figures.cpp)
   target_sources(shadowkit PRIVATE method_flags.cpp)
   target_sources(shadowkit PRIVATE view_flags.cpp)
-  # Charts drawn into shadow::Image, a library of its own so tests/tools/plot_test links it.
-  add_library(shadowkit_plot STATIC plot.cpp plot_font.cpp)
-  target_include_directories(shadowkit_plot PUBLIC .)
-  target_link_libraries(shadowkit_plot PUBLIC shadow PRIVATE shadowkit_warnings)
-  target_link_libraries(shadowkit PRIVATE shadow shadowkit_plot)
+  target_link_libraries(shadowkit PRIVATE shadow)
+  # bench's figures come from plot_bench.py (matplotlib): installed to share/shadowkit, and
+  # found there relative to the installed executable, or in this folder from the build tree.
+  file(RELATIVE_PATH plot_script_from_bin_dir "${CMAKE_INSTALL_FULL_BINDIR}"
+    "${CMAKE_INSTALL_FULL_DATADIR}/shadowkit/plot_bench.py")
+  configure_file(plot_script_path.hpp.in plot_script_path.hpp @ONLY)
+  target_include_directories(shadowkit PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+  install(PROGRAMS plot_bench.py DESTINATION ${CMAKE_INSTALL_DATADIR}/shadowkit)
   target_compile_definitions(shadowkit PRIVATE SHADOWKIT_HAVE_RENDERER=1)
 endif()
+install(TARGETS shadowkit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,15 +1,18 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // shadowkit bench: times several shadow methods on one frame of a scene, each method that
 // reads the shadow-map size once per size, and measures every configuration's error against
-// the ray-traced reference. Prints a table (or JSON) and writes bench.json plus the two plots
-// of Chan & Durand 2004: Figure 11 (overdraw and silhouette pixels per shadow-map resolution)
-// and Figure 12 (time per pass, stacked, per method). With --orbit N it instead moves camera and
-// light along a path for N frames and plots Figures 7 and 9 of Lloyd et al. 2004 (fill and
-// shadow-volume time per frame for sv-zpass, sv-zfail and the cc clampings; time per slices).
+// the ray-traced reference. Prints a table (or JSON), writes bench.json, and has plot_bench.py
+// (matplotlib) draw from it the error per shadow-map samples (after Figure 8 of the irregular
+// z-buffer paper) and two plots of Chan & Durand 2004: Figure 11 (overdraw and silhouette
+// pixels per shadow-map resolution) and Figure 12 (time per pass, stacked, per method). With
+// --orbit N it instead moves camera and light along a path for N frames, for Figures 7 and 9
+// of Lloyd et al. 2004 (fill and shadow-volume time per frame for sv-zpass, sv-zfail and the
+// cc clampings; time per slices).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -20,12 +23,12 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
+#include "bench_figures.hpp"
 #include "cli_util.hpp"
 #include "command.hpp"
 #include "geom/io.hpp"
 #include "geom/scene.hpp"
 #include "method_flags.hpp"
-#include "plot.hpp"
 #include "report.hpp"
 #include "shadow/context.hpp"
 #include "shadow/frame.hpp"
@@ -279,16 +282,27 @@ Json run_json(const RunResult& run) {
   j["differing_pixels"] = run.differing_pixels;
   j["differing_fraction"] = run.differing_fraction;
   j["image_l2"] = number_or_null(run.image_l2);
+  j["izb_samples"] = number_or_null(extra(s, "izb_samples"));  // izb's light samples
   return j;
 }
 
-Json bench_json(const BenchResult& bench) {
+// What every bench.json starts with: the frame and how it was timed.
+Json header_json(const BenchResult& bench) {
   Json j;
   j["scene"] = bench.scene;
   j["width"] = bench.width;
   j["height"] = bench.height;
   j["renderer"] = bench.renderer;
   j["frames"] = bench.frames;
+  return j;
+}
+
+// The figures read shadow_maps (the x range of sv-zfail's flat overdraw line) and map_views
+// (a map's samples are its texels times its views).
+Json bench_json(const BenchResult& bench) {
+  Json j = header_json(bench);
+  j["shadow_maps"] = bench.shadow_maps;
+  j["map_views"] = bench.map_views;
   j["runs"] = Json::array();
   for (const RunResult& run : bench.runs) j["runs"].push_back(run_json(run));
   return j;
@@ -367,117 +381,6 @@ void print_table(const BenchResult& bench) {
   print_rows(rows);
 }
 
-// ---- Figures ----
-
-std::vector<const RunResult*> runs_of(const BenchResult& bench, std::string_view method) {
-  std::vector<const RunResult*> runs;
-  for (const RunResult& run : bench.runs) {
-    if (run.spec.method == method) runs.push_back(&run);
-  }
-  return runs;
-}
-
-// sv-zfail's overdraw does not depend on the shadow map: a flat line over the sizes, from
-// its own run, else from what hybrid reports plain z-fail would have cost.
-std::optional<plot::Series> zfail_series(const BenchResult& bench,
-                                         const std::vector<const RunResult*>& hybrid) {
-  plot::Series series{.name = "sv-zfail overdraw", .dashed = true};
-  if (const auto zfail = runs_of(bench, "sv-zfail"); !zfail.empty()) {
-    series.points.emplace_back(bench.shadow_maps.front(), zfail.front()->stats.overdraw());
-    if (bench.shadow_maps.size() > 1) {
-      series.points.emplace_back(bench.shadow_maps.back(), zfail.front()->stats.overdraw());
-    }
-    return series;
-  }
-  for (const RunResult* run : hybrid) {
-    if (const auto overdraw = extra(run->stats, "zfail_overdraw")) {
-      series.points.emplace_back(*run->spec.shadow_map, *overdraw);
-    }
-  }
-  if (series.points.empty()) return std::nullopt;
-  return series;
-}
-
-plot::LineChart overdraw_chart(const BenchResult& bench) {
-  plot::LineChart chart{.title = "Fig. 11: overdraw per shadow-map resolution",
-                        .x = {.label = "shadow-map resolution (texels per side)", .log2 = true},
-                        .y = {.label = "overdraw (fragments / pixel)"}};
-  const std::vector<const RunResult*> hybrid = runs_of(bench, "hybrid");
-  plot::Series hybrid_overdraw{.name = "hybrid overdraw"};
-  plot::Series silhouette{.name = "silhouette pixels %", .right_axis = true};
-  for (const RunResult* run : hybrid) {
-    const double size = *run->spec.shadow_map;
-    hybrid_overdraw.points.emplace_back(size, run->stats.overdraw());
-    if (const auto fraction = extra(run->stats, "silhouette_fraction")) {
-      silhouette.points.emplace_back(size, 100.0 * *fraction);
-    }
-  }
-  // Fixed colours per meaning, so figures of different runs read alike.
-  if (!hybrid.empty()) {
-    hybrid_overdraw.color = plot::palette_color(0);
-    chart.series.push_back(std::move(hybrid_overdraw));
-  }
-  const std::optional<plot::Series> zfail = zfail_series(bench, hybrid);
-  if (zfail) {
-    chart.series.push_back(*zfail);
-    chart.series.back().color = plot::palette_color(1);
-  }
-  if (!silhouette.points.empty()) {
-    silhouette.color = plot::palette_color(2);
-    chart.series.push_back(std::move(silhouette));
-    chart.y_right = plot::Axis{.label = "silhouette pixels (% of image)"};
-  }
-  if (hybrid.empty()) {
-    chart.title += zfail ? " (no hybrid run: sv-zfail only)" : " (no hybrid or sv-zfail run)";
-  }
-  return chart;
-}
-
-// Fig. 8 of the irregular z-buffer paper: error against the rt reference per number of light
-// samples: a map's texels (times its views) for sm and the hybrids, the eye's visible points
-// for izb. Differing mask pixels on the left axis, the RMS image error (dashed) on the right.
-plot::LineChart error_chart(const BenchResult& bench) {
-  plot::LineChart chart{.title = "Fig. 8: error against rt per shadow-map samples",
-                        .x = {.label = "shadow-map samples", .log2 = true},
-                        .y = {.label = "differing pixels (%)"},
-                        .y_right = plot::Axis{.label = "RMS image error"}};
-  int colour = 0;
-  for (const char* method : {"sm", "hybrid", "cc-hybrid", "izb"}) {
-    plot::Series differing{.name = std::string(method) + " differing"};
-    plot::Series l2{.name = std::string(method) + " RMS", .right_axis = true, .dashed = true};
-    for (const RunResult* run : runs_of(bench, method)) {
-      std::optional<double> samples;
-      if (run->spec.shadow_map) {
-        const double side = *run->spec.shadow_map;
-        samples = side * side * bench.map_views;
-      } else {
-        samples = extra(run->stats, "izb_samples");
-      }
-      if (!samples || *samples <= 0.0) continue;
-      differing.points.emplace_back(*samples, 100.0 * run->differing_fraction);
-      l2.points.emplace_back(*samples, run->image_l2);
-    }
-    if (differing.points.empty()) continue;
-    differing.color = l2.color = plot::palette_color(colour++);
-    chart.series.push_back(std::move(differing));
-    chart.series.push_back(std::move(l2));
-  }
-  if (chart.series.empty()) chart.title += " (no sm, hybrid or izb run)";
-  return chart;
-}
-
-plot::StackedBarChart passes_chart(const BenchResult& bench) {
-  plot::StackedBarChart chart{
-      .title = "Fig. 12: GPU time per pass, median of " + frames_text(bench.frames) + ", " +
-               std::to_string(bench.width) + "x" + std::to_string(bench.height),
-      .y_label = "GPU ms"};
-  for (const RunResult& run : bench.runs) {
-    chart.bars.push_back(
-        {.label = run.spec.label(), .segments = run.gpu_ms, .total = run.gpu_total_ms});
-  }
-  return chart;
-}
-
 // ---- The command ----
 
 geom::Status write_json(const std::string& json, const fs::path& dir) {
@@ -489,14 +392,31 @@ geom::Status write_json(const std::string& json, const fs::path& dir) {
   return {};
 }
 
-geom::Status write_outputs(const BenchResult& bench, const std::string& json, const fs::path& dir) {
-  if (geom::Status written = write_json(json, dir); !written) return written;
-  geom::Status written =
-      shadow::write_png(plot::draw(overdraw_chart(bench)), dir / "fig11_overdraw.png");
-  if (!written) return written;
-  written = shadow::write_png(plot::draw(error_chart(bench)), dir / "fig8_error.png");
-  if (!written) return written;
-  return shadow::write_png(plot::draw(passes_chart(bench)), dir / "fig12_passes.png");
+// Writes bench.json into `out` and has the plotting script draw `figures` beside it; then
+// prints the JSON (--json) or the table and what was written, and, when the figures could
+// not be drawn, one line on how to draw them.
+int write_and_report(const std::string& json, const fs::path& out, bool print_json,
+                     const std::vector<std::string>& figures,
+                     const std::function<void()>& print_table) {
+  if (geom::Status written = write_json(json, out); !written) {
+    return fail(written.error().to_string());
+  }
+  const geom::Result<FiguresDrawn> drawn = draw_figures(out / "bench.json");
+  if (!drawn) return fail(drawn.error().to_string());
+  if (print_json) {
+    std::printf("%s\n", json.c_str());
+  } else {
+    print_table();
+    std::string written = "bench.json";
+    if (drawn->drawn) {
+      written = "{" + written;
+      for (const std::string& figure : figures) written += ", " + figure;
+      written += "}";
+    }
+    std::printf("wrote %s/%s\n", out.string().c_str(), written.c_str());
+  }
+  if (!drawn->drawn) std::fprintf(stderr, "shadowkit bench: %s\n", drawn->why_not.c_str());
+  return kExitOk;
 }
 
 // Made before any rendering, so a bad --out fails in a moment, not after the benchmark.
@@ -743,50 +663,6 @@ void print_orbit_table(const BenchResult& bench, const OrbitResult& orbit, int v
   print_rows(rows);
 }
 
-// Fig. 7: one line per method over the frames, of fill pixels or of shadow-volume ms.
-plot::LineChart orbit_chart(const OrbitResult& orbit, bool fill) {
-  plot::LineChart chart{.title = fill ? "Fig. 7: shadow-volume fill per frame"
-                                      : "Fig. 7: shadow-volume time per frame",
-                        .x = {.label = "frame"},
-                        .y = {.label = fill ? "fill (volume fragments)" : "shadow-volume GPU ms"}};
-  for (size_t m = 0; m < orbit.runs.size(); ++m) {
-    plot::Series series{.name = orbit.runs[m].label, .color = plot::palette_color(m)};
-    for (size_t i = 0; i < orbit.runs[m].frames.size(); ++i) {
-      const OrbitSample& f = orbit.runs[m].frames[i];
-      series.points.emplace_back(static_cast<double>(i),
-                                 fill ? static_cast<double>(f.fill_pixels) : f.sv_ms);
-    }
-    chart.series.push_back(std::move(series));
-  }
-  return chart;
-}
-
-// Fig. 9: cc discrete's time per number of slices.
-plot::LineChart slices_chart(const OrbitResult& orbit) {
-  plot::LineChart chart{.title = "Fig. 9: cc-discrete time per number of slices",
-                        .x = {.label = "slices", .log2 = true},
-                        .y = {.label = "GPU ms"}};
-  plot::Series sv{.name = "shadow volumes + slice queries", .color = plot::palette_color(0)};
-  plot::Series total{.name = "total", .color = plot::palette_color(1), .dashed = true};
-  for (const SliceRun& s : orbit.slices) {
-    sv.points.emplace_back(s.slices, s.sv_ms);
-    total.points.emplace_back(s.slices, s.total_ms);
-  }
-  chart.series = {std::move(sv), std::move(total)};
-  return chart;
-}
-
-geom::Status write_orbit_outputs(const OrbitResult& orbit, const std::string& json,
-                                 const fs::path& dir) {
-  if (geom::Status written = write_json(json, dir); !written) return written;
-  geom::Status written =
-      shadow::write_png(plot::draw(orbit_chart(orbit, true)), dir / "fig7_fill.png");
-  if (!written) return written;
-  written = shadow::write_png(plot::draw(orbit_chart(orbit, false)), dir / "fig7_time.png");
-  if (!written) return written;
-  return shadow::write_png(plot::draw(slices_chart(orbit)), dir / "fig9_slices.png");
-}
-
 int run_orbit(const BenchArgs& args, shadow::Context& context, shadow::Renderer& renderer,
               const shadow::Frame& first, const glm::dvec3& centre, const fs::path& out) {
   std::vector<shadow::Frame> views;
@@ -814,21 +690,11 @@ int run_orbit(const BenchArgs& args, shadow::Context& context, shadow::Renderer&
                           .height = first.height,
                           .renderer = context.info().renderer,
                           .frames = args.frames};
-  Json j = bench_json(bench);
-  j.erase("runs");
+  Json j = header_json(bench);
   j["orbit"] = orbit_json(orbit, *args.orbit);
-  const std::string json = j.dump(2);
-  if (geom::Status written = write_orbit_outputs(orbit, json, out); !written) {
-    return fail(written.error().to_string());
-  }
-  if (args.json) {
-    std::printf("%s\n", json.c_str());
-  } else {
-    print_orbit_table(bench, orbit, *args.orbit);
-    std::printf("wrote %s/{bench.json, fig7_fill.png, fig7_time.png, fig9_slices.png}\n",
-                out.string().c_str());
-  }
-  return kExitOk;
+  return write_and_report(j.dump(2), out, args.json,
+                          {"fig7_fill.png", "fig7_time.png", "fig9_slices.png"},
+                          [&] { print_orbit_table(bench, orbit, *args.orbit); });
 }
 
 int run_bench(const BenchArgs& args) {
@@ -886,18 +752,9 @@ int run_bench(const BenchArgs& args) {
     bench.runs.push_back(std::move(run.value()));
   }
 
-  const std::string json = bench_json(bench).dump(2);
-  if (geom::Status written = write_outputs(bench, json, out); !written) {
-    return fail(written.error().to_string());
-  }
-  if (args.json) {
-    std::printf("%s\n", json.c_str());
-  } else {
-    print_table(bench);
-    std::printf("wrote %s/{bench.json, fig8_error.png, fig11_overdraw.png, fig12_passes.png}\n",
-                out.string().c_str());
-  }
-  return kExitOk;
+  return write_and_report(bench_json(bench).dump(2), out, args.json,
+                          {"fig8_error.png", "fig11_overdraw.png", "fig12_passes.png"},
+                          [&] { print_table(bench); });
 }
 
 }  // namespace

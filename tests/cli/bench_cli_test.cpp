@@ -3,7 +3,9 @@
 // and one-line errors. One real benchmark run (tiny image, one frame) is shared by the cases
 // that read its output.
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <set>
 #include <string>
 
@@ -50,6 +52,57 @@ const CliResult& bench_run() {
       run_cli({"bench", scene(), "--size", "96x72", "--frames", "1", "--methods", "sm,sv-zfail",
                "--shadow-map", "128,64", "--out", path("out"), "--json"});
   return kRun;
+}
+
+// bench's one line on stderr when no Python with matplotlib could draw the figures.
+bool figures_not_drawn(const CliResult& r) {
+  return r.err.find("figures not drawn") != std::string::npos;
+}
+
+// A figure as plot_bench.py draws it: a PNG of 900x540 pixels that is not blank.
+void expect_figure(const fs::path& file) {
+  SCOPED_TRACE(file.string());
+  geom::Result<shadow::Image> image = shadow::read_png(file);
+  ASSERT_TRUE(image.ok()) << image.error().to_string();
+  EXPECT_EQ(image->width, 900);
+  EXPECT_EQ(image->height, 540);
+  const std::set<uint8_t> values(image->pixels.begin(), image->pixels.end());
+  EXPECT_GT(values.size(), 3u) << "a blank image";
+}
+
+size_t files_in(const fs::path& folder) {
+  size_t files = 0;
+  for ([[maybe_unused]] const auto& entry : fs::directory_iterator(folder)) ++files;
+  return files;
+}
+
+// Sets an environment variable for the CLI runs of one test, and restores it.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const std::string& value) : name_(name) {
+    if (const char* old = std::getenv(name)) old_ = old;
+    ::setenv(name, value.c_str(), 1);
+  }
+  ~ScopedEnv() {
+    if (old_) {
+      ::setenv(name_, old_->c_str(), 1);
+    } else {
+      ::unsetenv(name_);
+    }
+  }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  const char* name_;
+  std::optional<std::string> old_;
+};
+
+// An executable shell script at `file` with `body` after its #! line.
+std::string fake_interpreter(const std::string& file, const std::string& body) {
+  testing_support::write_file(file, "#!/bin/sh\n" + body + "\n");
+  fs::permissions(file, fs::perms::owner_all);
+  return file;
 }
 
 class BenchCli : public ::testing::Test {
@@ -144,19 +197,47 @@ TEST_F(BenchCli, WritesTheSameJsonAndThePlots) {
   const json d = doc();
   const json file = json::parse(testing_support::read_file(path("out/bench.json")));
   EXPECT_EQ(file, d);
+  // What the figures read besides the runs: the sizes asked for, sorted, and the light views
+  // per map: six cube faces for the cubes' point light.
+  EXPECT_EQ(d["shadow_maps"], json({64, 128}));
+  EXPECT_EQ(d["map_views"], 6);
+  if (figures_not_drawn(bench_run()))
+    SHADOWKIT_SKIP("no Python with matplotlib: " << bench_run().err);
   for (const char* name : {"fig8_error.png", "fig11_overdraw.png", "fig12_passes.png"}) {
-    SCOPED_TRACE(name);
-    geom::Result<shadow::Image> image = shadow::read_png(path(std::string("out/") + name));
-    ASSERT_TRUE(image.ok()) << image.error().to_string();
-    EXPECT_EQ(image->width, 900);
-    EXPECT_EQ(image->height, 540);
-    const std::set<uint8_t> values(image->pixels.begin(), image->pixels.end());
-    EXPECT_GT(values.size(), 3u) << "a blank image";
+    expect_figure(path(std::string("out/") + name));
   }
   // Only the four outputs: the temporaries were renamed, none left behind.
-  size_t files = 0;
-  for ([[maybe_unused]] const auto& entry : fs::directory_iterator(path("out"))) ++files;
-  EXPECT_EQ(files, 4u);
+  EXPECT_EQ(files_in(path("out")), 4u);
+}
+
+// The figures are optional: without matplotlib bench still succeeds and says how to draw them.
+// `python3 -S` has no site packages, so the real script finds no matplotlib.
+TEST_F(BenchCli, WithoutMatplotlibTheFiguresAreOneLineOnHowToDrawThem) {
+  const ScopedEnv python("SHADOWKIT_PYTHON",
+                         fake_interpreter(path("python-without-site"), "exec python3 -S \"$@\""));
+  const CliResult r = run_cli({"bench", scene(), "--size", "32x24", "--frames", "1", "--methods",
+                               "sv-zfail", "--out", path("nofigures")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(lines_of(r.err).size(), 1u) << r.err;
+  for (const std::string& text :
+       {std::string("figures not drawn"), std::string("python3-matplotlib"),
+        std::string("plot_bench.py ") + path("nofigures/bench.json")}) {
+    EXPECT_NE(r.err.find(text), std::string::npos) << text << " in " << r.err;
+  }
+  EXPECT_NE(r.out.find("wrote " + path("nofigures") + "/bench.json\n"), std::string::npos) << r.out;
+  EXPECT_EQ(files_in(path("nofigures")), 1u);
+}
+
+// A script that fails is bench's failure, in one line that carries the script's last words.
+TEST_F(BenchCli, AFailingPlotScriptIsAOneLineError) {
+  const ScopedEnv python("SHADOWKIT_PYTHON", fake_interpreter(path("python-that-fails"),
+                                                              "echo 'first' >&2\n"
+                                                              "echo 'the last words' >&2\nexit 1"));
+  const std::string err =
+      expect_one_line_error({"bench", scene(), "--size", "32x24", "--frames", "1", "--methods",
+                             "sv-zfail", "--out", path("failing"), "--json"});
+  EXPECT_NE(err.find("the last words"), std::string::npos) << err;
+  EXPECT_TRUE(fs::exists(path("failing/bench.json")));
 }
 
 TEST_F(BenchCli, TableListsRtWhenAsked) {
@@ -171,8 +252,9 @@ TEST_F(BenchCli, TableListsRtWhenAsked) {
   EXPECT_EQ(lines[3].rfind("rt ", 0), 0u) << r.out;
   // rt against itself differs nowhere.
   EXPECT_NE(lines[3].find("0.000"), std::string::npos) << lines[3];
-  EXPECT_TRUE(r.err.empty()) << "progress is for terminals only: " << r.err;
-  EXPECT_TRUE(fs::exists(path("table/fig12_passes.png")));
+  EXPECT_EQ(lines_of(r.err).size(), figures_not_drawn(r) ? 1u : 0u)
+      << "progress is for terminals only: " << r.err;
+  EXPECT_TRUE(figures_not_drawn(r) || fs::exists(path("table/fig12_passes.png")));
 }
 
 TEST_F(BenchCli, UnknownMethodListsTheValidOnes) {
@@ -209,7 +291,8 @@ TEST_F(BenchCli, OrbitTimesTheFiveMethodsPerFrameAndPlotsFigures7And9) {
   const CliResult r = run_cli({"bench", scene(), "--orbit", "3", "--size", "64x48", "--frames", "1",
                                "--out", path("orbit")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(r.err.empty()) << "progress is for terminals only: " << r.err;
+  EXPECT_EQ(lines_of(r.err).size(), figures_not_drawn(r) ? 1u : 0u)
+      << "progress is for terminals only: " << r.err;
   EXPECT_NE(r.out.find("sv ms / sv-zfail"), std::string::npos) << r.out;
   const json orbit = json::parse(testing_support::read_file(path("orbit/bench.json")))["orbit"];
   EXPECT_EQ(orbit["frames"], 3);
@@ -236,18 +319,15 @@ TEST_F(BenchCli, OrbitTimesTheFiveMethodsPerFrameAndPlotsFigures7And9) {
   ASSERT_EQ(orbit["slices"].size(), 6u);
   EXPECT_EQ(orbit["slices"][0]["slices"], 1);
   EXPECT_EQ(orbit["slices"][5]["slices"], 32);
-  for (const char* name : {"fig7_fill.png", "fig7_time.png", "fig9_slices.png"}) {
-    SCOPED_TRACE(name);
-    geom::Result<shadow::Image> image = shadow::read_png(path(std::string("orbit/") + name));
-    ASSERT_TRUE(image.ok()) << image.error().to_string();
-    const std::set<uint8_t> values(image->pixels.begin(), image->pixels.end());
-    EXPECT_GT(values.size(), 3u) << "a blank image";
-  }
   for (const char* frames : {"0", "1"}) {
     SCOPED_TRACE(frames);
     const std::string err = expect_one_line_error(
         {"bench", scene(), "--orbit", frames, "--size", "32x24", "--out", path("badorbit")});
     EXPECT_NE(err.find("--orbit"), std::string::npos) << err;
+  }
+  if (figures_not_drawn(r)) SHADOWKIT_SKIP("no Python with matplotlib: " << r.err);
+  for (const char* name : {"fig7_fill.png", "fig7_time.png", "fig9_slices.png"}) {
+    expect_figure(path(std::string("orbit/") + name));
   }
 }
 
