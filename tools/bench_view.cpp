@@ -1,0 +1,249 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// shadowkit bench on one view: times several shadow methods on one frame of a scene, each
+// method that reads the shadow-map size once per size, and measures every configuration's
+// error against the ray-traced reference. Prints a table (or JSON), writes bench.json, and has
+// plot_bench.py (matplotlib) draw from it the error per shadow-map samples (after Figure 8 of
+// the irregular z-buffer paper) and two plots of Chan & Durand 2004: Figure 11 (overdraw and
+// silhouette pixels per shadow-map resolution) and Figure 12 (time per pass, stacked, per
+// method).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bench_common.hpp"
+#include "shadow/image.hpp"
+#include "shadow/method.hpp"
+
+namespace tools::bench {
+namespace {
+
+// Methods whose result depends on MethodOptions::shadow_map_size (the registry says).
+bool uses_shadow_map(std::string_view method) {
+  const shadow::MethodEntry* entry = shadow::find_method(method);
+  return entry != nullptr && entry->reads_shadow_map;
+}
+
+std::vector<RunSpec> plan_runs(const std::vector<std::string>& methods,
+                               const std::vector<int>& sizes) {
+  std::vector<RunSpec> runs;
+  for (const std::string& method : methods) {
+    if (!uses_shadow_map(method)) {
+      runs.push_back({method, std::nullopt});
+      continue;
+    }
+    for (int size : sizes) runs.push_back({method, size});
+  }
+  return runs;
+}
+
+// ---- Measuring ----
+
+// Median per pass name over the frames, in the order the passes first appear.
+Timings median_passes(const std::vector<shadow::Stats>& frames, Timings shadow::Stats::*member) {
+  std::vector<std::pair<std::string, std::vector<double>>> samples;
+  for (const shadow::Stats& frame : frames) {
+    for (const auto& pass : frame.*member) {
+      // A structured binding here would be captured below, which clang 14 cannot do.
+      const std::string& name = pass.first;
+      auto it = std::find_if(samples.begin(), samples.end(),
+                             [&](const auto& entry) { return entry.first == name; });
+      if (it == samples.end()) it = samples.insert(samples.end(), {name, {}});
+      it->second.push_back(pass.second);
+    }
+  }
+  Timings medians;
+  for (auto& [name, values] : samples) medians.emplace_back(name, median(std::move(values)));
+  return medians;
+}
+
+// RMS over the RGB samples of two same-sized images, in 0..1.
+double image_l2(const shadow::Image& a, const shadow::Image& b) {
+  if (a.width != b.width || a.height != b.height || a.channels != b.channels)
+    return std::numeric_limits<double>::quiet_NaN();
+  const int colour_channels = std::min(a.channels, 3);
+  double sum = 0.0;
+  size_t count = 0;
+  for (size_t i = 0; i < a.pixels.size(); i += a.channels) {
+    for (int c = 0; c < colour_channels; ++c) {
+      const double d = (a.pixels[i + c] - b.pixels[i + c]) / 255.0;
+      sum += d * d;
+      ++count;
+    }
+  }
+  return count ? std::sqrt(sum / count) : 0.0;
+}
+
+geom::Status compare_with_reference(const shadow::RenderResult& frame,
+                                    const shadow::RenderResult& reference, RunResult& run) {
+  geom::Result<shadow::Comparison> masks =
+      shadow::compare(shadow::to_image(frame.mask), shadow::to_image(reference.mask));
+  if (!masks) return masks.error();
+  run.differing_pixels = masks->differing_count;
+  run.differing_fraction =
+      masks->pixel_count ? static_cast<double>(masks->differing_count) / masks->pixel_count : 0.0;
+  run.image_l2 = image_l2(frame.image, reference.image);
+  return {};
+}
+
+// One untimed warm-up frame (llvmpipe compiles shaders at their first draw), then `frames`
+// timed ones. Only the last frame runs the (untimed) counting passes: its counters are the
+// ones reported, and they do not change between frames of one view.
+geom::Result<RunResult> measure(shadow::Renderer& renderer, const shadow::Frame& frame,
+                                const RunSpec& spec, const MethodFlags& flags, int frames,
+                                const shadow::RenderResult& reference) {
+  geom::Result<shadow::RenderResult> warmup =
+      renderer.render(frame, render_options(spec, flags, false));
+  if (!warmup) return warmup.error();
+  std::vector<shadow::Stats> timed;
+  std::optional<shadow::RenderResult> last;
+  for (int i = 0; i < frames; ++i) {
+    geom::Result<shadow::RenderResult> result =
+        renderer.render(frame, render_options(spec, flags, i + 1 == frames));
+    if (!result) return result.error();
+    timed.push_back(result->stats);
+    if (i + 1 == frames) last = std::move(result.value());
+  }
+  RunResult run{.spec = spec, .stats = last->stats};
+  run.gpu_ms = median_passes(timed, &shadow::Stats::gpu_ms);
+  run.cpu_ms = median_passes(timed, &shadow::Stats::cpu_ms);
+  std::vector<double> totals;
+  for (const shadow::Stats& stats : timed) totals.push_back(stats.gpu_total_ms());
+  run.gpu_total_ms = median(std::move(totals));
+  geom::Status compared = compare_with_reference(*last, reference, run);
+  if (!compared) return compared.error();
+  return run;
+}
+
+// ---- Reporting ----
+
+std::optional<double> extra(const shadow::Stats& stats, std::string_view key) {
+  for (const auto& [name, value] : stats.extra) {
+    if (name == key) return value;
+  }
+  return std::nullopt;
+}
+
+Json number_or_null(std::optional<double> value) {
+  return value && std::isfinite(*value) ? Json(*value) : Json(nullptr);
+}
+
+Json timings_json(const Timings& timings, std::optional<double> total) {
+  Json j = Json::object();
+  for (const auto& [name, ms] : timings) j[name] = ms;
+  if (total) j["total"] = *total;
+  return j;
+}
+
+Json run_json(const RunResult& run) {
+  const shadow::Stats& s = run.stats;
+  Json j;
+  j["method"] = run.spec.method;
+  j["shadow_map"] = run.spec.shadow_map ? Json(*run.spec.shadow_map) : Json(nullptr);
+  j["gpu_ms"] = timings_json(run.gpu_ms, run.gpu_total_ms);
+  j["cpu_ms"] = timings_json(run.cpu_ms, std::nullopt);
+  j["sv_fragments"] = s.sv_fragments;
+  j["overdraw"] = s.overdraw();
+  j["stencil_updates"] = s.stencil_updates;
+  j["fill_pixels"] = s.fill_pixels;
+  j["silhouette_pixels"] = number_or_null(extra(s, "silhouette_pixels"));
+  j["silhouette_fraction"] = number_or_null(extra(s, "silhouette_fraction"));
+  j["zfail_overdraw"] = number_or_null(extra(s, "zfail_overdraw"));
+  j["differing_pixels"] = run.differing_pixels;
+  j["differing_fraction"] = run.differing_fraction;
+  j["image_l2"] = number_or_null(run.image_l2);
+  j["izb_samples"] = number_or_null(extra(s, "izb_samples"));  // izb's light samples
+  return j;
+}
+
+// The figures read shadow_maps (the x range of sv-zfail's flat overdraw line) and map_views
+// (a map's samples are its texels times its views).
+Json bench_json(const BenchResult& bench) {
+  Json j = header_json(bench);
+  j["shadow_maps"] = bench.shadow_maps;
+  j["map_views"] = bench.map_views;
+  j["runs"] = Json::array();
+  for (const RunResult& run : bench.runs) j["runs"].push_back(run_json(run));
+  return j;
+}
+
+// Every GPU pass name over all runs, in the order they first appear.
+std::vector<std::string> pass_names(const BenchResult& bench) {
+  std::vector<std::string> names;
+  for (const RunResult& run : bench.runs) {
+    for (const auto& [name, ms] : run.gpu_ms) {
+      if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+    }
+  }
+  return names;
+}
+
+std::optional<double> pass_ms(const RunResult& run, const std::string& pass) {
+  for (const auto& [name, ms] : run.gpu_ms) {
+    if (name == pass) return ms;
+  }
+  return std::nullopt;
+}
+
+std::vector<std::string> table_row(const RunResult& run, const std::vector<std::string>& passes) {
+  std::vector<std::string> row = {run.spec.method,
+                                  run.spec.shadow_map ? std::to_string(*run.spec.shadow_map) : "-",
+                                  format("%.2f", run.gpu_total_ms)};
+  for (const std::string& pass : passes) {
+    const std::optional<double> ms = pass_ms(run, pass);
+    row.push_back(ms ? format("%.2f", *ms) : "-");
+  }
+  const std::optional<double> silhouette = extra(run.stats, "silhouette_fraction");
+  row.push_back(run.stats.sv_fragments > 0 ? format("%.2f", run.stats.overdraw()) : "-");
+  row.push_back(silhouette ? format("%.2f", 100.0 * *silhouette) : "-");
+  row.push_back(format("%.3f", 100.0 * run.differing_fraction));
+  return row;
+}
+
+void print_table(const BenchResult& bench) {
+  const std::vector<std::string> passes = pass_names(bench);
+  std::vector<std::string> header = {"method", "shadow map", "total ms"};
+  for (const std::string& pass : passes) header.push_back(pass + " ms");
+  for (const char* column : {"overdraw", "silhouette %", "differ % vs rt"})
+    header.push_back(column);
+  std::vector<std::vector<std::string>> rows = {header};
+  for (const RunResult& run : bench.runs) rows.push_back(table_row(run, passes));
+  std::printf("%s  %dx%d  %s  median of %s, GPU ms\n", bench.scene.c_str(), bench.width,
+              bench.height, bench.renderer.c_str(), frames_text(bench.frames).c_str());
+  print_rows(rows);
+}
+
+}  // namespace
+
+int run_view(const BenchArgs& args, const std::vector<std::string>& methods,
+             const std::vector<int>& sizes, shadow::Context& context, shadow::Renderer& renderer,
+             const shadow::Frame& frame, const fs::path& out) {
+  geom::Result<shadow::RenderResult> reference =
+      renderer.render(frame, render_options({"rt", std::nullopt}, args.method_flags, false));
+  if (!reference) return fail("rt reference: " + reference.error().to_string());
+  BenchResult bench{.scene = args.scene,
+                    .width = frame.width,
+                    .height = frame.height,
+                    .renderer = context.info().renderer,
+                    .frames = args.frames,
+                    .shadow_maps = sizes,
+                    .map_views = frame.light.kind == geom::LightKind::kPoint ? 6 : 1};
+  const std::vector<RunSpec> plan = plan_runs(methods, sizes);
+  for (size_t i = 0; i < plan.size(); ++i) {
+    print_progress(i, plan.size(), plan[i].label());
+    geom::Result<RunResult> run =
+        measure(renderer, frame, plan[i], args.method_flags, args.frames, *reference);
+    print_log(context);
+    if (!run) return fail(plan[i].label() + ": " + run.error().to_string());
+    bench.runs.push_back(std::move(run.value()));
+  }
+
+  return write_and_report(bench_json(bench).dump(2), out, args.json,
+                          {"fig8_error.png", "fig11_overdraw.png", "fig12_passes.png"},
+                          [&] { print_table(bench); });
+}
+
+}  // namespace tools::bench
