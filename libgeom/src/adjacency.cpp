@@ -41,6 +41,7 @@ std::string edge_location(const Mesh& mesh, uint32_t a, uint32_t b) {
 using half_edges::entry;
 using half_edges::entry_halfedge;
 using half_edges::entry_other;
+using half_edges::for_each_edge_in_bucket;
 using half_edges::next_corner;
 using half_edges::sort_bucket;
 
@@ -99,9 +100,7 @@ Result<EdgeAdjacency> build_general(const Mesh& mesh, const uint32_t* offsets,
   for (uint32_t v = 0; v < n; ++v) {
     const uint64_t* begin = buckets + offsets[v];
     const uint64_t* end = buckets + offsets[v + 1];
-    for (const uint64_t* g = begin; g < end;) {
-      const uint64_t* ge = g + 1;
-      while (ge < end && entry_other(*ge) == entry_other(*g)) ++ge;
+    for_each_edge_in_bucket(begin, end, [&](const uint64_t* g, const uint64_t* ge) {
       const uint32_t h0 = entry_halfedge(*g);
       const uint32_t a = idx[h0], b = idx[next_corner(h0)];
       const size_t count = size_t(ge - g);
@@ -134,8 +133,7 @@ Result<EdgeAdjacency> build_general(const Mesh& mesh, const uint32_t* offsets,
           adj.face_edges[h1] = e;
         }
       }
-      g = ge;
-    }
+    });
   }
   if (problem_count > 0) {
     std::string message = first.message;

@@ -19,6 +19,7 @@
 #include "geom/union_find.hpp"
 #include "geom/validate.hpp"
 #include "geom/weld.hpp"
+#include "half_edges.hpp"
 
 namespace geom {
 namespace {
@@ -47,9 +48,18 @@ size_t compact_vertices(Mesh& mesh) {
   return dropped;
 }
 
-uint64_t edge_key(uint32_t a, uint32_t b) {
-  if (a > b) std::swap(a, b);
-  return (uint64_t{a} << 32) | b;
+// How many faces use the edge of each half-edge, counting the faces keep[f] keeps.
+std::vector<uint32_t> edge_use_counts(const Mesh& mesh, const std::vector<uint8_t>& keep) {
+  const half_edges::EdgeBuckets buckets =
+      half_edges::bucket_edges(mesh.indices.data(), mesh.face_count(), mesh.positions.size(),
+                               [&](uint32_t f) { return keep[f] == 0; });
+  std::vector<uint32_t> uses(mesh.indices.size(), 0);
+  half_edges::for_each_edge(buckets, [&](const uint64_t* run, const uint64_t* run_end) {
+    for (const uint64_t* e = run; e < run_end; ++e) {
+      uses[half_edges::entry_halfedge(*e)] = static_cast<uint32_t>(run_end - run);
+    }
+  });
+  return uses;
 }
 
 struct FaceDrops {
@@ -75,8 +85,6 @@ FaceDrops drop_degenerate_and_duplicates(Mesh& mesh) {
   FaceDrops drops;
   const size_t n = mesh.face_count();
   std::vector<uint8_t> keep(n, 1);
-  std::unordered_map<uint64_t, uint32_t> edge_uses;
-  edge_uses.reserve(3 * n);
   std::unordered_map<std::array<uint32_t, 3>, uint32_t, KeyHash> first;  // corners -> face
   first.reserve(n);
   std::vector<uint32_t> first_of(n, UINT32_MAX);  // duplicate -> the face it repeats
@@ -87,12 +95,12 @@ FaceDrops drop_degenerate_and_duplicates(Mesh& mesh) {
       ++drops.degenerate;
       continue;
     }
-    for (int k = 0; k < 3; ++k) ++edge_uses[edge_key(t[k], t[(k + 1) % 3])];
     std::array<uint32_t, 3> key = {t[0], t[1], t[2]};
     std::sort(key.begin(), key.end());
     auto [it, inserted] = first.emplace(key, f);
     if (!inserted) first_of[f] = it->second;
   }
+  const std::vector<uint32_t> edge_uses = edge_use_counts(mesh, keep);  // of faces not degenerate
   // The winding of a face relative to the one it repeats: same cyclic order or not.
   auto same_winding = [&](uint32_t f, uint32_t g) {
     const uint32_t* a = &mesh.indices[3 * f];
@@ -107,9 +115,8 @@ FaceDrops drop_degenerate_and_duplicates(Mesh& mesh) {
     if (first_of[f] == UINT32_MAX) continue;
     const uint32_t g = first_of[f];
     if (same_winding(f, g)) continue;
-    const uint32_t* t = &mesh.indices[3 * g];
     bool wall = true;
-    for (int k = 0; k < 3; ++k) wall = wall && edge_uses[edge_key(t[k], t[(k + 1) % 3])] >= 4;
+    for (uint32_t k = 0; k < 3; ++k) wall = wall && edge_uses[3 * g + k] >= 4;
     if (wall) internal[g] = 1;
   }
   for (uint32_t f = 0; f < n; ++f) {
@@ -136,16 +143,14 @@ FaceDrops drop_degenerate_and_duplicates(Mesh& mesh) {
 std::vector<uint32_t> face_components(const Mesh& mesh, size_t& count) {
   const size_t n = mesh.face_count();
   UnionFind joined(n);
-  std::unordered_map<uint64_t, uint32_t> edge_face;
-  edge_face.reserve(3 * n);
-  for (uint32_t f = 0; f < n; ++f) {
-    for (int k = 0; k < 3; ++k) {
-      uint32_t a = mesh.indices[3 * f + k], b = mesh.indices[3 * f + (k + 1) % 3];
-      if (a > b) std::swap(a, b);
-      auto [it, inserted] = edge_face.emplace((uint64_t{a} << 32) | b, f);
-      if (!inserted) joined.unite(f, it->second);
+  const half_edges::EdgeBuckets buckets = half_edges::bucket_edges(
+      mesh.indices.data(), n, mesh.positions.size(), [](uint32_t) { return false; });
+  half_edges::for_each_edge(buckets, [&](const uint64_t* run, const uint64_t* run_end) {
+    const uint32_t first_face = half_edges::entry_halfedge(*run) / 3;
+    for (const uint64_t* e = run + 1; e < run_end; ++e) {
+      joined.unite(first_face, half_edges::entry_halfedge(*e) / 3);
     }
-  }
+  });
   std::vector<uint32_t> label(n), id(n, UINT32_MAX);
   count = 0;
   for (uint32_t f = 0; f < n; ++f) {

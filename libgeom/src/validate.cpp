@@ -28,6 +28,9 @@ namespace {
 
 constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
 
+using half_edges::entry_halfedge;
+using half_edges::entry_other;
+using half_edges::for_each_edge_in_bucket;
 using half_edges::next_corner;
 using half_edges::prev_corner;
 using half_edges::sort_bucket;
@@ -260,25 +263,11 @@ FaceScan scan_faces(const Mesh& work, size_t max_samples) {
   return scan;
 }
 
-// Counting sort of the half-edges into buckets; entry = (other vertex << 32) | half-edge,
-// so sorting a bucket groups the uses of one edge. Inclusive prefix sums make
-// bucket_offset[v] the end of bucket v; the fill decrements it down to the start, so bucket
-// v ends as [bucket_offset[v], bucket_offset[v + 1]).
+// Counting sort of the non-degenerate faces' half-edges into buckets; pass 1 counted them.
 std::vector<uint64_t> bucket_half_edges(const Mesh& work, const std::vector<uint8_t>& degenerate,
                                         std::vector<uint32_t>& bucket_offset) {
-  const size_t vertex_count = work.positions.size();
-  for (size_t v = 1; v < vertex_count; ++v) bucket_offset[v] += bucket_offset[v - 1];
-  if (vertex_count > 0) bucket_offset[vertex_count] = bucket_offset[vertex_count - 1];
-  std::vector<uint64_t> entries(bucket_offset[vertex_count]);
-  const uint32_t* idx = work.indices.data();
-  for (uint32_t f = 0; f < work.face_count(); ++f) {
-    if (degenerate[f]) continue;
-    for (uint32_t k = 0; k < 3; ++k) {
-      const uint32_t a = idx[3 * f + k], b = idx[3 * f + (k + 1) % 3];
-      entries[--bucket_offset[std::min(a, b)]] = half_edges::entry(std::max(a, b), 3 * f + k);
-    }
-  }
-  return entries;
+  return half_edges::fill_buckets(work.indices.data(), work.face_count(), bucket_offset,
+                                  [&](uint32_t f) { return degenerate[f] != 0; });
 }
 
 // Pass 2: every edge's uses.
@@ -307,12 +296,10 @@ EdgeScan scan_edges(const Mesh& work, std::vector<uint64_t>& entries,
     uint64_t* begin = entries.data() + bucket_offset[lo];
     uint64_t* end = entries.data() + bucket_offset[lo + 1];
     sort_bucket(begin, end);
-    for (uint64_t* run = begin; run < end;) {
-      const uint32_t hi = static_cast<uint32_t>(*run >> 32);
-      uint64_t* run_end = run + 1;
-      while (run_end < end && static_cast<uint32_t>(*run_end >> 32) == hi) ++run_end;
+    for_each_edge_in_bucket(begin, end, [&](const uint64_t* run, const uint64_t* run_end) {
+      const uint32_t hi = entry_other(*run);
       const size_t uses = static_cast<size_t>(run_end - run);
-      const uint32_t h0 = static_cast<uint32_t>(*run);
+      const uint32_t h0 = entry_halfedge(*run);
       if (uses == 1) {
         ++scan.boundary_edge_count;
         scan.boundary_found.note(h0, max_samples);
@@ -323,7 +310,7 @@ EdgeScan scan_edges(const Mesh& work, std::vector<uint64_t>& entries,
         on_boundary[lo] = on_boundary[hi] = 1;
         boundary_sets->unite(lo, hi);
       } else if (uses == 2) {
-        const uint32_t h1 = static_cast<uint32_t>(run[1]);
+        const uint32_t h1 = entry_halfedge(run[1]);
         scan.opposite[h0] = h1;
         scan.opposite[h1] = h0;
         if ((idx[h0] == lo) == (idx[h1] == lo)) {
@@ -338,8 +325,8 @@ EdgeScan scan_edges(const Mesh& work, std::vector<uint64_t>& entries,
         ++scan.nonmanifold_edge_count;
         scan.nonmanifold_found.note(h0, max_samples);
         fan.clear();
-        for (uint64_t* e = run; e < run_end; ++e) {
-          const uint32_t h = static_cast<uint32_t>(*e);
+        for (const uint64_t* e = run; e < run_end; ++e) {
+          const uint32_t h = entry_halfedge(*e);
           scan.face_sets.unite(h0 / 3, h / 3);
           const uint32_t t = third_vertex(h);
           if (t > hi) fan.push_back((uint64_t{t} << 32) | (h / 3));
@@ -352,8 +339,7 @@ EdgeScan scan_edges(const Mesh& work, std::vector<uint64_t>& entries,
           }
         }
       }
-      run = run_end;
-    }
+    });
   }
   for (uint32_t v = 0; v < on_boundary.size(); ++v) {
     if (on_boundary[v] && boundary_sets->find(v) == v) ++scan.boundary_loop_count;
