@@ -81,7 +81,7 @@ def plot_series(axes, points, **style):
     return True
 
 
-def finish_line_chart(figure, axes, drew, right=None):
+def finish_axes(axes, drew, right=None):
     """Legend of both axes above the plot, y axes from 0, 'no data' on an empty chart."""
     handles, labels = axes.get_legend_handles_labels()
     if right is not None:
@@ -147,7 +147,7 @@ def overdraw_figure(bench):
         right = axes.twinx()
         right.set_ylabel("silhouette pixels (% of image)")
         drew |= plot_series(right, silhouette, label="silhouette pixels %", color=colour(2))
-    finish_line_chart(figure, axes, drew, right)
+    finish_axes(axes, drew, right)
     return figure
 
 
@@ -179,7 +179,7 @@ def error_figure(bench):
                     label=f"{method} differing", color=colour(index))
         plot_series(right, [(s, run["image_l2"]) for s, run in runs], label=f"{method} RMS",
                     color=colour(index), dashed=True)
-    finish_line_chart(figure, axes, bool(series), right)
+    finish_axes(axes, bool(series), right)
     return figure
 
 
@@ -209,7 +209,7 @@ def passes_figure(bench):
                       xytext=(0, 3), textcoords="offset points", ha="center", va="bottom",
                       fontsize="small")
     axes.set_xticks(list(positions), labels)
-    finish_line_chart(figure, axes, bool(labels))
+    finish_axes(axes, bool(labels))
     if highest > 0:
         axes.set_ylim(top=1.08 * highest)  # room for the totals above the bars
     return figure
@@ -229,7 +229,7 @@ def orbit_figure(orbit, fill):
         values = [frame["fill_pixels" if fill else "sv_ms"] for frame in run["frames"]]
         drew |= plot_series(axes, list(enumerate(values)), label=run["method"],
                             color=colour(index))
-    finish_line_chart(figure, axes, drew)
+    finish_axes(axes, drew)
     return figure
 
 
@@ -243,7 +243,7 @@ def slices_figure(orbit):
                        label="shadow volumes + slice queries", color=colour(0))
     drew |= plot_series(axes, [(s["slices"], s["total_ms"]) for s in slices], label="total",
                         color=colour(1), dashed=True)
-    finish_line_chart(figure, axes, drew)
+    finish_axes(axes, drew)
     return figure
 
 
