@@ -9,6 +9,27 @@
 
 namespace shadow {
 
+void begin_light_depth_pass(GLuint framebuffer, int size, float bias_slope, float bias_units) {
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+  glViewport(0, 0, size, size);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_STENCIL_TEST);
+  glDisable(GL_CULL_FACE);
+  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  // Slope-scaled bias: the offset grows with the depth slope of each shadow-map triangle.
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(bias_slope, bias_units);
+}
+
+void end_light_depth_pass() {
+  glDisable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  glDisable(GL_DEPTH_CLAMP);
+}
+
 void DepthMap::create(int size, bool linear, Coverage coverage, Faces faces, bool raw) {
   coverage_ = coverage;
   faces_ = faces;
@@ -71,17 +92,7 @@ geom::Result<ResolveInputs> DepthMap::draw(FrameContext& ctx, float bias_slope, 
   const LightViews views = light_views(ctx.frame.light, scene.bounds, scene.blocker_bounds);
   glUseProgram((*program)->id());
   const eye_depth::ClipDepthScope light_view = eye_depth::light_view();
-  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.id());
-  glViewport(0, 0, size_, size_);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glDepthMask(GL_TRUE);
-  glDisable(GL_STENCIL_TEST);
-  glDisable(GL_CULL_FACE);
-  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-  // Slope-scaled bias: the offset grows with the depth slope of each shadow-map triangle.
-  glEnable(GL_POLYGON_OFFSET_FILL);
-  glPolygonOffset(bias_slope, bias_units);
+  begin_light_depth_pass(framebuffer_.id(), size_, bias_slope, bias_units);
   // Grown triangles reach before the near plane: their depth is clamped per fragment rather
   // than clipped (shadow_map_conservative.geom).
   if (geometry) glEnable(GL_DEPTH_CLAMP);
@@ -101,10 +112,7 @@ geom::Result<ResolveInputs> DepthMap::draw(FrameContext& ctx, float bias_slope, 
     draw_casters(scene, bias_slope, bias_units);
   }
   ctx.timer.end();
-  glDisable(GL_CULL_FACE);
-  glCullFace(GL_BACK);
-  glDisable(GL_POLYGON_OFFSET_FILL);
-  glDisable(GL_DEPTH_CLAMP);
+  end_light_depth_pass();
   if (views.cube) {
     inputs.visibility = Visibility::kShadowCube;
     inputs.texture = cube_.id();

@@ -12,6 +12,13 @@
 
 namespace shadow {
 
+// The raster state of every depth pass from the light (the shadow map's faces, the adaptive
+// map's tiles): depth only into `framebuffer` over size x size texels, GL_LESS, and the
+// slope-scaled bias as glPolygonOffset, so that every map is biased by one policy. The end
+// restores culling, offset and depth clamp to the defaults the other passes expect.
+void begin_light_depth_pass(GLuint framebuffer, int size, float bias_slope, float bias_units);
+void end_light_depth_pass();
+
 class DepthMap {
  public:
   // How blocker triangles cover texels: the GL rule (texel centres), every texel a triangle
