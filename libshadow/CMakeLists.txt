@@ -1,6 +1,6 @@
 # libshadow: the renderer (OpenGL 4.5 through EGL, Embree reference). One source file per line.
 #
-# Layout (methods/ use cc/, izb/ and volumes/; nothing outside methods/ includes a method):
+# Layout (methods/ use cc/, izb/, adaptive/ and volumes/; nothing outside methods/ includes a method):
 #   include/shadow/  public: renderer, frame, method registry, stats, image and mask, ray_traced
 #   src/             the frame loop: renderer.cpp (Renderer), frame_context.* (FrameTargets,
 #                    FrameContext, the shading resolve), gpu_scene, light_view, depth_map,
@@ -14,8 +14,10 @@
 #                    sub-objects and silhouettes), culling (3.1), clamping (3.2.1), slicing
 #                    (3.2.2-3.2.3), volumes (3.3), pipeline (one frame, in 4's order), costs (V > R)
 #   src/izb/         the irregular z-buffer's grid of lists (Johnson et al. 2005) and its CPU back end
+#   src/adaptive/    the adaptive shadow map's quadtree of depth tiles with its LRU cap, and the
+#                    eye pixels' light-image samples and footprints (Fernando et al. 2001)
 #   src/methods/     one file per method, and the registry: shadow_map, stencil_volume, hybrid,
-#                    cc_volume, irregular_zbuffer, reference (rt)
+#                    cc_volume, irregular_zbuffer, adaptive_shadow_map, reference (rt)
 #   shaders/         GLSL, embedded into the library at build time
 find_library(EGL_LIBRARY EGL REQUIRED)
 
@@ -79,6 +81,8 @@ add_library(shadow STATIC
   src/cc/casters.cpp
   src/cc/volumes.cpp
   src/izb/grid.cpp
+  src/adaptive/tile_tree.cpp
+  src/adaptive/light_samples.cpp
   src/methods/registry.cpp
   src/methods/shadow_map.cpp
   src/methods/stencil_volume.cpp
@@ -86,6 +90,7 @@ add_library(shadow STATIC
   src/methods/cc_volume.cpp
   src/methods/irregular_zbuffer.cpp
   src/methods/reference.cpp
+  src/methods/adaptive_shadow_map.cpp
 )
 target_include_directories(shadow PUBLIC include PRIVATE src)
 target_link_libraries(shadow

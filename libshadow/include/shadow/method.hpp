@@ -23,6 +23,7 @@ enum class Viz {
   kVolumes,     // the shadow volumes drawn translucent over the shaded image
   kSilhouette,  // hybrid: the pixel classes of Chan-Durand Fig. 6 (silhouette pixels, Fig. 10b)
   kSamples,     // izb: the samples' density in the light view(s) (Johnson et al. Fig. 6)
+  kTiles,       // asm: the level of the shadow-map tile each pixel looked up, tile edges dark
 };
 
 // Where the irregular z-buffer (izb) runs: GL compute shaders or the CPU (TBB).
@@ -82,6 +83,18 @@ struct MethodOptions {
   // nor its near plane can lie in are counted z-pass, without the caps z-pass never crosses
   // (their near caps on the casters' lit faces, their far caps at infinity).
   bool cc_zfail = false;
+  // Adaptive shadow maps (asm)
+  // The tile cache's cap in MiB of 32-bit depth texels: 16 holds what one 2048x2048 map does.
+  double asm_memory_mb = 16.0;
+  // Refinement rounds per frame (each renders at most one level deeper where pixels ask for
+  // it); 0: until no pixel asks for more or the cap is reached. Small values show the
+  // paper's progressive refinement over the frames of a static view.
+  int asm_refine_steps = 0;
+  // Texels a tile must have across a pixel's footprint before the pixel stops asking for a
+  // finer one. The paper's rule is 1 (texels no larger than pixels), which leaves a shadow
+  // boundary up to half a texel from where rt puts it: measured on the sample views at
+  // 160x120, 4 differs from rt in 40-60% fewer pixels than 1, within the same memory.
+  double asm_texels_per_pixel = 4.0;
 };
 
 // The options a method is created with, as text: methods built with equal keys are

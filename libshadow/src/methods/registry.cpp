@@ -15,6 +15,7 @@ std::unique_ptr<Method> make_hybrid(const MethodOptions& options);
 std::unique_ptr<Method> make_cc_hybrid(const MethodOptions& options);
 std::unique_ptr<Method> make_irregular_zbuffer(const MethodOptions& options);
 std::unique_ptr<Method> make_cc_volume(const MethodOptions& options);
+std::unique_ptr<Method> make_adaptive_shadow_map(const MethodOptions& options);
 
 std::span<const MethodEntry> methods() {
   static const MethodEntry kMethods[] = {
@@ -34,6 +35,10 @@ std::span<const MethodEntry> methods() {
       {"izb",
        "irregular z-buffer (Johnson et al.): light-view grid of the eye's samples, exact tests",
        make_irregular_zbuffer},
+      {"asm",
+       "adaptive shadow map (Fernando et al.): quadtree of depth tiles refined where the eye "
+       "needs it, LRU cache within --asm-memory",
+       make_adaptive_shadow_map},
       {"rt", "ray-traced reference (Embree shadow rays from the G-buffer's surface points)",
        make_ray_traced_reference},
   };
@@ -48,7 +53,8 @@ std::string creation_key(const MethodOptions& o) {
         double(static_cast<int>(o.hybrid_mask)), double(static_cast<int>(o.izb_backend)),
         double(o.izb_logical), double(o.izb_physical), double(o.cc_light_culling),
         double(static_cast<int>(o.cc_clamping)), double(o.cc_slices), double(o.cc_leaf_triangles),
-        double(o.cc_refined_bounds), double(o.cc_zfail)}) {
+        double(o.cc_refined_bounds), double(o.cc_zfail), o.asm_memory_mb,
+        double(o.asm_refine_steps), o.asm_texels_per_pixel}) {
     key += std::to_string(value) + "/";
   }
   return key;

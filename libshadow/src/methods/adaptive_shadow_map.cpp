@@ -1,0 +1,313 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `asm`: adaptive shadow maps.
+// Based on: R. Fernando, S. Fernandez, K. Bala and D. P. Greenberg, "Adaptive shadow maps",
+// SIGGRAPH 2001; the survey in ../shared/papers/shadow-map-survey.txt, §5.1. The light's
+// image (each cube face for a point light) is a quadtree of fixed-size depth tiles
+// (adaptive/tile_tree.hpp), refined where the eye needs it: a pixel asks for the next level
+// of the tile it looks up when that tile's texels are larger than the pixel's footprint
+// (adaptive/light_samples.hpp) and a shadow boundary runs through its texel neighbourhood.
+// Requests are served most-wanted first (the pixels asking: the paper's view-driven
+// priority) into an LRU cache of at most --asm-memory MiB; each round renders one level
+// deeper, so a frame refines until no pixel asks or the cap is full, or, with
+// asm_refine_steps, progressively over the frames of a static view. Tiles are drawn by the
+// shadow map's own depth pass (depth_map.hpp: the same casters, the same slope-scaled bias)
+// through a crop of the light view, and read back: the tree is walked and the depths are
+// compared on the CPU, as the paper's implementation walked its tree on the host.
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "adaptive/light_samples.hpp"
+#include "adaptive/tile_tree.hpp"
+#include "depth_map.hpp"
+#include "eye_depth.hpp"
+#include "frame_context.hpp"
+#include "shadow/method.hpp"
+
+namespace shadow {
+namespace {
+
+using adaptive::kMaxLevel;
+using adaptive::kTileSize;
+using adaptive::LightSample;
+using adaptive::Tile;
+using adaptive::TileKey;
+
+double ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+// Clip space of one tile from clip space of its whole light view: the tile's square of NDC
+// stretched over [-1, 1]^2, depth untouched, so tile depths equal the whole view's.
+glm::dmat4 tile_from_view(const TileKey& key) {
+  const double n = static_cast<double>(1 << key.level);
+  const double cx = -1.0 + (2.0 * key.x + 1.0) / n;
+  const double cy = -1.0 + (2.0 * key.y + 1.0) / n;
+  return glm::translate(glm::dmat4(1.0), glm::dvec3(-n * cx, -n * cy, 0.0)) *
+         glm::scale(glm::dmat4(1.0), glm::dvec3(n, n, 1.0));
+}
+
+// What one frame's refinement did, for the stats.
+struct Refinement {
+  int rounds = 0;
+  int tiles_rendered = 0;
+  bool converged = false;  // no pixel asked for more
+  bool capped = false;     // pixels asked, but the cap left no tile to give way
+  double ms = 0.0;
+};
+
+// The frame's per-pixel result: visibility, and for --viz tiles the tile each pixel used.
+struct Lookup {
+  std::vector<uint8_t> lit;      // row 0 at the top; 1 lit (or no map), 0 shadowed
+  std::vector<TileKey> tile_of;  // level -1 where no tile was looked up
+};
+
+class AdaptiveShadowMap final : public Method {
+ public:
+  explicit AdaptiveShadowMap(const MethodOptions& options) : options_(options) {}
+
+  geom::Status prepare(const GpuScene&) override {
+    scratch_ = gl::Texture::create(GL_TEXTURE_2D);
+    glTextureStorage2D(scratch_.id(), 1, GL_DEPTH_COMPONENT32F, kTileSize, kTileSize);
+    framebuffer_ = gl::Framebuffer::create();
+    glNamedFramebufferTexture(framebuffer_.id(), GL_DEPTH_ATTACHMENT, scratch_.id(), 0);
+    glNamedFramebufferDrawBuffer(framebuffer_.id(), GL_NONE);
+    glNamedFramebufferReadBuffer(framebuffer_.id(), GL_NONE);
+    return {};
+  }
+
+  geom::Status render(FrameContext& ctx, Stats& stats) override {
+    ++frame_;
+    const LightViews views =
+        light_views(ctx.frame.light, ctx.scene.bounds, ctx.scene.blocker_bounds);
+    auto start = std::chrono::steady_clock::now();
+    const std::vector<LightSample> samples = adaptive::project_samples(
+        ctx.surface(), views, ctx.frame.light, options_.asm_texels_per_pixel);
+    stats.cpu_ms.emplace_back("asm_project", ms_since(start));
+
+    geom::Result<Refinement> refinement = refine(ctx, views, samples);
+    if (!refinement) return refinement.error();
+    stats.cpu_ms.emplace_back("asm_refine", refinement->ms);
+
+    start = std::chrono::steady_clock::now();
+    const Lookup lookup = look_up(samples);
+    stats.cpu_ms.emplace_back("asm_lookup", ms_since(start));
+    add_stats(*refinement, stats);
+    if (ctx.options.viz == Viz::kTiles) {  // per frame: not part of the method cache key
+      ctx.image_override = tile_picture(lookup, ctx.width(), ctx.height());
+    }
+    upload_visibility(lookup.lit, ctx.width(), ctx.height());
+    return ctx.resolve({.visibility = Visibility::kTexture, .texture = visibility_.id()});
+  }
+
+ private:
+  size_t capacity_tiles() const {
+    const double bytes = options_.asm_memory_mb * 1024.0 * 1024.0;
+    return static_cast<size_t>(std::max(bytes, 0.0) / static_cast<double>(adaptive::kTileBytes));
+  }
+
+  // A new light (or scene) invalidates every tile; the roots are drawn at once.
+  geom::Status start_tree(FrameContext& ctx, const LightViews& views) {
+    views_ = views.clip_from_world;
+    const int faces = static_cast<int>(views.clip_from_world.size());
+    tree_.reset(faces, capacity_tiles());
+    std::vector<TileKey> roots;
+    for (int face = 0; face < faces; ++face) roots.push_back({face, 0, 0, 0});
+    return draw_tiles(ctx, views, roots);
+  }
+
+  // Draws `keys` into the scratch tile one by one, reads each back and adds it to the tree.
+  geom::Status draw_tiles(FrameContext& ctx, const LightViews& views,
+                          const std::vector<TileKey>& keys) {
+    auto program = ctx.programs.get(
+        {{GL_VERTEX_SHADER, "shadow_map.vert"}, {GL_FRAGMENT_SHADER, "shadow_map.frag"}});
+    if (!program) return program.error();
+    glUseProgram((*program)->id());
+    const eye_depth::ClipDepthScope light_view = eye_depth::light_view();
+    begin_light_depth_pass(framebuffer_.id(), kTileSize, options_.bias_slope, options_.bias_units);
+    glClearDepth(1.0);
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    for (const TileKey& key : keys) {
+      glClear(GL_DEPTH_BUFFER_BIT);
+      gl::set_uniform(**program, "u_light_clip_from_world",
+                      glm::mat4(tile_from_view(key) * views.clip_from_world[key.face]));
+      ctx.scene.draw_casters();
+      std::vector<float> depth(static_cast<size_t>(kTileSize) * kTileSize);
+      glGetTextureImage(scratch_.id(), 0, GL_DEPTH_COMPONENT, GL_FLOAT,
+                        static_cast<GLsizei>(depth.size() * sizeof(float)), depth.data());
+      tree_.insert(key, std::move(depth), frame_);
+    }
+    end_light_depth_pass();
+    return {};
+  }
+
+  // The tiles pixels ask for, most-asked first (ties: coarser first), marking every tile a
+  // pixel looks up as used in this frame so that the cache keeps it.
+  std::vector<TileKey> requests(const std::vector<LightSample>& samples) {
+    std::unordered_map<uint64_t, std::pair<TileKey, int>> asked;
+    for (const LightSample& s : samples) {
+      if (s.face < 0) continue;
+      Tile* tile = tree_.finest(s.face, s.u, s.v);
+      tile->last_used = frame_;
+      const int level = tile->key.level;
+      if (level >= s.wanted_level || level >= kMaxLevel) continue;
+      if (tile->uniform_around(s.u, s.v, s.window_depth)) continue;
+      const TileKey child = TileKey::at(s.face, level + 1, s.u, s.v);
+      auto [it, added] = asked.try_emplace(child.packed(), child, 0);
+      ++it->second.second;
+    }
+    std::vector<std::pair<TileKey, int>> ranked;
+    ranked.reserve(asked.size());
+    for (const auto& [packed, request] : asked) ranked.push_back(request);
+    std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) {
+      if (a.second != b.second) return a.second > b.second;
+      if (a.first.level != b.first.level) return a.first.level < b.first.level;
+      return a.first.packed() < b.first.packed();
+    });
+    std::vector<TileKey> keys;
+    keys.reserve(ranked.size());
+    for (const auto& [key, count] : ranked) keys.push_back(key);
+    return keys;
+  }
+
+  // Rounds of request -> draw until no pixel asks, the cap is full of this frame's tiles, or
+  // asm_refine_steps rounds have run.
+  geom::Result<Refinement> refine(FrameContext& ctx, const LightViews& views,
+                                  const std::vector<LightSample>& samples) {
+    const auto start = std::chrono::steady_clock::now();
+    Refinement done;
+    if (tree_.faces() == 0 || views.clip_from_world != views_) {
+      geom::Status started = start_tree(ctx, views);
+      if (!started) return started.error();
+      done.tiles_rendered += tree_.faces();
+    }
+    const int rounds = options_.asm_refine_steps > 0 ? options_.asm_refine_steps : kMaxLevel + 1;
+    while (done.rounds < rounds) {
+      const std::vector<TileKey> wanted = requests(samples);
+      if (wanted.empty()) {
+        done.converged = true;
+        break;
+      }
+      ++done.rounds;
+      std::vector<TileKey> granted;
+      for (const TileKey& key : wanted) {
+        if (tree_.size() + granted.size() >= tree_.capacity() && !tree_.evict_one(frame_)) {
+          done.capped = true;
+          break;
+        }
+        granted.push_back(key);
+      }
+      if (granted.empty()) break;
+      geom::Status drawn = draw_tiles(ctx, views, granted);
+      if (!drawn) return drawn.error();
+      done.tiles_rendered += static_cast<int>(granted.size());
+      if (done.capped) break;
+    }
+    done.ms = ms_since(start);
+    return done;
+  }
+
+  Lookup look_up(const std::vector<LightSample>& samples) {
+    Lookup out;
+    out.lit.assign(samples.size(), 1);
+    out.tile_of.assign(samples.size(), TileKey{0, -1, 0, 0});
+    for (size_t i = 0; i < samples.size(); ++i) {
+      const LightSample& s = samples[i];
+      if (s.face < 0) continue;
+      Tile* tile = tree_.finest(s.face, s.u, s.v);
+      tile->last_used = frame_;
+      out.lit[i] = s.window_depth <= tile->depth_at(s.u, s.v) ? 1 : 0;
+      out.tile_of[i] = tile->key;
+    }
+    return out;
+  }
+
+  void add_stats(const Refinement& refinement, Stats& stats) const {
+    const double mib = 1024.0 * 1024.0;
+    stats.extra.emplace_back("asm_tiles", static_cast<double>(tree_.size()));
+    const std::vector<int> per_level = tree_.tiles_per_level();
+    for (size_t level = 0; level < per_level.size(); ++level) {
+      stats.extra.emplace_back("asm_tiles_level_" + std::to_string(level), per_level[level]);
+    }
+    stats.extra.emplace_back("asm_levels", static_cast<double>(per_level.size()));
+    stats.extra.emplace_back("asm_tile_size", kTileSize);
+    stats.extra.emplace_back("asm_memory_mb",
+                             static_cast<double>(tree_.size() * adaptive::kTileBytes) / mib);
+    stats.extra.emplace_back("asm_memory_cap_mb",
+                             static_cast<double>(tree_.capacity() * adaptive::kTileBytes) / mib);
+    stats.extra.emplace_back("asm_tiles_rendered", refinement.tiles_rendered);
+    stats.extra.emplace_back("asm_refine_rounds", refinement.rounds);
+    stats.extra.emplace_back("asm_converged", refinement.converged ? 1.0 : 0.0);
+    stats.extra.emplace_back("asm_capped", refinement.capped ? 1.0 : 0.0);
+    stats.extra.emplace_back("asm_refine_ms", refinement.ms);
+  }
+
+  // --viz tiles: each pixel coloured by the level of the tile it looked up (coarse blue to
+  // fine red), darker where shadowed, the tiles' edges black.
+  static Image tile_picture(const Lookup& lookup, int width, int height) {
+    static const uint8_t kPalette[kMaxLevel + 1][3] = {
+        {40, 70, 200},  {40, 150, 220}, {40, 190, 150}, {110, 200, 60},
+        {220, 210, 50}, {240, 150, 40}, {230, 80, 40},  {200, 30, 90}};
+    Image image{.width = width, .height = height, .channels = 4};
+    image.pixels.assign(static_cast<size_t>(width) * height * 4, 255);
+    for (int y = 0; y < height; ++y) {
+      for (int x = 0; x < width; ++x) {
+        const size_t i = static_cast<size_t>(y) * width + x;
+        const TileKey& key = lookup.tile_of[i];
+        uint8_t* rgb = &image.pixels[4 * i];
+        if (key.level < 0) {
+          rgb[0] = 31, rgb[1] = 33, rgb[2] = 41;
+          continue;
+        }
+        const bool edge = (x + 1 < width && lookup.tile_of[i + 1].packed() != key.packed()) ||
+                          (y + 1 < height && lookup.tile_of[i + width].packed() != key.packed());
+        const float gain = edge ? 0.0f : lookup.lit[i] ? 1.0f : 0.55f;
+        for (int c = 0; c < 3; ++c) rgb[c] = static_cast<uint8_t>(kPalette[key.level][c] * gain);
+      }
+    }
+    return image;
+  }
+
+  // The visibility texture of resolve's kTexture, in GL row order (row 0 at the bottom).
+  void upload_visibility(const std::vector<uint8_t>& lit, int width, int height) {
+    std::vector<uint8_t> rows(lit.size());
+    for (int y = 0; y < height; ++y) {
+      for (int x = 0; x < width; ++x) {
+        rows[static_cast<size_t>(height - 1 - y) * width + x] =
+            lit[static_cast<size_t>(y) * width + x] ? 255 : 0;
+      }
+    }
+    if (!visibility_ || visibility_width_ != width || visibility_height_ != height) {
+      visibility_ = gl::make_texture_2d(GL_R8, width, height);
+      visibility_width_ = width;
+      visibility_height_ = height;
+    }
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTextureSubImage2D(visibility_.id(), 0, 0, 0, width, height, GL_RED, GL_UNSIGNED_BYTE,
+                        rows.data());
+  }
+
+  MethodOptions options_;
+  adaptive::TileTree tree_;
+  std::vector<glm::dmat4> views_;  // the light views the tree's tiles were drawn for
+  uint64_t frame_ = 0;
+  gl::Texture scratch_;  // one tile's depth, drawn then read back
+  gl::Framebuffer framebuffer_;
+  gl::Texture visibility_;
+  int visibility_width_ = 0;
+  int visibility_height_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Method> make_adaptive_shadow_map(const MethodOptions& options) {
+  return std::make_unique<AdaptiveShadowMap>(options);
+}
+
+}  // namespace shadow
