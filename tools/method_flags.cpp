@@ -59,6 +59,21 @@ void add_method_flags(CLI::App& app, MethodFlags& flags) {
   app.add_option("--slices", flags.cc_slices, "cc: slices of the discrete clamping")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
+  app.add_option("--asm-memory", flags.asm_memory_mb,
+                 "asm: the tile cache's cap in MB (MiB) of 32-bit depth, 256x256 tiles of "
+                 "0.25 MB each (16: the memory of one 2048x2048 map)")
+      ->check(CLI::Range(0.25, 65536.0))
+      ->capture_default_str();
+  app.add_option("--asm-steps", flags.asm_refine_steps,
+                 "asm: refinement rounds per frame, one tree level each (0: until no pixel asks "
+                 "for more or the cap is reached)")
+      ->check(CLI::Range(0, 64))
+      ->capture_default_str();
+  app.add_option("--asm-texels-per-pixel", flags.asm_texels_per_pixel,
+                 "asm: texels a tile must have across a pixel's footprint before the pixel stops "
+                 "asking for a finer one (the paper's rule: 1)")
+      ->check(CLI::Range(0.125, 64.0))
+      ->capture_default_str();
 }
 
 void apply_method_flags(const MethodFlags& flags, shadow::MethodOptions& options) {
@@ -80,6 +95,9 @@ void apply_method_flags(const MethodFlags& flags, shadow::MethodOptions& options
   options.cc_leaf_triangles = flags.cc_leaf_triangles;
   options.cc_refined_bounds = !flags.cc_paper_bounds;
   options.cc_zfail = flags.cc_zfail;
+  options.asm_memory_mb = flags.asm_memory_mb;
+  options.asm_refine_steps = flags.asm_refine_steps;
+  options.asm_texels_per_pixel = flags.asm_texels_per_pixel;
 }
 
 }  // namespace tools

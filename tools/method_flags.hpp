@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The per-method flags that render and bench share (--pcf, --hybrid-*, --izb-*, --cc-*): declared
+// The per-method flags that render and bench share (--pcf, --hybrid-*, --izb-*, --cc-*,
+// --asm-*): declared
 // once, applied to shadow::MethodOptions once.
 #pragma once
 
@@ -25,6 +26,9 @@ struct MethodFlags {
   int cc_leaf_triangles = 256;
   bool cc_paper_bounds = false;
   bool cc_zfail = false;
+  double asm_memory_mb = 16.0;
+  int asm_refine_steps = 0;
+  double asm_texels_per_pixel = 4.0;
 };
 
 void add_method_flags(CLI::App& app, MethodFlags& flags);

@@ -91,6 +91,7 @@ int run_render(const RenderArgs& args) {
   if (args.viz == "volumes") options.method_options.viz = shadow::Viz::kVolumes;
   if (args.viz == "silhouette") options.method_options.viz = shadow::Viz::kSilhouette;
   if (args.viz == "samples") options.method_options.viz = shadow::Viz::kSamples;
+  if (args.viz == "tiles") options.method_options.viz = shadow::Viz::kTiles;
   // llvmpipe compiles shaders at their first draw, inside the timed passes: one untimed
   // warm-up frame first, so the reported times are the steady state.
   if (!args.no_warmup) {
@@ -115,6 +116,11 @@ int run_render(const RenderArgs& args) {
     std::fprintf(stderr,
                  "shadowkit render: warning: --viz samples shows izb's light-view samples; "
                  "'%s' has none\n",
+                 args.method.c_str());
+  } else if (args.viz == "tiles" && args.method != "asm") {
+    std::fprintf(stderr,
+                 "shadowkit render: warning: --viz tiles shows asm's shadow-map tiles; '%s' has "
+                 "none\n",
                  args.method.c_str());
   } else if (args.viz == "silhouette" && args.method.find("hybrid") == std::string::npos) {
     std::fprintf(stderr,
@@ -181,8 +187,10 @@ std::function<int()> setup_render(CLI::App& app) {
          "Picture instead of the shaded image: overdraw (heat map "
          "of shadow-volume fragments), volumes (translucent), silhouette (hybrid: "
          "shadow map shadowed red / lit blue, volumes shadowed black / lit green), samples (izb: "
-         "the samples' density in the light view, coloured by eye-view tile)")
-      ->check(CLI::IsMember({"overdraw", "volumes", "silhouette", "samples"}));
+         "the samples' density in the light view, coloured by eye-view tile), tiles (asm: the "
+         "level of the shadow-map tile each pixel looked up, coarse blue to fine red, darker "
+         "where shadowed, tile edges black)")
+      ->check(CLI::IsMember({"overdraw", "volumes", "silhouette", "samples", "tiles"}));
   app.add_option("--shadow-map", args->shadow_map, "Shadow-map resolution (texels per side)")
       ->capture_default_str();
   add_method_flags(app, args->method_flags);
