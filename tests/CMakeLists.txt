@@ -120,6 +120,9 @@ if(SHADOWKIT_BUILD_RENDERER)
   shadowkit_add_test(render_prepared_cli_test SOURCES cli/render_prepared_cli_test.cpp
     LIBS shadow geom test_support nlohmann_json::nlohmann_json
     SANITIZE_SUBSET "RenderPreparedCli.APreparedCorpusModelRendersTheMaskOfItsSource")
+  # render -m asm: --asm-memory, the stats keys, --viz tiles.
+  shadowkit_add_test(asm_cli_test SOURCES cli/asm_cli_test.cpp
+    LIBS shadow geom test_support nlohmann_json::nlohmann_json)
   # The chart module behind bench's figures (tools/plot.hpp).
   shadowkit_add_test(plot_test SOURCES tools/plot_test.cpp LIBS shadowkit_plot)
   # Renderer core (issue 4): headless context, shadow maps, stencil volumes vs rt.
@@ -143,6 +146,11 @@ if(SHADOWKIT_BUILD_RENDERER)
   target_include_directories(cc_volume_test PRIVATE ${PROJECT_SOURCE_DIR}/libshadow/src)
   shadowkit_add_test(shadow_map_test SOURCES shadow/shadow_map_test.cpp LIBS shadow samples geom
     SANITIZE_SUBSET "ShadowMap.SampleScenesReportedAgainstReference")
+  # Adaptive shadow maps: every sample view and light kind vs rt and sm, the LRU cap, the
+  # progressive refinement. The tile tree's unit test reads its header from libshadow/src.
+  shadowkit_add_test(asm_test SOURCES shadow/asm_test.cpp LIBS shadow samples geom
+    SANITIZE_SUBSET "Asm.StatsJsonHasTheAsmKeys:AsmTileTree.*")
+  target_include_directories(asm_test PRIVATE ${PROJECT_SOURCE_DIR}/libshadow/src)
   # Irregular z-buffer (issue 7): the grid of lists, both back ends vs rt. Its unit tests
   # read the layout header from libshadow/src.
   shadowkit_add_test(irregular_zbuffer_test SOURCES shadow/irregular_zbuffer_test.cpp
