@@ -60,8 +60,8 @@ void add_method_flags(CLI::App& app, MethodFlags& flags) {
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
   app.add_option("--asm-memory", flags.asm_memory_mb,
-                 "asm: the tile cache's cap in MB (MiB) of 32-bit depth, 256x256 tiles of "
-                 "0.25 MB each (16: the memory of one 2048x2048 map)")
+                 "asm: the tile cache's cap in MB (MiB) of 32-bit depth, 64x64 tiles of 16 KiB "
+                 "each (16: the memory of one 2048x2048 map, 96: of a 2048 cube)")
       ->check(CLI::Range(0.25, 65536.0))
       ->capture_default_str();
   app.add_option("--asm-steps", flags.asm_refine_steps,
@@ -73,6 +73,11 @@ void add_method_flags(CLI::App& app, MethodFlags& flags) {
                  "asm: texels a tile must have across a pixel's footprint before the pixel stops "
                  "asking for a finer one (the paper's rule: 1)")
       ->check(CLI::Range(0.125, 64.0))
+      ->capture_default_str();
+  app.add_option("--asm-boundary-texels", flags.asm_boundary_texels,
+                 "asm: texels per side a shadow boundary gets at least, whatever the pixels' "
+                 "footprints (0: footprints alone, as in the paper)")
+      ->check(CLI::Range(0.0, 32768.0))
       ->capture_default_str();
 }
 
@@ -98,6 +103,7 @@ void apply_method_flags(const MethodFlags& flags, shadow::MethodOptions& options
   options.asm_memory_mb = flags.asm_memory_mb;
   options.asm_refine_steps = flags.asm_refine_steps;
   options.asm_texels_per_pixel = flags.asm_texels_per_pixel;
+  options.asm_boundary_texels = flags.asm_boundary_texels;
 }
 
 }  // namespace tools

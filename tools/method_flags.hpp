@@ -29,6 +29,7 @@ struct MethodFlags {
   double asm_memory_mb = 16.0;
   int asm_refine_steps = 0;
   double asm_texels_per_pixel = 4.0;
+  double asm_boundary_texels = 2048.0;
 };
 
 void add_method_flags(CLI::App& app, MethodFlags& flags);

@@ -5,7 +5,7 @@
 // static view; and the stats that `render -m asm --json` reports.
 #include <gtest/gtest.h>
 
-#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -56,10 +56,8 @@ TEST_P(AsmLights, SampleScenesDifferFromReferenceNoMoreThanTheShadowMap) {
     std::printf("  %-24s sm2048 %4zu  asm %4zu differing pixels, %g tiles\n", view.c_str(),
                 sm_differing, asm_differing, stats_extra(adaptive.stats, "asm_tiles"));
     RecordProperty(view + "_asm_differing", std::to_string(asm_differing));
-    // Per view, aliasing trades pixels either way at 160x120 (sub-pixel branches sampled at
-    // other points); a wrong crop, face or depth differs by hundreds. Over every scene of a
-    // light kind, asm must differ less.
-    EXPECT_LE(asm_differing, sm_differing + std::max<size_t>(2, sm_differing / 4));
+    // A wrong crop, face or depth differs by hundreds of pixels; aliasing at sm's texels.
+    EXPECT_LE(asm_differing, sm_differing);
     EXPECT_LT(percent_of_frame(asm_differing, rt.mask), 2.0);
     EXPECT_LE(stats_extra(adaptive.stats, "asm_memory_mb"), memory);
     if (asm_differing > sm_differing) dump_masks(view + "_asm", adaptive.mask, rt.mask);
@@ -106,7 +104,7 @@ TEST(Asm, RefinesProgressivelyOverTheFramesOfAStaticView) {
   EXPECT_EQ(differing_pixels(converged.mask, rt.mask), errors.back());
 }
 
-// The cap holds whatever the view asks for: 1 MiB is four tiles.
+// The cap holds whatever the view asks for: 0.25 MiB is a few tiles.
 TEST(Asm, TheMemoryCapBoundsTheTiles) {
   SHADOWKIT_REQUIRE_GL();
   const geom::Scene scene = cube_over_floor(geom::LightKind::kDirectional);
@@ -114,10 +112,12 @@ TEST(Asm, TheMemoryCapBoundsTheTiles) {
   ASSERT_TRUE(renderer.ok());
   auto frame = make_frame(scene, {.width = 320, .height = 240});
   ASSERT_TRUE(frame.ok());
-  const RenderResult r = render_or_die(*renderer, *frame, "asm", {.asm_memory_mb = 1.0});
-  EXPECT_EQ(stats_extra(r.stats, "asm_tiles"), 4.0);
+  const double cap_mb = 0.25;
+  const RenderResult r = render_or_die(*renderer, *frame, "asm", {.asm_memory_mb = cap_mb});
+  EXPECT_EQ(stats_extra(r.stats, "asm_tiles"),
+            std::floor(cap_mb * 1024 * 1024 / adaptive::kTileBytes));
   EXPECT_EQ(stats_extra(r.stats, "asm_capped"), 1.0);
-  EXPECT_EQ(stats_extra(r.stats, "asm_memory_mb"), 1.0);
+  EXPECT_EQ(stats_extra(r.stats, "asm_memory_mb"), cap_mb);
 }
 
 // The least recently used leaf gives way; roots and this frame's tiles never do.
@@ -149,9 +149,10 @@ TEST(Asm, StatsJsonHasTheAsmKeys) {
   auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
   ASSERT_TRUE(frame.ok());
   const RenderResult r = render_or_die(*renderer, *frame, "asm", {.asm_memory_mb = 4.0});
-  expect_json_keys(to_json(r.stats), {"\"asm_tiles\"", "\"asm_tiles_level_0\"", "\"asm_memory_mb\"",
-                                      "\"asm_memory_cap_mb\"", "\"asm_refine_ms\"",
-                                      "\"asm_tiles_rendered\"", "\"asm_refine\""});
+  expect_json_keys(
+      to_json(r.stats),
+      {"\"asm_tiles\"", "\"asm_tiles_level_0\"", "\"asm_memory_mb\"", "\"asm_memory_cap_mb\"",
+       "\"asm_refine_ms\"", "\"asm_tiles_rendered\"", "\"asm_refine\"", "\"asm_draw_ms\""});
   EXPECT_EQ(stats_extra(r.stats, "asm_tiles_level_0"), 6.0);  // a root per cube face
 }
 

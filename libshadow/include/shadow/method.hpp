@@ -95,6 +95,11 @@ struct MethodOptions {
   // boundary up to half a texel from where rt puts it: measured on the sample views at
   // 160x120, 4 differs from rt in 40-60% fewer pixels than 1, within the same memory.
   double asm_texels_per_pixel = 4.0;
+  // Texels per side that a shadow boundary gets at least, whatever the pixels' footprints
+  // (0: footprints alone, as in the paper). Pixels see detail finer than themselves (a
+  // truss lattice's gaps at the mask's pixel centres): measured at 160x120 on the corridor
+  // under a point light, footprints alone differed from rt in twice sm 2048's pixels.
+  double asm_boundary_texels = 2048.0;
 };
 
 // The options a method is created with, as text: methods built with equal keys are

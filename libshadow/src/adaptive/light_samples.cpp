@@ -56,8 +56,7 @@ glm::dvec2 step_to_neighbour(const std::vector<LightSample>& samples, size_t at,
 
 int level_for_footprint(double footprint, double texels_per_pixel) {
   if (!(footprint > 0.0)) return 0;
-  const double level = std::ceil(std::log2(texels_per_pixel / (kTileSize * footprint)));
-  return std::clamp(static_cast<int>(level), 0, kMaxLevel);
+  return level_for_texels(texels_per_pixel / footprint);
 }
 
 }  // namespace

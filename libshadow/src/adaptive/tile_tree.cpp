@@ -13,6 +13,11 @@ int cell(double coordinate, int cells) {
 
 }  // namespace
 
+int level_for_texels(double texels) {
+  if (!(texels > kTileSize)) return 0;
+  return std::min(static_cast<int>(std::ceil(std::log2(texels / kTileSize))), kMaxLevel);
+}
+
 TileKey TileKey::at(int face, int level, double u, double v) {
   const int cells = 1 << level;
   return {face, level, cell(u, cells), cell(v, cells)};

@@ -14,9 +14,12 @@
 
 namespace shadow::adaptive {
 
-inline constexpr int kTileSize = 256;  // depth texels per tile side
-inline constexpr int kMaxLevel = 7;    // 256 * 2^7 = 32768 texels per side at the finest
+inline constexpr int kTileSize = 64;  // depth texels per tile side
+inline constexpr int kMaxLevel = 9;   // 64 * 2^9 = 32768 texels per side at the finest
 inline constexpr size_t kTileBytes = size_t{kTileSize} * kTileSize * sizeof(float);
+
+// The coarsest level with at least `texels` texels per side (0 for none).
+int level_for_texels(double texels);
 
 struct TileKey {
   int face = 0;   // light view

@@ -5,7 +5,9 @@
 // image (each cube face for a point light) is a quadtree of fixed-size depth tiles
 // (adaptive/tile_tree.hpp), refined where the eye needs it: a pixel asks for the next level
 // of the tile it looks up when that tile's texels are larger than the pixel's footprint
-// (adaptive/light_samples.hpp) and a shadow boundary runs through its texel neighbourhood.
+// (adaptive/light_samples.hpp) and a shadow boundary runs through its texel neighbourhood;
+// boundaries are also refined to asm_boundary_texels at least, the traditional map's
+// resolution, so that detail finer than the eye's pixels is not coarser than sm's.
 // Requests are served most-wanted first (the pixels asking: the paper's view-driven
 // priority) into an LRU cache of at most --asm-memory MiB; each round renders one level
 // deeper, so a frame refines until no pixel asks or the cap is full, or, with
@@ -38,6 +40,12 @@ using adaptive::LightSample;
 using adaptive::Tile;
 using adaptive::TileKey;
 
+// Down to this level tiles are refined wherever pixels want them, boundary or not: a blocker
+// thinner than a texel leaves no boundary to find, and at 64 texels the root's texels are
+// wide (measured: the corridor's trusses under a point light were never found from the
+// root; 512 texels per side find them).
+constexpr int kSearchedLevel = 3;
+
 double ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
       .count();
@@ -60,6 +68,7 @@ struct Refinement {
   bool converged = false;  // no pixel asked for more
   bool capped = false;     // pixels asked, but the cap left no tile to give way
   double ms = 0.0;
+  double draw_ms = 0.0;  // of ms: drawing and reading back tiles
 };
 
 // The frame's per-pixel result: visibility, and for --viz tiles the tile each pixel used.
@@ -151,13 +160,14 @@ class AdaptiveShadowMap final : public Method {
   // pixel looks up as used in this frame so that the cache keeps it.
   std::vector<TileKey> requests(const std::vector<LightSample>& samples) {
     std::unordered_map<uint64_t, std::pair<TileKey, int>> asked;
+    const int boundary_level = adaptive::level_for_texels(options_.asm_boundary_texels);
     for (const LightSample& s : samples) {
       if (s.face < 0) continue;
       Tile* tile = tree_.finest(s.face, s.u, s.v);
       tile->last_used = frame_;
       const int level = tile->key.level;
-      if (level >= s.wanted_level || level >= kMaxLevel) continue;
-      if (tile->uniform_around(s.u, s.v, s.window_depth)) continue;
+      if (level >= std::max(s.wanted_level, boundary_level) || level >= kMaxLevel) continue;
+      if (level >= kSearchedLevel && tile->uniform_around(s.u, s.v, s.window_depth)) continue;
       const TileKey child = TileKey::at(s.face, level + 1, s.u, s.v);
       auto [it, added] = asked.try_emplace(child.packed(), child, 0);
       ++it->second.second;
@@ -204,8 +214,10 @@ class AdaptiveShadowMap final : public Method {
         granted.push_back(key);
       }
       if (granted.empty()) break;
+      const auto draw_start = std::chrono::steady_clock::now();
       geom::Status drawn = draw_tiles(ctx, views, granted);
       if (!drawn) return drawn.error();
+      done.draw_ms += ms_since(draw_start);
       done.tiles_rendered += static_cast<int>(granted.size());
       if (done.capped) break;
     }
@@ -246,14 +258,15 @@ class AdaptiveShadowMap final : public Method {
     stats.extra.emplace_back("asm_converged", refinement.converged ? 1.0 : 0.0);
     stats.extra.emplace_back("asm_capped", refinement.capped ? 1.0 : 0.0);
     stats.extra.emplace_back("asm_refine_ms", refinement.ms);
+    stats.extra.emplace_back("asm_draw_ms", refinement.draw_ms);
   }
 
   // --viz tiles: each pixel coloured by the level of the tile it looked up (coarse blue to
   // fine red), darker where shadowed, the tiles' edges black.
   static Image tile_picture(const Lookup& lookup, int width, int height) {
     static const uint8_t kPalette[kMaxLevel + 1][3] = {
-        {40, 70, 200},  {40, 150, 220}, {40, 190, 150}, {110, 200, 60},
-        {220, 210, 50}, {240, 150, 40}, {230, 80, 40},  {200, 30, 90}};
+        {40, 70, 200},  {40, 150, 220}, {40, 190, 150}, {110, 200, 60}, {220, 210, 50},
+        {240, 150, 40}, {230, 80, 40},  {200, 30, 90},  {150, 20, 150}, {90, 20, 120}};
     Image image{.width = width, .height = height, .channels = 4};
     image.pixels.assign(static_cast<size_t>(width) * height * 4, 255);
     for (int y = 0; y < height; ++y) {

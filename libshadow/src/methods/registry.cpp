@@ -47,14 +47,26 @@ std::span<const MethodEntry> methods() {
 
 std::string creation_key(const MethodOptions& o) {
   std::string key;
-  for (const double value :
-       {double(o.shadow_map_size), double(o.pcf), double(o.bias_slope), double(o.bias_units),
-        double(o.hybrid_conservative), double(o.hybrid_gaps),
-        double(static_cast<int>(o.hybrid_mask)), double(static_cast<int>(o.izb_backend)),
-        double(o.izb_logical), double(o.izb_physical), double(o.cc_light_culling),
-        double(static_cast<int>(o.cc_clamping)), double(o.cc_slices), double(o.cc_leaf_triangles),
-        double(o.cc_refined_bounds), double(o.cc_zfail), o.asm_memory_mb,
-        double(o.asm_refine_steps), o.asm_texels_per_pixel}) {
+  for (const double value : {double(o.shadow_map_size),
+                             double(o.pcf),
+                             double(o.bias_slope),
+                             double(o.bias_units),
+                             double(o.hybrid_conservative),
+                             double(o.hybrid_gaps),
+                             double(static_cast<int>(o.hybrid_mask)),
+                             double(static_cast<int>(o.izb_backend)),
+                             double(o.izb_logical),
+                             double(o.izb_physical),
+                             double(o.cc_light_culling),
+                             double(static_cast<int>(o.cc_clamping)),
+                             double(o.cc_slices),
+                             double(o.cc_leaf_triangles),
+                             double(o.cc_refined_bounds),
+                             double(o.cc_zfail),
+                             o.asm_memory_mb,
+                             double(o.asm_refine_steps),
+                             o.asm_texels_per_pixel,
+                             o.asm_boundary_texels}) {
     key += std::to_string(value) + "/";
   }
   return key;
