@@ -249,6 +249,9 @@ class AdaptiveShadowMap final : public Method {
     }
     stats.extra.emplace_back("asm_levels", static_cast<double>(per_level.size()));
     stats.extra.emplace_back("asm_tile_size", kTileSize);
+    // Depth texels held, the x of an error-against-memory plot (a 2048 map holds 2048^2).
+    stats.extra.emplace_back("asm_texels",
+                             static_cast<double>(tree_.size()) * kTileSize * kTileSize);
     stats.extra.emplace_back("asm_memory_mb",
                              static_cast<double>(tree_.size() * adaptive::kTileBytes) / mib);
     stats.extra.emplace_back("asm_memory_cap_mb",
