@@ -8,6 +8,7 @@
 #include <array>
 #include <vector>
 
+#include <glm/common.hpp>
 #include <glm/mat4x4.hpp>
 
 #include "geom/mesh.hpp"
@@ -27,6 +28,16 @@ struct LightViews {
 // Views that hold every receiver (`scene`) and blocker (`blockers`) the light reaches.
 LightViews light_views(const geom::Light& light, const geom::Bounds& scene,
                        const geom::Bounds& blockers);
+
+// The cube face GL's cube-map lookup picks for direction d from the light: the major axis
+// and its sign, in the face order of LightViews (+X, -X, +Y, -Y, +Z, -Z). Float or double.
+template <class Vec3>
+int cube_face(const Vec3& d) {
+  const Vec3 a = glm::abs(d);
+  if (a.x >= a.y && a.x >= a.z) return d.x >= 0 ? 0 : 1;
+  if (a.y >= a.z) return d.y >= 0 ? 2 : 3;
+  return d.z >= 0 ? 4 : 5;
+}
 
 // [0,1]^3 texture coordinates (and window depth) from clip space.
 glm::dmat4 texture_from_clip();

@@ -11,15 +11,6 @@
 namespace shadow::adaptive {
 namespace {
 
-// The cube face GL's cube-map lookup picks for direction d: the major axis and its sign, in
-// the face order +X, -X, +Y, -Y, +Z, -Z.
-int cube_face(const glm::dvec3& d) {
-  const glm::dvec3 a = glm::abs(d);
-  if (a.x >= a.y && a.x >= a.z) return d.x >= 0.0 ? 0 : 1;
-  if (a.y >= a.z) return d.y >= 0.0 ? 2 : 3;
-  return d.z >= 0.0 ? 4 : 5;
-}
-
 LightSample project(const glm::dvec3& p, const LightViews& views, const geom::Light& light) {
   LightSample sample;
   const int face = views.cube ? cube_face(p - light.position) : 0;

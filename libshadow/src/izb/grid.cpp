@@ -15,6 +15,7 @@
 #include <glm/geometric.hpp>
 
 #include "geom/error.hpp"
+#include "light_view.hpp"
 
 namespace shadow::izb {
 namespace {
@@ -27,14 +28,6 @@ constexpr float kClassifySlack = 1e-5f;
 
 int round_to_tile(int n) {
   return std::max(kTile, (n + kTile - 1) / kTile * kTile);
-}
-
-// Cube face of a direction from the light: the major axis, GL order +X, -X, +Y, -Y, +Z, -Z.
-int cube_face(const glm::vec3& v) {
-  const glm::vec3 a = glm::abs(v);
-  if (a.x >= a.y && a.x >= a.z) return v.x >= 0.0f ? 0 : 1;
-  if (a.y >= a.z) return v.y >= 0.0f ? 2 : 3;
-  return v.z >= 0.0f ? 4 : 5;
 }
 
 bool less(const glm::vec3& a, const glm::vec3& b) {
