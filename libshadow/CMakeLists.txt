@@ -4,7 +4,7 @@
 #   include/shadow/  public: renderer, frame, method registry, stats, image and mask, ray_traced
 #   src/             the frame loop: renderer.cpp (Renderer), frame_context.* (FrameTargets,
 #                    FrameContext, the shading resolve), gpu_scene, light_view, depth_map,
-#                    eye_depth, and the sources of the public headers (frame, image, stats,
+#                    visibility_texture, eye_depth, and the sources of the public headers (frame, image, stats,
 #                    ray_traced: everything Embree)
 #   src/gl/          context (EGL headless, GLFW window), object handles, programs and shader
 #                    sources, the pass timer, the program cache
@@ -69,6 +69,7 @@ add_library(shadow STATIC
   src/frame_context.cpp
   src/light_view.cpp
   src/depth_map.cpp
+  src/visibility_texture.cpp
   src/image.cpp
   src/ray_traced.cpp
   src/volumes/buffers.cpp

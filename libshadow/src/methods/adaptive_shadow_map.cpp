@@ -30,6 +30,7 @@
 #include "eye_depth.hpp"
 #include "frame_context.hpp"
 #include "shadow/method.hpp"
+#include "visibility_texture.hpp"
 
 namespace shadow {
 namespace {
@@ -111,7 +112,7 @@ class AdaptiveShadowMap final : public Method {
     if (ctx.options.viz == Viz::kTiles) {  // per frame: not part of the method cache key
       ctx.image_override = tile_picture(lookup, ctx.width(), ctx.height());
     }
-    upload_visibility(lookup.lit, ctx.width(), ctx.height());
+    visibility_.upload(lookup.lit, ctx.width(), ctx.height());
     return ctx.resolve({.visibility = Visibility::kTexture, .texture = visibility_.id()});
   }
 
@@ -290,34 +291,13 @@ class AdaptiveShadowMap final : public Method {
     return image;
   }
 
-  // The visibility texture of resolve's kTexture, in GL row order (row 0 at the bottom).
-  void upload_visibility(const std::vector<uint8_t>& lit, int width, int height) {
-    std::vector<uint8_t> rows(lit.size());
-    for (int y = 0; y < height; ++y) {
-      for (int x = 0; x < width; ++x) {
-        rows[static_cast<size_t>(height - 1 - y) * width + x] =
-            lit[static_cast<size_t>(y) * width + x] ? 255 : 0;
-      }
-    }
-    if (!visibility_ || visibility_width_ != width || visibility_height_ != height) {
-      visibility_ = gl::make_texture_2d(GL_R8, width, height);
-      visibility_width_ = width;
-      visibility_height_ = height;
-    }
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTextureSubImage2D(visibility_.id(), 0, 0, 0, width, height, GL_RED, GL_UNSIGNED_BYTE,
-                        rows.data());
-  }
-
   MethodOptions options_;
   adaptive::TileTree tree_;
   std::vector<glm::dmat4> views_;  // the light views the tree's tiles were drawn for
   uint64_t frame_ = 0;
   gl::Texture scratch_;  // one tile's depth, drawn then read back
   gl::Framebuffer framebuffer_;
-  gl::Texture visibility_;
-  int visibility_width_ = 0;
-  int visibility_height_ = 0;
+  VisibilityTexture visibility_;
 };
 
 }  // namespace

@@ -5,10 +5,12 @@
 // pixel against the blockers. Its mask replaces the resolve's; the image is shaded from it.
 #include <chrono>
 #include <memory>
+#include <vector>
 
 #include "frame_context.hpp"
 #include "shadow/method.hpp"
 #include "shadow/ray_traced.hpp"
+#include "visibility_texture.hpp"
 
 namespace shadow {
 namespace {
@@ -39,30 +41,15 @@ class RayTracedReference final : public Method {
     stats.cpu_ms.emplace_back("ray_trace", std::chrono::duration<double, std::milli>(
                                                std::chrono::steady_clock::now() - start)
                                                .count());
-    // Visibility texture in GL row order (row 0 at the bottom) for the shading pass.
-    const int w = mask.width, h = mask.height;
-    std::vector<uint8_t> visibility(static_cast<size_t>(w) * h);
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        visibility[static_cast<size_t>(h - 1 - y) * w + x] =
-            mask.pixels[static_cast<size_t>(y) * w + x] == kMaskShadowed ? 0 : 255;
-      }
-    }
-    if (!texture_ || texture_width_ != w || texture_height_ != h) {
-      texture_ = gl::make_texture_2d(GL_R8, w, h);
-      texture_width_ = w;
-      texture_height_ = h;
-    }
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTextureSubImage2D(texture_.id(), 0, 0, 0, w, h, GL_RED, GL_UNSIGNED_BYTE, visibility.data());
+    std::vector<uint8_t> lit(mask.pixels.size());
+    for (size_t i = 0; i < lit.size(); ++i) lit[i] = mask.pixels[i] != kMaskShadowed;
+    visibility_.upload(lit, mask.width, mask.height);
     ctx.mask_override = std::move(mask);
-    return ctx.resolve({.visibility = Visibility::kTexture, .texture = texture_.id()});
+    return ctx.resolve({.visibility = Visibility::kTexture, .texture = visibility_.id()});
   }
 
  private:
-  gl::Texture texture_;
-  int texture_width_ = 0;
-  int texture_height_ = 0;
+  VisibilityTexture visibility_;
 };
 
 }  // namespace

@@ -1,0 +1,26 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The R8 texture of resolve's Visibility::kTexture filled from the CPU, for the methods that
+// decide each pixel's visibility off the GPU (rt's shadow rays, asm's tile lookups).
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include "gl/gl.hpp"
+
+namespace shadow {
+
+class VisibilityTexture {
+ public:
+  // `lit` per pixel (nonzero lit), row 0 at the TOP as in masks; stored in GL rows (row 0 at
+  // the bottom), as resolve reads it. Reallocates when the size changes.
+  void upload(std::span<const uint8_t> lit, int width, int height);
+  GLuint id() const { return texture_.id(); }
+
+ private:
+  gl::Texture texture_;
+  int width_ = 0;
+  int height_ = 0;
+};
+
+}  // namespace shadow
