@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <glm/geometric.hpp>
 
 #include "tile_tree.hpp"
@@ -56,9 +58,11 @@ std::vector<LightSample> project_samples(const SurfaceBuffer& surface, const Lig
                                          const geom::Light& light, double texels_per_pixel) {
   const int w = surface.width, h = surface.height;
   std::vector<LightSample> samples(static_cast<size_t>(w) * h);
-  for (size_t i = 0; i < samples.size(); ++i) {
-    if (surface.covered[i]) samples[i] = project(glm::dvec3(surface.position[i]), views, light);
-  }
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, samples.size()), [&](const auto& range) {
+    for (size_t i = range.begin(); i != range.end(); ++i) {
+      if (surface.covered[i]) samples[i] = project(glm::dvec3(surface.position[i]), views, light);
+    }
+  });
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       const size_t i = static_cast<size_t>(y) * w + x;

@@ -50,10 +50,10 @@ void TileTree::reset(int faces, size_t capacity) {
   tiles_.clear();
 }
 
-Tile* TileTree::finest(int face, double u, double v) {
+const Tile* TileTree::finest(int face, double u, double v) const {
   auto root = tiles_.find(TileKey{face, 0, 0, 0}.packed());
   if (root == tiles_.end()) return nullptr;
-  Tile* tile = &root->second;
+  const Tile* tile = &root->second;
   for (int level = 1; level <= kMaxLevel && tile->resident_children > 0; ++level) {
     auto child = tiles_.find(TileKey::at(face, level, u, v).packed());
     if (child == tiles_.end()) break;

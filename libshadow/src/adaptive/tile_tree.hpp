@@ -58,7 +58,10 @@ class TileTree {
 
   // The finest resident tile over (u, v) of `face` (descending from the root while a child
   // is resident); nullptr only when the face's root is missing.
-  Tile* finest(int face, double u, double v);
+  const Tile* finest(int face, double u, double v) const;
+  Tile* finest(int face, double u, double v) {
+    return const_cast<Tile*>(static_cast<const TileTree*>(this)->finest(face, u, v));
+  }
   bool contains(const TileKey& key) const { return tiles_.count(key.packed()) != 0; }
 
   // Frees one slot: drops the least recently used leaf not used since `frame`. False when

@@ -22,6 +22,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "adaptive/light_samples.hpp"
@@ -226,18 +228,20 @@ class AdaptiveShadowMap final : public Method {
     return done;
   }
 
+  // Read-only, so in parallel: requests() has marked every tile a pixel reaches as used.
   Lookup look_up(const std::vector<LightSample>& samples) {
     Lookup out;
     out.lit.assign(samples.size(), 1);
     out.tile_of.assign(samples.size(), TileKey{0, -1, 0, 0});
-    for (size_t i = 0; i < samples.size(); ++i) {
-      const LightSample& s = samples[i];
-      if (s.face < 0) continue;
-      Tile* tile = tree_.finest(s.face, s.u, s.v);
-      tile->last_used = frame_;
-      out.lit[i] = s.window_depth <= tile->depth_at(s.u, s.v) ? 1 : 0;
-      out.tile_of[i] = tile->key;
-    }
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, samples.size()), [&](const auto& range) {
+      for (size_t i = range.begin(); i != range.end(); ++i) {
+        const LightSample& s = samples[i];
+        if (s.face < 0) continue;
+        const Tile* tile = tree_.finest(s.face, s.u, s.v);
+        out.lit[i] = s.window_depth <= tile->depth_at(s.u, s.v) ? 1 : 0;
+        out.tile_of[i] = tile->key;
+      }
+    });
     return out;
   }
 
