@@ -25,11 +25,13 @@ struct ShadowProxy {
 };
 
 // Decimates a valid blocker (welded, float positions: what prepare() holds) with OpenMesh to
-// about face_ratio of its faces within half of max_deviation, then moves the result inward
-// along its vertex normals until it lies inside the blocker (its surface crosses the
-// blocker's nowhere and each of its pieces has a point inside), rounds it to float, and
-// keeps it only when it is a valid blocker within max_deviation with a quarter fewer faces
-// or more. Errors (kUnsupported, the reason): a blocker under 64 faces, no such proxy.
+// about face_ratio of its faces within 0.4 max_deviation, then pushes the result inward along
+// its vertex normals, a little everywhere and then round after round where its faces still
+// cross the blocker's, until it lies inside the blocker (no crossing, each piece with a
+// point inside), rounded to float. It is kept only when it is then a valid blocker within
+// max_deviation with a quarter fewer faces or more. Thin parts (a finger, an ear) that a
+// push would drive through themselves leave a blocker without a proxy. Errors
+// (kUnsupported, the reason): a blocker under 64 faces, no such proxy.
 Result<ShadowProxy> make_shadow_proxy(const Mesh& blocker, const ProxyOptions& options = {});
 
 }  // namespace geom

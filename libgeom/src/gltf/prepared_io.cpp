@@ -195,24 +195,16 @@ json prepared_mesh_json(gltf::Document& doc, const PreparedMesh& pm, size_t m) {
 // Reading: a cursor over one array's bytes.
 struct Cursor {
   const uint8_t* p = nullptr;
-  uint32_t u32() {
-    uint32_t v;
-    std::memcpy(&v, p, 4);
-    p += 4;
+  template <class T>
+  T next() {
+    T v;
+    std::memcpy(&v, p, sizeof(T));
+    p += sizeof(T);
     return v;
   }
-  double f64() {
-    double v;
-    std::memcpy(&v, p, 8);
-    p += 8;
-    return v;
-  }
-  double f32() {
-    float v;
-    std::memcpy(&v, p, 4);
-    p += 4;
-    return v;
-  }
+  uint32_t u32() { return next<uint32_t>(); }
+  double f64() { return next<double>(); }
+  double f32() { return next<float>(); }
   Bounds bounds() {
     Bounds b;
     for (int k = 0; k < 3; ++k) b.min[k] = f64();

@@ -55,6 +55,14 @@ inline Error make_error(ErrorCode code, const std::string& file, std::string loc
   return Error{code, std::move(message), file, std::move(location)};
 }
 
+// The error of a mesh file that holds no face (OBJ, PLY: their readers know no more).
+inline Error no_faces_error(const Mesh& mesh, const std::string& file) {
+  return make_error(ErrorCode::kEmpty, file, "",
+                    mesh.positions.empty()
+                        ? "no vertices and no faces"
+                        : "no faces (" + std::to_string(mesh.positions.size()) + " vertices only)");
+}
+
 // "line N" for the byte at `offset`: lines are counted only when an error is reported, so
 // the hot loops never track them.
 inline std::string line_of(std::string_view data, size_t offset) {

@@ -142,13 +142,7 @@ Result<Scene> read_obj(std::string_view original, const std::string& file) {
                 "vertex index " + std::to_string(max_index) + " out of range (" +
                     std::to_string(mesh.positions.size()) + " vertices)");
   }
-  if (mesh.indices.empty()) {
-    return make_error(
-        ErrorCode::kEmpty, file, "",
-        mesh.positions.empty()
-            ? "no vertices and no faces"
-            : "no faces (" + std::to_string(mesh.positions.size()) + " vertices only)");
-  }
+  if (mesh.indices.empty()) return no_faces_error(mesh, file);
   Scene scene = single_mesh_scene(std::move(mesh), file);
   if (polygon_count) scene.warnings.push_back(polygon_warning(polygon_count, polygon_triangles));
   return scene;

@@ -636,13 +636,7 @@ Result<Scene> read_ply(std::string_view data, const std::string& file) {
   }
 
   Mesh& mesh = reader.mesh;
-  if (mesh.indices.empty()) {
-    return make_error(
-        ErrorCode::kEmpty, file, "",
-        mesh.positions.empty()
-            ? "no vertices and no faces"
-            : "no faces (" + std::to_string(mesh.positions.size()) + " vertices only)");
-  }
+  if (mesh.indices.empty()) return no_faces_error(mesh, file);
   const FaceSink& sink = reader.sink;
   Scene scene = single_mesh_scene(std::move(mesh), file);
   if (sink.polygon_count) {

@@ -26,6 +26,16 @@ void append_uint(std::string& out, uint64_t v) {
   out.append(buf, end);
 }
 
+// "x y z" then a newline.
+void append_position(std::string& out, const glm::dvec3& p) {
+  append_double(out, p.x);
+  out += ' ';
+  append_double(out, p.y);
+  out += ' ';
+  append_double(out, p.z);
+  out += '\n';
+}
+
 template <class T>
 void append_le(std::string& out, T v) {
   static_assert(std::endian::native == std::endian::little, "writers assume a little-endian host");
@@ -43,12 +53,7 @@ std::string write_obj(const Mesh& mesh) {
   if (!mesh.name.empty()) out += "o " + mesh.name + "\n";
   for (const auto& p : mesh.positions) {
     out += "v ";
-    append_double(out, p.x);
-    out += ' ';
-    append_double(out, p.y);
-    out += ' ';
-    append_double(out, p.z);
-    out += '\n';
+    append_position(out, p);
   }
   for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
     out += "f ";
@@ -70,14 +75,7 @@ std::string write_off(const Mesh& mesh) {
   out += ' ';
   append_uint(out, mesh.face_count());
   out += " 0\n";
-  for (const auto& p : mesh.positions) {
-    append_double(out, p.x);
-    out += ' ';
-    append_double(out, p.y);
-    out += ' ';
-    append_double(out, p.z);
-    out += '\n';
-  }
+  for (const auto& p : mesh.positions) append_position(out, p);
   for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
     out += "3 ";
     append_uint(out, mesh.indices[t]);

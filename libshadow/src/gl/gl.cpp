@@ -2,56 +2,59 @@
 #include "gl/gl.hpp"
 
 namespace shadow::gl {
+namespace {
+
+// One name from a glCreate* call (the epoxy pointer it names).
+GLuint created(void (*create)(GLsizei, GLuint*)) {
+  GLuint id = 0;
+  create(1, &id);
+  return id;
+}
+GLuint created(GLenum target, void (*create)(GLenum, GLsizei, GLuint*)) {
+  GLuint id = 0;
+  create(target, 1, &id);
+  return id;
+}
+
+}  // namespace
 
 GLuint BufferKind::create() {
-  GLuint id = 0;
-  glCreateBuffers(1, &id);
-  return id;
+  return created(glCreateBuffers);
 }
 void BufferKind::destroy(GLuint id) {
   glDeleteBuffers(1, &id);
 }
 
 GLuint VertexArrayKind::create() {
-  GLuint id = 0;
-  glCreateVertexArrays(1, &id);
-  return id;
+  return created(glCreateVertexArrays);
 }
 void VertexArrayKind::destroy(GLuint id) {
   glDeleteVertexArrays(1, &id);
 }
 
 GLuint TextureKind::create(GLenum target) {
-  GLuint id = 0;
-  glCreateTextures(target, 1, &id);
-  return id;
+  return created(target, glCreateTextures);
 }
 void TextureKind::destroy(GLuint id) {
   glDeleteTextures(1, &id);
 }
 
 GLuint RenderbufferKind::create() {
-  GLuint id = 0;
-  glCreateRenderbuffers(1, &id);
-  return id;
+  return created(glCreateRenderbuffers);
 }
 void RenderbufferKind::destroy(GLuint id) {
   glDeleteRenderbuffers(1, &id);
 }
 
 GLuint FramebufferKind::create() {
-  GLuint id = 0;
-  glCreateFramebuffers(1, &id);
-  return id;
+  return created(glCreateFramebuffers);
 }
 void FramebufferKind::destroy(GLuint id) {
   glDeleteFramebuffers(1, &id);
 }
 
 GLuint QueryKind::create(GLenum target) {
-  GLuint id = 0;
-  glCreateQueries(target, 1, &id);
-  return id;
+  return created(target, glCreateQueries);
 }
 void QueryKind::destroy(GLuint id) {
   glDeleteQueries(1, &id);
