@@ -1,10 +1,11 @@
 # libshadow: the renderer (OpenGL 4.5 through EGL, Embree reference). One source file per line.
 #
 # Layout (methods/ use cc/, izb/ and volumes/; nothing outside methods/ includes a method):
-#   include/shadow/  public: renderer, frame, method registry, stats, image and mask, ray_traced
+#   include/shadow/  public: renderer, frame, frame times, method registry, stats, image and mask,
+#                    ray_traced
 #   src/             the frame loop: renderer.cpp (Renderer), frame_context.* (FrameTargets,
 #                    FrameContext, the shading resolve), gpu_scene, light_view, depth_map,
-#                    eye_depth, and the sources of the public headers (frame, image, stats,
+#                    eye_depth, and the sources of the public headers (frame, frame_times, image, stats,
 #                    ray_traced: everything Embree)
 #   src/gl/          context (EGL headless, GLFW window), object handles, programs and shader
 #                    sources, the pass timer, the program cache
@@ -61,6 +62,7 @@ add_library(shadow STATIC
   src/gl/pass_timer.cpp
   src/gl/program_cache.cpp
   src/frame.cpp
+  src/frame_times.cpp
   src/stats.cpp
   src/gpu_scene.cpp
   src/renderer.cpp

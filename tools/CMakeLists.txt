@@ -21,6 +21,7 @@ if(SHADOWKIT_BUILD_RENDERER)
   target_sources(shadowkit PRIVATE render.cpp)
   target_sources(shadowkit PRIVATE demo_render.cpp)
   target_sources(shadowkit PRIVATE bench.cpp)
+  target_sources(shadowkit PRIVATE bench_frames.cpp)
   target_sources(shadowkit PRIVATE method_flags.cpp)
   target_sources(shadowkit PRIVATE view_flags.cpp)
   # Charts drawn into shadow::Image, a library of its own so tests/tools/plot_test links it.

@@ -20,6 +20,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
+#include "bench_frames.hpp"
 #include "cli_util.hpp"
 #include "command.hpp"
 #include "geom/io.hpp"
@@ -53,6 +54,7 @@ struct BenchArgs {
   std::string out;
   bool json = false;
   MethodFlags method_flags;
+  FrameLoopFlags frame_loop;
 };
 
 // One configuration: a method, and the shadow-map size for methods that read it.
@@ -886,7 +888,17 @@ int run_bench(const BenchArgs& args) {
     bench.runs.push_back(std::move(run.value()));
   }
 
-  const std::string json = bench_json(bench).dump(2);
+  std::vector<shadow::RenderOptions> configs;
+  for (const RunSpec& spec : plan)
+    configs.push_back(render_options(spec, args.method_flags, false));
+  const shadow::FrameLoop loop{.frames = args.frames};
+  auto loops = time_frame_loops(*renderer, *frame, configs, loop, args.frame_loop);
+  print_log(*context);
+  if (!loops) return fail(loops.error().to_string());
+
+  Json j = bench_json(bench);
+  j["methods"] = frame_loops_json(*loops, loop);
+  const std::string json = j.dump(2);
   if (geom::Status written = write_outputs(bench, json, out); !written) {
     return fail(written.error().to_string());
   }
@@ -894,6 +906,7 @@ int run_bench(const BenchArgs& args) {
     std::printf("%s\n", json.c_str());
   } else {
     print_table(bench);
+    print_frame_loops(*loops, loop);
     std::printf("wrote %s/{bench.json, fig8_error.png, fig11_overdraw.png, fig12_passes.png}\n",
                 out.string().c_str());
   }
@@ -910,7 +923,11 @@ std::function<int()> setup_bench(CLI::App& app) {
       "--shadow-map size. Every configuration is also compared with the rt reference of the same "
       "frame "
       "(differing mask pixels, RMS image error).\nTimes are GPU timer queries: the median of "
-      "--frames timed frames after one untimed warm-up.\nExample:\n"
+      "--frames timed frames after one untimed warm-up.\nWhole frames: every configuration, and "
+      "the frame without shadows (none), also runs --frames frames in a loop an application "
+      "would run (no read-back, no counting pass, one glFinish per frame) after 2 warm-up "
+      "frames, timed by the wall clock: the median and p90 of those are the JSON's methods[]."
+      "frame_ms.\nExample:\n"
       "  shadowkit scene cage -o cage.gltf\n"
       "  shadowkit bench cage.gltf --methods sm,sv-zfail,hybrid --shadow-map 256,512,1024 "
       "--out bench-cage\n"
@@ -941,6 +958,7 @@ std::function<int()> setup_bench(CLI::App& app) {
                  "fig7_time.png, fig9_slices.png). --methods and --shadow-map are not used");
   app.add_flag("--json", args->json, "Print the JSON to stdout instead of the table");
   add_method_flags(app, args->method_flags);
+  add_frame_loop_flags(app, args->frame_loop);
   return [args] { return run_bench(*args); };
 }
 

@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The frame loop every method shares: G-buffer, the method's visibility passes, the shading
-// resolve, read-back. Methods live in methods/, one file each; this file knows none of them.
+// The frame every method shares: G-buffer, the method's visibility passes, the shading
+// resolve, then read-back (render) or nothing (draw, and the timed frame loop). Methods live
+// in methods/, one file each; this file knows none of them.
 #include "shadow/renderer.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <map>
 
@@ -21,6 +23,12 @@ struct Renderer::State {
   std::optional<FrameTargets> targets;
   std::map<std::string, std::unique_ptr<Method>> methods;
   std::vector<std::string> warnings;
+
+  // The targets of the frame's size, the timer on or off as options.profile says, and the
+  // method of options (created and prepared on first use; null for kNoShadows).
+  geom::Result<Method*> prepare(const Frame& frame, const RenderOptions& options);
+  // A frame's Stats before any pass: method name, size, the casters' paths.
+  Stats frame_stats(const Frame& frame, const RenderOptions& options) const;
 };
 
 namespace {
@@ -119,41 +127,23 @@ const std::vector<CasterPath>& Renderer::caster_paths() const {
   return state_->scene.caster_paths;
 }
 
-geom::Result<RenderResult> Renderer::render(const Frame& frame, const RenderOptions& options) {
-  const MethodEntry* entry = find_method(options.method);
-  if (entry == nullptr) {
-    return geom::Error{
-        .code = geom::ErrorCode::kUsage,
-        .message = "unknown method '" + options.method + "' (methods: " + method_names() + ")"};
-  }
-  State& s = *state_;
-  // Options shape a method at creation (shadow-map size, PCF, ...), so they are in the key.
-  const MethodOptions& mo = options.method_options;
-  const std::string key = options.method + "/" + creation_key(mo);
-  auto it = s.methods.find(key);
-  if (it == s.methods.end()) {
-    std::unique_ptr<Method> method = entry->create(mo);
-    geom::Status prepared = method->prepare(s.scene);
-    if (!prepared) return prepared.error();
-    it = s.methods.emplace(key, std::move(method)).first;
-  }
-  if (!s.targets || s.targets->width != frame.width || s.targets->height != frame.height) {
-    geom::Result<FrameTargets> targets = FrameTargets::create(frame.width, frame.height);
-    if (!targets) return targets.error();
-    s.targets = std::move(targets.value());
-  }
-  FrameContext ctx(s.scene, frame, mo, *s.targets, s.timer, s.programs);
-  // Every pass of the frame sees the eye's reversed depth, but for the light's depth maps.
-  const eye_depth::ClipDepthScope eye_view = eye_depth::eye_view();
+namespace {
 
-  // The G-buffer pass: primary visibility for every method (and the depth the stencil
-  // passes test against). Stencil cleared to 0.
+geom::Error unknown_method(const std::string& name) {
+  return geom::Error{.code = geom::ErrorCode::kUsage,
+                     .message = "unknown method '" + name + "' (methods: " + method_names() +
+                                ", or " + std::string(kNoShadows) + " for no shadows)"};
+}
+
+// The G-buffer pass: primary visibility for every method (and the depth the stencil passes
+// test against). Stencil cleared to 0.
+geom::Status draw_gbuffer(FrameContext& ctx) {
   auto gbuffer =
-      s.programs.get({{GL_VERTEX_SHADER, "scene.vert"}, {GL_FRAGMENT_SHADER, "gbuffer.frag"}});
+      ctx.programs.get({{GL_VERTEX_SHADER, "scene.vert"}, {GL_FRAGMENT_SHADER, "gbuffer.frag"}});
   if (!gbuffer) return gbuffer.error();
-  s.timer.begin(kGBuffer.name);
-  glBindFramebuffer(GL_FRAMEBUFFER, s.targets->gbuffer.id());
-  glViewport(0, 0, frame.width, frame.height);
+  ctx.timer.begin(kGBuffer.name);
+  glBindFramebuffer(GL_FRAMEBUFFER, ctx.targets.gbuffer.id());
+  glViewport(0, 0, ctx.width(), ctx.height());
   apply(kGBuffer);  // its write masks also let the clear reach every buffer
   glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
   glClearDepth(eye_depth::kClear);
@@ -162,39 +152,122 @@ geom::Result<RenderResult> Renderer::render(const Frame& frame, const RenderOpti
   glUseProgram((*gbuffer)->id());
   gl::set_uniform(**gbuffer, "u_clip_from_world", ctx.clip_from_world);
   gl::set_uniform(**gbuffer, "u_eye", ctx.eye);
-  s.scene.draw_all();
-  s.timer.end();
+  ctx.scene.draw_all();
+  ctx.timer.end();
+  return {};
+}
 
-  Stats stats;
-  stats.method = entry->name;
-  stats.width = frame.width;
-  stats.height = frame.height;
-  stats.casters = s.scene.caster_paths;
-  geom::Status rendered = it->second->render(ctx, stats);
-  if (!rendered) {
-    s.timer.collect();
-    return rendered.error();
+// --viz volumes: the method's volumes blended over the image, hidden by the scene.
+geom::Status draw_volume_overlay(FrameContext& ctx) {
+  auto overlay = ctx.programs.get(
+      {{GL_VERTEX_SHADER, "scene.vert"}, {GL_FRAGMENT_SHADER, "volume_overlay.frag"}});
+  if (!overlay) return overlay.error();
+  const GLuint output = ctx.targets.output.id();
+  glBindFramebuffer(GL_FRAMEBUFFER, output);
+  const GLenum color_only[] = {GL_COLOR_ATTACHMENT0, GL_NONE};
+  glNamedFramebufferDrawBuffers(output, 2, color_only);
+  apply(kVolumeOverlay);
+  glUseProgram((*overlay)->id());
+  gl::set_uniform(**overlay, "u_clip_from_world", ctx.clip_from_world);
+  gl::set_uniform(**overlay, "u_color", glm::vec4(1.0f, 0.85f, 0.2f, 0.12f));
+  ctx.draw_volumes();
+  const GLenum both[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+  glNamedFramebufferDrawBuffers(output, 2, both);
+  return {};
+}
+
+// Everything a frame draws on the GPU, from the G-buffer to the shaded image and mask in the
+// output targets; `method` null for the frame without shadows.
+geom::Status draw_frame(FrameContext& ctx, Method* method, Stats& stats) {
+  // Every pass of the frame sees the eye's reversed depth, but for the light's depth maps.
+  const eye_depth::ClipDepthScope eye_view = eye_depth::eye_view();
+  if (geom::Status drawn = draw_gbuffer(ctx); !drawn) return drawn;
+  if (method != nullptr) {
+    if (geom::Status rendered = method->render(ctx, stats); !rendered) return rendered;
   }
   if (!ctx.resolved()) {
-    geom::Status shaded = ctx.resolve({});
-    if (!shaded) return shaded.error();
+    if (geom::Status shaded = ctx.resolve({}); !shaded) return shaded;
   }
+  if (ctx.options.viz == Viz::kVolumes && ctx.draw_volumes) return draw_volume_overlay(ctx);
+  return {};
+}
 
-  // --viz volumes: the method's volumes blended over the image, hidden by the scene.
-  if (mo.viz == Viz::kVolumes && ctx.draw_volumes) {
-    auto overlay = s.programs.get(
-        {{GL_VERTEX_SHADER, "scene.vert"}, {GL_FRAGMENT_SHADER, "volume_overlay.frag"}});
-    if (!overlay) return overlay.error();
-    glBindFramebuffer(GL_FRAMEBUFFER, s.targets->output.id());
-    const GLenum color_only[] = {GL_COLOR_ATTACHMENT0, GL_NONE};
-    glNamedFramebufferDrawBuffers(s.targets->output.id(), 2, color_only);
-    apply(kVolumeOverlay);
-    glUseProgram((*overlay)->id());
-    gl::set_uniform(**overlay, "u_clip_from_world", ctx.clip_from_world);
-    gl::set_uniform(**overlay, "u_color", glm::vec4(1.0f, 0.85f, 0.2f, 0.12f));
-    ctx.draw_volumes();
-    const GLenum both[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-    glNamedFramebufferDrawBuffers(s.targets->output.id(), 2, both);
+}  // namespace
+
+geom::Result<Method*> Renderer::State::prepare(const Frame& frame, const RenderOptions& options) {
+  if (!targets || targets->width != frame.width || targets->height != frame.height) {
+    geom::Result<FrameTargets> made = FrameTargets::create(frame.width, frame.height);
+    if (!made) return made.error();
+    targets = std::move(made.value());
+  }
+  timer.set_enabled(options.profile);
+  if (options.method == kNoShadows) return nullptr;
+  const MethodEntry* entry = find_method(options.method);
+  if (entry == nullptr) return unknown_method(options.method);
+  // Options shape a method at creation (shadow-map size, PCF, ...), so they are in the key.
+  const MethodOptions& mo = options.method_options;
+  const std::string key = options.method + "/" + creation_key(mo);
+  auto it = methods.find(key);
+  if (it == methods.end()) {
+    std::unique_ptr<Method> method = entry->create(mo);
+    geom::Status prepared = method->prepare(scene);
+    if (!prepared) return prepared.error();
+    it = methods.emplace(key, std::move(method)).first;
+  }
+  return it->second.get();
+}
+
+Stats Renderer::State::frame_stats(const Frame& frame, const RenderOptions& options) const {
+  Stats stats;
+  const MethodEntry* entry = find_method(options.method);
+  stats.method = entry != nullptr ? entry->name : std::string(kNoShadows);
+  stats.width = frame.width;
+  stats.height = frame.height;
+  stats.casters = scene.caster_paths;
+  return stats;
+}
+
+geom::Result<Stats> Renderer::draw(const Frame& frame, const RenderOptions& options) {
+  State& s = *state_;
+  geom::Result<Method*> method = s.prepare(frame, options);
+  if (!method) return method.error();
+  FrameContext ctx(s.scene, frame, options.method_options, *s.targets, s.timer, s.programs);
+  Stats stats = s.frame_stats(frame, options);
+  geom::Status drawn = draw_frame(ctx, *method, stats);
+  stats.gpu_ms = s.timer.collect();
+  if (!drawn) return drawn.error();
+  return stats;
+}
+
+geom::Result<FrameTimes> Renderer::time_frames(const Frame& frame, RenderOptions options,
+                                               const FrameLoop& loop) {
+  options.profile = false;
+  options.method_options.count_fragments = false;
+  FrameTimes times;
+  for (int i = 0; i < loop.warmup + loop.frames; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    geom::Result<Stats> drawn = draw(frame, options);
+    if (!drawn) return drawn.error();
+    glFinish();
+    const auto end = std::chrono::steady_clock::now();
+    if (i >= loop.warmup) {
+      times.frame_ms.push_back(std::chrono::duration<double, std::milli>(end - start).count());
+    }
+  }
+  return times;
+}
+
+geom::Result<RenderResult> Renderer::render(const Frame& frame, const RenderOptions& options) {
+  State& s = *state_;
+  geom::Result<Method*> method = s.prepare(frame, options);
+  if (!method) return method.error();
+  const MethodOptions& mo = options.method_options;
+  FrameContext ctx(s.scene, frame, mo, *s.targets, s.timer, s.programs);
+  Stats stats = s.frame_stats(frame, options);
+  geom::Status drawn = draw_frame(ctx, *method, stats);
+  if (!drawn) {
+    s.timer.collect();
+    return drawn.error();
   }
 
   RenderResult result;

@@ -12,6 +12,7 @@
 
 #include "shadow/context.hpp"
 #include "shadow/image.hpp"
+#include "shadow/method.hpp"
 #include "support/cli_runner.hpp"
 #include "support/skip.hpp"
 #include "support/temp_dir.hpp"
@@ -251,10 +252,87 @@ TEST_F(BenchCli, OrbitTimesTheFiveMethodsPerFrameAndPlotsFigures7And9) {
   }
 }
 
+// methods[]: whole frames of every configuration and of the frame without shadows, the
+// fixed interface a script reads (name, frame_ms.median, frame_ms.p90). No speed is asserted.
+void expect_frame_times(const json& method) {
+  SCOPED_TRACE(method.dump());
+  ASSERT_TRUE(method.contains("name"));
+  const double median = method["frame_ms"]["median"].get<double>();
+  const double p90 = method["frame_ms"]["p90"].get<double>();
+  EXPECT_TRUE(std::isfinite(median) && std::isfinite(p90));
+  EXPECT_GT(median, 0.0);
+  EXPECT_LE(median, p90);
+}
+
+TEST_F(BenchCli, MethodsTimeWholeFramesOfEveryConfigurationAndOfNoShadows) {
+  const json methods = doc()["methods"];
+  ASSERT_EQ(methods.size(), 4u) << methods.dump(1);
+  EXPECT_EQ(methods[0]["name"], "none");
+  EXPECT_EQ(methods[1]["name"], "sm");
+  EXPECT_EQ(methods[1]["shadow_map"], 64);
+  EXPECT_EQ(methods[2]["shadow_map"], 128);
+  EXPECT_EQ(methods[3]["name"], "sv-zfail");
+  EXPECT_TRUE(methods[3]["shadow_map"].is_null());
+  for (const json& method : methods) {
+    expect_frame_times(method);
+    EXPECT_EQ(method["frames"], 1);
+    // Per-pass times and counters only when asked for.
+    EXPECT_FALSE(method.contains("pass_ms"));
+    EXPECT_FALSE(method.contains("stats"));
+  }
+}
+
+// Every method, three frames each; --profile adds per-pass times, --stats today's counters.
+TEST_F(BenchCli, ProfileAndStatsAddPassTimesAndCountersPerMethod) {
+  std::string all;
+  for (const shadow::MethodEntry& entry : shadow::methods()) {
+    all += (all.empty() ? "" : ",") + std::string(entry.name);
+  }
+  const CliResult r =
+      run_cli({"bench", scene(), "--size", "48x36", "--frames", "3", "--methods", all,
+               "--shadow-map", "64", "--profile", "--stats", "--out", path("frames"), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json methods = json::parse(r.out)["methods"];
+  ASSERT_EQ(methods.size(), shadow::methods().size() + 1) << methods.dump(1);
+  EXPECT_EQ(methods[0]["name"], "none");
+  for (size_t i = 0; i < methods.size(); ++i) {
+    const json& method = methods[i];
+    SCOPED_TRACE(method["name"].get<std::string>());
+    if (i > 0) {
+      EXPECT_EQ(method["name"], shadow::methods()[i - 1].name);
+    }
+    expect_frame_times(method);
+    EXPECT_EQ(method["frames"], 3);
+    EXPECT_GT(method["pass_ms"]["gbuffer"].get<double>(), 0.0);
+    EXPECT_GE(method["pass_ms"]["total"].get<double>(), method["pass_ms"]["gbuffer"].get<double>());
+    const json& counts = method["stats"]["counts"];
+    EXPECT_EQ(counts["background"].get<double>() + counts["facing_away"].get<double>() +
+                  counts["shadowed"].get<double>() + counts["lit"].get<double>(),
+              48.0 * 36.0);
+  }
+  const json& zfail = methods[3];
+  ASSERT_EQ(zfail["name"], "sv-zfail");
+  EXPECT_GT(zfail["pass_ms"]["stencil_volumes"].get<double>(), 0.0);
+  EXPECT_GT(zfail["stats"]["sv_fragments"].get<double>(), 0.0);
+}
+
+TEST_F(BenchCli, TableEndsWithTheWholeFrames) {
+  const CliResult r = run_cli({"bench", scene(), "--size", "32x24", "--frames", "2", "--methods",
+                               "sv-zfail", "--out", path("frame-table")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<std::string> lines = lines_of(r.out);
+  ASSERT_GE(lines.size(), 5u) << r.out;
+  const size_t at = r.out.find("whole frames, wall clock");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\nnone ", at), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\nsv-zfail ", at), std::string::npos) << r.out;
+}
+
 TEST_F(BenchCli, HelpTeachesWithAnExample) {
   const CliResult r = run_cli({"bench", "--help"});
   EXPECT_EQ(r.exit_code, 0);
-  for (const char* text : {"--methods", "--shadow-map", "--frames", "--out", "Example"}) {
+  for (const char* text :
+       {"--methods", "--shadow-map", "--frames", "--profile", "--stats", "--out", "Example"}) {
     EXPECT_NE(r.out.find(text), std::string::npos) << text;
   }
 }

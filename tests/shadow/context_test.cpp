@@ -4,6 +4,7 @@
 
 #include "render_test_support.hpp"
 #include "shadow/frame.hpp"
+#include "shadow/frame_times.hpp"
 #include "shadow/method.hpp"
 
 namespace shadow {
@@ -115,6 +116,66 @@ TEST(Renderer, UnknownMethodListsTheValidOnes) {
   auto result = renderer->render(*frame, {.method = "bogus"});
   ASSERT_FALSE(result.ok());
   EXPECT_NE(result.error().message.find("sv-zfail"), std::string::npos);
+}
+
+// The timed frame loop draws every method's frame without reading it back; what render()
+// returns before and after it, mask and counters, is the same.
+TEST(Renderer, TimedFramesLeaveEveryMethodsMaskAndStatsAlone) {
+  SHADOWKIT_REQUIRE_GL();
+  const geom::Scene scene = testing::cube_over_floor(geom::LightKind::kPoint);
+  auto renderer = Renderer::create(*testing::shared_context(), scene);
+  ASSERT_TRUE(renderer.ok());
+  auto frame = make_frame(scene, {.width = 40, .height = 30});
+  ASSERT_TRUE(frame.ok());
+  std::vector<std::string> names = {std::string(kNoShadows)};
+  for (const MethodEntry& entry : methods()) names.emplace_back(entry.name);
+  for (const std::string& name : names) {
+    SCOPED_TRACE(name);
+    const RenderOptions options{.method = name, .method_options = {.shadow_map_size = 256}};
+    auto before = renderer->render(*frame, options);
+    ASSERT_TRUE(before.ok()) << before.error().to_string();
+    auto times = renderer->time_frames(*frame, options, {.frames = 3, .warmup = 1});
+    ASSERT_TRUE(times.ok()) << times.error().to_string();
+    ASSERT_EQ(times->frame_ms.size(), 3u);
+    for (double ms : times->frame_ms) EXPECT_GT(ms, 0.0);
+    EXPECT_LE(times->median(), times->p90());
+    auto after = renderer->render(*frame, options);
+    ASSERT_TRUE(after.ok()) << after.error().to_string();
+    EXPECT_EQ(after->mask.pixels, before->mask.pixels);
+    EXPECT_EQ(after->stats.sv_fragments, before->stats.sv_fragments);
+    EXPECT_EQ(after->stats.stencil_updates, before->stats.stencil_updates);
+    EXPECT_EQ(after->stats.counts.lit, before->stats.counts.lit);
+    EXPECT_EQ(after->stats.counts.shadowed, before->stats.counts.shadowed);
+  }
+}
+
+TEST(Renderer, NoShadowsLightsEverySurfaceThatFacesTheLight) {
+  SHADOWKIT_REQUIRE_GL();
+  const geom::Scene scene = testing::cube_over_floor(geom::LightKind::kPoint);
+  auto renderer = Renderer::create(*testing::shared_context(), scene);
+  ASSERT_TRUE(renderer.ok());
+  auto frame = make_frame(scene, {.width = 40, .height = 30});
+  ASSERT_TRUE(frame.ok());
+  auto none = renderer->render(*frame, {.method = std::string(kNoShadows)});
+  ASSERT_TRUE(none.ok()) << none.error().to_string();
+  EXPECT_EQ(none->stats.method, "none");
+  EXPECT_EQ(none->stats.counts.shadowed, 0u);
+  EXPECT_GT(none->stats.counts.lit, 0u);
+  auto zfail = renderer->render(*frame, {.method = "sv-zfail"});
+  ASSERT_TRUE(zfail.ok());
+  EXPECT_EQ(none->stats.counts.lit, zfail->stats.counts.lit + zfail->stats.counts.shadowed);
+}
+
+TEST(FrameTimes, MedianAndP90AsThePeerProgramsCount) {
+  EXPECT_EQ(FrameTimes{}.median(), 0.0);
+  EXPECT_EQ(FrameTimes{}.p90(), 0.0);
+  const FrameTimes odd{.frame_ms = {5, 1, 3}};
+  EXPECT_EQ(odd.median(), 3.0);
+  EXPECT_EQ(odd.p90(), 5.0);
+  FrameTimes ten;
+  for (int i = 10; i >= 1; --i) ten.frame_ms.push_back(i);
+  EXPECT_EQ(ten.median(), 5.5);
+  EXPECT_EQ(ten.p90(), 10.0);  // index floor(0.9 * 10) = 9 of the sorted frames
 }
 
 }  // namespace

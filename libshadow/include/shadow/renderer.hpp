@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "geom/error.hpp"
@@ -13,6 +14,7 @@
 #include "geom/scene.hpp"
 #include "shadow/context.hpp"
 #include "shadow/frame.hpp"
+#include "shadow/frame_times.hpp"
 #include "shadow/image.hpp"
 #include "shadow/mask.hpp"
 #include "shadow/method.hpp"
@@ -26,10 +28,18 @@ namespace shadow {
 // general path costs on closed meshes).
 enum class Casters { kAll, kValid, kSoup };
 
+// The method name of the frame without shadows: the G-buffer and the shading, every surface
+// lit. Not a shadow method (methods() does not list it): the baseline that says what a
+// method's shadows add to a frame.
+inline constexpr std::string_view kNoShadows = "none";
+
 struct RenderOptions {
-  std::string method = "sv-zfail";  // a name from methods()
+  std::string method = "sv-zfail";  // a name from methods(), or kNoShadows
   MethodOptions method_options;
   bool keep_surface = false;  // also return the G-buffer as a SurfaceBuffer
+  // Per-pass times in Stats::gpu_ms. On a software rasterizer every timed pass is bracketed
+  // by glFinish (gl/pass_timer.hpp), which a frame loop must not pay.
+  bool profile = true;
 };
 
 struct RenderResult {
@@ -66,6 +76,19 @@ class Renderer {
   // One frame with options.method. The method is prepared on first use and kept.
   // Errors: an unknown method name (kUsage, listing the valid ones), a method's failure.
   geom::Result<RenderResult> render(const Frame& frame, const RenderOptions& options);
+
+  // The same frame left on the GPU, as an application draws it before its swap: nothing is
+  // read back and the mask classes are not counted (Stats::counts stays 0); the counting
+  // passes and pass timers run only as options asks. Does not wait for the GPU. Errors: as
+  // render().
+  geom::Result<Stats> draw(const Frame& frame, const RenderOptions& options);
+
+  // loop.warmup untimed frames, then loop.frames frames of draw() timed by the wall clock,
+  // each ended by glFinish (the sync a buffer swap imposes), with options' counting passes
+  // and pass timers off: what a frame of options.method costs an application. Errors: as
+  // render().
+  geom::Result<FrameTimes> time_frames(const Frame& frame, RenderOptions options,
+                                       const FrameLoop& loop = {});
 
   // The scene's blockers (instance names) and the receiver-only warnings.
   const std::vector<std::string>& warnings() const;

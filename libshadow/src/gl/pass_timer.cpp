@@ -13,6 +13,7 @@ PassTimer::PassTimer() {
 }
 
 void PassTimer::begin(const std::string& name) {
+  if (!enabled_) return;
   if (software_) {
     glFinish();
     wall_.emplace_back(name, std::chrono::steady_clock::now());
@@ -33,6 +34,7 @@ void PassTimer::begin(const std::string& name) {
 }
 
 void PassTimer::end() {
+  if (!enabled_) return;
   if (software_) {
     glFinish();
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -

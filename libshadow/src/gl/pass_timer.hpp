@@ -3,7 +3,9 @@
 // software rasterizer (llvmpipe) the queries were measured to book one pass's work to a later
 // one (a 14M-fragment volume pass read 0.03 ms, the following full-screen pass 87 ms), since
 // it bins and rasterizes lazily; there each pass is bracketed by glFinish and timed by the
-// wall clock, which on a CPU rasterizer is the device time.
+// wall clock, which on a CPU rasterizer is the device time. Those glFinish calls are what a
+// timed frame must not pay, so a frame loop turns the timer off (set_enabled(false)): then
+// begin and end do nothing and collect has nothing to return.
 #pragma once
 
 #include <chrono>
@@ -18,6 +20,7 @@ namespace shadow::gl {
 class PassTimer {
  public:
   PassTimer();  // needs a current context
+  void set_enabled(bool enabled) { enabled_ = enabled; }
   void begin(const std::string& name);
   void end();
   // Blocks until every query has a result; returns (pass, ms) in begin order, summing
@@ -26,6 +29,7 @@ class PassTimer {
 
  private:
   std::vector<std::pair<std::string, Query>> queries_;
+  bool enabled_ = true;
   bool primed_ = false;
   bool software_ = false;
   std::vector<std::pair<std::string, std::chrono::steady_clock::time_point>> wall_;
