@@ -132,7 +132,7 @@ class CcVolume final : public Method {
     ctx.bind_gbuffer_for_stencil();
     glUseProgram((*program)->id());
     gl::set_uniform(**program, "u_clip_from_world", ctx.clip_from_world);
-    const bool wide = needs_wide_count(ctx, kStencilRange, stats);
+    const bool wide = needs_wide_count(ctx, kStencilRange, stats, bound_);
     geom::Status counted;
     ctx.timer.begin(kZFailVolumes.name);  // both groups, timed as one
     if (wide) {
@@ -192,6 +192,7 @@ class CcVolume final : public Method {
 
   MethodOptions options_;
   cc::Pipeline volumes_;
+  CountBoundCache bound_;
   cc::VolumeCosts costs_;
   bool calibrated_ = false;
   bool stored_ = false;  // the costs came from the store (cc/costs.hpp), not this run

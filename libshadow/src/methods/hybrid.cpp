@@ -23,7 +23,6 @@
 //   rasterizer does per fragment, so it only pays where overdraw is high.
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <memory>
 
@@ -173,12 +172,7 @@ class Hybrid final : public Method {
       if (!built) return built.error();
       volumes_ = *built;
     } else {
-      auto start = std::chrono::steady_clock::now();
-      infinite_volumes_ = build_volume_buffers(ctx.scene, ctx.light_world);
-      stats.cpu_ms.emplace_back("volume_geometry", std::chrono::duration<double, std::milli>(
-                                                       std::chrono::steady_clock::now() - start)
-                                                       .count());
-      volumes_ = &infinite_volumes_;
+      volumes_ = &infinite_volumes_.get(ctx, stats);
     }
     stats.volume_triangles = volumes_->triangle_count(true);
 
@@ -424,7 +418,7 @@ class Hybrid final : public Method {
     glUseProgram((*volumes)->id());
     gl::set_uniform(**volumes, "u_clip_from_world", ctx.clip_from_world);
     apply(depth_bounds_ ? kMaskedZFailVolumesDepthBounds : kMaskedZFailVolumes);
-    const bool wide = needs_wide_count(ctx, kStencilRange >> 2, stats);  // six bits
+    const bool wide = needs_wide_count(ctx, kStencilRange >> 2, stats, bound_);  // six bits
     geom::Status counted;
     ctx.timer.begin("stencil_volumes");
     if (wide) {
@@ -490,8 +484,9 @@ class Hybrid final : public Method {
   DepthMap conservative_back_;  // and its nearest back faces
   bool clamped_ = false;
   cc::Pipeline cc_;                         // clamped_: its volumes
-  VolumeBuffers infinite_volumes_;          // otherwise
+  VolumeBufferCache infinite_volumes_;      // otherwise
   const VolumeBuffers* volumes_ = nullptr;  // this frame's
+  CountBoundCache bound_;
   HybridTargets targets_;
   gl::Buffer counters_;
   gl::Buffer pairs_;

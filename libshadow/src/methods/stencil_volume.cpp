@@ -4,10 +4,10 @@
 // T. Heidmann 1991 (stencil counting, z-pass); C. Everitt and M. Kilgard, "Practical and
 // Robust Stenciled Shadow Volumes for Hardware-Accelerated Rendering", NVIDIA 2002 (z-fail
 // with front and back caps, infinite far plane, two-sided stencil with wrapping counters).
-// The geometry is built on the CPU from libgeom's silhouettes (volumes/buffers.cpp);
+// The geometry is built on the CPU from libgeom's silhouettes (volumes/buffers.cpp), again
+// only when the light moves;
 // both variants read the G-buffer depth the renderer drew, and shade with the stencil. Their
 // pass states are the kZPassVolumes and kZFailVolumes rows of volumes/passes.hpp.
-#include <chrono>
 #include <memory>
 
 #include "frame_context.hpp"
@@ -30,12 +30,8 @@ class StencilVolume final : public Method {
     auto program = ctx.programs.get(
         {{GL_VERTEX_SHADER, "scene.vert"}, {GL_FRAGMENT_SHADER, "stencil_volume.frag"}});
     if (!program) return program.error();
-    auto start = std::chrono::steady_clock::now();
-    volumes_ = build_volume_buffers(ctx.scene, ctx.light_world);
-    stats.cpu_ms.emplace_back("volume_geometry", std::chrono::duration<double, std::milli>(
-                                                     std::chrono::steady_clock::now() - start)
-                                                     .count());
-    const bool wide = needs_wide_count(ctx, kStencilRange, stats);
+    const VolumeBuffers& volumes = volumes_.get(ctx, stats);
+    const bool wide = needs_wide_count(ctx, kStencilRange, stats, bound_);
     const bool caps = zfail_;
     const PassState& pass = zfail_ ? kZFailVolumes : kZPassVolumes;
     ctx.bind_gbuffer_for_stencil();
@@ -45,18 +41,18 @@ class StencilVolume final : public Method {
     geom::Status counted;
     ctx.timer.begin(pass.name);
     if (wide) {
-      const WideDraw draw{.zfail = zfail_, .draw = [&] { draw_volume_buffers(volumes_, caps); }};
+      const WideDraw draw{.zfail = zfail_, .draw = [&] { draw_volume_buffers(volumes, caps); }};
       counted = count_volumes_wide(ctx, {&draw, 1}, kWidePasses);
     } else {
-      draw_volume_buffers(volumes_, caps);
+      draw_volume_buffers(volumes, caps);
     }
     ctx.timer.end();
     if (!counted) return counted;
-    stats.volume_triangles = volumes_.triangle_count(caps);
+    stats.volume_triangles = volumes.triangle_count(caps);
     geom::Status shaded = ctx.resolve({.visibility = Visibility::kStencil});
     if (!shaded) return shaded;
     if (ctx.options.count_fragments || ctx.options.viz == Viz::kOverdraw) {
-      geom::Result<VolumeCounts> counts = count_volume_fragments(ctx, volumes_, caps);
+      geom::Result<VolumeCounts> counts = count_volume_fragments(ctx, volumes, caps);
       if (!counts) return counts.error();
       stats.sv_fragments = counts->fragments;
       stats.fill_pixels = counts->fragments;
@@ -65,13 +61,14 @@ class StencilVolume final : public Method {
       stats.stencil_updates = counts->stencil_updates(caps);
       ctx.overdraw_counts = std::move(counts->per_pixel);
     }
-    ctx.draw_volumes = [this, caps] { draw_volume_buffers(volumes_, caps); };
+    ctx.draw_volumes = [&volumes, caps] { draw_volume_buffers(volumes, caps); };
     return {};
   }
 
  private:
   bool zfail_ = false;
-  VolumeBuffers volumes_;
+  VolumeBufferCache volumes_;
+  CountBoundCache bound_;
 };
 
 }  // namespace

@@ -37,6 +37,23 @@ VolumeBuffers build_volume_buffers(const GpuScene& scene, glm::dvec4 light_world
   return upload_volume_buffers(positions, std::move(sides), caps);
 }
 
+bool same_shadow_light(const geom::Light& a, const geom::Light& b) {
+  return a.kind == b.kind && a.position == b.position && a.direction == b.direction &&
+         a.outer_cone == b.outer_cone && a.inner_cone == b.inner_cone;
+}
+
+const VolumeBuffers& VolumeBufferCache::get(const FrameContext& ctx, Stats& stats) {
+  const auto start = std::chrono::steady_clock::now();
+  if (!light_ || !same_shadow_light(*light_, ctx.frame.light)) {
+    buffers_ = build_volume_buffers(ctx.scene, ctx.light_world);
+    light_ = ctx.frame.light;
+  }
+  stats.cpu_ms.emplace_back(
+      "volume_geometry",
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  return buffers_;
+}
+
 std::vector<geom::VolumeGeometry> build_soup_volumes(const GpuScene& scene,
                                                      glm::dvec4 light_world) {
   std::vector<geom::VolumeGeometry> parts(scene.soups.size());
@@ -335,9 +352,14 @@ uint64_t volume_count_bound(const GpuScene& scene, const geom::Light& light,
   return bound;
 }
 
-bool needs_wide_count(const FrameContext& ctx, uint64_t range, Stats& stats) {
+bool needs_wide_count(const FrameContext& ctx, uint64_t range, Stats& stats,
+                      CountBoundCache& cache) {
   const auto start = std::chrono::steady_clock::now();
-  const uint64_t bound = volume_count_bound(ctx.scene, ctx.frame.light, ctx.light_world);
+  if (!cache.light || !same_shadow_light(*cache.light, ctx.frame.light)) {
+    cache.bound = volume_count_bound(ctx.scene, ctx.frame.light, ctx.light_world);
+    cache.light = ctx.frame.light;
+  }
+  const uint64_t bound = cache.bound;
   const bool wide = bound >= range;
   stats.cpu_ms.emplace_back(
       "count_bound",

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -55,6 +56,22 @@ std::vector<geom::VolumeGeometry> build_soup_volumes(const GpuScene& scene, glm:
 void append_volume(const geom::VolumeGeometry& part, std::vector<glm::vec4>& positions,
                    std::vector<uint32_t>& sides, std::vector<uint32_t>& caps);
 
+// Whether data built for light `a` serves light `b`: every field that shapes a shadow volume
+// or a light view is equal (kind, position, direction, spot cone). A Renderer's casters never
+// move, so what a frame builds from the light alone stays valid while the light stands still.
+bool same_shadow_light(const geom::Light& a, const geom::Light& b);
+
+// build_volume_buffers for the frame's light, built again only when the light moves. Adds the
+// CPU time this frame spent on it ("volume_geometry", 0 when kept) to the stats.
+class VolumeBufferCache {
+ public:
+  const VolumeBuffers& get(const FrameContext& ctx, Stats& stats);
+
+ private:
+  std::optional<geom::Light> light_;
+  VolumeBuffers buffers_;
+};
+
 // Uploads world-space positions and the side, cap and z-pass triangles as one
 // [sides | caps | zpass] buffer.
 VolumeBuffers upload_volume_buffers(const std::vector<glm::vec4>& positions,
@@ -84,10 +101,17 @@ inline constexpr uint64_t kStencilRange = 256;
 uint64_t volume_count_bound(const GpuScene& scene, const geom::Light& light,
                             glm::dvec4 light_world);
 
+// volume_count_bound of the last light it was computed for.
+struct CountBoundCache {
+  std::optional<geom::Light> light;
+  uint64_t bound = 0;
+};
+
 // Whether this frame's stencil counts may reach `range`, with the bound ("volume_count_bound"),
-// the choice ("stencil_wide", 1 when counting in 32 bits) and its time ("count_bound" CPU) in
-// the stats.
-bool needs_wide_count(const FrameContext& ctx, uint64_t range, Stats& stats);
+// the choice ("stencil_wide", 1 when counting in 32 bits) and its time ("count_bound" CPU, 0
+// when `cache` holds this frame's light) in the stats.
+bool needs_wide_count(const FrameContext& ctx, uint64_t range, Stats& stats,
+                      CountBoundCache& cache);
 
 // One draw of volumes for count_volumes_wide: z-fail (counted where the depth test fails,
 // back faces +1 and front faces -1) or z-pass (where it passes, front +1 and back -1).
