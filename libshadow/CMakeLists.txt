@@ -25,9 +25,13 @@ set(SHADOW_SHADERS
   shaders/common.glsl
   shaders/shading_normal.glsl
   shaders/scene.vert
+  shaders/surface.glsl
   shaders/gbuffer.frag
+  shaders/depth_only.frag
   shaders/fullscreen.vert
+  shaders/shade.glsl
   shaders/resolve.frag
+  shaders/forward.frag
   shaders/shadow_map.vert
   shaders/shadow_map.frag
   shaders/shadow_map_conservative.geom

@@ -81,9 +81,20 @@ void FrameContext::set_light_uniforms(const gl::Program& program) const {
   gl::set_uniform(program, "u_eye", eye);
 }
 
-geom::Status FrameContext::resolve(const ResolveInputs& inputs) {
-  SHADOWKIT_ASSERT(!resolved_);
-  resolved_ = true;
+namespace {
+
+// The image where no surface is: the resolve's u_background, the forward frame's clear.
+constexpr float kBackground[4] = {0.12f, 0.13f, 0.16f, 1.0f};
+
+// Each row as the shading pass draws it: a full-screen triangle, or the scene at the visible
+// depth in the forward frame.
+PassState shading_row(const PassState& row, bool forward) {
+  return forward ? at_visible_depth(row) : row;
+}
+
+}  // namespace
+
+geom::Result<const gl::Program*> FrameContext::shading_program(const ResolveInputs& inputs) {
   std::vector<std::string> defines;
   switch (inputs.visibility) {
     case Visibility::kAllLit:
@@ -102,8 +113,13 @@ geom::Status FrameContext::resolve(const ResolveInputs& inputs) {
       break;
   }
   if (inputs.pcf) defines.push_back("PCF");
-  auto program = programs.get(
-      {{GL_VERTEX_SHADER, "fullscreen.vert"}, {GL_FRAGMENT_SHADER, "resolve.frag"}}, defines);
+  auto program =
+      forward
+          ? programs.get({{GL_VERTEX_SHADER, "scene.vert"}, {GL_FRAGMENT_SHADER, "forward.frag"}},
+                         defines)
+          : programs.get(
+                {{GL_VERTEX_SHADER, "fullscreen.vert"}, {GL_FRAGMENT_SHADER, "resolve.frag"}},
+                defines);
   if (!program) return program.error();
   const gl::Program& p = **program;
   set_light_uniforms(p);
@@ -111,25 +127,55 @@ geom::Status FrameContext::resolve(const ResolveInputs& inputs) {
   gl::set_uniform(p, "u_shadow_from_world", inputs.shadow_from_world);
   gl::set_uniform(p, "u_cube_near", inputs.cube_near);
   gl::set_uniform(p, "u_cube_far", inputs.cube_far);
-  glBindTextureUnit(0, targets.position.id());
-  glBindTextureUnit(1, targets.normal.id());
-  glBindTextureUnit(2, targets.albedo.id());
+  if (forward) {
+    gl::set_uniform(p, "u_clip_from_world", clip_from_world);
+  } else {
+    gl::set_uniform(p, "u_background",
+                    glm::vec4(kBackground[0], kBackground[1], kBackground[2], kBackground[3]));
+    glBindTextureUnit(0, targets.position.id());
+    glBindTextureUnit(1, targets.normal.id());
+    glBindTextureUnit(2, targets.albedo.id());
+  }
   if (inputs.texture != 0) glBindTextureUnit(3, inputs.texture);
+  return &p;
+}
+
+geom::Status FrameContext::resolve(const ResolveInputs& inputs) {
+  SHADOWKIT_ASSERT(!resolved_);
+  resolved_ = true;
+  geom::Result<const gl::Program*> program = shading_program(inputs);
+  if (!program) return program.error();
+  const gl::Program& p = **program;
 
   timer.begin(kShade.name);
   glBindFramebuffer(GL_FRAMEBUFFER, targets.output.id());
   glViewport(0, 0, targets.width, targets.height);
   glUseProgram(p.id());
-  glBindVertexArray(targets.empty.id());
-  if (inputs.visibility == Visibility::kStencil) {
-    for (int shadowed = 0; shadowed < 2; ++shadowed) {
-      apply(inputs.stencil_shade[shadowed]);
-      gl::set_uniform(p, "u_shadowed", static_cast<float>(shadowed));
+  auto draw = [&] {
+    if (forward) {
+      scene.draw_all();
+    } else {
+      glBindVertexArray(targets.empty.id());
       glDrawArrays(GL_TRIANGLES, 0, 3);
     }
+  };
+  // The full-screen pass writes every pixel; the scene's fragments leave the background, so
+  // the forward frame clears it first.
+  if (forward) {
+    apply(kShade);  // its colour writes let the clears through
+    const float background_mask = static_cast<float>(kMaskBackground) / 255.0f;
+    glClearNamedFramebufferfv(targets.output.id(), GL_COLOR, 0, kBackground);
+    glClearNamedFramebufferfv(targets.output.id(), GL_COLOR, 1, &background_mask);
+  }
+  if (inputs.visibility == Visibility::kStencil) {
+    for (int shadowed = 0; shadowed < 2; ++shadowed) {
+      apply(shading_row(inputs.stencil_shade[shadowed], forward));
+      gl::set_uniform(p, "u_shadowed", static_cast<float>(shadowed));
+      draw();
+    }
   } else {
-    apply(kShade);
-    glDrawArrays(GL_TRIANGLES, 0, 3);
+    apply(shading_row(kShade, forward));
+    draw();
   }
   timer.end();
   return {};

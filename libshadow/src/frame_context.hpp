@@ -95,7 +95,7 @@ class FrameContext {
 
   // The shared shading pass (timed as "shade"): Blinn-Phong with ambient and the light, the
   // mask classes from the G-buffer's geometric normal and the spot cone, shadowed where
-  // `inputs` says. Call exactly once per frame.
+  // `inputs` says (shade.glsl). Call exactly once per frame.
   geom::Status resolve(const ResolveInputs& inputs);
 
   // The light, spot cone and eye uniforms of common.glsl (u_light, u_light_dir, u_cos_outer,
@@ -124,7 +124,15 @@ class FrameContext {
 
   bool resolved() const { return resolved_; }
 
+  // The lean frame (Method::reads_surface false): the G-buffer pass drew depth and stencil
+  // alone, so resolve() shades the scene's fragments at the visible depth instead of reading
+  // the surface targets in a full-screen pass.
+  bool forward = false;
+
  private:
+  // resolve()'s program for `inputs`, its uniforms set.
+  geom::Result<const gl::Program*> shading_program(const ResolveInputs& inputs);
+
   std::optional<SurfaceBuffer> surface_;
   bool resolved_ = false;
 };

@@ -135,23 +135,31 @@ geom::Error unknown_method(const std::string& name) {
                                 ", or " + std::string(kNoShadows) + " for no shadows)"};
 }
 
+// The lean frame, shaded forward, for a method that reads no surface target (and no frame
+// that returns the surface), and for the frame without shadows.
+bool shades_forward(const Method* method, const RenderOptions& options) {
+  return !options.keep_surface && (method == nullptr || !method->reads_surface());
+}
+
 // The G-buffer pass: primary visibility for every method (and the depth the stencil passes
-// test against). Stencil cleared to 0.
+// test against); depth alone in the forward frame. Stencil cleared to 0.
 geom::Status draw_gbuffer(FrameContext& ctx) {
   auto gbuffer =
-      ctx.programs.get({{GL_VERTEX_SHADER, "scene.vert"}, {GL_FRAGMENT_SHADER, "gbuffer.frag"}});
+      ctx.programs.get({{GL_VERTEX_SHADER, "scene.vert"},
+                        {GL_FRAGMENT_SHADER, ctx.forward ? "depth_only.frag" : "gbuffer.frag"}});
   if (!gbuffer) return gbuffer.error();
   ctx.timer.begin(kGBuffer.name);
   glBindFramebuffer(GL_FRAMEBUFFER, ctx.targets.gbuffer.id());
   glViewport(0, 0, ctx.width(), ctx.height());
-  apply(kGBuffer);  // its write masks also let the clear reach every buffer
+  // Its write masks also let the clear reach every buffer it draws.
+  apply(ctx.forward ? kGBufferDepthOnly : kGBuffer);
   glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
   glClearDepth(eye_depth::kClear);
   glClearStencil(0);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
   glUseProgram((*gbuffer)->id());
   gl::set_uniform(**gbuffer, "u_clip_from_world", ctx.clip_from_world);
-  gl::set_uniform(**gbuffer, "u_eye", ctx.eye);
+  if (!ctx.forward) gl::set_uniform(**gbuffer, "u_eye", ctx.eye);
   ctx.scene.draw_all();
   ctx.timer.end();
   return {};
@@ -232,6 +240,7 @@ geom::Result<Stats> Renderer::draw(const Frame& frame, const RenderOptions& opti
   geom::Result<Method*> method = s.prepare(frame, options);
   if (!method) return method.error();
   FrameContext ctx(s.scene, frame, options.method_options, *s.targets, s.timer, s.programs);
+  ctx.forward = shades_forward(*method, options);
   Stats stats = s.frame_stats(frame, options);
   geom::Status drawn = draw_frame(ctx, *method, stats);
   stats.gpu_ms = s.timer.collect();
@@ -242,6 +251,7 @@ geom::Result<Stats> Renderer::draw(const Frame& frame, const RenderOptions& opti
 geom::Result<FrameTimes> Renderer::time_frames(const Frame& frame, RenderOptions options,
                                                const FrameLoop& loop) {
   options.profile = false;
+  options.keep_surface = false;
   options.method_options.count_fragments = false;
   FrameTimes times;
   for (int i = 0; i < loop.warmup + loop.frames; ++i) {
@@ -263,6 +273,7 @@ geom::Result<RenderResult> Renderer::render(const Frame& frame, const RenderOpti
   if (!method) return method.error();
   const MethodOptions& mo = options.method_options;
   FrameContext ctx(s.scene, frame, mo, *s.targets, s.timer, s.programs);
+  ctx.forward = shades_forward(*method, options);
   Stats stats = s.frame_stats(frame, options);
   geom::Status drawn = draw_frame(ctx, *method, stats);
   if (!drawn) {

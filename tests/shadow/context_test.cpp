@@ -1,5 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The headless context and the shared frame machinery.
+#include <cstdlib>
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include "render_test_support.hpp"
@@ -146,6 +149,40 @@ TEST(Renderer, TimedFramesLeaveEveryMethodsMaskAndStatsAlone) {
     EXPECT_EQ(after->stats.stencil_updates, before->stats.stencil_updates);
     EXPECT_EQ(after->stats.counts.lit, before->stats.counts.lit);
     EXPECT_EQ(after->stats.counts.shadowed, before->stats.counts.shadowed);
+  }
+}
+
+// The lean frame (depth-only G-buffer, forward shading) of the methods that read no surface
+// target gives the mask of the full G-buffer and its full-screen shading, which a frame that
+// returns the surface still draws; the image to within a rounding.
+TEST(Renderer, ForwardFramesGiveTheFullGBuffersMask) {
+  SHADOWKIT_REQUIRE_GL();
+  for (const geom::LightKind kind :
+       {geom::LightKind::kPoint, geom::LightKind::kSpot, geom::LightKind::kDirectional}) {
+    const geom::Scene scene = testing::cube_over_floor(kind);
+    auto renderer = Renderer::create(*testing::shared_context(), scene);
+    ASSERT_TRUE(renderer.ok());
+    auto frame = make_frame(scene, {.width = 64, .height = 48});
+    ASSERT_TRUE(frame.ok());
+    for (const char* name : {"none", "sm", "sv-zpass", "sv-zfail", "cc"}) {
+      SCOPED_TRACE(std::string(name) + ", light kind " + std::to_string(static_cast<int>(kind)));
+      RenderOptions options{.method = name, .method_options = {.shadow_map_size = 512}};
+      auto forward = renderer->render(*frame, options);
+      ASSERT_TRUE(forward.ok()) << forward.error().to_string();
+      options.keep_surface = true;
+      auto full = renderer->render(*frame, options);
+      ASSERT_TRUE(full.ok()) << full.error().to_string();
+      EXPECT_EQ(forward->mask.pixels, full->mask.pixels);
+      ASSERT_EQ(forward->image.pixels.size(), full->image.pixels.size());
+      size_t differing = 0;
+      for (size_t i = 0; i < full->image.pixels.size(); ++i) {
+        const int d = forward->image.pixels[i] - full->image.pixels[i];
+        EXPECT_LE(std::abs(d), 1) << "sample " << i;
+        differing += d != 0 ? 1 : 0;
+      }
+      EXPECT_LE(differing, full->image.pixels.size() / 100);
+      EXPECT_GT(forward->stats.counts.lit, 0u);
+    }
   }
 }
 

@@ -97,10 +97,15 @@ class Method {
   // Once per scene, before any frame: build what the method keeps (programs, buffers).
   // Errors: a shader that does not compile on this driver, a missing GL feature.
   virtual geom::Status prepare(const GpuScene& scene) = 0;
-  // One frame. The renderer has drawn the G-buffer (depth, stencil cleared to 0); the
-  // method decides visibility and calls ctx.resolve(...) exactly once, which writes the
-  // shaded image and the mask. It adds its passes' timings and counters to `stats`.
+  // One frame. The renderer has drawn the G-buffer (depth, stencil cleared to 0; the surface
+  // targets too when reads_surface()); the method decides visibility and calls ctx.resolve(...)
+  // exactly once, which writes the shaded image and the mask. It adds its passes' timings and
+  // counters to `stats`.
   virtual geom::Status render(FrameContext& ctx, Stats& stats) = 0;
+  // Whether render() reads the G-buffer's surface (position, normal, albedo), not only its
+  // depth and stencil. A method that does not gets the lean frame: the G-buffer pass draws
+  // depth alone and resolve() shades the scene forward, with the same mask.
+  virtual bool reads_surface() const { return true; }
 };
 
 // One row of the method table (src/methods/registry.cpp). The CLI's --method, its help,

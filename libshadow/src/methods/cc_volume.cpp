@@ -122,6 +122,9 @@ class CcVolume final : public Method {
     return {};
   }
 
+  // Discrete clamping's slice queries read the surface's positions; the rest, depth alone.
+  bool reads_surface() const override { return options_.cc_clamping != CcClamping::kContinuous; }
+
   geom::Status render(FrameContext& ctx, Stats& stats) override {
     auto program = ctx.programs.get(
         {{GL_VERTEX_SHADER, "scene.vert"}, {GL_FRAGMENT_SHADER, "stencil_volume.frag"}});

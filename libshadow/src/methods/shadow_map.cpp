@@ -24,6 +24,8 @@ class ShadowMap final : public Method {
     return {};
   }
 
+  bool reads_surface() const override { return false; }  // the map is tested as it shades
+
   geom::Status render(FrameContext& ctx, Stats& stats) override {
     geom::Result<ResolveInputs> inputs =
         map_.draw(ctx, options_.bias_slope, options_.bias_units, "shadow_map");

@@ -25,6 +25,7 @@ class StencilVolume final : public Method {
   explicit StencilVolume(bool zfail) : zfail_(zfail) {}
 
   geom::Status prepare(const GpuScene&) override { return {}; }
+  bool reads_surface() const override { return false; }  // the depth and the stencil alone
 
   geom::Status render(FrameContext& ctx, Stats& stats) override {
     auto program = ctx.programs.get(

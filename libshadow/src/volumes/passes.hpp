@@ -90,6 +90,13 @@ constexpr PassState reading_stencil(PassState pass, GLuint read_mask) {
   pass.stencil_read_mask = read_mask;
   return pass;
 }
+// A shading row for the forward frame: only the fragments at the depth the G-buffer pass
+// stored (its visible surface) are shaded.
+constexpr PassState at_visible_depth(PassState pass) {
+  pass.depth_test = true;
+  pass.depth_func = GL_EQUAL;
+  return pass;
+}
 
 // clang-format off
 
@@ -98,6 +105,10 @@ constexpr PassState reading_stencil(PassState pass, GLuint read_mask) {
 inline constexpr PassState kGBuffer = {
     .name = "gbuffer", .color_write = true, .depth_test = true,
     .depth_func = eye_depth::kNearer, .depth_write = true};
+// The same for a frame that shades forward (Method::reads_surface false): depth alone.
+inline constexpr PassState kGBufferDepthOnly = {
+    .name = "gbuffer", .depth_test = true, .depth_func = eye_depth::kNearer,
+    .depth_write = true};
 
 // Z-pass: count volume faces IN FRONT of the visible surface; front faces enter (+1), back
 // faces leave (-1). Wrong where the near plane cuts a volume (the eye inside a shadow).
@@ -195,6 +206,8 @@ inline constexpr PassState kStencilShade[2] = {
 inline constexpr PassState kMaskedStencilShade[2] = {
     reading_stencil(kStencilShade[0], 0xFF & ~kMapDecidedBit),
     reading_stencil(kStencilShade[1], 0xFF & ~kMapDecidedBit)};
+// The forward frame's shading draws the scene, not a full-screen triangle: the rows above at
+// the visible depth (resolve() derives them with at_visible_depth).
 
 // --viz volumes: the volumes blended over the image, hidden by the scene.
 inline constexpr PassState kVolumeOverlay = {

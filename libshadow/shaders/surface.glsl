@@ -1,0 +1,27 @@
+// A scene fragment's visible surface as the G-buffer stores it, shared by the G-buffer and the
+// forward shading so that both see the same numbers. Needs shading_normal.glsl.
+in vec3 v_world;
+flat in vec3 v_normal;
+flat in vec3 v_albedo;
+in vec3 v_shading_normal;
+in vec2 v_uv;
+
+uniform vec3 u_eye;
+layout(binding = 0) uniform sampler2D u_base_color;  // sRGB texture, or 1x1 white
+
+struct Surface {
+  vec3 position;
+  vec3 normal;            // geometric, turned toward the eye (what the mask's facing test reads)
+  float shading_normal;   // encode_shading_normal's code
+  vec3 albedo;
+};
+
+Surface visible_surface() {
+  vec3 n = v_normal;
+  // A back face is shaded as its front turned round, whether or not its material is
+  // doubleSided: every surface here receives shadows, so none is culled.
+  bool back = dot(n, u_eye - v_world) < 0.0;
+  if (back) n = -n;
+  return Surface(v_world, n, encode_shading_normal(back ? -v_shading_normal : v_shading_normal),
+                 v_albedo * texture(u_base_color, v_uv).rgb);
+}
