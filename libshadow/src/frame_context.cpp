@@ -151,6 +151,10 @@ geom::Status FrameContext::resolve(const ResolveInputs& inputs) {
   glBindFramebuffer(GL_FRAMEBUFFER, targets.output.id());
   glViewport(0, 0, targets.width, targets.height);
   glUseProgram(p.id());
+  const GLuint output = targets.output.id();
+  const GLenum image_only[] = {GL_COLOR_ATTACHMENT0, GL_NONE};
+  const GLenum image_and_mask[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+  glNamedFramebufferDrawBuffers(output, 2, write_mask ? image_and_mask : image_only);
   auto draw = [&] {
     if (forward) {
       scene.draw_all();
@@ -164,8 +168,8 @@ geom::Status FrameContext::resolve(const ResolveInputs& inputs) {
   if (forward) {
     apply(kShade);  // its colour writes let the clears through
     const float background_mask = static_cast<float>(kMaskBackground) / 255.0f;
-    glClearNamedFramebufferfv(targets.output.id(), GL_COLOR, 0, kBackground);
-    glClearNamedFramebufferfv(targets.output.id(), GL_COLOR, 1, &background_mask);
+    glClearNamedFramebufferfv(output, GL_COLOR, 0, kBackground);
+    if (write_mask) glClearNamedFramebufferfv(output, GL_COLOR, 1, &background_mask);
   }
   if (inputs.visibility == Visibility::kStencil) {
     for (int shadowed = 0; shadowed < 2; ++shadowed) {
@@ -177,6 +181,7 @@ geom::Status FrameContext::resolve(const ResolveInputs& inputs) {
     apply(shading_row(kShade, forward));
     draw();
   }
+  glNamedFramebufferDrawBuffers(output, 2, image_and_mask);
   timer.end();
   return {};
 }

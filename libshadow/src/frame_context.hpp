@@ -128,6 +128,9 @@ class FrameContext {
   // alone, so resolve() shades the scene's fragments at the visible depth instead of reading
   // the surface targets in a full-screen pass.
   bool forward = false;
+  // False in a frame that nobody reads back (Renderer::draw): the shading writes the image
+  // alone, not the mask target.
+  bool write_mask = true;
 
  private:
   // resolve()'s program for `inputs`, its uniforms set.

@@ -241,6 +241,7 @@ geom::Result<Stats> Renderer::draw(const Frame& frame, const RenderOptions& opti
   if (!method) return method.error();
   FrameContext ctx(s.scene, frame, options.method_options, *s.targets, s.timer, s.programs);
   ctx.forward = shades_forward(*method, options);
+  ctx.write_mask = false;
   Stats stats = s.frame_stats(frame, options);
   geom::Status drawn = draw_frame(ctx, *method, stats);
   stats.gpu_ms = s.timer.collect();

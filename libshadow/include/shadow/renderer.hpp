@@ -77,8 +77,9 @@ class Renderer {
   // Errors: an unknown method name (kUsage, listing the valid ones), a method's failure.
   geom::Result<RenderResult> render(const Frame& frame, const RenderOptions& options);
 
-  // The same frame left on the GPU, as an application draws it before its swap: nothing is
-  // read back and the mask classes are not counted (Stats::counts stays 0); the counting
+  // The same image left on the GPU, as an application draws it before its swap: the mask is
+  // not written, nothing is read back and the mask classes are not counted (Stats::counts
+  // stays 0); the counting
   // passes and pass timers run only as options asks. Does not wait for the GPU. Errors: as
   // render().
   geom::Result<Stats> draw(const Frame& frame, const RenderOptions& options);
