@@ -22,7 +22,7 @@ if(SHADOWKIT_BUILD_RENDERER)
   target_sources(shadowkit PRIVATE render.cpp)
   target_sources(shadowkit PRIVATE demo_render.cpp)
   target_sources(shadowkit PRIVATE bench.cpp bench_common.cpp bench_view.cpp bench_orbit.cpp
-    bench_figures.cpp)
+    bench_figures.cpp bench_frames.cpp)
   target_sources(shadowkit PRIVATE method_flags.cpp)
   target_sources(shadowkit PRIVATE view_flags.cpp)
   target_link_libraries(shadowkit PRIVATE shadow)

@@ -124,7 +124,11 @@ std::function<int()> setup_bench(CLI::App& app) {
       "--shadow-map size. Every configuration is also compared with the rt reference of the same "
       "frame "
       "(differing mask pixels, RMS image error).\nTimes are GPU timer queries: the median of "
-      "--frames timed frames after one untimed warm-up.\nExample:\n"
+      "--frames timed frames after one untimed warm-up.\nWhole frames: every configuration, and "
+      "the frame without shadows (none), also runs --frames frames in a loop an application "
+      "would run (no read-back, no counting pass, one glFinish per frame) after 2 warm-up "
+      "frames, timed by the wall clock: the median and p90 of those are the JSON's methods[]."
+      "frame_ms.\nExample:\n"
       "  shadowkit scene cage -o cage.gltf\n"
       "  shadowkit bench cage.gltf --methods sm,sv-zfail,hybrid --shadow-map 256,512,1024 "
       "--out bench-cage\n"
@@ -155,6 +159,7 @@ std::function<int()> setup_bench(CLI::App& app) {
                  "fig7_time.png, fig9_slices.png). --methods and --shadow-map are not used");
   app.add_flag("--json", args->json, "Print the JSON to stdout instead of the table");
   add_method_flags(app, args->method_flags);
+  add_frame_loop_flags(app, args->frame_loop);
   return [args] { return bench::run_bench(*args); };
 }
 

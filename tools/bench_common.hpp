@@ -15,6 +15,7 @@
 #include <glm/vec3.hpp>
 #include <nlohmann/json.hpp>
 
+#include "bench_frames.hpp"
 #include "method_flags.hpp"
 #include "shadow/context.hpp"
 #include "shadow/frame.hpp"
@@ -39,6 +40,7 @@ struct BenchArgs {
   std::string out;
   bool json = false;
   MethodFlags method_flags;
+  FrameLoopFlags frame_loop;
 };
 
 // One configuration: a method, and the shadow-map size for methods that read it.

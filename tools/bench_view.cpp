@@ -241,9 +241,21 @@ int run_view(const BenchArgs& args, const std::vector<std::string>& methods,
     bench.runs.push_back(std::move(run.value()));
   }
 
-  return write_and_report(bench_json(bench).dump(2), out, args.json,
-                          {"fig8_error.png", "fig11_overdraw.png", "fig12_passes.png"},
-                          [&] { print_table(bench); });
+  // Whole frames, after the per-pass phase so that its counting passes stay out of them.
+  std::vector<shadow::RenderOptions> configs;
+  for (const RunSpec& spec : plan)
+    configs.push_back(render_options(spec, args.method_flags, false));
+  const shadow::FrameLoop loop{.frames = args.frames};
+  auto loops = time_frame_loops(renderer, frame, configs, loop, args.frame_loop);
+  print_log(context);
+  if (!loops) return fail(loops.error().to_string());
+  Json j = bench_json(bench);
+  j["methods"] = frame_loops_json(*loops, loop);
+  return write_and_report(j.dump(2), out, args.json,
+                          {"fig8_error.png", "fig11_overdraw.png", "fig12_passes.png"}, [&] {
+                            print_table(bench);
+                            print_frame_loops(*loops, loop);
+                          });
 }
 
 }  // namespace tools::bench

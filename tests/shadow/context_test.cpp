@@ -1,9 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The headless context and the shared frame machinery.
+#include <cstdlib>
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include "render_test_support.hpp"
 #include "shadow/frame.hpp"
+#include "shadow/frame_times.hpp"
 #include "shadow/method.hpp"
 
 namespace shadow {
@@ -115,6 +119,100 @@ TEST(Renderer, UnknownMethodListsTheValidOnes) {
   auto result = renderer->render(*frame, {.method = "bogus"});
   ASSERT_FALSE(result.ok());
   EXPECT_NE(result.error().message.find("sv-zfail"), std::string::npos);
+}
+
+// The timed frame loop draws every method's frame without reading it back; what render()
+// returns before and after it, mask and counters, is the same.
+TEST(Renderer, TimedFramesLeaveEveryMethodsMaskAndStatsAlone) {
+  SHADOWKIT_REQUIRE_GL();
+  const geom::Scene scene = testing::cube_over_floor(geom::LightKind::kPoint);
+  auto renderer = Renderer::create(*testing::shared_context(), scene);
+  ASSERT_TRUE(renderer.ok());
+  auto frame = make_frame(scene, {.width = 40, .height = 30});
+  ASSERT_TRUE(frame.ok());
+  std::vector<std::string> names = {std::string(kNoShadows)};
+  for (const MethodEntry& entry : methods()) names.emplace_back(entry.name);
+  for (const std::string& name : names) {
+    SCOPED_TRACE(name);
+    const RenderOptions options{.method = name, .method_options = {.shadow_map_size = 256}};
+    auto before = renderer->render(*frame, options);
+    ASSERT_TRUE(before.ok()) << before.error().to_string();
+    auto times = renderer->time_frames(*frame, options, {.frames = 3, .warmup = 1});
+    ASSERT_TRUE(times.ok()) << times.error().to_string();
+    ASSERT_EQ(times->frame_ms.size(), 3u);
+    for (double ms : times->frame_ms) EXPECT_GT(ms, 0.0);
+    EXPECT_LE(times->median(), times->p90());
+    auto after = renderer->render(*frame, options);
+    ASSERT_TRUE(after.ok()) << after.error().to_string();
+    EXPECT_EQ(after->mask.pixels, before->mask.pixels);
+    EXPECT_EQ(after->stats.sv_fragments, before->stats.sv_fragments);
+    EXPECT_EQ(after->stats.stencil_updates, before->stats.stencil_updates);
+    EXPECT_EQ(after->stats.counts.lit, before->stats.counts.lit);
+    EXPECT_EQ(after->stats.counts.shadowed, before->stats.counts.shadowed);
+  }
+}
+
+// The lean frame (depth-only G-buffer, forward shading) of the methods that read no surface
+// target gives the mask of the full G-buffer and its full-screen shading, which a frame that
+// returns the surface still draws; the image to within a rounding.
+TEST(Renderer, ForwardFramesGiveTheFullGBuffersMask) {
+  SHADOWKIT_REQUIRE_GL();
+  for (const geom::LightKind kind :
+       {geom::LightKind::kPoint, geom::LightKind::kSpot, geom::LightKind::kDirectional}) {
+    const geom::Scene scene = testing::cube_over_floor(kind);
+    auto renderer = Renderer::create(*testing::shared_context(), scene);
+    ASSERT_TRUE(renderer.ok());
+    auto frame = make_frame(scene, {.width = 64, .height = 48});
+    ASSERT_TRUE(frame.ok());
+    for (const char* name : {"none", "sm", "sv-zpass", "sv-zfail", "cc"}) {
+      SCOPED_TRACE(std::string(name) + ", light kind " + std::to_string(static_cast<int>(kind)));
+      RenderOptions options{.method = name, .method_options = {.shadow_map_size = 512}};
+      auto forward = renderer->render(*frame, options);
+      ASSERT_TRUE(forward.ok()) << forward.error().to_string();
+      options.keep_surface = true;
+      auto full = renderer->render(*frame, options);
+      ASSERT_TRUE(full.ok()) << full.error().to_string();
+      EXPECT_EQ(forward->mask.pixels, full->mask.pixels);
+      ASSERT_EQ(forward->image.pixels.size(), full->image.pixels.size());
+      size_t differing = 0;
+      for (size_t i = 0; i < full->image.pixels.size(); ++i) {
+        const int d = forward->image.pixels[i] - full->image.pixels[i];
+        EXPECT_LE(std::abs(d), 1) << "sample " << i;
+        differing += d != 0 ? 1 : 0;
+      }
+      EXPECT_LE(differing, full->image.pixels.size() / 100);
+      EXPECT_GT(forward->stats.counts.lit, 0u);
+    }
+  }
+}
+
+TEST(Renderer, NoShadowsLightsEverySurfaceThatFacesTheLight) {
+  SHADOWKIT_REQUIRE_GL();
+  const geom::Scene scene = testing::cube_over_floor(geom::LightKind::kPoint);
+  auto renderer = Renderer::create(*testing::shared_context(), scene);
+  ASSERT_TRUE(renderer.ok());
+  auto frame = make_frame(scene, {.width = 40, .height = 30});
+  ASSERT_TRUE(frame.ok());
+  auto none = renderer->render(*frame, {.method = std::string(kNoShadows)});
+  ASSERT_TRUE(none.ok()) << none.error().to_string();
+  EXPECT_EQ(none->stats.method, "none");
+  EXPECT_EQ(none->stats.counts.shadowed, 0u);
+  EXPECT_GT(none->stats.counts.lit, 0u);
+  auto zfail = renderer->render(*frame, {.method = "sv-zfail"});
+  ASSERT_TRUE(zfail.ok());
+  EXPECT_EQ(none->stats.counts.lit, zfail->stats.counts.lit + zfail->stats.counts.shadowed);
+}
+
+TEST(FrameTimes, MedianAndP90AsThePeerProgramsCount) {
+  EXPECT_EQ(FrameTimes{}.median(), 0.0);
+  EXPECT_EQ(FrameTimes{}.p90(), 0.0);
+  const FrameTimes odd{.frame_ms = {5, 1, 3}};
+  EXPECT_EQ(odd.median(), 3.0);
+  EXPECT_EQ(odd.p90(), 5.0);
+  FrameTimes ten;
+  for (int i = 10; i >= 1; --i) ten.frame_ms.push_back(i);
+  EXPECT_EQ(ten.median(), 5.5);
+  EXPECT_EQ(ten.p90(), 10.0);  // index floor(0.9 * 10) = 9 of the sorted frames
 }
 
 }  // namespace

@@ -122,6 +122,9 @@ class CcVolume final : public Method {
     return {};
   }
 
+  // Discrete clamping's slice queries read the surface's positions; the rest, depth alone.
+  bool reads_surface() const override { return options_.cc_clamping != CcClamping::kContinuous; }
+
   geom::Status render(FrameContext& ctx, Stats& stats) override {
     auto program = ctx.programs.get(
         {{GL_VERTEX_SHADER, "scene.vert"}, {GL_FRAGMENT_SHADER, "stencil_volume.frag"}});
@@ -132,7 +135,7 @@ class CcVolume final : public Method {
     ctx.bind_gbuffer_for_stencil();
     glUseProgram((*program)->id());
     gl::set_uniform(**program, "u_clip_from_world", ctx.clip_from_world);
-    const bool wide = needs_wide_count(ctx, kStencilRange, stats);
+    const bool wide = needs_wide_count(ctx, kStencilRange, stats, bound_);
     geom::Status counted;
     ctx.timer.begin(kZFailVolumes.name);  // both groups, timed as one
     if (wide) {
@@ -192,6 +195,7 @@ class CcVolume final : public Method {
 
   MethodOptions options_;
   cc::Pipeline volumes_;
+  CountBoundCache bound_;
   cc::VolumeCosts costs_;
   bool calibrated_ = false;
   bool stored_ = false;  // the costs came from the store (cc/costs.hpp), not this run
