@@ -5,9 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include "geom/io.hpp"
 #include "geom/prepared.hpp"
 #include "geom/validate.hpp"
 #include "geom/winding_number.hpp"
+#include "support/cli_runner.hpp"
+#include "support/skip.hpp"
 #include "support/temp_dir.hpp"
 #include "test_meshes.hpp"
 
@@ -39,6 +42,38 @@ TEST(ShadowProxy, ATorusGetsALighterValidBlockerInsideIt) {
     EXPECT_GT(geom::winding_number(torus, p), 0.5) << "a proxy vertex outside the torus";
   }
 }
+
+// Real scanned and modelled shapes have thin parts (legs, ears, fins) that a proxy pushed
+// inside along its normals would drive through themselves; there the blocker's own surface
+// is kept.
+class CorpusProxy : public testing::TestWithParam<const char*> {};
+
+TEST_P(CorpusProxy, IsALighterValidBlockerInsideTheBlocker) {
+  const std::optional<std::filesystem::path> dir = testing_support::corpus_dir();
+  if (!dir) SHADOWKIT_SKIP("corpus not found (set SHADOWKIT_CORPUS)");
+  const std::filesystem::path path = *dir / "common3d" / GetParam();
+  geom::Result<geom::Scene> scene = geom::load(path);
+  ASSERT_TRUE(scene.ok()) << scene.error().to_string();
+  ASSERT_EQ(scene->meshes.size(), 1u);
+  const geom::Mesh blocker = as_float(scene->meshes[0]);
+  ASSERT_TRUE(geom::validate(blocker).valid_blocker) << path;
+  const geom::Result<geom::ShadowProxy> proxy = geom::make_shadow_proxy(blocker);
+  ASSERT_TRUE(proxy.ok()) << proxy.error().to_string();
+  const geom::Mesh& m = proxy->mesh;
+  EXPECT_LE(m.face_count(), blocker.face_count() * 3 / 4);
+  EXPECT_TRUE(geom::validate(m).valid_blocker);
+  EXPECT_GT(proxy->deviation, 0.0);
+  EXPECT_LE(proxy->deviation, 0.01);
+  size_t outside = 0;
+  for (const glm::dvec3& p : m.positions) outside += geom::winding_number(blocker, p) < 0.5;
+  EXPECT_EQ(outside, 0u) << "proxy vertices outside the blocker";
+}
+
+INSTANTIATE_TEST_SUITE_P(Corpus, CorpusProxy, testing::Values("spot.obj", "rocker-arm.obj"),
+                         [](const testing::TestParamInfo<const char*>& info) {
+                           std::string name = info.param;
+                           return name.substr(0, name.find_first_of("-."));
+                         });
 
 TEST(ShadowProxy, SmallBlockersAndTightBoundsGetNone) {
   const geom::Result<geom::ShadowProxy> cube = geom::make_shadow_proxy(geom::test::make_cube());

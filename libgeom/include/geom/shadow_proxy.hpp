@@ -27,11 +27,14 @@ struct ShadowProxy {
 // Decimates a valid blocker (welded, float positions: what prepare() holds) with OpenMesh to
 // about face_ratio of its faces within 0.4 max_deviation, then pushes the result inward along
 // its vertex normals, a little everywhere and then round after round where its faces still
-// cross the blocker's, until it lies inside the blocker (no crossing, each piece with a
-// point inside), rounded to float. It is kept only when it is then a valid blocker within
-// max_deviation with a quarter fewer faces or more. Thin parts (a finger, an ear) that a
-// push would drive through themselves leave a blocker without a proxy. Errors
-// (kUnsupported, the reason): a blocker under 64 faces, no such proxy.
+// cross the blocker's, each vertex with its own step (halved where the push would drive a
+// thin part, a finger or an ear, through itself), until it lies inside the blocker (no
+// crossing, each piece with a point inside), rounded to float. Where it cannot get inside,
+// the next try keeps the blocker's own vertices there (locked against decimation); where
+// the push strays beyond max_deviation, the next decimates more finely. It is kept only when
+// it is then a valid blocker within max_deviation with a quarter fewer faces or more.
+// Errors (kUnsupported, the reason): a blocker under 64 faces, no such proxy after a few
+// tries.
 Result<ShadowProxy> make_shadow_proxy(const Mesh& blocker, const ProxyOptions& options = {});
 
 }  // namespace geom

@@ -50,8 +50,12 @@ Mesh from_openmesh(const TriMesh& mesh, const std::string& name) {
 
 }  // namespace
 
-Mesh decimate(const Mesh& mesh, size_t target_faces, double tolerance) {
+Mesh decimate(const Mesh& mesh, size_t target_faces, double tolerance,
+              std::span<const uint8_t> locked) {
   TriMesh om = to_openmesh(mesh);
+  for (size_t v = 0; v < locked.size(); ++v) {
+    if (locked[v]) om.status(TriMesh::VertexHandle(static_cast<int>(v))).set_locked(true);
+  }
   om.update_face_normals();
   OpenMesh::Decimater::DecimaterT<TriMesh> decimater(om);
   OpenMesh::Decimater::ModQuadricT<TriMesh>::Handle quadric;

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <span>
 
 #include "geom/mesh.hpp"
 
@@ -14,7 +16,9 @@ namespace geom::openmesh {
 // must keep every original vertex within `tolerance` (absolute) of the result
 // (ModHausdorffT), turn no face normal by more than 60 degrees (ModNormalFlippingT), and
 // OpenMesh's link condition keeps the surface closed and manifold. Geometry only: surface
-// attributes are dropped.
-Mesh decimate(const Mesh& mesh, size_t target_faces, double tolerance);
+// attributes are dropped. Vertices with locked[v] != 0 (an empty span locks none) are kept
+// where they are: no collapse removes them.
+Mesh decimate(const Mesh& mesh, size_t target_faces, double tolerance,
+              std::span<const uint8_t> locked = {});
 
 }  // namespace geom::openmesh
