@@ -2,12 +2,15 @@
 #include "bench_common.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "bench_figures.hpp"
 #include "cli_util.hpp"
 #include "command.hpp"
 #include "report.hpp"
+#include "shadow/mask.hpp"
 
 namespace tools::bench {
 namespace {
@@ -21,7 +24,36 @@ geom::Status write_json(const std::string& json, const fs::path& dir) {
   return {};
 }
 
+// RMS over the RGB samples of two same-sized images, in 0..1.
+double image_l2(const shadow::Image& a, const shadow::Image& b) {
+  if (a.width != b.width || a.height != b.height || a.channels != b.channels)
+    return std::numeric_limits<double>::quiet_NaN();
+  const int colour_channels = std::min(a.channels, 3);
+  double sum = 0.0;
+  size_t count = 0;
+  for (size_t i = 0; i < a.pixels.size(); i += a.channels) {
+    for (int c = 0; c < colour_channels; ++c) {
+      const double d = (a.pixels[i + c] - b.pixels[i + c]) / 255.0;
+      sum += d * d;
+      ++count;
+    }
+  }
+  return count ? std::sqrt(sum / count) : 0.0;
+}
+
 }  // namespace
+
+geom::Status compare_with_reference(const shadow::RenderResult& frame,
+                                    const shadow::RenderResult& reference, RunResult& run) {
+  geom::Result<shadow::Comparison> masks =
+      shadow::compare(shadow::to_image(frame.mask), shadow::to_image(reference.mask));
+  if (!masks) return masks.error();
+  run.differing_pixels = masks->differing_count;
+  run.differing_fraction =
+      masks->pixel_count ? static_cast<double>(masks->differing_count) / masks->pixel_count : 0.0;
+  run.image_l2 = image_l2(frame.image, reference.image);
+  return {};
+}
 
 int fail(const std::string& message) {
   std::fprintf(stderr, "shadowkit bench: %s\n", message.c_str());
@@ -43,6 +75,10 @@ shadow::RenderOptions render_options(const RunSpec& spec, const MethodFlags& fla
   options.method = spec.method;
   apply_method_flags(flags, options.method_options);
   if (spec.shadow_map) options.method_options.shadow_map_size = *spec.shadow_map;
+  if (spec.shadow_map && spec.method == "asm") {
+    const double texels = double(*spec.shadow_map) * *spec.shadow_map * spec.map_views;
+    options.method_options.asm_memory_mb = texels * sizeof(float) / (1024.0 * 1024.0);
+  }
   options.method_options.count_fragments = count_fragments;
   return options;
 }
@@ -117,6 +153,13 @@ int write_and_report(const std::string& json, const fs::path& out, bool print_js
   }
   if (!drawn->drawn) std::fprintf(stderr, "shadowkit bench: %s\n", drawn->why_not.c_str());
   return kExitOk;
+}
+
+std::optional<double> extra(const shadow::Stats& stats, std::string_view key) {
+  for (const auto& [name, value] : stats.extra) {
+    if (name == key) return value;
+  }
+  return std::nullopt;
 }
 
 }  // namespace tools::bench

@@ -9,6 +9,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -43,10 +44,13 @@ struct BenchArgs {
   FrameLoopFlags frame_loop;
 };
 
-// One configuration: a method, and the shadow-map size for methods that read it.
+// One configuration: a method, and the shadow-map size for methods that read it. For asm,
+// whose tiles have no one size, shadow_map names the memory of such a map: size x size
+// 32-bit texels per light view, map_views views (six cube faces for a point light).
 struct RunSpec {
   std::string method;
   std::optional<int> shadow_map;
+  int map_views = 1;
 
   std::string label() const {
     return shadow_map ? method + "@" + std::to_string(*shadow_map) : method;
@@ -92,9 +96,18 @@ int fail(const std::string& message);
 // Of an even count, the mean of the middle two; 0 for none.
 double median(std::vector<double> values);
 
-// The method flags of the command line, with the run's method and shadow-map size.
+// The method flags of the command line, with the run's method and shadow-map size (for asm:
+// its memory cap).
 shadow::RenderOptions render_options(const RunSpec& spec, const MethodFlags& flags,
                                      bool count_fragments);
+
+// The counter `key` of stats.extra, if the method reported it.
+std::optional<double> extra(const shadow::Stats& stats, std::string_view key);
+
+// The mask's differing pixels (and their fraction) and the image's RMS error against the rt
+// reference's, into `run`.
+geom::Status compare_with_reference(const shadow::RenderResult& frame,
+                                    const shadow::RenderResult& reference, RunResult& run);
 
 // What every bench.json starts with: the frame and how it was timed.
 Json header_json(const BenchResult& bench);

@@ -14,8 +14,7 @@ using Json = nlohmann::ordered_json;
 
 // The shadow-map size, for the methods whose frame depends on it.
 std::optional<int> shadow_map_of(const shadow::RenderOptions& options) {
-  const shadow::MethodEntry* entry = shadow::find_method(options.method);
-  if (entry == nullptr || !entry->reads_shadow_map) return std::nullopt;
+  if (!runs_per_map_size(options.method)) return std::nullopt;
   return options.method_options.shadow_map_size;
 }
 
@@ -88,6 +87,11 @@ Json pass_json(const std::vector<std::pair<std::string, double>>& passes) {
 }
 
 }  // namespace
+
+bool runs_per_map_size(std::string_view method) {
+  const shadow::MethodEntry* entry = shadow::find_method(method);
+  return method == "asm" || (entry != nullptr && entry->reads_shadow_map);
+}
 
 void add_frame_loop_flags(CLI::App& app, FrameLoopFlags& flags) {
   app.add_flag("--profile", flags.profile,

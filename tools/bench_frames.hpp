@@ -8,6 +8,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -26,6 +27,11 @@ struct FrameLoopFlags {
   bool profile = false;  // --profile: per-pass times of separate, pass-timed frames
   bool stats = false;    // --stats: the counters of one untimed frame
 };
+
+// Whether bench runs `method` once per --shadow-map size: the methods whose result depends
+// on MethodOptions::shadow_map_size (the registry says), and asm, with that map's memory
+// (Figure 8's error against memory).
+bool runs_per_map_size(std::string_view method);
 
 void add_frame_loop_flags(CLI::App& app, FrameLoopFlags& flags);
 

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // shadowkit bench --orbit N: moves camera and light along a path for N frames, for Figures 7
 // and 9 of Lloyd et al. 2004 (fill and shadow-volume time per frame for sv-zpass, sv-zfail
-// and the cc clampings; time per slices), drawn by plot_bench.py from bench.json.
+// and the cc clampings; time per slices), drawn by plot_bench.py from bench.json; and, on
+// the path's first view held still, adaptive shadow maps refining over the frames.
 #include <algorithm>
 #include <initializer_list>
 #include <optional>
@@ -75,9 +76,19 @@ struct SliceRun {
   double total_ms = 0.0;
 };
 
+// One frame of asm refining a still view: its error against rt and its tile cache.
+struct AsmStep {
+  double differing_fraction = 0.0;
+  double tiles = 0.0;
+  double memory_mb = 0.0;
+  bool converged = false;  // no pixel asks for a finer tile
+  bool capped = false;     // the cache is full: refining more would evict
+};
+
 struct OrbitResult {
   std::vector<OrbitRun> runs;
   std::vector<SliceRun> slices;
+  std::vector<AsmStep> asm_steps;
 };
 
 double sum_of(const Timings& timings, std::initializer_list<std::string_view> names) {
@@ -177,6 +188,37 @@ geom::Result<SliceRun> measure_slices(shadow::Renderer& renderer, const shadow::
   return SliceRun{.slices = slices, .sv_ms = median(std::move(sv)), .total_ms = median(total)};
 }
 
+// Adaptive shadow maps' progressive refinement (Fernando et al. 2001): on `view` held still,
+// one tree level per frame (--asm-steps 1) within --asm-memory, frame after frame until no
+// pixel asks for more or the cache is full, each frame's mask against rt's.
+geom::Result<std::vector<AsmStep>> measure_asm_steps(shadow::Renderer& renderer,
+                                                     const shadow::Frame& view,
+                                                     const MethodFlags& flags) {
+  constexpr int kMostFrames = 16;  // ten levels, and rounds the cache cuts short
+  geom::Result<shadow::RenderResult> reference =
+      renderer.render(view, render_options({"rt", std::nullopt}, flags, false));
+  if (!reference) return reference.error();
+  MethodFlags stepped = flags;
+  stepped.asm_refine_steps = 1;
+  std::vector<AsmStep> steps;
+  for (int frame = 0; frame < kMostFrames; ++frame) {
+    geom::Result<shadow::RenderResult> result =
+        renderer.render(view, render_options({"asm", std::nullopt}, stepped, false));
+    if (!result) return result.error();
+    RunResult compared;
+    geom::Status status = compare_with_reference(*result, *reference, compared);
+    if (!status) return status.error();
+    const shadow::Stats& s = result->stats;
+    steps.push_back({.differing_fraction = compared.differing_fraction,
+                     .tiles = extra(s, "asm_tiles").value_or(0.0),
+                     .memory_mb = extra(s, "asm_memory_mb").value_or(0.0),
+                     .converged = extra(s, "asm_converged").value_or(0.0) > 0.0,
+                     .capped = extra(s, "asm_capped").value_or(0.0) > 0.0});
+    if (steps.back().converged || steps.back().capped) break;
+  }
+  return steps;
+}
+
 Json orbit_json(const OrbitResult& orbit, int frames) {
   Json j;
   j["frames"] = frames;
@@ -198,6 +240,14 @@ Json orbit_json(const OrbitResult& orbit, int frames) {
   j["slices"] = Json::array();
   for (const SliceRun& s : orbit.slices) {
     j["slices"].push_back({{"slices", s.slices}, {"sv_ms", s.sv_ms}, {"total_ms", s.total_ms}});
+  }
+  j["asm_progressive"] = Json::array();
+  for (const AsmStep& s : orbit.asm_steps) {
+    j["asm_progressive"].push_back({{"differing_fraction", s.differing_fraction},
+                                    {"asm_tiles", s.tiles},
+                                    {"asm_memory_mb", s.memory_mb},
+                                    {"converged", s.converged},
+                                    {"capped", s.capped}});
   }
   return j;
 }
@@ -228,6 +278,17 @@ void print_orbit_table(const BenchResult& bench, const OrbitResult& orbit, int v
     rows.push_back({std::to_string(s.slices), format("%.3f", s.sv_ms), format("%.3f", s.total_ms)});
   }
   print_rows(rows);
+  std::printf("asm on the first view held still, one level per frame\n");
+  rows = {{"frame", "differ % vs rt", "tiles", "memory MB", "state"}};
+  for (size_t i = 0; i < orbit.asm_steps.size(); ++i) {
+    const AsmStep& s = orbit.asm_steps[i];
+    rows.push_back({std::to_string(i + 1), format("%.3f", 100.0 * s.differing_fraction),
+                    format("%.0f", s.tiles), format("%.2f", s.memory_mb),
+                    s.capped      ? "cap reached"
+                    : s.converged ? "converged"
+                                  : "refining"});
+  }
+  print_rows(rows);
 }
 
 }  // namespace
@@ -237,7 +298,7 @@ int run_orbit(const BenchArgs& args, shadow::Context& context, shadow::Renderer&
   std::vector<shadow::Frame> views;
   for (int i = 0; i < *args.orbit; ++i) views.push_back(orbit_frame(first, centre, i, *args.orbit));
   const std::vector<int> slice_counts = {1, 2, 4, 8, 16, 32};
-  const size_t steps = views.size() + slice_counts.size();
+  const size_t steps = views.size() + slice_counts.size() + 1;
   OrbitResult orbit;
   geom::Result<std::vector<OrbitRun>> runs = measure_orbit(
       renderer, views, orbit_methods(), args.method_flags, args.frames, context, steps);
@@ -253,6 +314,12 @@ int run_orbit(const BenchArgs& args, shadow::Context& context, shadow::Renderer&
       return fail("cc-discrete, " + std::to_string(slices) + " slices: " + run.error().to_string());
     orbit.slices.push_back(run.value());
   }
+  print_progress(steps - 1, steps, "asm refining the first view");
+  geom::Result<std::vector<AsmStep>> asm_steps =
+      measure_asm_steps(renderer, views.front(), args.method_flags);
+  print_log(context);
+  if (!asm_steps) return fail("asm: " + asm_steps.error().to_string());
+  orbit.asm_steps = std::move(asm_steps.value());
 
   const BenchResult bench{.scene = args.scene,
                           .width = first.width,
@@ -261,9 +328,10 @@ int run_orbit(const BenchArgs& args, shadow::Context& context, shadow::Renderer&
                           .frames = args.frames};
   Json j = header_json(bench);
   j["orbit"] = orbit_json(orbit, *args.orbit);
-  return write_and_report(j.dump(2), out, args.json,
-                          {"fig7_fill.png", "fig7_time.png", "fig9_slices.png"},
-                          [&] { print_orbit_table(bench, orbit, *args.orbit); });
+  return write_and_report(
+      j.dump(2), out, args.json,
+      {"fig7_fill.png", "fig7_time.png", "fig9_slices.png", "asm_progressive.png"},
+      [&] { print_orbit_table(bench, orbit, *args.orbit); });
 }
 
 }  // namespace tools::bench

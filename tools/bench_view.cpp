@@ -21,21 +21,15 @@
 namespace tools::bench {
 namespace {
 
-// Methods whose result depends on MethodOptions::shadow_map_size (the registry says).
-bool uses_shadow_map(std::string_view method) {
-  const shadow::MethodEntry* entry = shadow::find_method(method);
-  return entry != nullptr && entry->reads_shadow_map;
-}
-
 std::vector<RunSpec> plan_runs(const std::vector<std::string>& methods,
-                               const std::vector<int>& sizes) {
+                               const std::vector<int>& sizes, int map_views) {
   std::vector<RunSpec> runs;
   for (const std::string& method : methods) {
-    if (!uses_shadow_map(method)) {
+    if (!runs_per_map_size(method)) {
       runs.push_back({method, std::nullopt});
       continue;
     }
-    for (int size : sizes) runs.push_back({method, size});
+    for (int size : sizes) runs.push_back({method, size, map_views});
   }
   return runs;
 }
@@ -58,35 +52,6 @@ Timings median_passes(const std::vector<shadow::Stats>& frames, Timings shadow::
   Timings medians;
   for (auto& [name, values] : samples) medians.emplace_back(name, median(std::move(values)));
   return medians;
-}
-
-// RMS over the RGB samples of two same-sized images, in 0..1.
-double image_l2(const shadow::Image& a, const shadow::Image& b) {
-  if (a.width != b.width || a.height != b.height || a.channels != b.channels)
-    return std::numeric_limits<double>::quiet_NaN();
-  const int colour_channels = std::min(a.channels, 3);
-  double sum = 0.0;
-  size_t count = 0;
-  for (size_t i = 0; i < a.pixels.size(); i += a.channels) {
-    for (int c = 0; c < colour_channels; ++c) {
-      const double d = (a.pixels[i + c] - b.pixels[i + c]) / 255.0;
-      sum += d * d;
-      ++count;
-    }
-  }
-  return count ? std::sqrt(sum / count) : 0.0;
-}
-
-geom::Status compare_with_reference(const shadow::RenderResult& frame,
-                                    const shadow::RenderResult& reference, RunResult& run) {
-  geom::Result<shadow::Comparison> masks =
-      shadow::compare(shadow::to_image(frame.mask), shadow::to_image(reference.mask));
-  if (!masks) return masks.error();
-  run.differing_pixels = masks->differing_count;
-  run.differing_fraction =
-      masks->pixel_count ? static_cast<double>(masks->differing_count) / masks->pixel_count : 0.0;
-  run.image_l2 = image_l2(frame.image, reference.image);
-  return {};
 }
 
 // One untimed warm-up frame (llvmpipe compiles shaders at their first draw), then `frames`
@@ -120,13 +85,6 @@ geom::Result<RunResult> measure(shadow::Renderer& renderer, const shadow::Frame&
 
 // ---- Reporting ----
 
-std::optional<double> extra(const shadow::Stats& stats, std::string_view key) {
-  for (const auto& [name, value] : stats.extra) {
-    if (name == key) return value;
-  }
-  return std::nullopt;
-}
-
 Json number_or_null(std::optional<double> value) {
   return value && std::isfinite(*value) ? Json(*value) : Json(nullptr);
 }
@@ -156,6 +114,8 @@ Json run_json(const RunResult& run) {
   j["differing_fraction"] = run.differing_fraction;
   j["image_l2"] = number_or_null(run.image_l2);
   j["izb_samples"] = number_or_null(extra(s, "izb_samples"));  // izb's light samples
+  j["asm_texels"] = number_or_null(extra(s, "asm_texels"));    // asm's texels in its tiles
+  j["asm_memory_mb"] = number_or_null(extra(s, "asm_memory_mb"));
   return j;
 }
 
@@ -231,7 +191,7 @@ int run_view(const BenchArgs& args, const std::vector<std::string>& methods,
                     .frames = args.frames,
                     .shadow_maps = sizes,
                     .map_views = frame.light.kind == geom::LightKind::kPoint ? 6 : 1};
-  const std::vector<RunSpec> plan = plan_runs(methods, sizes);
+  const std::vector<RunSpec> plan = plan_runs(methods, sizes, bench.map_views);
   for (size_t i = 0; i < plan.size(); ++i) {
     print_progress(i, plan.size(), plan[i].label());
     geom::Result<RunResult> run =

@@ -13,7 +13,8 @@ says otherwise:
   irregular z-buffer paper's Figure 8), fig11_overdraw.png and fig12_passes.png (Chan and
   Durand 2004, Figures 11 and 12);
 - a bench --orbit: fig7_fill.png, fig7_time.png and fig9_slices.png (Lloyd et al. 2004,
-  Figures 7 and 9).
+  Figures 7 and 9), and asm_progressive.png (adaptive shadow maps refining a still view,
+  Fernando et al. 2001).
 
 Exit status: 0 drawn, 1 unreadable or unexpected JSON, 2 bad usage, 3 matplotlib missing
 (bench then tries another interpreter, or says how to get the figures).
@@ -153,7 +154,8 @@ def overdraw_figure(bench):
 
 def light_samples(bench, run):
     """A map's texels (times its views: six cube faces for a point light) for sm and the
-    hybrids, the eye's visible points for izb."""
+    hybrids, as many 32-bit texels as asm's memory cap holds (its run is labelled with the
+    map of the same memory), the eye's visible points for izb."""
     if run["shadow_map"] is not None:
         return run["shadow_map"] ** 2 * bench["map_views"]
     return run.get("izb_samples")
@@ -162,15 +164,15 @@ def light_samples(bench, run):
 def error_figure(bench):
     """Differing mask pixels on the left axis, the RMS image error (dashed) on the right."""
     series = []  # (method, [(samples, run)]) for the methods that ran
-    for method in ("sm", "hybrid", "cc-hybrid", "izb"):
+    for method in ("sm", "asm", "hybrid", "cc-hybrid", "izb"):
         runs = [(light_samples(bench, run), run) for run in runs_of(bench, method)]
         runs = [(samples, run) for samples, run in runs if drawable(samples) and samples > 0]
         if runs:
             series.append((method, runs))
     title = "Fig. 8: error against rt per shadow-map samples"
-    figure, axes = new_figure(title if series else title + " (no sm, hybrid or izb run)")
+    figure, axes = new_figure(title if series else title + " (no sm, asm, hybrid or izb run)")
     log2_axis(axes, plain_numbers=False)
-    axes.set_xlabel("shadow-map samples")
+    axes.set_xlabel("shadow-map samples (asm: the 32-bit texels of its memory)")
     axes.set_ylabel("differing pixels (%)")
     right = axes.twinx()
     right.set_ylabel("RMS image error")
@@ -247,13 +249,34 @@ def slices_figure(orbit):
     return figure
 
 
+def asm_progressive_figure(orbit):
+    """The error after each frame on the left axis, the tile cache's memory (dashed) on the
+    right, until the cache is full or no pixel asks for more."""
+    steps = orbit.get("asm_progressive", [])
+    figure, axes = new_figure("asm: refinement over the frames of a still view" if steps else
+                              "asm: refinement over the frames of a still view (not run)")
+    axes.set_xlabel("frame")
+    axes.set_ylabel("differing pixels (%)")
+    axes.xaxis.set_major_locator(ticker.MaxNLocator(integer=True))
+    right = axes.twinx()
+    right.set_ylabel("tile memory (MB)")
+    frames = range(1, len(steps) + 1)
+    drew = plot_series(axes, [(f, 100.0 * s["differing_fraction"]) for f, s in zip(frames, steps)],
+                       label="differing", color=colour(0))
+    drew |= plot_series(right, [(f, s["asm_memory_mb"]) for f, s in zip(frames, steps)],
+                        label="memory", color=colour(1), dashed=True)
+    finish_axes(axes, drew, right)
+    return figure
+
+
 def figures_of(bench):
     """(file name, figure) for what this bench.json holds."""
     if "orbit" in bench:
         orbit = bench["orbit"]
         return [("fig7_fill.png", orbit_figure(orbit, fill=True)),
                 ("fig7_time.png", orbit_figure(orbit, fill=False)),
-                ("fig9_slices.png", slices_figure(orbit))]
+                ("fig9_slices.png", slices_figure(orbit)),
+                ("asm_progressive.png", asm_progressive_figure(orbit))]
     return [("fig8_error.png", error_figure(bench)),
             ("fig11_overdraw.png", overdraw_figure(bench)),
             ("fig12_passes.png", passes_figure(bench))]

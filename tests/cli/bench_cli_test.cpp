@@ -154,6 +154,30 @@ TEST_F(BenchCli, SmRunsOncePerShadowMapSizeAndRtIsNotARun) {
   EXPECT_TRUE(runs[2]["shadow_map"].is_null());
 }
 
+// asm runs once per --shadow-map size with the memory of that map (its six cube faces for the
+// cubes' point light), for Figure 8's error against memory.
+TEST_F(BenchCli, AsmRunsOncePerShadowMapSizeWithItsMemory) {
+  const CliResult r =
+      run_cli({"bench", scene(), "--size", "96x72", "--frames", "1", "--methods", "asm",
+               "--shadow-map", "64,128", "--out", path("asm"), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json d = json::parse(r.out);
+  ASSERT_EQ(d["runs"].size(), 2u) << d.dump(1);
+  ASSERT_EQ(d["map_views"], 6);
+  for (size_t i = 0; i < 2; ++i) {
+    const json& run = d["runs"][i];
+    const int size = i == 0 ? 64 : 128;
+    EXPECT_EQ(run["method"], "asm");
+    EXPECT_EQ(run["shadow_map"], size);
+    ASSERT_TRUE(run["asm_texels"].is_number()) << run.dump();
+    EXPECT_GT(run["asm_texels"].get<double>(), 0.0);
+    EXPECT_LE(run["asm_texels"].get<double>(), 6.0 * size * size);
+    EXPECT_LE(run["asm_memory_mb"].get<double>(), 6.0 * size * size * 4 / (1024.0 * 1024.0));
+    EXPECT_EQ(d["methods"][i + 1]["shadow_map"], size) << d["methods"].dump(1);
+  }
+  EXPECT_TRUE(d["runs"][0]["sv_fragments"].is_number());
+}
+
 TEST_F(BenchCli, EveryRunHasTheInterfaceKeysWithSaneValues) {
   // Held by name: a range-for over doc()["runs"] would walk a temporary already destroyed.
   const json runs = doc()["runs"];
@@ -320,6 +344,19 @@ TEST_F(BenchCli, OrbitTimesTheFiveMethodsPerFrameAndPlotsFigures7And9) {
   ASSERT_EQ(orbit["slices"].size(), 6u);
   EXPECT_EQ(orbit["slices"][0]["slices"], 1);
   EXPECT_EQ(orbit["slices"][5]["slices"], 32);
+  // asm refining the first view, one level a frame, until it converges or fills its cache:
+  // its tiles grow and its error falls.
+  const json& steps = orbit["asm_progressive"];
+  ASSERT_GE(steps.size(), 3u) << orbit.dump(1);
+  EXPECT_TRUE(steps.back()["converged"].get<bool>() || steps.back()["capped"].get<bool>() ||
+              steps.size() == 16u);
+  for (size_t i = 1; i < steps.size(); ++i) {
+    EXPECT_GE(steps[i]["asm_tiles"].get<double>(), steps[i - 1]["asm_tiles"].get<double>());
+    EXPECT_LE(steps[i]["asm_memory_mb"].get<double>(), 16.0);
+  }
+  EXPECT_LT(steps.back()["differing_fraction"].get<double>(),
+            steps.front()["differing_fraction"].get<double>());
+  EXPECT_NE(r.out.find("one level per frame"), std::string::npos) << r.out;
   for (const char* frames : {"0", "1"}) {
     SCOPED_TRACE(frames);
     const std::string err = expect_one_line_error(
@@ -327,7 +364,8 @@ TEST_F(BenchCli, OrbitTimesTheFiveMethodsPerFrameAndPlotsFigures7And9) {
     EXPECT_NE(err.find("--orbit"), std::string::npos) << err;
   }
   if (figures_not_drawn(r)) SHADOWKIT_SKIP("no Python with matplotlib: " << r.err);
-  for (const char* name : {"fig7_fill.png", "fig7_time.png", "fig9_slices.png"}) {
+  for (const char* name :
+       {"fig7_fill.png", "fig7_time.png", "fig9_slices.png", "asm_progressive.png"}) {
     expect_figure(path(std::string("orbit/") + name));
   }
 }
