@@ -66,14 +66,11 @@ Mesh moved_inward(const Mesh& mesh, const std::vector<glm::dvec3>& inward,
 std::vector<uint32_t> crossing_proxy_faces(const Mesh& blocker, const Mesh& proxy) {
   Mesh both = blocker;
   append_mesh(both, proxy);
-  const std::vector<uint8_t> skip(both.face_count(), 0);
-  const detail::SelfIntersections found = detail::count_self_intersections(
-      both.positions, both.indices, skip, std::numeric_limits<size_t>::max(), false);
   const uint32_t first_proxy_face = static_cast<uint32_t>(blocker.face_count());
+  const detail::SelfIntersections found = detail::count_crossings(
+      both.positions, both.indices, first_proxy_face, std::numeric_limits<size_t>::max());
   std::vector<uint32_t> faces;
-  for (const auto& [f, g] : found.samples) {
-    if (f < first_proxy_face && g >= first_proxy_face) faces.push_back(g - first_proxy_face);
-  }
+  for (const auto& [f, g] : found.samples) faces.push_back(g - first_proxy_face);
   return faces;
 }
 

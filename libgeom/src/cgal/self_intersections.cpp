@@ -130,15 +130,16 @@ bool exact_collinear(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3&
   return CGAL::collinear(to_point(a), to_point(b), to_point(c));
 }
 
-SelfIntersections count_self_intersections(std::span<const glm::dvec3> positions,
-                                           std::span<const uint32_t> indices,
-                                           std::span<const uint8_t> skip, size_t max_samples,
-                                           bool parallel) {
-  const size_t face_count = indices.size() / 3;
+namespace {
+
+// The float boxes of faces [first, last) not skipped.
+std::vector<FaceBox> face_boxes(std::span<const glm::dvec3> positions,
+                                std::span<const uint32_t> indices, std::span<const uint8_t> skip,
+                                size_t first, size_t last) {
   std::vector<FaceBox> boxes;
-  boxes.reserve(face_count);
-  for (size_t f = 0; f < face_count; ++f) {
-    if (skip[f]) continue;
+  boxes.reserve(last - first);
+  for (size_t f = first; f < last; ++f) {
+    if (!skip.empty() && skip[f]) continue;
     const glm::dvec3& p = positions[indices[3 * f]];
     const glm::dvec3& q = positions[indices[3 * f + 1]];
     const glm::dvec3& r = positions[indices[3 * f + 2]];
@@ -150,12 +151,34 @@ SelfIntersections count_self_intersections(std::span<const glm::dvec3> positions
     box.face = static_cast<uint32_t>(f);
     boxes.push_back(box);
   }
+  return boxes;
+}
 
+SelfIntersections gathered(const tbb::enumerable_thread_specific<LocalResult>& locals,
+                           size_t max_samples) {
+  SelfIntersections result;
+  for (const LocalResult& local : locals) {
+    result.pair_count += local.count;
+    result.samples.insert(result.samples.end(), local.smallest.begin(), local.smallest.end());
+  }
+  std::sort(result.samples.begin(), result.samples.end());
+  if (result.samples.size() > max_samples) result.samples.resize(max_samples);
+  return result;
+}
+
+// PMP's cutoff: below 2000 boxes a node scans all pairs, cheaper than splitting further.
+constexpr std::ptrdiff_t kCutoff = 2000;
+using Traits = CGAL::Box_intersection_d::Box_traits_d<FaceBox>;
+
+}  // namespace
+
+SelfIntersections count_self_intersections(std::span<const glm::dvec3> positions,
+                                           std::span<const uint32_t> indices,
+                                           std::span<const uint8_t> skip, size_t max_samples,
+                                           bool parallel) {
+  std::vector<FaceBox> boxes = face_boxes(positions, indices, skip, 0, indices.size() / 3);
   tbb::enumerable_thread_specific<LocalResult> locals;
   const PairCallback callback{positions.data(), indices.data(), max_samples, &locals};
-  // PMP's cutoff: below 2000 boxes a node scans all pairs, cheaper than splitting further.
-  const std::ptrdiff_t kCutoff = 2000;
-  using Traits = CGAL::Box_intersection_d::Box_traits_d<FaceBox>;
   if (parallel) {
     // CGAL's parallel split pairs up four sub-ranges of each copy (16 tasks, about twice
     // the work of the sequential scan). PMP shuffles the boxes first to balance the tasks;
@@ -167,15 +190,20 @@ SelfIntersections count_self_intersections(std::span<const glm::dvec3> positions
     CGAL::box_self_intersection_d<CGAL::Sequential_tag>(
         boxes.begin(), boxes.end(), callback, Traits(), kCutoff, CGAL::Box_intersection_d::CLOSED);
   }
+  return gathered(locals, max_samples);
+}
 
-  SelfIntersections result;
-  for (const LocalResult& local : locals) {
-    result.pair_count += local.count;
-    result.samples.insert(result.samples.end(), local.smallest.begin(), local.smallest.end());
-  }
-  std::sort(result.samples.begin(), result.samples.end());
-  if (result.samples.size() > max_samples) result.samples.resize(max_samples);
-  return result;
+SelfIntersections count_crossings(std::span<const glm::dvec3> positions,
+                                  std::span<const uint32_t> indices, size_t first_b,
+                                  size_t max_samples) {
+  std::vector<FaceBox> a = face_boxes(positions, indices, {}, 0, first_b);
+  std::vector<FaceBox> b = face_boxes(positions, indices, {}, first_b, indices.size() / 3);
+  tbb::enumerable_thread_specific<LocalResult> locals;
+  const PairCallback callback{positions.data(), indices.data(), max_samples, &locals};
+  CGAL::box_intersection_d<CGAL::Sequential_tag>(
+      a.begin(), a.end(), b.begin(), b.end(), callback, Traits(), kCutoff,
+      CGAL::Box_intersection_d::CLOSED, CGAL::Box_intersection_d::BIPARTITE);
+  return gathered(locals, max_samples);
 }
 
 }  // namespace geom::detail

@@ -35,4 +35,12 @@ SelfIntersections count_self_intersections(std::span<const glm::dvec3> positions
                                            std::span<const uint8_t> skip, size_t max_samples,
                                            bool parallel);
 
+// The same pair test between two groups of faces only: faces [0, first_b) against faces
+// [first_b, end), pairs (f, g) with f < first_b <= g. For two surfaces that share no vertex
+// index (a mesh and a copy of another appended), the pairs where they cross, without the
+// cost of testing either against itself.
+SelfIntersections count_crossings(std::span<const glm::dvec3> positions,
+                                  std::span<const uint32_t> indices, size_t first_b,
+                                  size_t max_samples);
+
 }  // namespace geom::detail
