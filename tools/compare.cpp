@@ -2,6 +2,7 @@
 // shadowkit compare A.png B.png: how many pixels differ, and where (a diff image).
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -16,6 +17,7 @@ struct CompareOptions {
   std::string a, b;
   std::string diff;
   bool json = false;
+  bool visibility = false;
   int tolerance = 0;
 };
 
@@ -43,6 +45,11 @@ int run_compare(const CompareOptions& opts) {
       return kExitBadInput;
     }
   }
+  // Visibility images (render --visibility): how far the light's fractions are apart.
+  std::optional<shadow::VisibilityError> error;
+  if (opts.visibility) {
+    error = shadow::visibility_error(shadow::to_visibility(*a), shadow::to_visibility(*b));
+  }
   if (opts.json) {
     nlohmann::json doc = {{"a", opts.a},
                           {"b", opts.b},
@@ -56,6 +63,10 @@ int run_compare(const CompareOptions& opts) {
                           {"max_difference", result->max_difference},
                           {"tolerance", opts.tolerance}};
     if (!opts.diff.empty()) doc["diff"] = opts.diff;
+    if (error) {
+      doc["visibility_rms"] = error->rms;
+      doc["visibility_max_error"] = error->max;
+    }
     std::printf("%s\n", doc.dump(2).c_str());
   } else {
     std::printf(
@@ -63,6 +74,9 @@ int run_compare(const CompareOptions& opts) {
         "difference %d\n",
         result->differing_count, result->pixel_count, result->differing_percent(),
         result->a_brighter_count, result->b_brighter_count, result->max_difference);
+    if (error) {
+      std::printf("visibility: RMS error %.4f, largest error %.4f\n", error->rms, error->max);
+    }
   }
   return result->differing_count == 0 ? kExitOk : kExitInvalid;
 }
@@ -80,11 +94,16 @@ std::function<int()> setup_compare(CLI::App& app) {
       "different sizes.\n\n"
       "Examples:\n"
       "  shadowkit compare zfail.png rt.png --diff diff.png\n"
-      "  shadowkit compare a.png b.png --json --tolerance 2");
+      "  shadowkit compare a.png b.png --json --tolerance 2\n"
+      "  shadowkit compare dsm_vis.png rt_vis.png --visibility --json");
   app.add_option("a", opts->a, "First image (PNG)")->required();
   app.add_option("b", opts->b, "Second image (PNG)")->required();
   app.add_option("--diff", opts->diff, "Write the diff image here (PNG)");
   app.add_flag("--json", opts->json, "Print the result as JSON");
+  app.add_flag("--visibility", opts->visibility,
+               "A and B are visibility images (render --visibility): also report the RMS and "
+               "the largest difference of their grey values as fractions of 255 (JSON "
+               "visibility_rms, visibility_max_error)");
   app.add_option("--tolerance", opts->tolerance, "Largest per-channel difference still equal")
       ->default_val(0)
       ->check(CLI::Range(0, 255));

@@ -26,6 +26,7 @@ struct RenderArgs {
   std::string method = "sv-zfail";
   std::string image;
   std::string mask;
+  std::string visibility;
   std::string stats;
   std::string size = "1024x768";
   ViewFlags view;
@@ -55,8 +56,10 @@ int run_render(const RenderArgs& args) {
   }
   geom::Result<shadow::FrameOptions> frame_options = tools::frame_options(args.view, width, height);
   if (!frame_options) return fail(frame_options.error().message);
-  if (auto refused = refuse_outputs(
-          args.scene, {{"-o", args.image}, {"--mask", args.mask}, {"--stats", args.stats}})) {
+  if (auto refused = refuse_outputs(args.scene, {{"-o", args.image},
+                                                 {"--mask", args.mask},
+                                                 {"--visibility", args.visibility},
+                                                 {"--stats", args.stats}})) {
     return fail(*refused);
   }
   geom::Result<geom::PreparedScene> input = load_render_scene(args.scene);
@@ -92,6 +95,7 @@ int run_render(const RenderArgs& args) {
   if (args.viz == "silhouette") options.method_options.viz = shadow::Viz::kSilhouette;
   if (args.viz == "samples") options.method_options.viz = shadow::Viz::kSamples;
   if (args.viz == "tiles") options.method_options.viz = shadow::Viz::kTiles;
+  if (args.viz == "visibility") options.method_options.viz = shadow::Viz::kVisibility;
   // llvmpipe compiles shaders at their first draw, inside the timed passes: one untimed
   // warm-up frame first, so the reported times are the steady state.
   if (!args.no_warmup) {
@@ -146,6 +150,7 @@ int run_render(const RenderArgs& args) {
   };
   geom::Status staged = stage_png(result->image, args.image);
   if (staged) staged = stage_png(shadow::to_image(result->mask), args.mask);
+  if (staged) staged = stage_png(shadow::to_image(result->visibility), args.visibility);
   if (staged && !args.stats.empty()) staged = outputs.add(args.stats, json + "\n");
   if (staged) staged = outputs.commit();
   if (!staged) return fail(staged.error().to_string());
@@ -179,6 +184,10 @@ std::function<int()> setup_render(CLI::App& app) {
       ->capture_default_str();
   app.add_option("-o,--output", args->image, "Write the shaded image (PNG)");
   app.add_option("--mask", args->mask, "Write the shadow mask (8-bit PNG: 0/64/128/255)");
+  app.add_option("--visibility", args->visibility,
+                 "Write the light's visibility per pixel (8-bit grey PNG, 255 lit, 0 shadowed or "
+                 "facing away or background; fractions behind semi-transparent casters for rt "
+                 "and dsm); the mask thresholds it at 0.5");
   app.add_option("--stats", args->stats, "Write the stats JSON");
   app.add_option("--size", args->size, "Image size WxH")->capture_default_str();
   add_view_flags(app, args->view);
@@ -189,8 +198,11 @@ std::function<int()> setup_render(CLI::App& app) {
          "shadow map shadowed red / lit blue, volumes shadowed black / lit green), samples (izb: "
          "the samples' density in the light view, coloured by eye-view tile), tiles (asm: the "
          "level of the shadow-map tile each pixel looked up, coarse blue to fine red, darker "
-         "where shadowed, tile edges black)")
-      ->check(CLI::IsMember({"overdraw", "volumes", "silhouette", "samples", "tiles"}));
+         "where shadowed, tile edges black), visibility (the light's visibility in grey: dsm's "
+         "deep "
+         "shadow map lookups, rt's transmittance)")
+      ->check(
+          CLI::IsMember({"overdraw", "volumes", "silhouette", "samples", "tiles", "visibility"}));
   app.add_option("--shadow-map", args->shadow_map, "Shadow-map resolution (texels per side)")
       ->capture_default_str();
   add_method_flags(app, args->method_flags);

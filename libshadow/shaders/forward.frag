@@ -11,10 +11,11 @@
 
 layout(location = 0) out vec4 o_color;
 layout(location = 1) out float o_mask;
+layout(location = 2) out float o_visibility;
 
 void main() {
   Surface s = visible_surface();
   vec3 albedo = round(clamp(s.albedo, 0.0, 1.0) * 255.0) / 255.0;  // as RGBA8 stores it
   shade(s.position, s.normal, decode_shading_normal(s.shading_normal, s.normal), albedo, o_color,
-        o_mask);
+        o_mask, o_visibility);
 }

@@ -1,8 +1,9 @@
 // The shading and the mask classes of one visible point, shared by the full-screen resolve
 // (resolve.frag, from the G-buffer) and the forward shading (forward.frag, from the fragment).
 // Visibility source by define: SHADOW_STENCIL (drawn twice under the stencil test, u_shadowed 0
-// or 1), SHADOW_MAP_2D, SHADOW_CUBE, SHADOW_TEXTURE, none (all lit). PCF: 3x3 taps of the
-// hardware 2x2 compare. Needs common.glsl, shadow_lookup.glsl and a `uniform vec3 u_eye`.
+// or 1), SHADOW_MAP_2D, SHADOW_CUBE, SHADOW_TEXTURE, none (all
+// lit). PCF: 3x3 taps of the hardware 2x2 compare. Needs common.glsl, shadow_lookup.glsl and a
+// `uniform vec3 u_eye`.
 uniform float u_bias;
 
 #if defined(SHADOW_STENCIL)
@@ -15,7 +16,8 @@ layout(binding = 3) uniform samplerCubeShadow u_shadow_cube;
 layout(binding = 3) uniform sampler2D u_visibility;
 #endif
 
-float visibility(vec3 p) {
+// p the surface point, n its geometric normal (facing the light where this is called).
+float visibility(vec3 p, vec3 n) {
 #if defined(SHADOW_STENCIL)
   return 1.0 - u_shadowed;
 #elif defined(SHADOW_MAP_2D)
@@ -55,17 +57,20 @@ float visibility(vec3 p) {
 }
 
 // Blinn-Phong with ambient and the light, gamma-encoded; the mask class from the geometric
-// normal `n` and the spot cone.
-void shade(vec3 p, vec3 n, vec3 shading, vec3 albedo, out vec4 color_out, out float mask) {
+// normal `n` and the spot cone; the light's visibility (0 where it faces away).
+void shade(vec3 p, vec3 n, vec3 shading, vec3 albedo, out vec4 color_out, out float mask,
+           out float light_visibility) {
   vec3 l = to_light(p);
   float n_dot_l = dot(n, l);
   float cone = cone_factor(p);
   vec3 color = 0.18 * albedo;
   if (n_dot_l <= 0.0 || cone <= 0.0) {
     mask = kMaskFacingAway;
+    light_visibility = 0.0;
   } else {
-    float v = visibility(p);
+    float v = visibility(p, n);
     mask = v < 0.5 ? kMaskShadowed : kMaskLit;
+    light_visibility = v;
     vec3 h = normalize(l + normalize(u_eye - p));
     float spec = pow(max(dot(shading, h), 0.0), 48.0);
     color += v * cone * u_light_color * (albedo * max(dot(shading, l), 0.0) + 0.25 * spec);

@@ -30,15 +30,16 @@ geom::Result<FrameTargets> FrameTargets::create(int width, int height) {
   glNamedFramebufferDrawBuffers(g, 3, g_buffers);
   t.color = gl::make_texture_2d(GL_RGBA8, width, height);
   t.mask = gl::make_texture_2d(GL_R8, width, height);
+  t.visibility = gl::make_texture_2d(GL_R16, width, height);
   t.empty = gl::VertexArray::create();
   t.output = gl::Framebuffer::create();
   const GLuint o = t.output.id();
   glNamedFramebufferTexture(o, GL_COLOR_ATTACHMENT0, t.color.id(), 0);
   glNamedFramebufferTexture(o, GL_COLOR_ATTACHMENT1, t.mask.id(), 0);
+  glNamedFramebufferTexture(o, GL_COLOR_ATTACHMENT2, t.visibility.id(), 0);
   glNamedFramebufferRenderbuffer(o, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
                                  t.depth_stencil.id());
-  const GLenum o_buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-  glNamedFramebufferDrawBuffers(o, 2, o_buffers);
+  glNamedFramebufferDrawBuffers(o, 3, kOutputAll);
   for (GLuint fbo : {g, o}) {
     if (glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
       return geom::Error{.code = geom::ErrorCode::kUnsupported,
@@ -111,6 +112,9 @@ geom::Result<const gl::Program*> FrameContext::shading_program(const ResolveInpu
     case Visibility::kTexture:
       defines.push_back("SHADOW_TEXTURE");
       break;
+    case Visibility::kDeep:
+      defines.push_back("SHADOW_DEEP");
+      break;
   }
   if (inputs.pcf) defines.push_back("PCF");
   auto program =
@@ -137,6 +141,10 @@ geom::Result<const gl::Program*> FrameContext::shading_program(const ResolveInpu
     glBindTextureUnit(2, targets.albedo.id());
   }
   if (inputs.texture != 0) glBindTextureUnit(3, inputs.texture);
+  if (inputs.bind_extra) {
+    glUseProgram(p.id());
+    inputs.bind_extra(p);
+  }
   return &p;
 }
 
@@ -152,9 +160,7 @@ geom::Status FrameContext::resolve(const ResolveInputs& inputs) {
   glViewport(0, 0, targets.width, targets.height);
   glUseProgram(p.id());
   const GLuint output = targets.output.id();
-  const GLenum image_only[] = {GL_COLOR_ATTACHMENT0, GL_NONE};
-  const GLenum image_and_mask[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-  glNamedFramebufferDrawBuffers(output, 2, write_mask ? image_and_mask : image_only);
+  glNamedFramebufferDrawBuffers(output, 3, write_mask ? kOutputAll : kOutputImageOnly);
   auto draw = [&] {
     if (forward) {
       scene.draw_all();
@@ -169,7 +175,11 @@ geom::Status FrameContext::resolve(const ResolveInputs& inputs) {
     apply(kShade);  // its colour writes let the clears through
     const float background_mask = static_cast<float>(kMaskBackground) / 255.0f;
     glClearNamedFramebufferfv(output, GL_COLOR, 0, kBackground);
-    if (write_mask) glClearNamedFramebufferfv(output, GL_COLOR, 1, &background_mask);
+    if (write_mask) {
+      const float no_light = 0.0f;
+      glClearNamedFramebufferfv(output, GL_COLOR, 1, &background_mask);
+      glClearNamedFramebufferfv(output, GL_COLOR, 2, &no_light);
+    }
   }
   if (inputs.visibility == Visibility::kStencil) {
     for (int shadowed = 0; shadowed < 2; ++shadowed) {
@@ -181,7 +191,7 @@ geom::Status FrameContext::resolve(const ResolveInputs& inputs) {
     apply(shading_row(kShade, forward));
     draw();
   }
-  glNamedFramebufferDrawBuffers(output, 2, image_and_mask);
+  glNamedFramebufferDrawBuffers(output, 3, kOutputAll);
   timer.end();
   return {};
 }

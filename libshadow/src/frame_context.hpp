@@ -35,7 +35,9 @@ enum class Visibility {
   kShadowMap2D,  // sampler2DShadow `texture`, `shadow_from_world` to [0,1]^3 coordinates
   kShadowCube,   // samplerCubeShadow `texture` around the light, depths of a 90-degree
                  // perspective with cube_near / cube_far
-  kTexture,      // R8 `texture`, 1 lit, 0 shadowed, in window coordinates (GL rows)
+  kTexture,      // R8 or R16 `texture` of visibility (1 lit, 0 shadowed), in window
+                 // coordinates (GL rows)
+  kDeep,         // dsm: the deep shadow map's SSBOs and uniforms, bound by bind_extra
 };
 
 struct ResolveInputs {
@@ -49,7 +51,15 @@ struct ResolveInputs {
   // kStencil: the shading rows, stencil 0 lit and the rest shadowed (the hybrid keeps its
   // computation-mask bit out).
   std::span<const PassState, 2> stencil_shade = kStencilShade;
+  // Binds what a method's own lookup reads (buffers, uniforms) once the shading program is
+  // current: dsm's deep shadow map.
+  std::function<void(const gl::Program&)> bind_extra;
 };
+
+// The output framebuffer's draw buffers: image, mask and visibility, or the image alone.
+inline constexpr GLenum kOutputAll[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1,
+                                        GL_COLOR_ATTACHMENT2};
+inline constexpr GLenum kOutputImageOnly[] = {GL_COLOR_ATTACHMENT0, GL_NONE, GL_NONE};
 
 // The framebuffers of one image size: the G-buffer and the output, sharing depth-stencil.
 struct FrameTargets {
@@ -62,7 +72,8 @@ struct FrameTargets {
   gl::Framebuffer gbuffer;         // position, normal, albedo + depth_stencil
   gl::Texture color;               // RGBA8 shaded image
   gl::Texture mask;                // R8 mask value / 255
-  gl::Framebuffer output;          // color, mask + depth_stencil
+  gl::Texture visibility;          // R16 the light's visibility (0 background, facing away)
+  gl::Framebuffer output;          // color, mask, visibility + depth_stencil
   gl::Texture counts;              // R32UI per-pixel counters for counting passes (lazy)
   gl::VertexArray empty;           // full-screen passes draw without attributes (core needs a VAO)
 
@@ -110,8 +121,10 @@ class FrameContext {
   // The counter image read back, row 0 at the TOP.
   std::vector<uint32_t> read_counts() const;
 
-  // Set by a method whose mask is computed elsewhere (rt): replaces the resolve's mask.
+  // Set by a method whose mask is computed elsewhere (rt): replaces the resolve's mask, and
+  // its visibility image the resolve's.
   std::optional<Mask> mask_override;
+  std::optional<VisibilityImage> visibility_override;
   // Set by a method whose --viz picture is not the shaded image (izb's --viz samples): the
   // image the renderer returns instead (row 0 at the top, RGBA).
   std::optional<Image> image_override;
@@ -129,7 +142,7 @@ class FrameContext {
   // the surface targets in a full-screen pass.
   bool forward = false;
   // False in a frame that nobody reads back (Renderer::draw): the shading writes the image
-  // alone, not the mask target.
+  // alone, not the mask and visibility targets.
   bool write_mask = true;
 
  private:

@@ -274,6 +274,9 @@ geom::Result<GpuScene> GpuScene::create(const geom::PreparedScene& prepared, Cas
   SHADOWKIT_ASSERT(prepared.meshes.size() == scene.meshes.size());
   GpuScene out;
   out.kd = prepared.kd;
+  // The casters' alpha (rt's transmittance, dsm) reads their faces' materials and textures.
+  out.blocker_scene.materials = scene.materials;
+  out.blocker_scene.images = scene.images;
   std::vector<SceneVertex> vertices;
   CasterTriangles triangles;
   std::vector<uint8_t> warned(scene.meshes.size(), 0);

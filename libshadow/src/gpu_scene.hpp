@@ -83,9 +83,11 @@ class GpuScene {
   std::vector<Blocker> blockers;  // valid closed blockers: the silhouette path
   geom::KdSplitOptions kd;        // what Blocker::split was made with
   std::vector<Soup> soups;        // every other caster (none with Casters::kValid)
-  geom::Scene blocker_scene;      // every caster as a scene of world-space meshes (for rt)
-  geom::Bounds bounds;            // of everything
-  geom::Bounds blocker_bounds;    // of every caster
+  // Every caster as a scene of world-space meshes (for rt and dsm), with the scene's
+  // materials and images: the face materials and uvs that the meshes keep give their alpha.
+  geom::Scene blocker_scene;
+  geom::Bounds bounds;          // of everything
+  geom::Bounds blocker_bounds;  // of every caster
   // World space: the instances that are not valid closed blockers, soups included (CC's
   // receivers besides the blockers' own surfaces).
   std::vector<geom::Mesh> receiver_meshes;

@@ -2,6 +2,7 @@
 #include "shadow/image.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <string>
 #include <string_view>
@@ -67,6 +68,38 @@ void rgba(const Image& image, size_t i, int out[4]) {
 
 Image to_image(const Mask& mask) {
   return Image{.width = mask.width, .height = mask.height, .channels = 1, .pixels = mask.pixels};
+}
+
+Image to_image(const VisibilityImage& visibility) {
+  Image image{.width = visibility.width, .height = visibility.height, .channels = 1};
+  image.pixels.resize(visibility.values.size());
+  for (size_t i = 0; i < image.pixels.size(); ++i) {
+    image.pixels[i] =
+        static_cast<uint8_t>(std::lround(std::clamp(visibility.values[i], 0.0f, 1.0f) * 255.0f));
+  }
+  return image;
+}
+
+VisibilityImage to_visibility(const Image& image) {
+  VisibilityImage out{.width = image.width, .height = image.height};
+  out.values.resize(static_cast<size_t>(image.width) * image.height);
+  for (size_t i = 0; i < out.values.size(); ++i) {
+    out.values[i] = static_cast<float>(image.pixels[i * image.channels]) / 255.0f;
+  }
+  return out;
+}
+
+VisibilityError visibility_error(const VisibilityImage& a, const VisibilityImage& b) {
+  SHADOWKIT_ASSERT(a.values.size() == b.values.size());
+  VisibilityError error{.pixel_count = a.values.size()};
+  double sum = 0.0;
+  for (size_t i = 0; i < a.values.size(); ++i) {
+    const double d = std::abs(static_cast<double>(a.values[i]) - b.values[i]);
+    sum += d * d;
+    error.max = std::max(error.max, d);
+  }
+  if (!a.values.empty()) error.rms = std::sqrt(sum / static_cast<double>(a.values.size()));
+  return error;
 }
 
 geom::Result<Image> read_png(const std::filesystem::path& path) {

@@ -47,6 +47,40 @@ std::vector<uint8_t> read_rows(GLuint texture, GLenum format, int channels, int 
   return out;
 }
 
+// The R16 visibility target read back as floats, rows top-first.
+VisibilityImage read_visibility(GLuint texture, int w, int h) {
+  std::vector<uint16_t> raw(static_cast<size_t>(w) * h);
+  glPixelStorei(GL_PACK_ALIGNMENT, 2);
+  glGetTextureImage(texture, 0, GL_RED, GL_UNSIGNED_SHORT,
+                    static_cast<GLsizei>(raw.size() * sizeof(uint16_t)), raw.data());
+  VisibilityImage out{.width = w, .height = h};
+  out.values.resize(raw.size());
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      out.values[static_cast<size_t>(y) * w + x] =
+          static_cast<float>(raw[static_cast<size_t>(h - 1 - y) * w + x]) / 65535.0f;
+    }
+  }
+  return out;
+}
+
+// --viz visibility: the visibility image in grey, the background as the shaded image has it.
+Image visibility_picture(const VisibilityImage& visibility, const Mask& mask) {
+  Image image{.width = visibility.width, .height = visibility.height, .channels = 4};
+  image.pixels.resize(visibility.values.size() * 4);
+  for (size_t i = 0; i < visibility.values.size(); ++i) {
+    uint8_t* px = &image.pixels[4 * i];
+    const auto grey =
+        static_cast<uint8_t>(std::lround(std::clamp(visibility.values[i], 0.0f, 1.0f) * 255.0f));
+    const bool background = mask.pixels[i] == kMaskBackground;
+    px[0] = background ? 31 : grey;
+    px[1] = background ? 33 : grey;
+    px[2] = background ? 41 : grey;
+    px[3] = 255;
+  }
+  return image;
+}
+
 // Overdraw heat map: black (0) through blue, red, yellow to white (>= the 99th percentile).
 void paint_heat_map(const std::vector<uint32_t>& counts, Image& image) {
   std::vector<uint32_t> sorted;
@@ -177,15 +211,13 @@ geom::Status draw_volume_overlay(FrameContext& ctx) {
   if (!overlay) return overlay.error();
   const GLuint output = ctx.targets.output.id();
   glBindFramebuffer(GL_FRAMEBUFFER, output);
-  const GLenum color_only[] = {GL_COLOR_ATTACHMENT0, GL_NONE};
-  glNamedFramebufferDrawBuffers(output, 2, color_only);
+  glNamedFramebufferDrawBuffers(output, 3, kOutputImageOnly);
   apply(kVolumeOverlay);
   glUseProgram((*overlay)->id());
   gl::set_uniform(**overlay, "u_clip_from_world", ctx.clip_from_world);
   gl::set_uniform(**overlay, "u_color", glm::vec4(1.0f, 0.85f, 0.2f, 0.12f));
   ctx.draw_volumes();
-  const GLenum both[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-  glNamedFramebufferDrawBuffers(output, 2, both);
+  glNamedFramebufferDrawBuffers(output, 3, kOutputAll);
   return {};
 }
 
@@ -301,9 +333,15 @@ geom::Result<RenderResult> Renderer::render(const Frame& frame, const RenderOpti
   } else {
     result.mask.pixels = read_rows(s.targets->mask.id(), GL_RED, 1, frame.width, frame.height);
   }
+  if (ctx.visibility_override) {
+    result.visibility = std::move(*ctx.visibility_override);
+  } else {
+    result.visibility = read_visibility(s.targets->visibility.id(), frame.width, frame.height);
+  }
   if (mo.viz == Viz::kOverdraw && !ctx.overdraw_counts.empty()) {
     paint_heat_map(ctx.overdraw_counts, result.image);
   }
+  if (mo.viz == Viz::kVisibility) result.image = visibility_picture(result.visibility, result.mask);
   if (options.keep_surface) result.surface = ctx.surface();
   stats.gpu_ms = s.timer.collect();
   stats.counts = count_mask(result.mask);

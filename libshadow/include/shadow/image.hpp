@@ -24,6 +24,12 @@ struct Image {
 // A mask as a one-channel image: the 8-bit grey PNG that `--mask` writes and compare reads.
 Image to_image(const Mask& mask);
 
+// A visibility image as 8-bit grey (round(v * 255)): what `render --visibility` writes. The
+// 8 bits bound a round trip's error by 1/510.
+Image to_image(const VisibilityImage& visibility);
+// Back from grey (the first channel of any image) to visibility, v = grey / 255.
+VisibilityImage to_visibility(const Image& image);
+
 // Reads a PNG with its own channel count (16-bit files are reduced to 8 bits), only from a
 // regular file, and only of at most 16384x16384 pixels (the header is checked before
 // anything is decoded). Errors: kIo for a missing or unreadable file, kRange for a larger

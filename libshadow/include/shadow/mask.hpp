@@ -38,4 +38,24 @@ struct Mask {
   std::vector<uint8_t> pixels;
 };
 
+// The light's visibility at each pixel's surface point, row 0 at the top: the fraction of the
+// light that reaches it, 1 lit, 0 fully shadowed, in between behind semi-transparent casters
+// (rt's transmittance, dsm's visibility functions) or where a filter blends (sm's PCF). 0 where
+// the mask is background or facing away. The mask is this thresholded: shadowed below 0.5.
+struct VisibilityImage {
+  int width = 0;
+  int height = 0;
+  std::vector<float> values;
+};
+
+// How far two visibility images are apart, over all their pixels.
+struct VisibilityError {
+  size_t pixel_count = 0;
+  double rms = 0.0;  // root mean square of the differences
+  double max = 0.0;  // the largest absolute difference
+};
+
+// Precondition: equal sizes.
+VisibilityError visibility_error(const VisibilityImage& a, const VisibilityImage& b);
+
 }  // namespace shadow

@@ -25,6 +25,8 @@ enum class Viz {
   kSilhouette,  // hybrid: the pixel classes of Chan-Durand Fig. 6 (silhouette pixels, Fig. 10b)
   kSamples,     // izb: the samples' density in the light view(s) (Johnson et al. Fig. 6)
   kTiles,       // asm: the level of the shadow-map tile each pixel looked up, tile edges dark
+  kVisibility,  // the visibility image in grey (dsm's deep shadow map lookups, rt's
+                // transmittance; any method's)
 };
 
 // Where the irregular z-buffer (izb) runs: GL compute shaders or the CPU (TBB).

@@ -46,6 +46,9 @@ struct RenderResult {
   Image image;  // RGBA (channels 4), row 0 at the top: Blinn-Phong, ambient + the one shadowed
                 // light (or the --viz picture)
   Mask mask;    // 0 background, 64 facing away / outside the cone, 128 shadowed, 255 lit
+  // The light's visibility per pixel (0..1, shadow/mask.hpp), which the mask thresholds:
+  // fractional behind semi-transparent casters for rt and dsm, with PCF for sm.
+  VisibilityImage visibility;
   Stats stats;
   std::optional<SurfaceBuffer> surface;  // when RenderOptions::keep_surface
 };

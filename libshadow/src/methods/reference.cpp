@@ -2,7 +2,8 @@
 // `rt`: the ray-traced reference as a method. The G-buffer the rasterized methods use is read
 // back as a SurfaceBuffer, so the reference has exactly their primary visibility; Embree
 // (ray_traced.cpp, the only file that includes it) casts one shadow ray per covered
-// pixel against the blockers. Its mask replaces the resolve's; the image is shaded from it.
+// pixel against the blockers, through the semi-transparent ones (their transmittance). Its
+// mask and visibility image replace the resolve's; the image is shaded from the visibility.
 #include <chrono>
 #include <memory>
 #include <vector>
@@ -37,14 +38,14 @@ class RayTracedReference final : public Method {
     if (blocker_diagonal > 0.0) {
       options.offset_scale *= ctx.scene.bounds.diagonal() / blocker_diagonal;
     }
-    Mask mask = trace_shadow_mask(ctx.scene.blocker_scene, ctx.frame.light, surface, options);
+    // Semi-transparent casters (BLEND, MASK) pass a fraction of the light: transmittance.
+    ShadowTrace traced = trace_shadows(ctx.scene.blocker_scene, ctx.frame.light, surface, options);
     stats.cpu_ms.emplace_back("ray_trace", std::chrono::duration<double, std::milli>(
                                                std::chrono::steady_clock::now() - start)
                                                .count());
-    std::vector<uint8_t> lit(mask.pixels.size());
-    for (size_t i = 0; i < lit.size(); ++i) lit[i] = mask.pixels[i] != kMaskShadowed;
-    visibility_.upload(lit, mask.width, mask.height);
-    ctx.mask_override = std::move(mask);
+    visibility_.upload(traced.visibility.values, traced.mask.width, traced.mask.height);
+    ctx.mask_override = std::move(traced.mask);
+    ctx.visibility_override = std::move(traced.visibility);
     return ctx.resolve({.visibility = Visibility::kTexture, .texture = visibility_.id()});
   }
 
