@@ -17,8 +17,11 @@
 #   src/izb/         the irregular z-buffer's grid of lists (Johnson et al. 2005) and its CPU back end
 #   src/adaptive/    the adaptive shadow map's quadtree of depth tiles with its LRU cap, and the
 #                    eye pixels' light-image samples and footprints (Fernando et al. 2001)
+#   src/deep/        the deep shadow map's visibility functions, their compression, and the map's
+#                    build from light rays (Lokovic and Veach 2000)
 #   src/methods/     one file per method, and the registry: shadow_map, stencil_volume, hybrid,
-#                    cc_volume, irregular_zbuffer, adaptive_shadow_map, reference (rt)
+#                    cc_volume, irregular_zbuffer, adaptive_shadow_map, deep_shadow_map,
+#                    reference (rt)
 #   shaders/         GLSL, embedded into the library at build time
 find_library(EGL_LIBRARY EGL REQUIRED)
 
@@ -56,6 +59,7 @@ set(SHADOW_SHADERS
   shaders/cc_boxes.vert
   shaders/cc_boxes.frag
   shaders/cc_slices.comp
+  shaders/deep_lookup.glsl
 )
 include(cmake/embed_shaders.cmake)
 shadow_embed_shaders(${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp ${SHADOW_SHADERS})
@@ -90,6 +94,8 @@ add_library(shadow STATIC
   src/izb/grid.cpp
   src/adaptive/tile_tree.cpp
   src/adaptive/light_samples.cpp
+  src/deep/visibility_function.cpp
+  src/deep/deep_map.cpp
   src/methods/registry.cpp
   src/methods/shadow_map.cpp
   src/methods/stencil_volume.cpp
@@ -98,6 +104,7 @@ add_library(shadow STATIC
   src/methods/irregular_zbuffer.cpp
   src/methods/reference.cpp
   src/methods/adaptive_shadow_map.cpp
+  src/methods/deep_shadow_map.cpp
 )
 target_include_directories(shadow PUBLIC include PRIVATE src)
 target_link_libraries(shadow

@@ -79,6 +79,21 @@ void add_method_flags(CLI::App& app, MethodFlags& flags) {
                  "footprints (0: footprints alone, as in the paper)")
       ->check(CLI::Range(0.0, 32768.0))
       ->capture_default_str();
+  app.add_option("--dsm-size", flags.dsm_size,
+                 "dsm: deep shadow map texels per side (per cube face for point lights); each "
+                 "texel costs --dsm-samples squared light rays on the CPU")
+      ->check(CLI::Range(16, 4096))
+      ->capture_default_str();
+  app.add_option("--dsm-samples", flags.dsm_samples,
+                 "dsm: samples per texel side (regular grid): that many squared light rays per "
+                 "texel, averaged into its visibility function")
+      ->check(CLI::Range(1, 32))
+      ->capture_default_str();
+  app.add_option("--dsm-error", flags.dsm_error,
+                 "dsm: the compression's error bound on each texel's transmittance (Lokovic and "
+                 "Veach's E; 0 keeps every step)")
+      ->check(CLI::Range(0.0, 0.5))
+      ->capture_default_str();
 }
 
 void apply_method_flags(const MethodFlags& flags, shadow::MethodOptions& options) {
@@ -104,6 +119,9 @@ void apply_method_flags(const MethodFlags& flags, shadow::MethodOptions& options
   options.asm_refine_steps = flags.asm_refine_steps;
   options.asm_texels_per_pixel = flags.asm_texels_per_pixel;
   options.asm_boundary_texels = flags.asm_boundary_texels;
+  options.dsm_size = flags.dsm_size;
+  options.dsm_samples = flags.dsm_samples;
+  options.dsm_error = static_cast<float>(flags.dsm_error);
 }
 
 }  // namespace tools

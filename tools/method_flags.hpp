@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The per-method flags that render and bench share (--pcf, --hybrid-*, --izb-*, --cc-*,
-// --asm-*): declared
+// --asm-*, --dsm-*): declared
 // once, applied to shadow::MethodOptions once.
 #pragma once
 
@@ -30,6 +30,9 @@ struct MethodFlags {
   int asm_refine_steps = 0;
   double asm_texels_per_pixel = 4.0;
   double asm_boundary_texels = 2048.0;
+  int dsm_size = 768;
+  int dsm_samples = 10;
+  double dsm_error = 0.01;
 };
 
 void add_method_flags(CLI::App& app, MethodFlags& flags);

@@ -1,7 +1,7 @@
 // The shading and the mask classes of one visible point, shared by the full-screen resolve
 // (resolve.frag, from the G-buffer) and the forward shading (forward.frag, from the fragment).
 // Visibility source by define: SHADOW_STENCIL (drawn twice under the stencil test, u_shadowed 0
-// or 1), SHADOW_MAP_2D, SHADOW_CUBE, SHADOW_TEXTURE, none (all
+// or 1), SHADOW_MAP_2D, SHADOW_CUBE, SHADOW_TEXTURE, SHADOW_DEEP (deep_lookup.glsl), none (all
 // lit). PCF: 3x3 taps of the hardware 2x2 compare. Needs common.glsl, shadow_lookup.glsl and a
 // `uniform vec3 u_eye`.
 uniform float u_bias;
@@ -14,6 +14,8 @@ layout(binding = 3) uniform sampler2DShadow u_shadow_map;
 layout(binding = 3) uniform samplerCubeShadow u_shadow_cube;
 #elif defined(SHADOW_TEXTURE)
 layout(binding = 3) uniform sampler2D u_visibility;
+#elif defined(SHADOW_DEEP)
+#include "deep_lookup.glsl"
 #endif
 
 // p the surface point, n its geometric normal (facing the light where this is called).
@@ -51,6 +53,8 @@ float visibility(vec3 p, vec3 n) {
 #endif
 #elif defined(SHADOW_TEXTURE)
   return texelFetch(u_visibility, ivec2(gl_FragCoord.xy), 0).r;
+#elif defined(SHADOW_DEEP)
+  return deep_visibility(p, n);
 #else
   return 1.0;
 #endif

@@ -103,6 +103,19 @@ struct MethodOptions {
   // truss lattice's gaps at the mask's pixel centres): measured at 160x120 on the corridor
   // under a point light, footprints alone differed from rt in twice sm 2048's pixels.
   double asm_boundary_texels = 2048.0;
+  // Deep shadow maps (dsm)
+  // Texels per side of each light view (its own: each texel costs dsm_samples^2 rays on the
+  // CPU, so sm's 2048 would take minutes). A texel blurs the shadow edges it holds: measured
+  // on the foliage scene at 320x240, RMS visibility error against rt 0.022 at 512, 0.020 at
+  // 640, 0.018 at 768 (10x10 samples).
+  int dsm_size = 768;
+  // Samples per texel side: dsm_samples^2 light rays per texel, averaged. A texel's average
+  // steps by 1 / samples^2 and the compression merges only steps of at most 2 * dsm_error,
+  // so fewer samples keep every step: measured on the foliage scene at dsm_error 0.01, 8x8
+  // samples gave 54 vertices per function (79% of the samples' memory), 10x10 17 (14%),
+  // 12x12 4-6 (4%).
+  int dsm_samples = 10;
+  float dsm_error = 0.01f;
 };
 
 // The options a method is created with, as text: methods built with equal keys are

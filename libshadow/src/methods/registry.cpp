@@ -16,6 +16,7 @@ std::unique_ptr<Method> make_cc_hybrid(const MethodOptions& options);
 std::unique_ptr<Method> make_irregular_zbuffer(const MethodOptions& options);
 std::unique_ptr<Method> make_cc_volume(const MethodOptions& options);
 std::unique_ptr<Method> make_adaptive_shadow_map(const MethodOptions& options);
+std::unique_ptr<Method> make_deep_shadow_map(const MethodOptions& options);
 
 std::span<const MethodEntry> methods() {
   static const MethodEntry kMethods[] = {
@@ -39,6 +40,10 @@ std::span<const MethodEntry> methods() {
        "adaptive shadow map (Fernando et al.): quadtree of depth tiles refined where the eye "
        "needs it, LRU cache within --asm-memory",
        make_adaptive_shadow_map},
+      {"dsm",
+       "deep shadow map (Lokovic-Veach): per texel a compressed visibility function of depth "
+       "through semi-transparent casters, filtered lookups",
+       make_deep_shadow_map},
       {"rt", "ray-traced reference (Embree shadow rays from the G-buffer's surface points)",
        make_ray_traced_reference},
   };
@@ -66,7 +71,10 @@ std::string creation_key(const MethodOptions& o) {
                              o.asm_memory_mb,
                              double(o.asm_refine_steps),
                              o.asm_texels_per_pixel,
-                             o.asm_boundary_texels}) {
+                             o.asm_boundary_texels,
+                             double(o.dsm_size),
+                             double(o.dsm_samples),
+                             double(o.dsm_error)}) {
     key += std::to_string(value) + "/";
   }
   return key;
