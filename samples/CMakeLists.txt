@@ -8,6 +8,7 @@ add_library(samples STATIC
   src/corridor.cpp
   src/robots.cpp
   src/knot.cpp
+  src/foliage.cpp
 )
 target_include_directories(samples PUBLIC include PRIVATE src)
 target_link_libraries(samples PUBLIC geom PRIVATE shadowkit_warnings)

@@ -25,7 +25,10 @@ int run_scene(const SceneOptions& opts) {
   const samples::SceneEntry* entry = samples::find_scene(opts.name);
   if (!entry) {
     std::string names;
-    for (const samples::SceneEntry& e : samples::scenes()) names += std::string(" ") + e.name;
+    for (std::span<const samples::SceneEntry> table :
+         {samples::scenes(), samples::translucent_scenes()}) {
+      for (const samples::SceneEntry& e : table) names += std::string(" ") + e.name;
+    }
     std::fprintf(stderr, "shadowkit scene: unknown scene '%s'; the scenes are:%s\n",
                  opts.name.c_str(), names.c_str());
     return kExitBadInput;
@@ -76,10 +79,17 @@ std::function<int()> setup_scene(CLI::App& app) {
       "Every mesh is a valid blocker; each scene has one light (KHR_lights_punctual) and the\n"
       "cameras \"overview\" (the default, first), \"close\" and \"inside_shadow\" (an eye inside\n"
       "a shadow volume, where z-pass fails).\n\nScenes:\n";
-  for (const samples::SceneEntry& e : samples::scenes()) {
-    description += "  " + std::string(e.name) + std::string(10 - std::string(e.name).size(), ' ') +
-                   e.summary + "\n";
-  }
+  auto list = [&description](std::span<const samples::SceneEntry> table) {
+    for (const samples::SceneEntry& e : table) {
+      description += "  " + std::string(e.name) +
+                     std::string(10 - std::string(e.name).size(), ' ') + e.summary + "\n";
+    }
+  };
+  list(samples::scenes());
+  description +=
+      "\nWith semi-transparent casters (open sheets, BLEND and MASK materials; for rt and dsm,\n"
+      "cameras \"overview\" and \"close\"):\n";
+  list(samples::translucent_scenes());
   description +=
       "\nExit codes: 0 written, 2 unknown scene, bad option or unwritable file.\n\n"
       "Examples:\n"

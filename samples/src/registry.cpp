@@ -33,9 +33,20 @@ std::span<const SceneEntry> scenes() {
   return kScenes;
 }
 
+std::span<const SceneEntry> translucent_scenes() {
+  static const SceneEntry kScenes[] = {
+      {"foliage",
+       "semi-transparent sheets (BLEND) and leaf cut-outs (MASK, alpha texture) over a floor",
+       make<FoliageParams, make_foliage>},
+  };
+  return kScenes;
+}
+
 const SceneEntry* find_scene(const std::string& name) {
-  for (const SceneEntry& entry : scenes()) {
-    if (name == entry.name) return &entry;
+  for (std::span<const SceneEntry> table : {scenes(), translucent_scenes()}) {
+    for (const SceneEntry& entry : table) {
+      if (name == entry.name) return &entry;
+    }
   }
   return nullptr;
 }

@@ -7,6 +7,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "geom/scene.hpp"
 
@@ -98,6 +99,19 @@ struct KnotParams {
 };
 geom::Scene make_knot(const KnotParams& params = {});
 
+// Semi-transparent casters for deep shadow maps (Lokovic and Veach 2000): BLEND sheets (one
+// open quad each, of baseColorFactor alpha `sheet_alphas`, up to three) and two MASK panels
+// of leaf cut-outs (a generated texture's alpha, cutoff 0.5, embedded as PNG) over the floor.
+// Not one of scenes()'s: its sheets are open and let light through, so only rt and dsm see
+// its shadows as glTF means them. Cameras "overview" and "close".
+struct FoliageParams {
+  std::vector<double> sheet_alphas = {0.3, 0.45, 0.6};
+  int texture_size = 128;   // texels per side of the leaf texture
+  int leaves_per_side = 2;  // leaves per side of it
+  geom::LightKind light = geom::LightKind::kSpot;
+};
+geom::Scene make_foliage(const FoliageParams& params = {});
+
 // One row of the scene table: the CLI's `shadowkit scene`, its help, tests and benchmarks
 // iterate it. The factory uses the default parameters, with the light kind replaced when
 // `light` is set.
@@ -108,7 +122,11 @@ struct SceneEntry {
 };
 std::span<const SceneEntry> scenes();
 
-// The entry named `name`, or nullptr.
+// The scenes with semi-transparent casters (foliage): a table apart, since scenes()'s every
+// mesh is an opaque valid blocker that every method must shadow alike.
+std::span<const SceneEntry> translucent_scenes();
+
+// The entry named `name` in either table, or nullptr.
 const SceneEntry* find_scene(const std::string& name);
 
 }  // namespace samples
