@@ -126,6 +126,9 @@ if(SHADOWKIT_BUILD_RENDERER)
   # render -m asm: --asm-memory, the stats keys, --viz tiles.
   shadowkit_add_test(asm_cli_test SOURCES cli/asm_cli_test.cpp
     LIBS shadow geom test_support nlohmann_json::nlohmann_json)
+  # scene foliage, render -m dsm|rt --visibility, compare --visibility, the --dsm-* flags.
+  shadowkit_add_test(dsm_cli_test SOURCES cli/dsm_cli_test.cpp
+    LIBS shadow geom test_support nlohmann_json::nlohmann_json)
   # Renderer core (issue 4): headless context, shadow maps, stencil volumes vs rt.
   shadowkit_add_test(context_test SOURCES shadow/context_test.cpp LIBS shadow samples geom
     SANITIZE_SUBSET "Context.*:Registry.*:Renderer.*")
@@ -152,6 +155,12 @@ if(SHADOWKIT_BUILD_RENDERER)
   shadowkit_add_test(asm_test SOURCES shadow/asm_test.cpp LIBS shadow samples geom
     SANITIZE_SUBSET "Asm.StatsJsonHasTheAsmKeys:AsmTileTree.*")
   target_include_directories(asm_test PRIVATE ${PROJECT_SOURCE_DIR}/libshadow/src)
+  # Deep shadow maps and rt's transmittance: the compression's bound, sheets and cut-outs,
+  # the foliage goal against rt, the opaque scenes against sm, every light kind. The
+  # functions' unit tests read their header from libshadow/src.
+  shadowkit_add_test(dsm_test SOURCES shadow/dsm_test.cpp LIBS shadow samples geom
+    SANITIZE_SUBSET "DsmFunction.*:RtTransmittance.*:Dsm.StatsJsonHasTheDsmKeysAndTheMapIsKept")
+  target_include_directories(dsm_test PRIVATE ${PROJECT_SOURCE_DIR}/libshadow/src)
   # Irregular z-buffer (issue 7): the grid of lists, both back ends vs rt. Its unit tests
   # read the layout header from libshadow/src.
   shadowkit_add_test(irregular_zbuffer_test SOURCES shadow/irregular_zbuffer_test.cpp
