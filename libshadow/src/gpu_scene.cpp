@@ -274,9 +274,16 @@ geom::Result<GpuScene> GpuScene::create(const geom::PreparedScene& prepared, Cas
   SHADOWKIT_ASSERT(prepared.meshes.size() == scene.meshes.size());
   GpuScene out;
   out.kd = prepared.kd;
-  // The casters' alpha (rt's transmittance, dsm) reads their faces' materials and textures.
+  // The casters' alpha (rt's transmittance, dsm) reads their faces' materials and the
+  // textures of the semi-transparent ones (the others' pixels are not copied).
   out.blocker_scene.materials = scene.materials;
-  out.blocker_scene.images = scene.images;
+  out.blocker_scene.images.resize(scene.images.size());
+  for (const geom::Material& m : scene.materials) {
+    const uint32_t image = m.base_color_texture.image;
+    if (m.alpha_mode != geom::AlphaMode::kOpaque && image < scene.images.size()) {
+      out.blocker_scene.images[image] = scene.images[image];
+    }
+  }
   std::vector<SceneVertex> vertices;
   CasterTriangles triangles;
   std::vector<uint8_t> warned(scene.meshes.size(), 0);

@@ -84,7 +84,8 @@ class GpuScene {
   geom::KdSplitOptions kd;        // what Blocker::split was made with
   std::vector<Soup> soups;        // every other caster (none with Casters::kValid)
   // Every caster as a scene of world-space meshes (for rt and dsm), with the scene's
-  // materials and images: the face materials and uvs that the meshes keep give their alpha.
+  // materials and the images of the BLEND and MASK ones (the others left empty): the face
+  // materials and uvs that the meshes keep give their alpha.
   geom::Scene blocker_scene;
   geom::Bounds bounds;          // of everything
   geom::Bounds blocker_bounds;  // of every caster

@@ -9,18 +9,11 @@
 #include <utility>
 
 #include "geom/files.hpp"
+#include "geom/io.hpp"
 
-// stb's PNG writer lives in this file only; its decoder is libgeom's (io/images.cpp).
-#define STB_IMAGE_WRITE_IMPLEMENTATION
+// stb's PNG decoder and encoder are libgeom's (io/images.cpp): geom::encode_png.
 #define STBI_NO_STDIO  // we read files ourselves, so errors name the file
-#define STBI_WRITE_NO_STDIO
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#pragma GCC diagnostic ignored "-Wunused-function"
-#pragma GCC diagnostic ignored "-Wsign-compare"
 #include <stb/stb_image.h>
-#include <stb/stb_image_write.h>
-#pragma GCC diagnostic pop
 
 namespace shadow {
 namespace {
@@ -38,11 +31,6 @@ bool well_formed(const Image& image) {
   return image.width > 0 && image.height > 0 && image.channels >= 1 && image.channels <= 4 &&
          image.pixels.size() ==
              static_cast<size_t>(image.width) * static_cast<size_t>(image.height) * image.channels;
-}
-
-void append_bytes(void* context, void* data, int size) {
-  static_cast<std::string*>(context)->append(static_cast<const char*>(data),
-                                             static_cast<size_t>(size));
 }
 
 // RGBA of pixel i, whatever the channel count.
@@ -141,9 +129,9 @@ geom::Result<std::string> encode_png(const Image& image) {
                                   std::to_string(image.channels) + " with " +
                                   std::to_string(image.pixels.size()) + " bytes cannot be written"};
   }
-  std::string encoded;
-  if (!stbi_write_png_to_func(append_bytes, &encoded, image.width, image.height, image.channels,
-                              image.pixels.data(), image.width * image.channels)) {
+  std::string encoded =
+      geom::encode_png(image.width, image.height, image.channels, image.pixels.data());
+  if (encoded.empty()) {
     return geom::Error{.code = geom::ErrorCode::kIo, .message = "PNG encoding failed"};
   }
   return encoded;

@@ -10,19 +10,9 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "geom/io.hpp"
 #include "samples/scenes.hpp"
 #include "shapes.hpp"
-
-// stb's PNG writer, private to this file (static functions), for the generated texture.
-#define STB_IMAGE_WRITE_STATIC
-#define STB_IMAGE_WRITE_IMPLEMENTATION
-#define STBI_WRITE_NO_STDIO
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#pragma GCC diagnostic ignored "-Wunused-function"
-#pragma GCC diagnostic ignored "-Wsign-compare"
-#include <stb/stb_image_write.h>
-#pragma GCC diagnostic pop
 
 namespace samples {
 namespace {
@@ -38,11 +28,6 @@ geom::Mesh make_sheet(const std::string& name, uint32_t material) {
   for (uint32_t i : m.indices) m.uvs.push_back(uv[i]);
   m.face_materials = {material, material};
   return m;
-}
-
-void append_png(void* context, void* data, int size) {
-  static_cast<std::string*>(context)->append(static_cast<const char*>(data),
-                                             static_cast<size_t>(size));
 }
 
 // `size` x `size` RGBA leaves: green ellipses, alpha 255 inside and 0 outside, `leaves` per
@@ -65,7 +50,7 @@ geom::Image make_leaf_texture(int size, int leaves) {
       px[3] = inside ? 255 : 0;
     }
   }
-  stbi_write_png_to_func(append_png, &image.encoded, size, size, 4, image.rgba.data(), size * 4);
+  image.encoded = geom::encode_png(size, size, 4, image.rgba.data());
   return image;
 }
 

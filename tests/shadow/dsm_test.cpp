@@ -102,13 +102,11 @@ geom::Scene sheet_over_floor(geom::LightKind kind, geom::Material material, floa
   sheet.face_materials = {0, 0};
   scene.materials.push_back(material);
   add_mesh(scene, sheet);
-  geom::Light light;
-  light.kind = kind;
-  light.position = {0.0, 5.0, 0.0};
-  light.direction = {0.0, -1.0, 0.0};
-  light.outer_cone = 0.9;
-  light.inner_cone = 0.7;
-  scene.lights.push_back(light);
+  scene.lights.push_back({.kind = kind,
+                          .position = {0.0, 5.0, 0.0},
+                          .direction = {0.0, -1.0, 0.0},
+                          .inner_cone = 0.7,
+                          .outer_cone = 0.9});
   scene.cameras.push_back(look_at("overview", {0.0, 4.0, 3.5}, {0.0, 0.0, 0.0}));
   return scene;
 }
@@ -217,10 +215,7 @@ TEST_P(DsmLights, OpaqueScenesDifferFromRtNoMoreThanShadowMaps) {
   EXPECT_LE(dsm_total, sm_total);
 }
 
-INSTANTIATE_TEST_SUITE_P(AllKinds, DsmLights,
-                         ::testing::Values(geom::LightKind::kPoint, geom::LightKind::kSpot,
-                                           geom::LightKind::kDirectional),
-                         [](const auto& info) { return std::string(kind_name(info.param)); });
+INSTANTIATE_TEST_SUITE_P(AllKinds, DsmLights, every_light_kind(), LightKindName());
 
 // The goal at the defaults (768 texels, 10x10 samples, error 0.01): the foliage
 // scene's visibility within 0.02 RMS of rt's, in at most a quarter of the samples' memory.

@@ -37,6 +37,18 @@ inline const char* kind_name(geom::LightKind kind) {
   return geom::light_kind_name(kind);
 }
 
+// Every light kind as the values of a parameterised suite, named by kind_name:
+// INSTANTIATE_TEST_SUITE_P(AllKinds, Suite, every_light_kind(), LightKindName()).
+inline auto every_light_kind() {
+  return ::testing::Values(geom::LightKind::kPoint, geom::LightKind::kSpot,
+                           geom::LightKind::kDirectional);
+}
+struct LightKindName {
+  std::string operator()(const ::testing::TestParamInfo<geom::LightKind>& info) const {
+    return kind_name(info.param);
+  }
+};
+
 // One context for the whole test program; nullptr (with the reason) when none can be made.
 inline Context* shared_context(std::string* why = nullptr) {
   static std::optional<geom::Result<Context>> context;

@@ -41,6 +41,11 @@ struct LoadOptions {
 // error: its materials keep their factors.
 Result<Scene> load(const std::filesystem::path& path, const LoadOptions& options = {});
 
+// The PNG file's bytes of 8-bit pixels, `channels` (1..4) interleaved per pixel, row 0 the
+// top; empty when stb's encoder fails. The one PNG encoder (stb's, beside its decoder):
+// shadow::encode_png and the sample scenes' generated textures use it.
+std::string encode_png(int width, int height, int channels, const uint8_t* pixels);
+
 // Writes one mesh, format by extension: .obj, .ply (binary little endian), .off, .stl
 // (binary), .glb. Written to a temporary beside `path`, then renamed: a failed write
 // never leaves a partial file.

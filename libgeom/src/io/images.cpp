@@ -1,17 +1,27 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The images a scene's materials use: read from inside the scene's folder or from the file's
-// own buffers, bounded, checked and decoded with stb_image. stb's decoder lives here only.
+// own buffers, bounded, checked and decoded with stb_image; and PNG encoding with
+// stb_image_write. stb's decoder and encoder live here only.
 #define STB_IMAGE_IMPLEMENTATION
 #define STBI_ONLY_PNG
 #define STBI_ONLY_JPEG
 #define STBI_NO_STDIO  // bytes come through read_whole_file, so that every rule on files holds
 #include <stb/stb_image.h>
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#define STBI_WRITE_NO_STDIO
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+#pragma GCC diagnostic ignored "-Wunused-function"
+#pragma GCC diagnostic ignored "-Wsign-compare"
+#include <stb/stb_image_write.h>
+#pragma GCC diagnostic pop
 #include <tbb/parallel_for.h>
 
 #include <string>
 #include <vector>
 
 #include "geom/files.hpp"
+#include "geom/io.hpp"
 #include "geom/uri.hpp"
 #include "io/io_internal.hpp"
 
@@ -103,3 +113,23 @@ void read_used_images(Scene& scene, const std::map<int, std::string>& embedded,
 }
 
 }  // namespace geom::io
+
+namespace geom {
+
+namespace {
+void append_png_bytes(void* context, void* data, int size) {
+  static_cast<std::string*>(context)->append(static_cast<const char*>(data),
+                                             static_cast<size_t>(size));
+}
+}  // namespace
+
+std::string encode_png(int width, int height, int channels, const uint8_t* pixels) {
+  std::string encoded;
+  if (!stbi_write_png_to_func(append_png_bytes, &encoded, width, height, channels, pixels,
+                              width * channels)) {
+    return {};
+  }
+  return encoded;
+}
+
+}  // namespace geom
