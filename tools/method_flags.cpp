@@ -85,8 +85,8 @@ void add_method_flags(CLI::App& app, MethodFlags& flags) {
       ->check(CLI::Range(16, 4096))
       ->capture_default_str();
   app.add_option("--dsm-samples", flags.dsm_samples,
-                 "dsm: samples per texel side (regular grid): that many squared light rays per "
-                 "texel, averaged into its visibility function")
+                 "dsm: samples per texel side: that many squared light rays per texel (one per "
+                 "column, rows by the golden ratio), averaged into its visibility function")
       ->check(CLI::Range(1, 32))
       ->capture_default_str();
   app.add_option("--dsm-error", flags.dsm_error,

@@ -187,31 +187,27 @@ TEST_P(DsmLights, SheetVisibilityMatchesRt) {
 }
 
 // The opaque sample scenes' close views: dsm's mask differs from rt's in no more pixels than
-// sm's at the same resolution (measured: about half as many, its functions filtered over
-// the samples instead of one depth per texel), and is not far from sm's itself.
+// sm's at the same resolution (measured at 256 with 4x4 samples: 10-75% fewer on every view,
+// its functions filtered over the samples instead of one depth per texel). It is not equal to
+// sm's mask: they differ by about as many pixels as sm differs from rt.
 TEST_P(DsmLights, OpaqueScenesDifferFromRtNoMoreThanShadowMaps) {
   SHADOWKIT_REQUIRE_GL();
   size_t dsm_total = 0, sm_total = 0;
-  for (const samples::SceneEntry& entry : samples::scenes()) {
-    const std::string view = std::string(entry.name) + "_" + kind_name(GetParam()) + "_close";
-    SCOPED_TRACE(view);
-    const geom::Scene scene = entry.make(GetParam());
-    auto renderer = Renderer::create(*shared_context(), scene);
-    ASSERT_TRUE(renderer.ok()) << renderer.error().to_string();
-    auto frame = make_frame(scene, {.width = kWidth, .height = kHeight, .camera = "close"});
-    ASSERT_TRUE(frame.ok());
-    const RenderResult rt = render_or_die(*renderer, *frame, "rt");
-    const RenderResult sm = render_or_die(*renderer, *frame, "sm", {.shadow_map_size = 256});
-    const RenderResult dsm = render_or_die(*renderer, *frame, "dsm", small_dsm(256, 4));
+  auto visit = [&](const std::string&, Renderer& renderer, const Frame& frame,
+                   const std::string& view) {
+    const RenderResult rt = render_or_die(renderer, frame, "rt");
+    const RenderResult sm = render_or_die(renderer, frame, "sm", {.shadow_map_size = 256});
+    const RenderResult dsm = render_or_die(renderer, frame, "dsm", small_dsm(256, 4));
     const size_t sm_differing = differing_pixels(sm.mask, rt.mask);
     const size_t dsm_differing = differing_pixels(dsm.mask, rt.mask);
-    std::printf("  %-24s sm256 %4zu  dsm256 %4zu differing from rt, %4zu from sm\n", view.c_str(),
+    std::printf("  %-26s sm256 %4zu  dsm256 %4zu differing from rt, %4zu from sm\n", view.c_str(),
                 sm_differing, dsm_differing, differing_pixels(dsm.mask, sm.mask));
     if (dsm_differing > sm_differing) dump_masks(view + "_dsm", dsm.mask, rt.mask);
     EXPECT_LE(dsm_differing, sm_differing + kWidth * kHeight / 500);
     dsm_total += dsm_differing;
     sm_total += sm_differing;
-  }
+  };
+  for_each_sample_view(GetParam(), visit, "close");
   EXPECT_LE(dsm_total, sm_total);
 }
 

@@ -163,17 +163,18 @@ inline double stats_extra(const Stats& stats, const std::string& key) {
   return -1.0;
 }
 
-// Every sample scene made with `kind`, uploaded once, and each of its cameras at the test
-// size: visit(scene_name, renderer, frame, view_name), view_name "scene_kind_camera".
-// Failures carry the scene and camera.
+// Every sample scene made with `kind`, uploaded once, and each of its cameras (or only the
+// one named `only_camera`) at the test size: visit(scene_name, renderer, frame, view_name),
+// view_name "scene_kind_camera". Failures carry the scene and camera.
 template <class Visit>
-void for_each_sample_view(geom::LightKind kind, Visit visit) {
+void for_each_sample_view(geom::LightKind kind, Visit visit, const std::string& only_camera = {}) {
   for (const samples::SceneEntry& entry : samples::scenes()) {
     SCOPED_TRACE(std::string(entry.name) + "/" + kind_name(kind));
     const geom::Scene scene = entry.make(kind);
     auto renderer = Renderer::create(*shared_context(), scene);
     ASSERT_TRUE(renderer.ok()) << renderer.error().to_string();
     for (const geom::Camera& camera : scene.cameras) {
+      if (!only_camera.empty() && camera.name != only_camera) continue;
       SCOPED_TRACE(camera.name);
       auto frame = make_frame(scene, {.width = kWidth, .height = kHeight, .camera = camera.name});
       ASSERT_TRUE(frame.ok());

@@ -11,6 +11,7 @@
 // across frames. The compressed functions go to the GPU as two SSBOs (per texel an offset and
 // a count, then (depth, transmittance) pairs), and the shading pass evaluates them at each
 // pixel's depth, bilinearly filtered over the four nearest texels (deep_lookup.glsl).
+#include <algorithm>
 #include <chrono>
 #include <exception>
 #include <memory>
@@ -70,7 +71,10 @@ class DeepShadowMap final : public Method {
                                    .error = options_.dsm_error});
       build_ms_ = ms_since(start);
       stats.cpu_ms.emplace_back("dsm_build", build_ms_);
-      upload();
+      if (geom::Status uploaded = upload(); !uploaded) {
+        map_ = {};
+        return uploaded;
+      }
       views_ = views.clip_from_world;
     }
     const auto start = std::chrono::steady_clock::now();
@@ -87,9 +91,23 @@ class DeepShadowMap final : public Method {
   }
 
  private:
-  void upload() {
+  // Errors: a buffer larger than the driver's largest shader storage block (llvmpipe's is
+  // 128 MiB: the foliage scene's spot light at the defaults needs 80).
+  geom::Status upload() {
+    GLint64 limit = 0;
+    glGetInteger64v(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &limit);
+    const size_t largest = std::max(map_.texels.size() * sizeof(glm::uvec2),
+                                    map_.vertices.size() * sizeof(deep::Vertex));
+    if (limit > 0 && largest > static_cast<size_t>(limit)) {
+      return geom::Error{
+          .code = geom::ErrorCode::kUnsupported,
+          .message = "the deep shadow map needs a buffer of " + std::to_string(largest >> 20) +
+                     " MiB, more than this driver's " + std::to_string(limit >> 20) +
+                     " MiB shader storage blocks: lower --dsm-size or raise --dsm-error"};
+    }
     texels_ = gl::make_buffer(map_.texels.data(), map_.texels.size() * sizeof(glm::uvec2));
     vertices_ = gl::make_buffer(map_.vertices.data(), map_.vertices.size() * sizeof(deep::Vertex));
+    return {};
   }
 
   void bind(const gl::Program& program) const {
