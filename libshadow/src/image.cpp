@@ -2,24 +2,18 @@
 #include "shadow/image.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <string>
 #include <string_view>
 #include <utility>
 
 #include "geom/files.hpp"
+#include "geom/io.hpp"
 
-// stb's PNG writer lives in this file only; its decoder is libgeom's (io/images.cpp).
-#define STB_IMAGE_WRITE_IMPLEMENTATION
+// stb's PNG decoder and encoder are libgeom's (io/images.cpp): geom::encode_png.
 #define STBI_NO_STDIO  // we read files ourselves, so errors name the file
-#define STBI_WRITE_NO_STDIO
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#pragma GCC diagnostic ignored "-Wunused-function"
-#pragma GCC diagnostic ignored "-Wsign-compare"
 #include <stb/stb_image.h>
-#include <stb/stb_image_write.h>
-#pragma GCC diagnostic pop
 
 namespace shadow {
 namespace {
@@ -37,11 +31,6 @@ bool well_formed(const Image& image) {
   return image.width > 0 && image.height > 0 && image.channels >= 1 && image.channels <= 4 &&
          image.pixels.size() ==
              static_cast<size_t>(image.width) * static_cast<size_t>(image.height) * image.channels;
-}
-
-void append_bytes(void* context, void* data, int size) {
-  static_cast<std::string*>(context)->append(static_cast<const char*>(data),
-                                             static_cast<size_t>(size));
 }
 
 // RGBA of pixel i, whatever the channel count.
@@ -67,6 +56,38 @@ void rgba(const Image& image, size_t i, int out[4]) {
 
 Image to_image(const Mask& mask) {
   return Image{.width = mask.width, .height = mask.height, .channels = 1, .pixels = mask.pixels};
+}
+
+Image to_image(const VisibilityImage& visibility) {
+  Image image{.width = visibility.width, .height = visibility.height, .channels = 1};
+  image.pixels.resize(visibility.values.size());
+  for (size_t i = 0; i < image.pixels.size(); ++i) {
+    image.pixels[i] =
+        static_cast<uint8_t>(std::lround(std::clamp(visibility.values[i], 0.0f, 1.0f) * 255.0f));
+  }
+  return image;
+}
+
+VisibilityImage to_visibility(const Image& image) {
+  VisibilityImage out{.width = image.width, .height = image.height};
+  out.values.resize(static_cast<size_t>(image.width) * image.height);
+  for (size_t i = 0; i < out.values.size(); ++i) {
+    out.values[i] = static_cast<float>(image.pixels[i * image.channels]) / 255.0f;
+  }
+  return out;
+}
+
+VisibilityError visibility_error(const VisibilityImage& a, const VisibilityImage& b) {
+  SHADOWKIT_ASSERT(a.values.size() == b.values.size());
+  VisibilityError error{.pixel_count = a.values.size()};
+  double sum = 0.0;
+  for (size_t i = 0; i < a.values.size(); ++i) {
+    const double d = std::abs(static_cast<double>(a.values[i]) - b.values[i]);
+    sum += d * d;
+    error.max = std::max(error.max, d);
+  }
+  if (!a.values.empty()) error.rms = std::sqrt(sum / static_cast<double>(a.values.size()));
+  return error;
 }
 
 geom::Result<Image> read_png(const std::filesystem::path& path) {
@@ -108,9 +129,9 @@ geom::Result<std::string> encode_png(const Image& image) {
                                   std::to_string(image.channels) + " with " +
                                   std::to_string(image.pixels.size()) + " bytes cannot be written"};
   }
-  std::string encoded;
-  if (!stbi_write_png_to_func(append_bytes, &encoded, image.width, image.height, image.channels,
-                              image.pixels.data(), image.width * image.channels)) {
+  std::string encoded =
+      geom::encode_png(image.width, image.height, image.channels, image.pixels.data());
+  if (encoded.empty()) {
     return geom::Error{.code = geom::ErrorCode::kIo, .message = "PNG encoding failed"};
   }
   return encoded;

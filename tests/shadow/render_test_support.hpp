@@ -37,6 +37,18 @@ inline const char* kind_name(geom::LightKind kind) {
   return geom::light_kind_name(kind);
 }
 
+// Every light kind as the values of a parameterised suite, named by kind_name:
+// INSTANTIATE_TEST_SUITE_P(AllKinds, Suite, every_light_kind(), LightKindName()).
+inline auto every_light_kind() {
+  return ::testing::Values(geom::LightKind::kPoint, geom::LightKind::kSpot,
+                           geom::LightKind::kDirectional);
+}
+struct LightKindName {
+  std::string operator()(const ::testing::TestParamInfo<geom::LightKind>& info) const {
+    return kind_name(info.param);
+  }
+};
+
 // One context for the whole test program; nullptr (with the reason) when none can be made.
 inline Context* shared_context(std::string* why = nullptr) {
   static std::optional<geom::Result<Context>> context;
@@ -151,17 +163,18 @@ inline double stats_extra(const Stats& stats, const std::string& key) {
   return -1.0;
 }
 
-// Every sample scene made with `kind`, uploaded once, and each of its cameras at the test
-// size: visit(scene_name, renderer, frame, view_name), view_name "scene_kind_camera".
-// Failures carry the scene and camera.
+// Every sample scene made with `kind`, uploaded once, and each of its cameras (or only the
+// one named `only_camera`) at the test size: visit(scene_name, renderer, frame, view_name),
+// view_name "scene_kind_camera". Failures carry the scene and camera.
 template <class Visit>
-void for_each_sample_view(geom::LightKind kind, Visit visit) {
+void for_each_sample_view(geom::LightKind kind, Visit visit, const std::string& only_camera = {}) {
   for (const samples::SceneEntry& entry : samples::scenes()) {
     SCOPED_TRACE(std::string(entry.name) + "/" + kind_name(kind));
     const geom::Scene scene = entry.make(kind);
     auto renderer = Renderer::create(*shared_context(), scene);
     ASSERT_TRUE(renderer.ok()) << renderer.error().to_string();
     for (const geom::Camera& camera : scene.cameras) {
+      if (!only_camera.empty() && camera.name != only_camera) continue;
       SCOPED_TRACE(camera.name);
       auto frame = make_frame(scene, {.width = kWidth, .height = kHeight, .camera = camera.name});
       ASSERT_TRUE(frame.ok());
