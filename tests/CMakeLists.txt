@@ -32,8 +32,8 @@ add_dependencies(test_support shadowkit)
 shadowkit_add_test(check_cli_test SOURCES cli/check_cli_test.cpp
   LIBS test_support nlohmann_json::nlohmann_json LABELS parse)
 
-shadowkit_add_test(repair_test SOURCES geom/repair_test.cpp LIBS geom test_meshes)
-shadowkit_add_test(isolated_test SOURCES geom/isolated_test.cpp LIBS geom)
+shadowkit_add_test(repair_test SOURCES geom/repair_test.cpp LIBS geom test_meshes test_support)
+shadowkit_add_test(isolated_test SOURCES geom/isolated_test.cpp LIBS geom test_support)
 target_include_directories(isolated_test PRIVATE ${PROJECT_SOURCE_DIR}/libgeom/src)
 shadowkit_add_test(repair_corpus_test SOURCES geom/repair_corpus_test.cpp
   LIBS geom test_support LABELS parse)

@@ -6,6 +6,7 @@
 #include <csignal>
 #include <thread>
 
+#include "support/sanitizer.hpp"
 #include "sys/isolated.hpp"
 
 namespace {
@@ -63,10 +64,11 @@ TEST(Isolated, TheTraceNamesHowAndWhereTheWorkEnded) {
       },
       30);
   EXPECT_EQ(crashed.end, End::kCrashed);
-  EXPECT_EQ(crashed.signal, SIGSEGV);
+  EXPECT_EQ(crashed.signal, testing_support::segv_as_seen());
   EXPECT_EQ(crashed.last_step, "the step that crashes");
   EXPECT_FALSE(crashed.bytes.has_value());
-  EXPECT_NE(geom::sys::describe(crashed, 30).find("SIGSEGV"), std::string::npos);
+  EXPECT_NE(geom::sys::describe(crashed, 30).find(testing_support::segv_name_as_seen()),
+            std::string::npos);
 
   const auto late = geom::sys::run_isolated_traced(
       []() -> std::optional<Bytes> {

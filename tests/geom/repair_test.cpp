@@ -15,6 +15,7 @@
 
 #include "geom/repair.hpp"
 #include "geom/validate.hpp"
+#include "support/sanitizer.hpp"
 #include "test_meshes.hpp"
 
 namespace {
@@ -465,8 +466,10 @@ TEST(Repair, ACrashInsideAStepIsAReportedFailure) {
   ::unsetenv("SHADOWKIT_CRASH_AT_STEP");
   EXPECT_EQ(crashed.failed_step, "fill_holes");
   EXPECT_FALSE(crashed.valid_blocker);
-  EXPECT_NE(crashed.reason.find("'fill_holes' crashed (signal 11, SIGSEGV)"), std::string::npos)
-      << crashed.reason;
+  const std::string crash = "'fill_holes' crashed (signal " +
+                            std::to_string(testing_support::segv_as_seen()) + ", " +
+                            testing_support::segv_name_as_seen() + ")";
+  EXPECT_NE(crashed.reason.find(crash), std::string::npos) << crashed.reason;
   EXPECT_EQ(crashed.mesh.positions, open.positions);
   EXPECT_EQ(crashed.mesh.indices, open.indices);
   const RepairResult again = geom::repair(open);
