@@ -288,9 +288,15 @@ std::vector<ReceiverTile> receiver_tiles(const geom::Mesh& mesh, double cell, in
     points.erase(std::unique(points.begin(), points.end()), points.end());
     return points;
   };
+  // Cell counts and indices are clamped as doubles before they become ints: a flat side of
+  // the box (a plane receiver) divides 0 by 0, and a NaN or an infinity cast to int is
+  // undefined (UBSan found it on a planar glTF model).
+  auto clamped = [](double value, int lo, int hi) {
+    return std::isnan(value) ? lo : static_cast<int>(std::clamp(value, double(lo), double(hi)));
+  };
   glm::ivec3 n(1);
   for (int k = 0; k < 3; ++k) {
-    n[k] = std::clamp(static_cast<int>(std::ceil((box.max[k] - box.min[k]) / cell)), 1, max_cells);
+    n[k] = clamped(std::ceil((box.max[k] - box.min[k]) / cell), 1, max_cells);
   }
   if (n == glm::ivec3(1)) return {{box, unique(mesh.positions)}};
   const glm::dvec3 size = (box.max - box.min) / glm::dvec3(n);
@@ -299,7 +305,7 @@ std::vector<ReceiverTile> receiver_tiles(const geom::Mesh& mesh, double cell, in
   const size_t per_cell = planes ? std::max<size_t>(planes->planes.size(), 1) : 1;
   std::vector<ReceiverTile> cells(static_cast<size_t>(n.x) * n.y * n.z * per_cell);
   auto cell_of = [&](double x, int k) {
-    return std::clamp(static_cast<int>(std::floor((x - box.min[k]) / size[k])), 0, n[k] - 1);
+    return n[k] == 1 ? 0 : clamped(std::floor((x - box.min[k]) / size[k]), 0, n[k] - 1);
   };
   for (size_t t = 0; t < mesh.face_count(); ++t) {
     const std::vector<glm::dvec3> triangle = {mesh.positions[mesh.indices[3 * t]],
