@@ -157,9 +157,8 @@ TEST_F(BenchCli, SmRunsOncePerShadowMapSizeAndRtIsNotARun) {
 // asm runs once per --shadow-map size with the memory of that map (its six cube faces for the
 // cubes' point light), for Figure 8's error against memory.
 TEST_F(BenchCli, AsmRunsOncePerShadowMapSizeWithItsMemory) {
-  const CliResult r =
-      run_cli({"bench", scene(), "--size", "96x72", "--frames", "1", "--methods", "asm",
-               "--shadow-map", "64,128", "--out", path("asm"), "--json"});
+  const CliResult r = run_cli({"bench", scene(), "--size", "96x72", "--frames", "1", "--methods",
+                               "asm", "--shadow-map", "64,128", "--out", path("asm"), "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json d = json::parse(r.out);
   ASSERT_EQ(d["runs"].size(), 2u) << d.dump(1);
