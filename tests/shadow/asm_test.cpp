@@ -70,10 +70,7 @@ TEST_P(AsmLights, SampleScenesDifferFromReferenceNoMoreThanTheShadowMap) {
   EXPECT_LE(asm_total, sm_total);
 }
 
-INSTANTIATE_TEST_SUITE_P(AllKinds, AsmLights,
-                         ::testing::Values(geom::LightKind::kPoint, geom::LightKind::kSpot,
-                                           geom::LightKind::kDirectional),
-                         [](const auto& info) { return std::string(kind_name(info.param)); });
+INSTANTIATE_TEST_SUITE_P(AllKinds, AsmLights, every_light_kind(), LightKindName());
 
 // A static view refined one level per frame: the memory grows and the error does not, until
 // the tree converges within the cap; every frame's error is reported.

@@ -231,10 +231,7 @@ TEST_P(CcVolumeLights, ZPassGroupCountsAsZFail) {
   RecordProperty("differing_pixels_zpass", std::to_string(differing));
 }
 
-INSTANTIATE_TEST_SUITE_P(AllKinds, CcVolumeLights,
-                         ::testing::Values(geom::LightKind::kPoint, geom::LightKind::kSpot,
-                                           geom::LightKind::kDirectional),
-                         [](const auto& info) { return std::string(kind_name(info.param)); });
+INSTANTIATE_TEST_SUITE_P(AllKinds, CcVolumeLights, every_light_kind(), LightKindName());
 
 // The same Renderer (so the same cc method object and its sweep-and-prune) over frames whose
 // camera and light move a little: the incremental overlap path must stay exact.

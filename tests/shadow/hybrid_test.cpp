@@ -93,10 +93,7 @@ TEST_P(HybridLights, MatchesRayTracedReferenceAndZFail) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllKinds, HybridLights,
-                         ::testing::Values(geom::LightKind::kPoint, geom::LightKind::kSpot,
-                                           geom::LightKind::kDirectional),
-                         [](const auto& info) { return std::string(kind_name(info.param)); });
+INSTANTIATE_TEST_SUITE_P(AllKinds, HybridLights, every_light_kind(), LightKindName());
 
 // Every sample scene, light kind and camera. The volumes must decide their pixels as z-fail
 // does (up to 0.05%: ties where the compute test and the GL rasterizer part ways). The map

@@ -244,10 +244,7 @@ TEST_P(IzbLights, EverySampleSceneMatchesRayTracedReference) {
   EXPECT_GT(shadowed_total, 1000u);  // the scenes do cast shadows, so the test can fail
 }
 
-INSTANTIATE_TEST_SUITE_P(AllKinds, IzbLights,
-                         ::testing::Values(geom::LightKind::kPoint, geom::LightKind::kSpot,
-                                           geom::LightKind::kDirectional),
-                         [](const auto& info) { return std::string(kind_name(info.param)); });
+INSTANTIATE_TEST_SUITE_P(AllKinds, IzbLights, every_light_kind(), LightKindName());
 
 double value(const std::vector<std::pair<std::string, double>>& table, const std::string& key) {
   for (const auto& [name, v] : table) {

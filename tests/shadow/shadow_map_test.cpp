@@ -47,10 +47,7 @@ TEST_P(ShadowMapLights, DifferencesFromReferencePerResolution) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllKinds, ShadowMapLights,
-                         ::testing::Values(geom::LightKind::kPoint, geom::LightKind::kSpot,
-                                           geom::LightKind::kDirectional),
-                         [](const auto& info) { return std::string(kind_name(info.param)); });
+INSTANTIATE_TEST_SUITE_P(AllKinds, ShadowMapLights, every_light_kind(), LightKindName());
 
 TEST(ShadowMap, SampleScenesReportedAgainstReference) {
   SHADOWKIT_REQUIRE_GL();

@@ -74,10 +74,7 @@ TEST_P(StencilVolumeLights, MatchesRayTracedReference) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllKinds, StencilVolumeLights,
-                         ::testing::Values(geom::LightKind::kPoint, geom::LightKind::kSpot,
-                                           geom::LightKind::kDirectional),
-                         [](const auto& info) { return std::string(kind_name(info.param)); });
+INSTANTIATE_TEST_SUITE_P(AllKinds, StencilVolumeLights, every_light_kind(), LightKindName());
 
 // Everitt-Kilgard's point: z-fail counts behind the surface, so a near plane inside a
 // volume does not matter. z-pass misses the entry face there; this documents that it does.
