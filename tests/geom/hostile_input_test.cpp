@@ -113,6 +113,34 @@ TEST_F(HostileInput, BufferInsideTheSceneFolderLoads) {
   }
 }
 
+// Materials whose base colour cannot be read (an index past the file's arrays, a factor
+// outside [0, 1], which rt and dsm would multiply into the light) are refused by name.
+TEST_F(HostileInput, MaterialsThatNameNothingOrOverflowAreRefused) {
+  write_file(dir_ / "scene" / "tri.bin", triangle_bytes());
+  const std::string base = scene_json(external_buffer("tri.bin"));
+  auto with = [&](const std::string& materials) {
+    std::string text = base;
+    text.replace(text.find(R"("meshes": [)"), 0, materials + ", ");
+    return scene("material.gltf", text);
+  };
+  const std::pair<std::string, std::string> cases[] = {
+      {R"("materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 99}}}])",
+       "baseColorTexture 99 out of range (0 textures)"},
+      {R"("materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+          "textures": [{"source": 5}])",
+       "texture 0 names image 5 out of range"},
+      {R"("materials": [{"pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, -5]}}])",
+       "baseColorFactor outside [0, 1]"}};
+  for (const auto& [materials, why] : cases) {
+    SCOPED_TRACE(materials);
+    const fs::path file = with(materials);
+    expect_refused(geom::load(file), file, "material 0: " + why);
+  }
+  const fs::path fine =
+      with(R"("materials": [{"pbrMetallicRoughness": {"baseColorFactor": [1, 0.5, 0, 0.25]}}])");
+  ASSERT_TRUE(geom::load(fine).ok());
+}
+
 TEST_F(HostileInput, AbsoluteUrisAndSchemesAreRefused) {
   expect_refused(geom::load(scene("abs.gltf", scene_json(external_buffer("/etc/passwd")))),
                  dir_ / "scene" / "abs.gltf", "absolute path");

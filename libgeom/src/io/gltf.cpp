@@ -394,8 +394,41 @@ std::set<int> shared_position_accessors(const tinygltf::Model& model) {
   return shared;
 }
 
+// What makes a material's base colour unreadable: a texture, image or sampler index outside
+// the file's arrays, or a factor outside [0, 1] (dsm and rt multiply its alpha into the light
+// passing through), as glTF 2.0 defines them; nullopt when it is sound.
+std::optional<std::string> bad_base_color(const tinygltf::Model& model,
+                                          const tinygltf::Material& gm) {
+  const auto& pbr = gm.pbrMetallicRoughness;
+  for (double c : pbr.baseColorFactor) {
+    if (!(c >= 0.0 && c <= 1.0)) return "baseColorFactor outside [0, 1]";
+  }
+  const int t = pbr.baseColorTexture.index;
+  if (t < 0) return std::nullopt;
+  if (static_cast<size_t>(t) >= model.textures.size()) {
+    return "baseColorTexture " + std::to_string(t) + " out of range (" +
+           std::to_string(model.textures.size()) + " textures)";
+  }
+  const tinygltf::Texture& texture = model.textures[t];
+  if (texture.source >= 0 && static_cast<size_t>(texture.source) >= model.images.size()) {
+    return "texture " + std::to_string(t) + " names image " + std::to_string(texture.source) +
+           " out of range (" + std::to_string(model.images.size()) + " images)";
+  }
+  if (texture.sampler >= 0 && static_cast<size_t>(texture.sampler) >= model.samplers.size()) {
+    return "texture " + std::to_string(t) + " names sampler " + std::to_string(texture.sampler) +
+           " out of range (" + std::to_string(model.samplers.size()) + " samplers)";
+  }
+  return std::nullopt;
+}
+
 // glTF materials, textures and samplers (image pixels come later: read_used_images).
-void read_materials(const tinygltf::Model& model, Scene& scene) {
+Status read_materials(const Context& ctx, Scene& scene) {
+  const tinygltf::Model& model = ctx.model;
+  for (size_t mi = 0; mi < model.materials.size(); ++mi) {
+    if (std::optional<std::string> why = bad_base_color(model, model.materials[mi])) {
+      return ctx.error(ErrorCode::kFormat, "material " + std::to_string(mi), *why);
+    }
+  }
   for (const tinygltf::Image& gi : model.images) {
     Image image;
     image.name = gi.name;
@@ -435,6 +468,7 @@ void read_materials(const tinygltf::Model& model, Scene& scene) {
     }
     scene.materials.push_back(std::move(m));
   }
+  return {};
 }
 
 // The bytes of every image stored in the file itself: bufferView images from the buffers,
@@ -759,7 +793,7 @@ Result<Scene> read_gltf(const std::filesystem::path& path, const LoadOptions& op
     Status status = read_mesh(ctx, mi, shared_positions, scene.meshes[mi], scene.warnings);
     if (!status) return status.error();
   }
-  read_materials(model, scene);
+  if (Status materials = read_materials(ctx, scene); !materials) return materials.error();
   if (options.images != ImageData::kNone) {
     read_used_images(scene, embedded_images(model, std::move(data_uri_images.bytes)), path,
                      options.images);
