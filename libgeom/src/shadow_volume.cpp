@@ -12,6 +12,8 @@
 #include "geom/shadow_volume.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -82,36 +84,89 @@ void build_caps(const Mesh& mesh, const SilhouetteEdges& silhouette, uint32_t sh
 
 }  // namespace
 
-std::vector<glm::vec4> infinite_volume_positions(const Mesh& mesh, glm::dvec4 light_object) {
+std::optional<VolumeEnd> volume_end(const Bounds& caster, const Bounds& receivers,
+                                    glm::dvec4 light) {
+  if (caster.empty()) return std::nullopt;
+  const bool directional = light.w == 0.0;
+  const glm::dvec3 l = directional ? glm::dvec3(light) : glm::dvec3(light) / light.w;
+  glm::dvec3 axis = directional ? -l : caster.center() - l;
+  const double axis_length = glm::length(axis);
+  if (!(axis_length > 0.0) || !std::isfinite(axis_length)) return std::nullopt;
+  axis /= axis_length;
+  const VolumeEnd unit{.depth = light_depth(light, axis)};
+  // Within 75 degrees of the axis: an extruded vertex lands at most 1 / cos(75) ~ 3.9 times
+  // the end plane's distance from the light.
+  constexpr double kMinCosine = 0.2588;
+  double largest = -std::numeric_limits<double>::infinity();
+  double smallest = std::numeric_limits<double>::infinity();
+  for (const Bounds* box : {&caster, &receivers}) {
+    if (box->empty()) continue;
+    for (int corner = 0; corner < 8; ++corner) {
+      const glm::dvec3 p((corner & 1) ? box->max.x : box->min.x,
+                         (corner & 2) ? box->max.y : box->min.y,
+                         (corner & 4) ? box->max.z : box->min.z);
+      const double z = unit.depth.z(p);
+      if (box == &caster && !directional && !(z > kMinCosine * glm::length(p - l))) {
+        return std::nullopt;
+      }
+      largest = std::max(largest, z);
+      smallest = std::min(smallest, z);
+    }
+  }
+  // Past the last receiver by a margin, so that no receiving surface meets the far cap.
+  VolumeEnd end = unit;
+  end.far = largest + 1e-3 * (largest - smallest) + 1e-9 * std::abs(largest);
+  if (!std::isfinite(end.far)) return std::nullopt;
+  return end;
+}
+
+std::vector<glm::vec4> volume_positions(const Mesh& mesh, glm::dvec4 light_object,
+                                        const std::optional<VolumeEnd>& end) {
   const uint32_t n = uint32_t(mesh.positions.size());
+  const bool apex = volume_has_apex(light_object, end);
   const bool directional = light_object.w == 0.0;
-  const glm::dvec3 light(light_object);
-  std::vector<glm::vec4> out(directional ? n + 1 : 2 * size_t(n));
+  const glm::dvec3 light =
+      directional ? glm::dvec3(light_object) : glm::dvec3(light_object) / light_object.w;
+  // A directional light's rays run along d = -l; depth grows by dot(axis, d) along them.
+  const glm::dvec3 d = -glm::dvec3(light_object);
+  const double rate = end ? glm::dot(end->depth.axis, d) : 0.0;
+  const double zl = end && !directional ? end->depth.z(light) : 0.0;
+  std::vector<glm::vec4> out(apex ? n + 1 : 2 * size_t(n));
   const glm::dvec3* p = mesh.positions.data();
   glm::vec4* q = out.data();
-  tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n, 16384),
-                    [&](const tbb::blocked_range<uint32_t>& r) {
-                      for (uint32_t v = r.begin(); v != r.end(); ++v) {
-                        q[v] = glm::vec4(glm::vec3(p[v]), 1.0f);
-                        // Extrusion direction computed in double, then rounded once.
-                        if (!directional) q[n + v] = glm::vec4(glm::vec3(p[v] - light), 0.0f);
-                      }
-                    });
-  if (directional) q[n] = glm::vec4(glm::vec3(-light), 0.0f);
+  tbb::parallel_for(
+      tbb::blocked_range<uint32_t>(0, n, 16384), [&](const tbb::blocked_range<uint32_t>& r) {
+        for (uint32_t v = r.begin(); v != r.end(); ++v) {
+          q[v] = glm::vec4(glm::vec3(p[v]), 1.0f);
+          if (apex) continue;
+          // Extrusions computed in double, then rounded once.
+          if (!end) {
+            q[n + v] = glm::vec4(glm::vec3(p[v] - glm::dvec3(light_object)), 0.0f);
+          } else if (directional) {
+            const double z = end->depth.z(p[v]);
+            q[n + v] = glm::vec4(glm::vec3(p[v] + d * ((end->far - z) / rate)), 1.0f);
+          } else {
+            const double dz = end->depth.z(p[v]) - zl;
+            q[n + v] = glm::vec4(glm::vec3(light + (p[v] - light) * ((end->far - zl) / dz)), 1.0f);
+          }
+        }
+      });
+  if (apex) q[n] = glm::vec4(glm::vec3(-light_object), 0.0f);
   return out;
 }
 
 VolumeGeometry build_shadow_volume(const Mesh& mesh, const EdgeAdjacency& adjacency,
-                                   const SilhouetteEdges& silhouette, glm::dvec4 light_object) {
+                                   const SilhouetteEdges& silhouette, glm::dvec4 light_object,
+                                   const std::optional<VolumeEnd>& end) {
   (void)adjacency;  // the silhouette already carries the oriented edges
   VolumeGeometry out;
   const uint32_t n = uint32_t(mesh.positions.size());
-  const bool directional = light_object.w == 0.0;
-  out.positions = infinite_volume_positions(mesh, light_object);
+  const bool apex = volume_has_apex(light_object, end);
+  out.positions = volume_positions(mesh, light_object, end);
 
-  out.side_indices.reserve(silhouette.edges.size() * (directional ? 3 : 6));
+  out.side_indices.reserve(silhouette.edges.size() * (apex ? 3 : 6));
   for (const SilhouetteEdge& s : silhouette.edges) {
-    if (directional) {
+    if (apex) {
       push_triangle(out.side_indices, s.v0, s.v1, n);
     } else {
       push_triangle(out.side_indices, s.v0, s.v1, s.v1 + n);
@@ -120,11 +175,12 @@ VolumeGeometry build_shadow_volume(const Mesh& mesh, const EdgeAdjacency& adjace
   }
 
   // An open caster has no back-facing faces covering its shadow: close the volume with the
-  // lit faces themselves, reversed, at infinity. A directional back cap would have zero area.
-  build_caps(mesh, silhouette, n,
-             directional ? BackCap::kNone
-                         : (silhouette.open ? BackCap::kLitFacesReversed : BackCap::kUnlitFaces),
-             out);
+  // lit faces themselves, reversed, at the far end. A directional back cap at infinity would
+  // have zero area.
+  build_caps(
+      mesh, silhouette, n,
+      apex ? BackCap::kNone : (silhouette.open ? BackCap::kLitFacesReversed : BackCap::kUnlitFaces),
+      out);
   return out;
 }
 

@@ -80,7 +80,7 @@ void push_triangle(std::vector<uint32_t>& out, uint32_t a, uint32_t b, uint32_t 
 // Side triangles of the edges [begin, end): per unit of multiplicity one quad running
 // against the turned faces (as build_shadow_volume's sides run against the lit faces).
 void append_sides(const SoupEdges& edges, std::span<const int8_t> turn, size_t begin, size_t end,
-                  uint32_t n, bool directional, std::vector<uint32_t>& out) {
+                  uint32_t n, bool apex, std::vector<uint32_t>& out) {
   for (size_t e = begin; e < end; ++e) {
     const int m = edge_multiplicity(edges, turn, e);
     if (m == 0) continue;
@@ -88,7 +88,7 @@ void append_sides(const SoupEdges& edges, std::span<const int8_t> turn, size_t b
     const uint32_t a = m > 0 ? edges.v1[e] : edges.v0[e];
     const uint32_t b = m > 0 ? edges.v0[e] : edges.v1[e];
     for (int k = std::abs(m); k > 0; --k) {
-      if (directional) {
+      if (apex) {
         push_triangle(out, a, b, n);
       } else {
         push_triangle(out, a, b, b + n);
@@ -101,11 +101,12 @@ void append_sides(const SoupEdges& edges, std::span<const int8_t> turn, size_t b
 }  // namespace
 
 VolumeGeometry build_soup_shadow_volume(const Mesh& mesh, const SoupEdges& edges,
-                                        glm::dvec4 light_object) {
+                                        glm::dvec4 light_object,
+                                        const std::optional<VolumeEnd>& end) {
   VolumeGeometry out;
   const uint32_t n = static_cast<uint32_t>(mesh.positions.size());
-  const bool directional = light_object.w == 0.0;
-  out.positions = infinite_volume_positions(mesh, light_object);
+  const bool apex = volume_has_apex(light_object, end);
+  out.positions = volume_positions(mesh, light_object, end);
   const std::vector<int8_t> turn = turn_faces_to_light(mesh, light_object);
 
   // Sides per fixed chunk of edges, concatenated in order: deterministic whatever the threads.
@@ -113,8 +114,8 @@ VolumeGeometry build_soup_shadow_volume(const Mesh& mesh, const SoupEdges& edges
   const size_t chunk_count = (edges.edge_count() + kChunk - 1) / kChunk;
   std::vector<std::vector<uint32_t>> sides(chunk_count);
   tbb::parallel_for(size_t{0}, chunk_count, [&](size_t c) {
-    append_sides(edges, turn, c * kChunk, std::min(edges.edge_count(), (c + 1) * kChunk), n,
-                 directional, sides[c]);
+    append_sides(edges, turn, c * kChunk, std::min(edges.edge_count(), (c + 1) * kChunk), n, apex,
+                 sides[c]);
   });
   for (const std::vector<uint32_t>& part : sides) {
     out.side_indices.insert(out.side_indices.end(), part.begin(), part.end());
@@ -126,7 +127,7 @@ VolumeGeometry build_soup_shadow_volume(const Mesh& mesh, const SoupEdges& edges
     uint32_t b = mesh.indices[3 * f + 1], c = mesh.indices[3 * f + 2];
     if (turn[f] < 0) std::swap(b, c);
     push_triangle(out.front_cap_indices, a, b, c);
-    if (!directional) push_triangle(out.back_cap_indices, a + n, c + n, b + n);
+    if (!apex) push_triangle(out.back_cap_indices, a + n, c + n, b + n);
   }
   return out;
 }

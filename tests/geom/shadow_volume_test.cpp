@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "geom/shadow_volume.hpp"
 
+#include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -159,6 +160,109 @@ TEST(ShadowVolume, SubObjectVolumesAreClosed) {
     EXPECT_EQ(prep_test::unmatched_directed_edges(c.positions, all_lists(c)), 0u) << so;
   }
   EXPECT_GT(lit_sub_objects, 0u);
+}
+
+// A box of receivers [-10, 10] x [-4, 4] x [-10, 10] around the unit cube [-1, 1]^3.
+geom::Bounds receiver_box() {
+  geom::Bounds box;
+  box.extend({-10.0, -4.0, -10.0});
+  box.extend({10.0, 4.0, 10.0});
+  return box;
+}
+
+geom::Bounds unit_cube_box() {
+  geom::Bounds box;
+  box.extend({-1.0, -1.0, -1.0});
+  box.extend({1.0, 1.0, 1.0});
+  return box;
+}
+
+TEST(ShadowVolume, EndPlaneLiesBeyondEveryReceiver) {
+  // Point light above the cube: depth along -y from the light at y = 5, the receivers reach
+  // y = -4 (depth 9), so the end is just past 9.
+  const auto end = geom::volume_end(unit_cube_box(), receiver_box(), {0.0, 5.0, 0.0, 1.0});
+  ASSERT_TRUE(end.has_value());
+  EXPECT_GT(end->far, 9.0);
+  EXPECT_LT(end->far, 9.1);
+  for (double x : {-10.0, 10.0}) {
+    for (double z : {-10.0, 10.0}) EXPECT_LT(end->depth.z({x, -4.0, z}), end->far);
+  }
+  // A directional light always has an end: the receivers' largest depth along its rays.
+  const auto sun = geom::volume_end(unit_cube_box(), receiver_box(), {0.0, 1.0, 0.0, 0.0});
+  ASSERT_TRUE(sun.has_value());
+  EXPECT_GT(sun->far, sun->depth.z({0.0, -4.0, 0.0}));
+  // A light inside the caster, or beside it so that the caster spans more than 75 degrees
+  // of the light's view around the axis, keeps the volume infinite.
+  EXPECT_FALSE(geom::volume_end(unit_cube_box(), receiver_box(), {0.0, 0.5, 0.0, 1.0}));
+  EXPECT_FALSE(geom::volume_end(unit_cube_box(), receiver_box(), {0.0, 1.2, 0.0, 1.0}));
+}
+
+TEST(ShadowVolume, BoundedCubeVolumeIsTheFrustumToTheEndPlane) {
+  const Prepared p = prepare(prep_test::cube());
+  const glm::dvec4 light(0.0, 5.0, 0.0, 1.0);
+  const auto end = geom::volume_end(unit_cube_box(), receiver_box(), light);
+  ASSERT_TRUE(end.has_value());
+  const auto s = geom::find_silhouette(p.mesh, p.adj, light);
+  const auto v = geom::build_shadow_volume(p.mesh, p.adj, s, light, end);
+  // The infinite layout with the far copies on the end plane (w = 1): same triangles.
+  const auto infinite = geom::build_shadow_volume(p.mesh, p.adj, s, light);
+  EXPECT_EQ(v.side_indices, infinite.side_indices);
+  EXPECT_EQ(v.front_cap_indices, infinite.front_cap_indices);
+  EXPECT_EQ(v.back_cap_indices, infinite.back_cap_indices);
+  ASSERT_EQ(v.positions.size(), 16u);
+  for (size_t i = 8; i < 16; ++i) {
+    EXPECT_EQ(v.positions[i].w, 1.0f);
+    EXPECT_NEAR(end->depth.z(glm::dvec3(v.positions[i])), end->far, 1e-5);
+  }
+  EXPECT_EQ(prep_test::unmatched_directed_edges(v.positions, all_lists(v)), 0u);
+  // The frustum from the top square (side 2 at depth 4) to the far square (side 2 F / 4 at
+  // depth F): h/3 (A1 + A2 + sqrt(A1 A2)). The back cap, the unlit faces projected onto the
+  // end plane, covers the far square once net.
+  auto finite = [](const glm::vec4& q) { return glm::dvec3(q); };
+  const double f = end->far, a1 = 4.0, a2 = (f / 2.0) * (f / 2.0);
+  const double frustum = (f - 4.0) / 3.0 * (a1 + a2 + std::sqrt(a1 * a2));
+  EXPECT_NEAR(prep_test::signed_volume(v.positions, all_lists(v), finite), frustum, 1e-2);
+}
+
+TEST(ShadowVolume, BoundedDirectionalVolumeHasAFarCopyInsteadOfTheApex) {
+  const Prepared p = prepare(prep_test::cube());
+  const glm::dvec4 sun(0.0, 1.0, 0.0, 0.0);
+  const auto end = geom::volume_end(unit_cube_box(), receiver_box(), sun);
+  ASSERT_TRUE(end.has_value());
+  const auto s = geom::find_silhouette(p.mesh, p.adj, sun);
+  const auto v = geom::build_shadow_volume(p.mesh, p.adj, s, sun, end);
+  ASSERT_EQ(v.positions.size(), 16u);
+  EXPECT_EQ(v.side_indices.size(), 4u * 6u);
+  EXPECT_FALSE(v.back_cap_indices.empty());
+  EXPECT_EQ(prep_test::unmatched_directed_edges(v.positions, all_lists(v)), 0u);
+  // A 2 x 2 prism from the cube's top (y = 1) down to the end plane just below y = -4.
+  auto finite = [](const glm::vec4& q) { return glm::dvec3(q); };
+  const double bottom = v.positions[8].y;
+  EXPECT_LT(bottom, -4.0);
+  EXPECT_GT(bottom, -4.1);
+  EXPECT_NEAR(prep_test::signed_volume(v.positions, all_lists(v), finite), 4.0 * (1.0 - bottom),
+              1e-3);
+}
+
+TEST(ShadowVolume, BoundedTorusVolumesClosedAndOutward) {
+  const Prepared p = prepare(prep_test::torus(48, 20));
+  const geom::Bounds caster = geom::compute_bounds(p.mesh);
+  geom::Bounds receivers = receiver_box();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-6.0, 6.0);
+  int bounded = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const glm::dvec4 light(u(rng), u(rng), u(rng), trial % 3 == 0 ? 0.0 : 1.0);
+    const auto end = geom::volume_end(caster, receivers, light);
+    if (!end) continue;
+    ++bounded;
+    const auto s = geom::find_silhouette(p.mesh, p.adj, light);
+    const auto v = geom::build_shadow_volume(p.mesh, p.adj, s, light, end);
+    auto finite = [](const glm::vec4& q) { return glm::dvec3(q); };
+    EXPECT_EQ(prep_test::unmatched_directed_edges(v.positions, all_lists(v)), 0u) << trial;
+    EXPECT_GT(prep_test::signed_volume(v.positions, all_lists(v), finite), 0.0) << trial;
+  }
+  EXPECT_GE(bounded, 6);
 }
 
 }  // namespace

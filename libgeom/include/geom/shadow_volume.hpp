@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -32,22 +33,6 @@ struct VolumeGeometry {
   }
 };
 
-// The shadow volume of a caster extruded to infinity from the light (object space, as in
-// silhouette.hpp; `silhouette` from find_silhouette with the same light).
-// Point/spot light: positions = [vertices (w=1) | vertices - light (w=0)], side quads
-// (v0, v1, v1', v0') as two triangles, front cap = light-facing faces as they are, back cap =
-// the other faces projected to infinity (indices + vertex_count). For an open caster
-// (silhouette.open) the back cap is the light-facing faces reversed at infinity instead.
-// Directional light: every extruded vertex is the same point at infinity, so positions =
-// [vertices | one point (-l.xyz, 0)], sides are triangles (v0, v1, apex) and the back cap is
-// empty (it would have zero area). Only faces in silhouette.faces (or all) contribute.
-VolumeGeometry build_shadow_volume(const Mesh& mesh, const EdgeAdjacency& adjacency,
-                                   const SilhouetteEdges& silhouette, glm::dvec4 light_object);
-
-// The positions of build_shadow_volume: [vertices (w = 1) | vertices - light (w = 0)] for a
-// point or spot light, [vertices | (-l.xyz, 0)] for a directional one.
-std::vector<glm::vec4> infinite_volume_positions(const Mesh& mesh, glm::dvec4 light_object);
-
 // Light-space depth in object space: z(p) = dot(axis, p) + offset. The CC paper's intervals
 // are depths along the light's view direction (planar projection, its §3.2: light-space
 // AABBs and "depth interval (zmin, zmax) in light-space"), not distances from the light,
@@ -67,6 +52,55 @@ struct LightDepth {
 // directional light: z(p) = dot(view_axis, p) (origin at the object's origin); pass a
 // zero view_axis to use -l.xyz (the direction the light shines).
 LightDepth light_depth(glm::dvec4 light_object, glm::dvec3 view_axis);
+
+// Where a volume may end instead of at infinity: at light-space depth `far`, a plane beyond
+// every surface that can receive the shadow. Capped there, the volume holds the same
+// receiving points, so every stencil count and mask is unchanged, but it no longer reaches
+// to the horizon: the fill a volume costs beyond the last receiver (the ground under the
+// casters, the walls of a room) is gone. Engines bound their volumes the same way (by the
+// light's range); the scene's own bounds need no range from the user.
+struct VolumeEnd {
+  LightDepth depth;
+  double far = 0.0;
+};
+
+// The end plane for a caster inside the box `caster` when nothing receives outside the box
+// `receivers`: depths along the light's direction (directional) or along the axis from a
+// point or spot light to the caster's centre, `far` past the largest depth of either box.
+// None where the caster, seen from a point or spot light, is not within 75 degrees of that
+// axis (the light among or near it): its extrusion would reach unboundedly far, so it
+// stays infinite. Boxes in the space of the light (world for world-space meshes).
+std::optional<VolumeEnd> volume_end(const Bounds& caster, const Bounds& receivers,
+                                    glm::dvec4 light);
+
+// The shadow volume of a caster extruded from the light (object space, as in
+// silhouette.hpp; `silhouette` from find_silhouette with the same light), to infinity or,
+// with `end`, to its end plane.
+// Point/spot light: positions = [vertices (w=1) | extruded vertices], side quads
+// (v0, v1, v1', v0') as two triangles, front cap = light-facing faces as they are, back cap =
+// the other faces extruded (indices + vertex_count). For an open caster (silhouette.open)
+// the back cap is the light-facing faces reversed at the far end instead. The extruded
+// vertices are vertices - light (w=0) at infinity, or on the end plane (w=1).
+// Directional light without an end: every extruded vertex is the same point at infinity, so
+// positions = [vertices | one point (-l.xyz, 0)], sides are triangles (v0, v1, apex) and the
+// back cap is empty (it would have zero area); with an end, the point-light layout. Only
+// faces in silhouette.faces (or all) contribute.
+VolumeGeometry build_shadow_volume(const Mesh& mesh, const EdgeAdjacency& adjacency,
+                                   const SilhouetteEdges& silhouette, glm::dvec4 light_object,
+                                   const std::optional<VolumeEnd>& end = std::nullopt);
+
+// The positions of build_shadow_volume: [vertices (w = 1) | vertices - light (w = 0)] for a
+// point or spot light, [vertices | (-l.xyz, 0)] for a directional one; with `end`,
+// [vertices | each vertex moved along its light ray to the end plane (w = 1)] for every
+// light kind (`end` from volume_end for a box holding the mesh).
+std::vector<glm::vec4> volume_positions(const Mesh& mesh, glm::dvec4 light_object,
+                                        const std::optional<VolumeEnd>& end = std::nullopt);
+
+// Whether build_shadow_volume's layout for this light and end has one apex (a directional
+// light extruded to infinity) instead of a far copy of every vertex.
+inline bool volume_has_apex(glm::dvec4 light_object, const std::optional<VolumeEnd>& end) {
+  return light_object.w == 0.0 && !end;
+}
 
 // The shadow volume restricted to the depth slab z0 <= z <= z1 (a CC "clamped volume" for
 // one occupied interval). Every caster vertex v is moved along its light ray to depth

@@ -51,9 +51,11 @@ int edge_multiplicity(const SoupEdges& edges, std::span<const int8_t> turn, size
 // front caps = every face with a volume, turned to face the light by swapping its last two
 // corners (its first corner and plane stay as drawn, so the cap lands on the depths the
 // scene's own triangle has); back caps = the same faces reversed at infinity (none for a
-// directional light); sides = |multiplicity| quads per edge. Closed and consistently
-// oriented as a multiset of triangles, counter-clockwise seen from outside.
+// directional light) or, with `end` (volume_end), on the end plane; sides = |multiplicity|
+// quads per edge. Closed and consistently oriented as a multiset of triangles,
+// counter-clockwise seen from outside.
 VolumeGeometry build_soup_shadow_volume(const Mesh& mesh, const SoupEdges& edges,
-                                        glm::dvec4 light_object);
+                                        glm::dvec4 light_object,
+                                        const std::optional<VolumeEnd>& end = std::nullopt);
 
 }  // namespace geom

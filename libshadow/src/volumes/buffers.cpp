@@ -26,7 +26,9 @@ VolumeBuffers build_volume_buffers(const GpuScene& scene, glm::dvec4 light_world
   tbb::parallel_for(size_t{0}, n, [&](size_t i) {
     const GpuScene::Blocker& b = scene.blockers[i];
     geom::SilhouetteEdges silhouette = geom::find_silhouette(b.mesh, b.adjacency, light_world);
-    parts[i] = geom::build_shadow_volume(b.mesh, b.adjacency, silhouette, light_world);
+    parts[i] = geom::build_shadow_volume(
+        b.mesh, b.adjacency, silhouette, light_world,
+        geom::volume_end(geom::compute_bounds(b.mesh), scene.bounds, light_world));
   });
   std::vector<glm::vec4> positions;
   std::vector<uint32_t> sides, caps;
@@ -59,7 +61,9 @@ std::vector<geom::VolumeGeometry> build_soup_volumes(const GpuScene& scene,
   std::vector<geom::VolumeGeometry> parts(scene.soups.size());
   tbb::parallel_for(size_t{0}, parts.size(), [&](size_t i) {
     const GpuScene::Soup& soup = scene.soups[i];
-    parts[i] = geom::build_soup_shadow_volume(soup.mesh, soup.edges, light_world);
+    parts[i] = geom::build_soup_shadow_volume(
+        soup.mesh, soup.edges, light_world,
+        geom::volume_end(geom::compute_bounds(soup.mesh), scene.bounds, light_world));
   });
   return parts;
 }
