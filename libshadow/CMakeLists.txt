@@ -41,6 +41,7 @@ set(SHADOW_SHADERS
   shaders/shadow_map.frag
   shaders/shadow_map_conservative.geom
   shaders/stencil_volume.frag
+  shaders/stencil_shadowed.frag
   shaders/volume_overlay.frag
   shaders/shadow_lookup.glsl
   shaders/hybrid_common.glsl

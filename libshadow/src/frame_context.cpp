@@ -40,7 +40,13 @@ geom::Result<FrameTargets> FrameTargets::create(int width, int height) {
   glNamedFramebufferRenderbuffer(o, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
                                  t.depth_stencil.id());
   glNamedFramebufferDrawBuffers(o, 3, kOutputAll);
-  for (GLuint fbo : {g, o}) {
+  t.stencil_visibility = gl::make_texture_2d(GL_R8, width, height);
+  t.stencil_visibility_fbo = gl::Framebuffer::create();
+  const GLuint sv = t.stencil_visibility_fbo.id();
+  glNamedFramebufferTexture(sv, GL_COLOR_ATTACHMENT0, t.stencil_visibility.id(), 0);
+  glNamedFramebufferRenderbuffer(sv, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                                 t.depth_stencil.id());
+  for (GLuint fbo : {g, o, sv}) {
     if (glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
       return geom::Error{.code = geom::ErrorCode::kUnsupported,
                          .message = "the driver rejects the renderer's framebuffer formats"};
@@ -86,12 +92,6 @@ namespace {
 
 // The image where no surface is: the resolve's u_background, the forward frame's clear.
 constexpr float kBackground[4] = {0.12f, 0.13f, 0.16f, 1.0f};
-
-// Each row as the shading pass draws it: a full-screen triangle, or the scene at the visible
-// depth in the forward frame.
-PassState shading_row(const PassState& row, bool forward) {
-  return forward ? at_visible_depth(row) : row;
-}
 
 }  // namespace
 
@@ -148,14 +148,48 @@ geom::Result<const gl::Program*> FrameContext::shading_program(const ResolveInpu
   return &p;
 }
 
-geom::Status FrameContext::resolve(const ResolveInputs& inputs) {
+geom::Result<ResolveInputs> FrameContext::stencil_as_texture(const ResolveInputs& inputs) {
+  auto program = programs.get(
+      {{GL_VERTEX_SHADER, "fullscreen.vert"}, {GL_FRAGMENT_SHADER, "stencil_shadowed.frag"}});
+  if (!program) return program.error();
+  const GLuint fbo = targets.stencil_visibility_fbo.id();
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glViewport(0, 0, targets.width, targets.height);
+  apply(inputs.stencil_shade[1]);  // its colour writes let the clear through
+  const float lit = 1.0f;
+  glClearNamedFramebufferfv(fbo, GL_COLOR, 0, &lit);
+  glUseProgram((*program)->id());
+  glBindVertexArray(targets.empty.id());
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  ResolveInputs out = inputs;
+  out.visibility = Visibility::kTexture;
+  out.texture = targets.stencil_visibility.id();
+  return out;
+}
+
+geom::Status FrameContext::resolve(const ResolveInputs& requested) {
   SHADOWKIT_ASSERT(!resolved_);
   resolved_ = true;
+  timer.begin(kShade.name);
+  // Forward, each stencil class would draw the scene again: one full-screen pass turns the
+  // stencil into visibility, and the scene is drawn once.
+  std::optional<ResolveInputs> converted;
+  if (forward && requested.visibility == Visibility::kStencil) {
+    geom::Result<ResolveInputs> as_texture = stencil_as_texture(requested);
+    if (!as_texture) {
+      timer.end();
+      return as_texture.error();
+    }
+    converted = std::move(as_texture.value());
+  }
+  const ResolveInputs& inputs = converted ? *converted : requested;
   geom::Result<const gl::Program*> program = shading_program(inputs);
-  if (!program) return program.error();
+  if (!program) {
+    timer.end();
+    return program.error();
+  }
   const gl::Program& p = **program;
 
-  timer.begin(kShade.name);
   glBindFramebuffer(GL_FRAMEBUFFER, targets.output.id());
   glViewport(0, 0, targets.width, targets.height);
   glUseProgram(p.id());
@@ -183,12 +217,12 @@ geom::Status FrameContext::resolve(const ResolveInputs& inputs) {
   }
   if (inputs.visibility == Visibility::kStencil) {
     for (int shadowed = 0; shadowed < 2; ++shadowed) {
-      apply(shading_row(inputs.stencil_shade[shadowed], forward));
+      apply(inputs.stencil_shade[shadowed]);
       gl::set_uniform(p, "u_shadowed", static_cast<float>(shadowed));
       draw();
     }
   } else {
-    apply(shading_row(kShade, forward));
+    apply(forward ? at_visible_depth(kShade) : kShade);
     draw();
   }
   glNamedFramebufferDrawBuffers(output, 3, kOutputAll);

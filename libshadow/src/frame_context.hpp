@@ -74,8 +74,12 @@ struct FrameTargets {
   gl::Texture mask;                // R8 mask value / 255
   gl::Texture visibility;          // R16 the light's visibility (0 background, facing away)
   gl::Framebuffer output;          // color, mask, visibility + depth_stencil
-  gl::Texture counts;              // R32UI per-pixel counters for counting passes (lazy)
-  gl::VertexArray empty;           // full-screen passes draw without attributes (core needs a VAO)
+  // The forward frame's stencil classes as visibility (1 lit, 0 shadowed), for its one
+  // shading draw: R8 + depth_stencil.
+  gl::Texture stencil_visibility;
+  gl::Framebuffer stencil_visibility_fbo;
+  gl::Texture counts;     // R32UI per-pixel counters for counting passes (lazy)
+  gl::VertexArray empty;  // full-screen passes draw without attributes (core needs a VAO)
 
   static geom::Result<FrameTargets> create(int width, int height);
 };
@@ -148,6 +152,9 @@ class FrameContext {
  private:
   // resolve()'s program for `inputs`, its uniforms set.
   geom::Result<const gl::Program*> shading_program(const ResolveInputs& inputs);
+  // The forward frame's kStencil inputs as kTexture ones: the stencil's classes (per
+  // `inputs.stencil_shade`) drawn into targets.stencil_visibility in one full-screen pass.
+  geom::Result<ResolveInputs> stencil_as_texture(const ResolveInputs& inputs);
 
   std::optional<SurfaceBuffer> surface_;
   bool resolved_ = false;

@@ -206,8 +206,9 @@ inline constexpr PassState kStencilShade[2] = {
 inline constexpr PassState kMaskedStencilShade[2] = {
     reading_stencil(kStencilShade[0], 0xFF & ~kMapDecidedBit),
     reading_stencil(kStencilShade[1], 0xFF & ~kMapDecidedBit)};
-// The forward frame's shading draws the scene, not a full-screen triangle: the rows above at
-// the visible depth (resolve() derives them with at_visible_depth).
+// The forward frame's shading draws the scene, not a full-screen triangle: kShade at the
+// visible depth (resolve() derives it with at_visible_depth), once: the stencil's classes
+// become a visibility texture first (stencil_shadowed.frag).
 
 // --viz volumes: the volumes blended over the image, hidden by the scene.
 inline constexpr PassState kVolumeOverlay = {
