@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: GPL-3.0-or-later
-# Whole frames side by side: shadowkit bench's methods[].frame_ms against the peer programs of
-# ../shared/peers (Irrlicht 1.8 stencil z-fail, OSG 3.6 ShadowMap, each with its frame without
+# Whole frames side by side: shadowkit bench's methods[].frame_ms (sm at 2048, the hybrid at
+# 512) against the peer programs of ../shared/peers (Irrlicht 1.8 stencil z-fail, OSG 3.6
+# ShadowMap, each with its frame without
 # shadows), interleaved scene by scene for `rounds` rounds, on the sample scenes' overview views.
 # Builds nothing. Needs the peers built (cmake -S ../shared/peers -B build-peers) and an X
 # server for them (Xvfb :99 -screen 0 1280x1024x24 & export DISPLAY=:99).
@@ -40,8 +41,11 @@ for r in $(seq 1 "$rounds"); do
       "$peers/irr_bench" "$work/peer-scenes" "$s" "$mode" --frames "$frames" --warmup 10 |
         grep '^RESULT' >>"$work/peers.txt"
     done
-    "$shadowkit" bench "$work/$s.gltf" --methods sm,sv-zfail,cc,hybrid,izb --shadow-map 2048 \
-      --frames "$frames" --out "$work/bench-$s" --json >"$work/ours-$s-$r.json" 2>/dev/null
+    "$shadowkit" bench "$work/$s.gltf" --methods sm,sv-zfail,cc,izb --shadow-map 2048 \
+      --frames "$frames" --out "$work/bench-$s" --json >"$work/ours-$s-$r-a.json" 2>/dev/null
+    # The hybrid classifies with a low-resolution map (Chan and Durand's 512).
+    "$shadowkit" bench "$work/$s.gltf" --methods hybrid --shadow-map 512 \
+      --frames "$frames" --out "$work/bench-$s" --json >"$work/ours-$s-$r-b.json" 2>/dev/null
     "$peers/osg_bench" "$work/peer-scenes" "$s" none --frames "$frames" --warmup 10 |
       grep '^RESULT' >>"$work/peers.txt"
     "$peers/osg_bench" "$work/peer-scenes" "$s" sm --mapres 2048 --frames "$frames" --warmup 10 |
@@ -55,7 +59,7 @@ import collections, glob, json, statistics, sys
 work, scenes = sys.argv[1], sys.argv[2:]
 runs = collections.defaultdict(list)
 for path in glob.glob(work + "/ours-*.json"):
-    scene = path.split("/ours-")[1].rsplit("-", 1)[0]
+    scene = path.split("/ours-")[1].split("-")[0]
     for m in json.load(open(path))["methods"]:
         size = "" if m["shadow_map"] is None else " %d" % m["shadow_map"]
         runs[("shadowkit " + m["name"] + size, scene)].append(m["frame_ms"]["median"])
