@@ -158,7 +158,7 @@ std::function<int()> setup_bench(CLI::App& app) {
                  "number of slices: Figures 7 and 9 of Lloyd et al. 2004 (fig7_fill.png, "
                  "fig7_time.png, fig9_slices.png). --methods and --shadow-map are not used");
   app.add_flag("--json", args->json, "Print the JSON to stdout instead of the table");
-  add_method_flags(app, args->method_flags);
+  add_method_flags(app, args->method_options);
   add_frame_loop_flags(app, args->frame_loop);
   return [args] { return bench::run_bench(*args); };
 }

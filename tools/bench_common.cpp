@@ -69,11 +69,11 @@ double median(std::vector<double> values) {
   return (upper + *std::max_element(values.begin(), values.begin() + mid)) / 2.0;
 }
 
-shadow::RenderOptions render_options(const RunSpec& spec, const MethodFlags& flags,
+shadow::RenderOptions render_options(const RunSpec& spec, const shadow::MethodOptions& flags,
                                      bool count_fragments) {
   shadow::RenderOptions options;
   options.method = spec.method;
-  apply_method_flags(flags, options.method_options);
+  options.method_options = flags;
   if (spec.shadow_map) options.method_options.shadow_map_size = *spec.shadow_map;
   if (spec.shadow_map && spec.method == "asm") {
     const double texels = double(*spec.shadow_map) * *spec.shadow_map * spec.map_views;

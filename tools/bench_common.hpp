@@ -40,7 +40,7 @@ struct BenchArgs {
   std::optional<int> orbit;  // --orbit N: N views along orbit_frame's path
   std::string out;
   bool json = false;
-  MethodFlags method_flags;
+  shadow::MethodOptions method_options;  // what --pcf, --hybrid-*, ... set
   FrameLoopFlags frame_loop;
 };
 
@@ -98,7 +98,7 @@ double median(std::vector<double> values);
 
 // The method flags of the command line, with the run's method and shadow-map size (for asm:
 // its memory cap).
-shadow::RenderOptions render_options(const RunSpec& spec, const MethodFlags& flags,
+shadow::RenderOptions render_options(const RunSpec& spec, const shadow::MethodOptions& flags,
                                      bool count_fragments);
 
 // The counter `key` of stats.extra, if the method reported it.

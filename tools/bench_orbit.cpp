@@ -99,7 +99,7 @@ double sum_of(const Timings& timings, std::initializer_list<std::string_view> na
   return sum;
 }
 
-shadow::RenderOptions orbit_options(const OrbitMethod& method, const MethodFlags& flags,
+shadow::RenderOptions orbit_options(const OrbitMethod& method, const shadow::MethodOptions& flags,
                                     bool count_fragments) {
   shadow::RenderOptions options =
       render_options({method.method, std::nullopt}, flags, count_fragments);
@@ -113,8 +113,8 @@ shadow::RenderOptions orbit_options(const OrbitMethod& method, const MethodFlags
 // moved, where temporal coherence is measured), the fill the last's (it does not change
 // between frames of one view).
 geom::Result<OrbitSample> measure_view(shadow::Renderer& renderer, const shadow::Frame& view,
-                                       const OrbitMethod& method, const MethodFlags& flags,
-                                       int frames) {
+                                       const OrbitMethod& method,
+                                       const shadow::MethodOptions& flags, int frames) {
   std::vector<double> sv, total;
   OrbitSample sample;
   for (int i = 0; i < frames; ++i) {
@@ -145,7 +145,7 @@ geom::Error labelled(const std::string& label, geom::Error error) {
 geom::Result<std::vector<OrbitRun>> measure_orbit(shadow::Renderer& renderer,
                                                   const std::vector<shadow::Frame>& views,
                                                   std::span<const OrbitMethod> methods,
-                                                  const MethodFlags& flags, int frames,
+                                                  const shadow::MethodOptions& flags, int frames,
                                                   shadow::Context& context, size_t steps) {
   std::vector<OrbitRun> runs;
   for (const OrbitMethod& method : methods) {
@@ -172,8 +172,8 @@ geom::Result<std::vector<OrbitRun>> measure_orbit(shadow::Renderer& renderer,
 // Figure 9: cc with discrete clamping on the first view per number of slices, the median of
 // `frames` timed frames after one warm-up.
 geom::Result<SliceRun> measure_slices(shadow::Renderer& renderer, const shadow::Frame& view,
-                                      int slices, const MethodFlags& flags, int frames) {
-  MethodFlags sliced = flags;
+                                      int slices, const shadow::MethodOptions& flags, int frames) {
+  shadow::MethodOptions sliced = flags;
   sliced.cc_slices = slices;
   const OrbitMethod method{"cc-discrete", "cc", shadow::CcClamping::kDiscrete};
   std::vector<double> sv, total;
@@ -193,12 +193,12 @@ geom::Result<SliceRun> measure_slices(shadow::Renderer& renderer, const shadow::
 // pixel asks for more or the cache is full, each frame's mask against rt's.
 geom::Result<std::vector<AsmStep>> measure_asm_steps(shadow::Renderer& renderer,
                                                      const shadow::Frame& view,
-                                                     const MethodFlags& flags) {
+                                                     const shadow::MethodOptions& flags) {
   constexpr int kMostFrames = 16;  // ten levels, and rounds the cache cuts short
   geom::Result<shadow::RenderResult> reference =
       renderer.render(view, render_options({"rt", std::nullopt}, flags, false));
   if (!reference) return reference.error();
-  MethodFlags stepped = flags;
+  shadow::MethodOptions stepped = flags;
   stepped.asm_refine_steps = 1;
   std::vector<AsmStep> steps;
   for (int frame = 0; frame < kMostFrames; ++frame) {
@@ -301,14 +301,14 @@ int run_orbit(const BenchArgs& args, shadow::Context& context, shadow::Renderer&
   const size_t steps = views.size() + slice_counts.size() + 1;
   OrbitResult orbit;
   geom::Result<std::vector<OrbitRun>> runs = measure_orbit(
-      renderer, views, orbit_methods(), args.method_flags, args.frames, context, steps);
+      renderer, views, orbit_methods(), args.method_options, args.frames, context, steps);
   if (!runs) return fail(runs.error().to_string());
   orbit.runs = std::move(runs.value());
   for (int slices : slice_counts) {
     print_progress(views.size() + orbit.slices.size(), steps,
                    "cc-discrete, " + std::to_string(slices) + " slices");
     geom::Result<SliceRun> run =
-        measure_slices(renderer, views.front(), slices, args.method_flags, args.frames);
+        measure_slices(renderer, views.front(), slices, args.method_options, args.frames);
     print_log(context);
     if (!run)
       return fail("cc-discrete, " + std::to_string(slices) + " slices: " + run.error().to_string());
@@ -316,7 +316,7 @@ int run_orbit(const BenchArgs& args, shadow::Context& context, shadow::Renderer&
   }
   print_progress(steps - 1, steps, "asm refining the first view");
   geom::Result<std::vector<AsmStep>> asm_steps =
-      measure_asm_steps(renderer, views.front(), args.method_flags);
+      measure_asm_steps(renderer, views.front(), args.method_options);
   print_log(context);
   if (!asm_steps) return fail("asm: " + asm_steps.error().to_string());
   orbit.asm_steps = std::move(asm_steps.value());

@@ -58,7 +58,7 @@ Timings median_passes(const std::vector<shadow::Stats>& frames, Timings shadow::
 // timed ones. Only the last frame runs the (untimed) counting passes: its counters are the
 // ones reported, and they do not change between frames of one view.
 geom::Result<RunResult> measure(shadow::Renderer& renderer, const shadow::Frame& frame,
-                                const RunSpec& spec, const MethodFlags& flags, int frames,
+                                const RunSpec& spec, const shadow::MethodOptions& flags, int frames,
                                 const shadow::RenderResult& reference) {
   geom::Result<shadow::RenderResult> warmup =
       renderer.render(frame, render_options(spec, flags, false));
@@ -182,7 +182,7 @@ int run_view(const BenchArgs& args, const std::vector<std::string>& methods,
              const std::vector<int>& sizes, shadow::Context& context, shadow::Renderer& renderer,
              const shadow::Frame& frame, const fs::path& out) {
   geom::Result<shadow::RenderResult> reference =
-      renderer.render(frame, render_options({"rt", std::nullopt}, args.method_flags, false));
+      renderer.render(frame, render_options({"rt", std::nullopt}, args.method_options, false));
   if (!reference) return fail("rt reference: " + reference.error().to_string());
   BenchResult bench{.scene = args.scene,
                     .width = frame.width,
@@ -195,7 +195,7 @@ int run_view(const BenchArgs& args, const std::vector<std::string>& methods,
   for (size_t i = 0; i < plan.size(); ++i) {
     print_progress(i, plan.size(), plan[i].label());
     geom::Result<RunResult> run =
-        measure(renderer, frame, plan[i], args.method_flags, args.frames, *reference);
+        measure(renderer, frame, plan[i], args.method_options, args.frames, *reference);
     print_log(context);
     if (!run) return fail(plan[i].label() + ": " + run.error().to_string());
     bench.runs.push_back(std::move(run.value()));
@@ -204,7 +204,7 @@ int run_view(const BenchArgs& args, const std::vector<std::string>& methods,
   // Whole frames, after the per-pass phase so that its counting passes stay out of them.
   std::vector<shadow::RenderOptions> configs;
   for (const RunSpec& spec : plan)
-    configs.push_back(render_options(spec, args.method_flags, false));
+    configs.push_back(render_options(spec, args.method_options, false));
   const shadow::FrameLoop loop{.frames = args.frames};
   auto loops = time_frame_loops(renderer, frame, configs, loop, args.frame_loop);
   print_log(context);

@@ -32,7 +32,7 @@ struct RenderArgs {
   ViewFlags view;
   std::string viz;
   int shadow_map = 2048;
-  MethodFlags method_flags;
+  shadow::MethodOptions method_options;  // what --pcf, --hybrid-*, ... set
   bool json = false;
   bool no_warmup = false;
 };
@@ -88,8 +88,8 @@ int run_render(const RenderArgs& args) {
   }
   shadow::RenderOptions options;
   options.method = args.method;
+  options.method_options = args.method_options;
   options.method_options.shadow_map_size = args.shadow_map;
-  apply_method_flags(args.method_flags, options.method_options);
   if (args.viz == "overdraw") options.method_options.viz = shadow::Viz::kOverdraw;
   if (args.viz == "volumes") options.method_options.viz = shadow::Viz::kVolumes;
   if (args.viz == "silhouette") options.method_options.viz = shadow::Viz::kSilhouette;
@@ -205,7 +205,7 @@ std::function<int()> setup_render(CLI::App& app) {
           CLI::IsMember({"overdraw", "volumes", "silhouette", "samples", "tiles", "visibility"}));
   app.add_option("--shadow-map", args->shadow_map, "Shadow-map resolution (texels per side)")
       ->capture_default_str();
-  add_method_flags(app, args->method_flags);
+  add_method_flags(app, args->method_options);
   app.add_flag("--no-warmup", args->no_warmup,
                "Skip the untimed warm-up frame (times then include shader compilation)");
   app.add_flag("--json", args->json, "Print the stats as JSON instead of the summary");
