@@ -5,7 +5,8 @@
 // image (each cube face for a point light) is a quadtree of fixed-size depth tiles
 // (adaptive/tile_tree.hpp), refined where the eye needs it: a pixel asks for the next level
 // of the tile it looks up when that tile's texels are larger than the pixel's footprint
-// (adaptive/light_samples.hpp) and a shadow boundary runs through its texel neighbourhood;
+// (adaptive/light_samples.hpp) and a shadow boundary runs through its texel neighbourhood
+// or between it and a neighbouring pixel on its surface (only pixels facing the light ask);
 // boundaries are also refined to asm_boundary_texels at least, the traditional map's
 // resolution, so that detail finer than the eye's pixels is not coarser than sm's.
 // Requests are served most-wanted first (the pixels asking: the paper's view-driven
@@ -14,9 +15,11 @@
 // asm_refine_steps, progressively over the frames of a static view. Tiles are drawn by the
 // shadow map's own depth pass (depth_map.hpp: the same casters, the same slope-scaled bias)
 // through a crop of the light view, and read back: the tree is walked and the depths are
-// compared on the CPU, as the paper's implementation walked its tree on the host.
+// compared on the CPU, as the paper's implementation walked its tree on the host, each
+// sample offset along its normal by half a texel of the tile it looks up.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <string>
 #include <unordered_map>
@@ -24,6 +27,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "adaptive/light_samples.hpp"
@@ -49,6 +53,10 @@ using adaptive::TileKey;
 // root; 512 texels per side find them).
 constexpr int kSearchedLevel = 3;
 
+// Two neighbouring pixels lie on one surface when the step between them leaves the first's
+// tangent plane by at most this slope (about 27 degrees).
+constexpr float kSameSurfaceSlope = 0.5f;
+
 double ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
       .count();
@@ -62,6 +70,29 @@ glm::dmat4 tile_from_view(const TileKey& key) {
   const double cy = -1.0 + (2.0 * key.y + 1.0) / n;
   return glm::translate(glm::dmat4(1.0), glm::dvec3(-n * cx, -n * cy, 0.0)) *
          glm::scale(glm::dmat4(1.0), glm::dvec3(n, n, 1.0));
+}
+
+// Where a sample looks the map up: the finest tile there and the sample offset along its
+// normal by that tile's texel (LightSample::root_offset). When the offset point falls in a
+// coarser tile, its texel sets the offset instead.
+struct Probe {
+  adaptive::Tile* tile = nullptr;
+  double u = 0.0, v = 0.0, depth = 0.0;
+  bool lit() const { return depth <= tile->depth_at(u, v); }
+};
+
+Probe probe(adaptive::TileTree& tree, const LightSample& s) {
+  Probe out;
+  int level = tree.finest(s.face, s.u, s.v)->key.level;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    out.u = std::clamp(s.u_at(level), 0.0, 1.0);
+    out.v = std::clamp(s.v_at(level), 0.0, 1.0);
+    out.depth = s.depth_at(level);
+    out.tile = tree.finest(s.face, out.u, out.v);
+    if (out.tile->key.level >= level) break;
+    level = out.tile->key.level;
+  }
+  return out;
 }
 
 // What one frame's refinement did, for the stats.
@@ -160,20 +191,62 @@ class AdaptiveShadowMap final : public Method {
   }
 
   // The tiles pixels ask for, most-asked first (ties: coarser first), marking every tile a
-  // pixel looks up as used in this frame so that the cache keeps it.
-  std::vector<TileKey> requests(const std::vector<LightSample>& samples) {
+  // pixel looks up as used in this frame so that the cache keeps it. Only pixels the map
+  // decides (LightSample::faces_light) ask. Past kSearchedLevel a pixel asks only where a
+  // shadow boundary runs by: in the light's image (its depth texel's neighbours compare
+  // differently) or in the eye's (a neighbouring pixel on the same surface, by the G-buffer,
+  // looks up the other result; the paper's boundary pixels). The eye's test finds the
+  // boundaries a coarse tile hides in its texels, e.g. a strip of a grazing face wrongly
+  // shadowed by the texel of the edge above it, whose texel neighbourhood agrees throughout.
+  std::vector<TileKey> requests(const std::vector<LightSample>& samples,
+                                const SurfaceBuffer& surface) {
+    const size_t count = samples.size();
+    std::vector<Probe> probes(count);
+    std::vector<int8_t> lit(count, -1);  // -1: the map does not decide the pixel
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, count), [&](const auto& range) {
+      for (size_t i = range.begin(); i != range.end(); ++i) {
+        const LightSample& s = samples[i];
+        if (s.face < 0 || !s.faces_light) continue;
+        probes[i] = probe(tree_, s);
+        lit[i] = probes[i].lit() ? 1 : 0;
+      }
+    });
+    for (const Probe& p : probes) {
+      if (p.tile != nullptr) p.tile->last_used = frame_;
+    }
+    const int width = surface.width, height = surface.height;
+    auto eye_boundary = [&](size_t i, int x, int y) {
+      const glm::vec3 p = surface.position[i], n = surface.normal[i];
+      for (const auto& [dx, dy] :
+           {std::pair{-1, 0}, std::pair{1, 0}, std::pair{0, -1}, std::pair{0, 1}}) {
+        if (x + dx < 0 || x + dx >= width || y + dy < 0 || y + dy >= height) continue;
+        const size_t j = static_cast<size_t>(y + dy) * width + (x + dx);
+        if (lit[j] < 0 || lit[j] == lit[i] || samples[j].face != samples[i].face) continue;
+        // The same surface: the neighbour lies near this pixel's tangent plane (not across
+        // a silhouette, where lit and shadowed meet without a shadow boundary).
+        const glm::vec3 d = surface.position[j] - p;
+        if (std::abs(glm::dot(n, d)) <= kSameSurfaceSlope * glm::length(d)) return true;
+      }
+      return false;
+    };
     std::unordered_map<uint64_t, std::pair<TileKey, int>> asked;
     const int boundary_level = adaptive::level_for_texels(options_.asm_boundary_texels);
-    for (const LightSample& s : samples) {
-      if (s.face < 0) continue;
-      Tile* tile = tree_.finest(s.face, s.u, s.v);
-      tile->last_used = frame_;
-      const int level = tile->key.level;
-      if (level >= std::max(s.wanted_level, boundary_level) || level >= kMaxLevel) continue;
-      if (level >= kSearchedLevel && tile->uniform_around(s.u, s.v, s.window_depth)) continue;
-      const TileKey child = TileKey::at(s.face, level + 1, s.u, s.v);
-      auto [it, added] = asked.try_emplace(child.packed(), child, 0);
-      ++it->second.second;
+    for (int y = 0; y < height; ++y) {
+      for (int x = 0; x < width; ++x) {
+        const size_t i = static_cast<size_t>(y) * width + x;
+        if (lit[i] < 0) continue;
+        const LightSample& s = samples[i];
+        const Probe& p = probes[i];
+        const int level = p.tile->key.level;
+        if (level >= std::max(s.wanted_level, boundary_level) || level >= kMaxLevel) continue;
+        if (level >= kSearchedLevel && p.tile->uniform_around(p.u, p.v, p.depth) &&
+            !eye_boundary(i, x, y)) {
+          continue;
+        }
+        const TileKey child = TileKey::at(s.face, level + 1, p.u, p.v);
+        auto [it, added] = asked.try_emplace(child.packed(), child, 0);
+        ++it->second.second;
+      }
     }
     std::vector<std::pair<TileKey, int>> ranked;
     ranked.reserve(asked.size());
@@ -202,7 +275,7 @@ class AdaptiveShadowMap final : public Method {
     }
     const int rounds = options_.asm_refine_steps > 0 ? options_.asm_refine_steps : kMaxLevel + 1;
     while (done.rounds < rounds) {
-      const std::vector<TileKey> wanted = requests(samples);
+      const std::vector<TileKey> wanted = requests(samples, ctx.surface());
       if (wanted.empty()) {
         done.converged = true;
         break;
@@ -237,9 +310,9 @@ class AdaptiveShadowMap final : public Method {
       for (size_t i = range.begin(); i != range.end(); ++i) {
         const LightSample& s = samples[i];
         if (s.face < 0) continue;
-        const Tile* tile = tree_.finest(s.face, s.u, s.v);
-        out.lit[i] = s.window_depth <= tile->depth_at(s.u, s.v) ? 1 : 0;
-        out.tile_of[i] = tile->key;
+        const Probe p = probe(tree_, s);
+        out.lit[i] = p.lit() ? 1 : 0;
+        out.tile_of[i] = p.tile->key;
       }
     });
     return out;
