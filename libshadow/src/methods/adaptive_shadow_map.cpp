@@ -190,7 +190,8 @@ class AdaptiveShadowMap final : public Method {
     return {};
   }
 
-  // The tiles pixels ask for, most-asked first (ties: coarser first), marking every tile a
+  // The tiles pixels ask for, most-asked first (ties: coarser first), to their footprints'
+  // level and, with `boundary_floor`, to asm_boundary_texels at least; marking every tile a
   // pixel looks up as used in this frame so that the cache keeps it. Only pixels the map
   // decides (LightSample::faces_light) ask. Past kSearchedLevel a pixel asks only where a
   // shadow boundary runs by: in the light's image (its depth texel's neighbours compare
@@ -199,7 +200,7 @@ class AdaptiveShadowMap final : public Method {
   // boundaries a coarse tile hides in its texels, e.g. a strip of a grazing face wrongly
   // shadowed by the texel of the edge above it, whose texel neighbourhood agrees throughout.
   std::vector<TileKey> requests(const std::vector<LightSample>& samples,
-                                const SurfaceBuffer& surface) {
+                                const SurfaceBuffer& surface, bool boundary_floor) {
     const size_t count = samples.size();
     std::vector<Probe> probes(count);
     std::vector<int8_t> lit(count, -1);  // -1: the map does not decide the pixel
@@ -230,7 +231,8 @@ class AdaptiveShadowMap final : public Method {
       return false;
     };
     std::unordered_map<uint64_t, std::pair<TileKey, int>> asked;
-    const int boundary_level = adaptive::level_for_texels(options_.asm_boundary_texels);
+    const int boundary_level =
+        boundary_floor ? adaptive::level_for_texels(options_.asm_boundary_texels) : 0;
     for (int y = 0; y < height; ++y) {
       for (int x = 0; x < width; ++x) {
         const size_t i = static_cast<size_t>(y) * width + x;
@@ -263,7 +265,11 @@ class AdaptiveShadowMap final : public Method {
   }
 
   // Rounds of request -> draw until no pixel asks, the cap is full of this frame's tiles, or
-  // asm_refine_steps rounds have run.
+  // asm_refine_steps rounds have run. Two passes, so that under the cap the eye's needs come
+  // first: the pixels' footprints alone (the paper's view-driven refinement), then with
+  // asm_boundary_texels' floor on every boundary, detail finer than the eye's pixels
+  // (measured: the corridor's spot light, capped in one pass at level 7 with 331 level-5
+  // tiles on boundaries no pixel needed that fine, 565 pixels differ from rt; in two, 432).
   geom::Result<Refinement> refine(FrameContext& ctx, const LightViews& views,
                                   const std::vector<LightSample>& samples) {
     const auto start = std::chrono::steady_clock::now();
@@ -273,29 +279,33 @@ class AdaptiveShadowMap final : public Method {
       if (!started) return started.error();
       done.tiles_rendered += tree_.faces();
     }
-    const int rounds = options_.asm_refine_steps > 0 ? options_.asm_refine_steps : kMaxLevel + 1;
-    while (done.rounds < rounds) {
-      const std::vector<TileKey> wanted = requests(samples, ctx.surface());
-      if (wanted.empty()) {
-        done.converged = true;
-        break;
-      }
-      ++done.rounds;
-      std::vector<TileKey> granted;
-      for (const TileKey& key : wanted) {
-        if (tree_.size() + granted.size() >= tree_.capacity() && !tree_.evict_one(frame_)) {
-          done.capped = true;
+    const int rounds =
+        options_.asm_refine_steps > 0 ? options_.asm_refine_steps : 2 * (kMaxLevel + 1);
+    for (const bool boundary_floor : {false, true}) {
+      if (done.capped || done.rounds >= rounds) break;
+      while (done.rounds < rounds) {
+        const std::vector<TileKey> wanted = requests(samples, ctx.surface(), boundary_floor);
+        if (wanted.empty()) {
+          done.converged = boundary_floor;
           break;
         }
-        granted.push_back(key);
+        ++done.rounds;
+        std::vector<TileKey> granted;
+        for (const TileKey& key : wanted) {
+          if (tree_.size() + granted.size() >= tree_.capacity() && !tree_.evict_one(frame_)) {
+            done.capped = true;
+            break;
+          }
+          granted.push_back(key);
+        }
+        if (granted.empty()) break;
+        const auto draw_start = std::chrono::steady_clock::now();
+        geom::Status drawn = draw_tiles(ctx, views, granted);
+        if (!drawn) return drawn.error();
+        done.draw_ms += ms_since(draw_start);
+        done.tiles_rendered += static_cast<int>(granted.size());
+        if (done.capped) break;
       }
-      if (granted.empty()) break;
-      const auto draw_start = std::chrono::steady_clock::now();
-      geom::Status drawn = draw_tiles(ctx, views, granted);
-      if (!drawn) return drawn.error();
-      done.draw_ms += ms_since(draw_start);
-      done.tiles_rendered += static_cast<int>(granted.size());
-      if (done.capped) break;
     }
     done.ms = ms_since(start);
     return done;
