@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Adaptive shadow maps (asm) against the Embree reference: on every sample view and light
 // kind, with the memory of one 2048x2048 map (16 MiB), no more pixels differ from rt than
-// for sm's 2048 map; the tile tree's LRU cap; progressive refinement over the frames of a
-// static view; and the stats that `render -m asm --json` reports.
+// for sm's 2048 map, and over all views at most a quarter as many; a grazing-lit side; the
+// tile tree's LRU cap; progressive refinement over the frames of a static view; and the
+// stats that `render -m asm --json` reports.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "adaptive/tile_tree.hpp"
+#include "geom/ground.hpp"
 #include "render_test_support.hpp"
 #include "samples/scenes.hpp"
 #include "shadow/frame.hpp"
@@ -67,7 +69,8 @@ TEST_P(AsmLights, SampleScenesDifferFromReferenceNoMoreThanTheShadowMap) {
   }
   std::printf("  all scenes: sm2048 %zu, asm %zu of %zu pixels differ from rt\n", sm_total,
               asm_total, pixels);
-  EXPECT_LE(asm_total, sm_total);
+  // Issue 20's goal over the views together: at most a quarter of sm's differing pixels.
+  EXPECT_LE(4 * asm_total, sm_total);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllKinds, AsmLights, every_light_kind(), LightKindName());
@@ -99,6 +102,34 @@ TEST(Asm, RefinesProgressivelyOverTheFramesOfAStaticView) {
   EXPECT_LT(errors.back(), errors.front());
   const RenderResult converged = render_or_die(*renderer, *frame, "asm", {.asm_memory_mb = 16.0});
   EXPECT_EQ(differing_pixels(converged.mask, rt.mask), errors.back());
+}
+
+// A box lit at a grazing angle on the side the eye sees: a coarse tile's texel of the top
+// face's edge covers a strip of that side, and every texel around it compares alike, so only
+// the eye's pixels show the boundary (the strip's pixels against the lit ones below), and
+// only the lookup's normal offset keeps the finest tile's edge texel off the side itself.
+TEST(Asm, AGrazingLitSideIsNotShadowedByTheEdgeAboveIt) {
+  SHADOWKIT_REQUIRE_GL();
+  // A unit box on the ground, framed by the default camera and point light (the corpus's
+  // BoxTextured with --ground, where 1101 pixels of 1280x1024 had the strip).
+  geom::Scene scene;
+  add_mesh(scene, box_mesh("box", {-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5}));
+  geom::add_ground(scene);
+  auto renderer = Renderer::create(*shared_context(), scene);
+  ASSERT_TRUE(renderer.ok());
+  auto frame = make_frame(scene, {.width = 640, .height = 512});
+  ASSERT_TRUE(frame.ok());
+  const RenderResult rt = render_or_die(*renderer, *frame, "rt");
+  const RenderResult sm = render_or_die(*renderer, *frame, "sm", {.shadow_map_size = 2048});
+  const RenderResult adaptive = render_or_die(*renderer, *frame, "asm", {.asm_memory_mb = 16.0});
+  const size_t sm_differing = differing_pixels(sm.mask, rt.mask);
+  const size_t asm_differing = differing_pixels(adaptive.mask, rt.mask);
+  std::printf("  sm2048 %zu, asm %zu differing pixels (%g MiB)\n", sm_differing, asm_differing,
+              stats_extra(adaptive.stats, "asm_memory_mb"));
+  EXPECT_EQ(stats_extra(adaptive.stats, "asm_converged"), 1.0);
+  EXPECT_LE(4 * asm_differing, sm_differing);
+  EXPECT_LE(asm_differing, 20u);
+  if (4 * asm_differing > sm_differing) dump_masks("asm_grazing", adaptive.mask, rt.mask);
 }
 
 // The cap holds whatever the view asks for: 0.25 MiB is a few tiles.
