@@ -76,7 +76,8 @@ void add_method_flags(CLI::App& app, MethodFlags& flags) {
       ->capture_default_str();
   app.add_option("--asm-boundary-texels", flags.asm_boundary_texels,
                  "asm: texels per side a shadow boundary gets at least, whatever the pixels' "
-                 "footprints (0: footprints alone, as in the paper)")
+                 "footprints, once their needs are met within the cap (0: footprints alone, "
+                 "as in the paper)")
       ->check(CLI::Range(0.0, 32768.0))
       ->capture_default_str();
   app.add_option("--dsm-size", flags.dsm_size,
