@@ -1,5 +1,6 @@
 // A scene fragment's visible surface as the G-buffer stores it, shared by the G-buffer and the
-// forward shading so that both see the same numbers. Needs shading_normal.glsl.
+// forward shading so that both see the same numbers. Needs shading_normal.glsl. UNTEXTURED:
+// the scene has no base colour texture (every draw would sample the 1x1 white one).
 in vec3 v_world;
 flat in vec3 v_normal;
 flat in vec3 v_albedo;
@@ -22,6 +23,11 @@ Surface visible_surface() {
   // doubleSided: every surface here receives shadows, so none is culled.
   bool back = dot(n, u_eye - v_world) < 0.0;
   if (back) n = -n;
+#ifdef UNTEXTURED
+  vec3 base = vec3(1.0);
+#else
+  vec3 base = texture(u_base_color, v_uv).rgb;
+#endif
   return Surface(v_world, n, encode_shading_normal(back ? -v_shading_normal : v_shading_normal),
-                 v_albedo * texture(u_base_color, v_uv).rgb);
+                 v_albedo * base);
 }

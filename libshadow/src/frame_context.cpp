@@ -117,6 +117,7 @@ geom::Result<const gl::Program*> FrameContext::shading_program(const ResolveInpu
       break;
   }
   if (inputs.pcf) defines.push_back("PCF");
+  if (forward && !scene.textured()) defines.push_back(kUntexturedDefine);
   auto program =
       forward
           ? programs.get({{GL_VERTEX_SHADER, "scene.vert"}, {GL_FRAGMENT_SHADER, "forward.frag"}},

@@ -32,6 +32,9 @@ struct SceneVertex {
   uint32_t texture;         // base colour texture slot (0: none), sorts the draws; not read
 };
 
+// The surface programs' define (surface.glsl) for a scene without base colour textures.
+inline constexpr const char* kUntexturedDefine = "UNTEXTURED";
+
 // Attribute locations of scene.vert.
 inline constexpr GLuint kAttribPosition = 0;
 inline constexpr GLuint kAttribNormal = 1;
@@ -76,6 +79,9 @@ class GpuScene {
   // triangles), or the casters' triangles (attribute 0): all, or
   // those of the closed blockers, or those of the soups.
   void draw_all() const;
+  // Whether any draw has a base colour texture of its own (else the shading programs skip the
+  // lookup of the white one: their define kUntexturedDefine).
+  bool textured() const { return textures_.size() > 1; }
   void draw_casters() const;
   void draw_closed_casters() const;
   void draw_soup_casters() const;

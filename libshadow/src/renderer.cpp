@@ -8,6 +8,8 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <string>
+#include <vector>
 
 #include "eye_depth.hpp"
 #include "frame_context.hpp"
@@ -183,9 +185,12 @@ bool shades_forward(const Method* method, const RenderOptions& options) {
 // The G-buffer pass: primary visibility for every method (and the depth the stencil passes
 // test against); depth alone in the forward frame. Stencil cleared to 0.
 geom::Status draw_gbuffer(FrameContext& ctx) {
+  std::vector<std::string> defines;
+  if (!ctx.forward && !ctx.scene.textured()) defines.push_back(kUntexturedDefine);
   auto gbuffer =
       ctx.programs.get({{GL_VERTEX_SHADER, "scene.vert"},
-                        {GL_FRAGMENT_SHADER, ctx.forward ? "depth_only.frag" : "gbuffer.frag"}});
+                        {GL_FRAGMENT_SHADER, ctx.forward ? "depth_only.frag" : "gbuffer.frag"}},
+                       defines);
   if (!gbuffer) return gbuffer.error();
   ctx.timer.begin(kGBuffer.name);
   glBindFramebuffer(GL_FRAMEBUFFER, ctx.targets.gbuffer.id());
