@@ -8,6 +8,8 @@ add_library(samples STATIC
   src/corridor.cpp
   src/robots.cpp
   src/knot.cpp
+  src/figures.cpp
+  src/lattice.cpp
   src/foliage.cpp
 )
 target_include_directories(samples PUBLIC include PRIVATE src)

@@ -29,6 +29,10 @@ std::span<const SceneEntry> scenes() {
       {"robots", "a room with a crowd of robots and a low light (Lloyd et al.)",
        make<RobotsParams, make_robots>},
       {"knot", "~16K triangles: a torus-knot tube and spheres", make<KnotParams, make_knot>},
+      {"figures", "~11K triangles: 56 small figures on a floor under a low light, long shadows",
+       make<FiguresParams, make_figures>},
+      {"lattice", "~4K triangles: layers of thin bars over a floor, boxes and spheres",
+       make<LatticeParams, make_lattice>},
   };
   return kScenes;
 }

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The sample scenes: every mesh a valid blocker, triangle counts near the papers', lights and
 // cameras present for every light kind.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <map>
@@ -74,6 +75,7 @@ struct Target {
 constexpr Target kTargets[] = {
     {"cubes", 11000, 13000},     {"cage", 10500, 13500},   {"tree", 36000, 44000},
     {"corridor", 88000, 104000}, {"robots", 15000, 60000}, {"knot", 14500, 17500},
+    {"figures", 9000, 12500},    {"lattice", 3500, 4500},
 };
 
 TEST(Scenes, TableHasEveryScene) {
@@ -173,6 +175,50 @@ TEST(Scenes, SameParametersSameScene) {
       EXPECT_EQ(a.instances[i].world_from_object, b.instances[i].world_from_object) << entry.name;
     }
   }
+}
+
+// The two scenes of shapes that cc's bounds found hard (issue 18): 56 small figures standing
+// on the floor (each resting on y = 0, under a tenth of the floor's width, no two touching)
+// and thin bars (each far longer than wide) above the floor's receivers.
+TEST(Scenes, FiguresStandOnTheFloor) {
+  const geom::Scene scene = samples::find_scene("figures")->make(std::nullopt);
+  std::vector<geom::Bounds> figures;
+  geom::Bounds floor;
+  for (const geom::Instance& instance : scene.instances) {
+    geom::Bounds box;
+    for (const glm::dvec3& p : scene.meshes[instance.mesh].positions)
+      box.extend(glm::dvec3(instance.world_from_object * glm::dvec4(p, 1.0)));
+    (instance.name == "floor" ? floor : figures.emplace_back()) = box;
+  }
+  ASSERT_EQ(figures.size(), 56u);
+  ASSERT_FALSE(floor.empty());
+  const double floor_width = floor.max.x - floor.min.x;
+  for (size_t i = 0; i < figures.size(); ++i) {
+    EXPECT_NEAR(figures[i].min.y, 0.0, 1e-9) << i;
+    EXPECT_LT(figures[i].max.x - figures[i].min.x, 0.1 * floor_width) << i;
+    for (size_t j = 0; j < i; ++j) EXPECT_FALSE(figures[i].overlaps(figures[j])) << i << " " << j;
+  }
+  // The light is low: the tallest figures' shadows are longer than their distance to it.
+  double tallest = 0.0;
+  for (const geom::Bounds& box : figures) tallest = std::max(tallest, box.max.y);
+  EXPECT_GT(2.0 * tallest, scene.lights.front().position.y);
+}
+
+TEST(Scenes, LatticeBarsAreThin) {
+  const geom::Scene scene = samples::find_scene("lattice")->make(std::nullopt);
+  size_t bars = 0;
+  for (const geom::Instance& instance : scene.instances) {
+    if (instance.name.rfind("bar_", 0) != 0) continue;
+    ++bars;
+    geom::Bounds box;
+    for (const glm::dvec3& p : scene.meshes[instance.mesh].positions)
+      box.extend(glm::dvec3(instance.world_from_object * glm::dvec4(p, 1.0)));
+    const glm::dvec3 size = box.max - box.min;
+    const double longest = std::max({size.x, size.y, size.z});
+    const double shortest = std::min({size.x, size.y, size.z});
+    EXPECT_GT(longest, 30.0 * shortest) << instance.name;
+  }
+  EXPECT_GT(bars, 20u);
 }
 
 TEST(Scenes, ParametersChangeTheScene) {

@@ -99,6 +99,34 @@ struct KnotParams {
 };
 geom::Scene make_knot(const KnotParams& params = {});
 
+// ~11K triangles: a crowd of 56 small figures (a tapered body and a head each, four shapes of
+// 4 to 7 sides at random sizes and turns) standing on a floor under a low light that casts
+// shadows several figures long. Many casters, each far smaller than the floor under them.
+struct FiguresParams {
+  int rows = 7, columns = 8;
+  double spacing = 2.0;                       // between the figures' cells
+  double min_height = 0.8, max_height = 1.6;  // figure heights
+  double light_height = 3.0;
+  uint64_t seed = 5;
+  geom::LightKind light = geom::LightKind::kPoint;
+};
+geom::Scene make_figures(const FiguresParams& params = {});
+
+// ~4K triangles: layers of thin bars (along X and Z in turn, crossing with gaps between the
+// layers) held by posts, over a floor with a few boxes and spheres on it: long thin shadows
+// crossing the receivers, the floor and the bars below.
+struct LatticeParams {
+  int layers = 4, bars_per_layer = 16;
+  double pitch = 0.5;  // between the bars of a layer
+  double bar_half_width = 0.03;
+  double base_height = 2.0, layer_spacing = 0.4;
+  int posts_per_side = 6;
+  int receivers = 8;  // spheres and boxes in turn, on a ring under the lattice
+  uint64_t seed = 11;
+  geom::LightKind light = geom::LightKind::kPoint;
+};
+geom::Scene make_lattice(const LatticeParams& params = {});
+
 // Semi-transparent casters for deep shadow maps (Lokovic and Veach 2000): BLEND sheets (one
 // open quad each, of baseColorFactor alpha `sheet_alphas`, up to three) and two MASK panels
 // of leaf cut-outs (a generated texture's alpha, cutoff 0.5, embedded as PNG) over the floor.
