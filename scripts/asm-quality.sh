@@ -7,7 +7,7 @@
 # and at most 0.2% of the frame where the cap allows.
 # Usage: scripts/asm-quality.sh [BUILD_DIR] [-- extra asm flags...]
 #   env: SIZE (1280x1024), CORPUS (/work/shared/corpus/gltf or $SHADOWKIT_CORPUS),
-#        SCENES ("cubes cage tree corridor robots knot"), MODELS (all of the corpus),
+#        SCENES ("cubes cage tree corridor robots knot figures lattice"), MODELS (all of the corpus),
 #        OUT (a temporary folder: the masks and diff images stay there)
 set -euo pipefail
 
@@ -19,7 +19,7 @@ ASM_FLAGS=("$@")
 SK=$BUILD/tools/shadowkit
 SIZE=${SIZE:-1280x1024}
 CORPUS=${CORPUS:-${SHADOWKIT_CORPUS:-/work/shared/corpus/gltf}}
-SCENES=${SCENES:-cubes cage tree corridor robots knot}
+SCENES=${SCENES:-cubes cage tree corridor robots knot figures lattice}
 OUT=${OUT:-$(mktemp -d)}
 mkdir -p "$OUT"
 
