@@ -172,7 +172,7 @@ class Hybrid final : public Method {
       if (!built) return built.error();
       volumes_ = *built;
     } else {
-      volumes_ = &infinite_volumes_.get(ctx, stats);
+      volumes_ = &standard_volumes_.get(ctx, stats);
     }
     stats.volume_triangles = volumes_->triangle_count(true);
 
@@ -484,7 +484,7 @@ class Hybrid final : public Method {
   DepthMap conservative_back_;  // and its nearest back faces
   bool clamped_ = false;
   cc::Pipeline cc_;                         // clamped_: its volumes
-  VolumeBufferCache infinite_volumes_;      // otherwise
+  VolumeBufferCache standard_volumes_;      // otherwise (sv-zfail's)
   const VolumeBuffers* volumes_ = nullptr;  // this frame's
   CountBoundCache bound_;
   HybridTargets targets_;

@@ -44,7 +44,8 @@ struct VolumeBuffers {
 };
 
 // Silhouettes (geom::find_silhouette) and extrusions (geom::build_shadow_volume) of every
-// blocker for the homogeneous world-space light, in parallel, uploaded.
+// blocker for the homogeneous world-space light, in parallel, uploaded: each ends on the
+// plane past the scene's bounds (geom::volume_end) where the light allows, else at infinity.
 VolumeBuffers build_volume_buffers(const GpuScene& scene, glm::dvec4 light_world);
 
 // The triangle-soup casters' volumes (GpuScene::soups, geom/soup_volume.hpp) for the
