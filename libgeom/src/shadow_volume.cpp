@@ -82,6 +82,39 @@ void build_caps(const Mesh& mesh, const SilhouetteEdges& silhouette, uint32_t sh
   });
 }
 
+// Points moved away from the light along their rays to a light-space depth: the one rule
+// of the bounded volumes' far ends and the clamped volumes' ends.
+class DepthMover {
+ public:
+  DepthMover(glm::dvec4 light_object, const LightDepth& depth)
+      : depth_(depth), directional_(light_object.w == 0.0) {
+    if (directional_) {
+      // Parallel rays p + s * d with d = -l.xyz: depth grows by dot(axis, d) per unit of s.
+      d_ = -glm::dvec3(light_object);
+      rate_ = glm::dot(depth.axis, d_);
+    } else {
+      // Rays light + t (p - light): depth is z(light) + t dz, dz = z(p) - z(light).
+      light_ = glm::dvec3(light_object) / light_object.w;
+      zl_ = depth.z(light_);
+    }
+  }
+
+  // p at depth `target`, or p itself where it lies at or beyond it (or its ray gains none).
+  glm::dvec3 to(const glm::dvec3& p, double target) const {
+    const double z = depth_.z(p);
+    if (!(z < target)) return p;
+    if (directional_) return rate_ > 0.0 ? p + d_ * ((target - z) / rate_) : p;
+    const double dz = z - zl_;
+    return dz > 0.0 ? light_ + (p - light_) * ((target - zl_) / dz) : p;
+  }
+
+ private:
+  LightDepth depth_;
+  bool directional_;
+  glm::dvec3 d_{0.0}, light_{0.0};
+  double rate_ = 0.0, zl_ = 0.0;
+};
+
 }  // namespace
 
 std::optional<VolumeEnd> volume_end(const Bounds& caster, const Bounds& receivers,
@@ -124,13 +157,8 @@ std::vector<glm::vec4> volume_positions(const Mesh& mesh, glm::dvec4 light_objec
                                         const std::optional<VolumeEnd>& end) {
   const uint32_t n = uint32_t(mesh.positions.size());
   const bool apex = volume_has_apex(light_object, end);
-  const bool directional = light_object.w == 0.0;
-  const glm::dvec3 light =
-      directional ? glm::dvec3(light_object) : glm::dvec3(light_object) / light_object.w;
-  // A directional light's rays run along d = -l; depth grows by dot(axis, d) along them.
-  const glm::dvec3 d = -glm::dvec3(light_object);
-  const double rate = end ? glm::dot(end->depth.axis, d) : 0.0;
-  const double zl = end && !directional ? end->depth.z(light) : 0.0;
+  std::optional<DepthMover> mover;
+  if (end) mover.emplace(light_object, end->depth);
   std::vector<glm::vec4> out(apex ? n + 1 : 2 * size_t(n));
   const glm::dvec3* p = mesh.positions.data();
   glm::vec4* q = out.data();
@@ -140,15 +168,8 @@ std::vector<glm::vec4> volume_positions(const Mesh& mesh, glm::dvec4 light_objec
           q[v] = glm::vec4(glm::vec3(p[v]), 1.0f);
           if (apex) continue;
           // Extrusions computed in double, then rounded once.
-          if (!end) {
-            q[n + v] = glm::vec4(glm::vec3(p[v] - glm::dvec3(light_object)), 0.0f);
-          } else if (directional) {
-            const double z = end->depth.z(p[v]);
-            q[n + v] = glm::vec4(glm::vec3(p[v] + d * ((end->far - z) / rate)), 1.0f);
-          } else {
-            const double dz = end->depth.z(p[v]) - zl;
-            q[n + v] = glm::vec4(glm::vec3(light + (p[v] - light) * ((end->far - zl) / dz)), 1.0f);
-          }
+          q[n + v] = end ? glm::vec4(glm::vec3(mover->to(p[v], end->far)), 1.0f)
+                         : glm::vec4(glm::vec3(p[v] - glm::dvec3(light_object)), 0.0f);
         }
       });
   if (apex) q[n] = glm::vec4(glm::vec3(-light_object), 0.0f);
@@ -204,34 +225,12 @@ VolumeGeometry build_clamped_shadow_volume(const Mesh& mesh, const EdgeAdjacency
   (void)adjacency;
   VolumeGeometry out;
   const uint32_t n = uint32_t(mesh.positions.size());
-  const bool directional = light_object.w == 0.0;
   out.positions.resize(2 * size_t(n));
-  if (directional) {
-    // Parallel rays p + s * d with d = -l.xyz: depth grows by dot(axis, d) per unit of s.
-    const glm::dvec3 d = -glm::dvec3(light_object);
-    const double rate = glm::dot(depth.axis, d);
-    for (uint32_t v = 0; v < n; ++v) {
-      const glm::dvec3& p = mesh.positions[v];
-      const double z = depth.z(p);
-      const glm::dvec3 near = (rate > 0.0 && z < z0) ? p + d * ((z0 - z) / rate) : p;
-      const glm::dvec3 far = (rate > 0.0 && z < z1) ? p + d * ((z1 - z) / rate) : p;
-      out.positions[v] = glm::vec4(glm::vec3(near), 1.0f);
-      out.positions[n + v] = glm::vec4(glm::vec3(far), 1.0f);
-    }
-  } else {
-    // Rays light + t (p - light): depth is z(light) + t dz, dz = z(p) - z(light) > 0.
-    const glm::dvec3 light = glm::dvec3(light_object) / light_object.w;
-    const double zl = depth.z(light);
-    for (uint32_t v = 0; v < n; ++v) {
-      const glm::dvec3& p = mesh.positions[v];
-      const double z = depth.z(p);
-      const double dz = z - zl;
-      const glm::dvec3 ray = p - light;
-      const glm::dvec3 near = (dz > 0.0 && z < z0) ? light + ray * ((z0 - zl) / dz) : p;
-      const glm::dvec3 far = (dz > 0.0 && z < z1) ? light + ray * ((z1 - zl) / dz) : p;
-      out.positions[v] = glm::vec4(glm::vec3(near), 1.0f);
-      out.positions[n + v] = glm::vec4(glm::vec3(far), 1.0f);
-    }
+  const DepthMover mover(light_object, depth);
+  for (uint32_t v = 0; v < n; ++v) {
+    const glm::dvec3& p = mesh.positions[v];
+    out.positions[v] = glm::vec4(glm::vec3(mover.to(p, z0)), 1.0f);
+    out.positions[n + v] = glm::vec4(glm::vec3(mover.to(p, z1)), 1.0f);
   }
 
   out.side_indices.reserve(silhouette.edges.size() * 6);
