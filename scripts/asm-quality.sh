@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Issue 20's adaptive-shadow-map measurement: for every sample scene (its default camera and
 # light) and every glTF corpus model (--ground), the mask pixels that differ from rt's for
-# `asm` (at --asm-memory, default 16 MiB: the memory of one 2048x2048 map) and for `sm` with
+# `asm` (at --asm-memory, by default the memory of sm's 2048 map for the light: 16 MiB, a
+# point light's cube 96) and for `sm` with
 # a 2048 map, at 1280x1024; prints one row per scene, the ratio asm/sm and the share of the
 # frame asm gets wrong. The goal: asm at most a quarter of sm everywhere (the last column),
 # and at most 0.2% of the frame where the cap allows.

@@ -2,6 +2,7 @@
 #include "method_flags.hpp"
 
 #include <cstdint>
+#include <cstdlib>
 #include <string>
 #include <utility>
 #include <vector>
@@ -96,9 +97,19 @@ void add_method_flags(CLI::App& app, shadow::MethodOptions& options) {
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
   app.add_option("--asm-memory", options.asm_memory_mb,
-                 "asm: the tile cache's cap in MB (MiB) of 32-bit depth, 64x64 tiles of 16 KiB "
-                 "each (16: the memory of one 2048x2048 map, 96: of a 2048 cube)")
-      ->check(CLI::Range(0.25, 65536.0))
+                 "asm: the tile cache's cap in MB (MiB) of 32-bit depth, 32x32 tiles of 4 KiB "
+                 "each (0: the memory of sm's map at --shadow-map, 16 for one 2048x2048 map, "
+                 "96 for a point light's 2048 cube)")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            char* end = nullptr;
+            const double mb = std::strtod(text.c_str(), &end);
+            // Not a number: CLI11's conversion says so.
+            return end == text.c_str() || mb == 0.0 || (mb >= 0.25 && mb <= 65536.0)
+                       ? std::string()
+                       : "0 (the shadow map's memory) or from 0.25 to 65536 MB, not " + text;
+          },
+          "0 or [0.25, 65536]"))
       ->capture_default_str();
   app.add_option("--asm-steps", options.asm_refine_steps,
                  "asm: refinement rounds per frame, one tree level each (0: until no pixel asks "

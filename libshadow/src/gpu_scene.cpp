@@ -320,6 +320,13 @@ geom::Result<GpuScene> GpuScene::create(const geom::PreparedScene& prepared, Cas
   out.soup_vertex_count_ = static_cast<GLsizei>(triangles.soup.size());
   std::vector<glm::vec4>& all = triangles.closed;
   all.insert(all.end(), triangles.soup.begin(), triangles.soup.end());
+  for (size_t first = 0; first < all.size(); first += 3 * kCasterChunkTriangles) {
+    CasterChunk chunk{
+        .first = static_cast<GLint>(first),
+        .count = static_cast<GLsizei>(std::min(3 * kCasterChunkTriangles, all.size() - first))};
+    for (GLsizei k = 0; k < chunk.count; ++k) chunk.bounds.extend(glm::dvec3(all[first + k]));
+    out.caster_chunks.push_back(chunk);
+  }
   out.blocker_vertices_ = gl::make_buffer(all.data(), all.size() * sizeof(glm::vec4));
   out.blocker_vao_ = make_position_vao(out.blocker_vertices_, nullptr);
   return out;
@@ -376,6 +383,13 @@ void GpuScene::draw_casters() const {
   if (closed_vertex_count_ + soup_vertex_count_ == 0) return;
   glBindVertexArray(blocker_vao_.id());
   glDrawArrays(GL_TRIANGLES, 0, closed_vertex_count_ + soup_vertex_count_);
+}
+
+void GpuScene::draw_caster_runs(const std::vector<GLint>& first,
+                                const std::vector<GLsizei>& count) const {
+  if (first.empty()) return;
+  glBindVertexArray(blocker_vao_.id());
+  glMultiDrawArrays(GL_TRIANGLES, first.data(), count.data(), static_cast<GLsizei>(first.size()));
 }
 
 void GpuScene::draw_closed_casters() const {

@@ -86,6 +86,19 @@ class GpuScene {
   void draw_closed_casters() const;
   void draw_soup_casters() const;
 
+  // The casters' triangles in drawing order, in runs of kCasterChunkTriangles (a caster's
+  // triangles lie together), each with its world bounds: what a small light view (an
+  // adaptive shadow map's tile) needs of them.
+  struct CasterChunk {
+    GLint first = 0;  // vertex
+    GLsizei count = 0;
+    geom::Bounds bounds;
+  };
+  static constexpr size_t kCasterChunkTriangles = 256;
+  std::vector<CasterChunk> caster_chunks;
+  // Draws the casters' vertex runs [first[i], first[i] + count[i]) (attribute 0) at once.
+  void draw_caster_runs(const std::vector<GLint>& first, const std::vector<GLsizei>& count) const;
+
   std::vector<Blocker> blockers;  // valid closed blockers: the silhouette path
   geom::KdSplitOptions kd;        // what Blocker::split was made with
   std::vector<Soup> soups;        // every other caster (none with Casters::kValid)

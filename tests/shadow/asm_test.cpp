@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Adaptive shadow maps (asm) against the Embree reference: on every sample view and light
-// kind, with the memory of one 2048x2048 map (16 MiB), no more pixels differ from rt than
-// for sm's 2048 map, and over all views at most half as many; a grazing-lit side; the
+// kind, with the memory of sm's 2048 map (16 MiB, a point light's cube 96), no more pixels
+// differ from rt than for that map, and over all views at most a quarter as many; a grazing-lit side; the
 // tile tree's LRU cap; progressive refinement over the frames of a static view; and the
 // stats that `render -m asm --json` reports.
 #include <gtest/gtest.h>
@@ -69,10 +69,10 @@ TEST_P(AsmLights, SampleScenesDifferFromReferenceNoMoreThanTheShadowMap) {
   }
   std::printf("  all scenes: sm2048 %zu, asm %zu of %zu pixels differ from rt\n", sm_total,
               asm_total, pixels);
-  // Issue 20's goal is a quarter of sm's differing pixels. Measured at this size: 0.21-0.24
-  // per light kind over the six scenes before figures and lattice, 0.28-0.35 with them (the
-  // lattice's thin bars alone 0.41-0.48), so the test holds the views together to half.
-  EXPECT_LE(2 * asm_total, sm_total);
+  // Issue 20's goal: a quarter of sm's differing pixels. Measured at this size with 32x32
+  // tiles refined until the cap: 0.10-0.15 per light kind over the eight scenes (the
+  // corridor's views alone 0.2-0.7 of a few dozen pixels).
+  EXPECT_LE(4 * asm_total, sm_total);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllKinds, AsmLights, every_light_kind(), LightKindName());
@@ -90,7 +90,7 @@ TEST(Asm, RefinesProgressivelyOverTheFramesOfAStaticView) {
   const MethodOptions progressive{.asm_memory_mb = 16.0, .asm_refine_steps = 1};
   std::vector<size_t> errors;
   double memory = 0.0;
-  for (int f = 0; f < 10; ++f) {
+  for (int f = 0; f < 3 * (adaptive::kMaxLevel + 1); ++f) {
     const RenderResult r = render_or_die(*renderer, *frame, "asm", progressive);
     errors.push_back(differing_pixels(r.mask, rt.mask));
     const double used = stats_extra(r.stats, "asm_memory_mb");
@@ -98,7 +98,8 @@ TEST(Asm, RefinesProgressivelyOverTheFramesOfAStaticView) {
                 used, stats_extra(r.stats, "asm_tiles_rendered"));
     EXPECT_GE(used, memory);
     memory = used;
-    if (stats_extra(r.stats, "asm_converged") == 1.0) break;
+    if (stats_extra(r.stats, "asm_converged") == 1.0 || stats_extra(r.stats, "asm_capped") == 1.0)
+      break;
   }
   ASSERT_GE(errors.size(), 3u) << "a spot light's view should take several levels";
   EXPECT_LT(errors.back(), errors.front());

@@ -87,8 +87,9 @@ struct MethodOptions {
   // (their near caps on the casters' lit faces, their far caps at infinity).
   bool cc_zfail = false;
   // Adaptive shadow maps (asm)
-  // The tile cache's cap in MiB of 32-bit depth texels: 16 holds what one 2048x2048 map does.
-  double asm_memory_mb = 16.0;
+  // The tile cache's cap in MiB of 32-bit depth texels; 0: the memory of sm's map at
+  // shadow_map_size for the light (16 MiB at 2048, six times that for a point light's cube).
+  double asm_memory_mb = 0.0;
   // Refinement rounds per frame (each renders at most one level deeper where pixels ask for
   // it); 0: until no pixel asks for more or the cap is reached. Small values show the
   // paper's progressive refinement over the frames of a static view.

@@ -14,8 +14,8 @@
 
 namespace shadow::adaptive {
 
-inline constexpr int kTileSize = 64;  // depth texels per tile side
-inline constexpr int kMaxLevel = 9;   // 64 * 2^9 = 32768 texels per side at the finest
+inline constexpr int kTileSize = 32;  // depth texels per tile side
+inline constexpr int kMaxLevel = 10;  // 32 * 2^10 = 32768 texels per side at the finest
 inline constexpr size_t kTileBytes = size_t{kTileSize} * kTileSize * sizeof(float);
 
 // The coarsest level with at least `texels` texels per side (0 for none).

@@ -8,7 +8,9 @@
 // (adaptive/light_samples.hpp) and a shadow boundary runs through its texel neighbourhood
 // or between it and a neighbouring pixel on its surface (only pixels facing the light ask);
 // boundaries are also refined to asm_boundary_texels at least, the traditional map's
-// resolution, so that detail finer than the eye's pixels is not coarser than sm's.
+// resolution, so that detail finer than the eye's pixels is not coarser than sm's, and then
+// deeper until the memory cap is full (the survey: "the detail level continues to rise until
+// the memory limit is reached").
 // Requests are served most-wanted first (the pixels asking: the paper's view-driven
 // priority) into an LRU cache of at most --asm-memory MiB; each round renders one level
 // deeper, so a frame refines until no pixel asks or the cap is full, or, with
@@ -47,11 +49,15 @@ using adaptive::LightSample;
 using adaptive::Tile;
 using adaptive::TileKey;
 
-// Down to this level tiles are refined wherever pixels want them, boundary or not: a blocker
-// thinner than a texel leaves no boundary to find, and at 64 texels the root's texels are
+// Down to this many texels per side tiles are refined wherever pixels want them, boundary or
+// not: a blocker thinner than a texel leaves no boundary to find, and the root's texels are
 // wide (measured: the corridor's trusses under a point light were never found from the
 // root; 512 texels per side find them).
-constexpr int kSearchedLevel = 3;
+constexpr double kSearchedTexels = 512.0;
+
+// The scratch atlas that tiles are drawn into between read-backs: kScratchTiles^2 cells.
+constexpr int kScratchTiles = 32;
+constexpr int kScratchTexels = kScratchTiles * kTileSize;
 
 // Two neighbouring pixels lie on one surface when the step between them leaves the first's
 // tangent plane by at most this slope (about 27 degrees).
@@ -70,6 +76,22 @@ glm::dmat4 tile_from_view(const TileKey& key) {
   const double cy = -1.0 + (2.0 * key.y + 1.0) / n;
   return glm::translate(glm::dmat4(1.0), glm::dvec3(-n * cx, -n * cy, 0.0)) *
          glm::scale(glm::dmat4(1.0), glm::dvec3(n, n, 1.0));
+}
+
+// Where world bounds land in a light view's image [0,1]^2: (u min, v min, u max, v max), the
+// whole image where a corner lies behind the light.
+glm::dvec4 image_rect(const glm::dmat4& clip_from_world, const geom::Bounds& bounds) {
+  glm::dvec4 rect(INFINITY, INFINITY, -INFINITY, -INFINITY);
+  for (int corner = 0; corner < 8; ++corner) {
+    const glm::dvec3 p(corner & 1 ? bounds.max.x : bounds.min.x,
+                       corner & 2 ? bounds.max.y : bounds.min.y,
+                       corner & 4 ? bounds.max.z : bounds.min.z);
+    const glm::dvec4 clip = clip_from_world * glm::dvec4(p, 1.0);
+    if (!(clip.w > 0.0)) return {0.0, 0.0, 1.0, 1.0};
+    const glm::dvec2 uv = glm::dvec2(clip) / clip.w * 0.5 + 0.5;
+    rect = glm::dvec4(glm::min(glm::dvec2(rect), uv), glm::max(glm::dvec2(rect.z, rect.w), uv));
+  }
+  return rect;
 }
 
 // Where a sample looks the map up: the finest tile there and the sample offset along its
@@ -117,7 +139,7 @@ class AdaptiveShadowMap final : public Method {
 
   geom::Status prepare(const GpuScene&) override {
     scratch_ = gl::Texture::create(GL_TEXTURE_2D);
-    glTextureStorage2D(scratch_.id(), 1, GL_DEPTH_COMPONENT32F, kTileSize, kTileSize);
+    glTextureStorage2D(scratch_.id(), 1, GL_DEPTH_COMPONENT32F, kScratchTexels, kScratchTexels);
     framebuffer_ = gl::Framebuffer::create();
     glNamedFramebufferTexture(framebuffer_.id(), GL_DEPTH_ATTACHMENT, scratch_.id(), 0);
     glNamedFramebufferDrawBuffer(framebuffer_.id(), GL_NONE);
@@ -150,8 +172,11 @@ class AdaptiveShadowMap final : public Method {
   }
 
  private:
-  size_t capacity_tiles() const {
-    const double bytes = options_.asm_memory_mb * 1024.0 * 1024.0;
+  size_t capacity_tiles(int faces) const {
+    const double map_bytes = static_cast<double>(options_.shadow_map_size) *
+                             options_.shadow_map_size * sizeof(float) * faces;
+    const double bytes =
+        options_.asm_memory_mb > 0.0 ? options_.asm_memory_mb * 1024.0 * 1024.0 : map_bytes;
     return static_cast<size_t>(std::max(bytes, 0.0) / static_cast<double>(adaptive::kTileBytes));
   }
 
@@ -159,13 +184,22 @@ class AdaptiveShadowMap final : public Method {
   geom::Status start_tree(FrameContext& ctx, const LightViews& views) {
     views_ = views.clip_from_world;
     const int faces = static_cast<int>(views.clip_from_world.size());
-    tree_.reset(faces, capacity_tiles());
+    chunk_rects_.assign(faces, {});
+    for (int face = 0; face < faces; ++face) {
+      for (const GpuScene::CasterChunk& chunk : ctx.scene.caster_chunks) {
+        chunk_rects_[face].push_back(image_rect(views.clip_from_world[face], chunk.bounds));
+      }
+    }
+    tree_.reset(faces, capacity_tiles(faces));
     std::vector<TileKey> roots;
     for (int face = 0; face < faces; ++face) roots.push_back({face, 0, 0, 0});
     return draw_tiles(ctx, views, roots);
   }
 
-  // Draws `keys` into the scratch tile one by one, reads each back and adds it to the tree.
+  // Draws `keys` into cells of the scratch atlas, a batch of up to kScratchTiles^2 at a
+  // time, reads each batch back at once and adds its tiles to the tree (one read-back per
+  // tile waited for the GPU each time: measured on robots' 24576 tiles at 1280x1024 with
+  // llvmpipe, 14.7 s a frame).
   geom::Status draw_tiles(FrameContext& ctx, const LightViews& views,
                           const std::vector<TileKey>& keys) {
     auto program = ctx.programs.get(
@@ -173,40 +207,106 @@ class AdaptiveShadowMap final : public Method {
     if (!program) return program.error();
     glUseProgram((*program)->id());
     const eye_depth::ClipDepthScope light_view = eye_depth::light_view();
-    begin_light_depth_pass(framebuffer_.id(), kTileSize, options_.bias_slope, options_.bias_units);
+    begin_light_depth_pass(framebuffer_.id(), kScratchTexels, options_.bias_slope,
+                           options_.bias_units);
     glClearDepth(1.0);
     glPixelStorei(GL_PACK_ALIGNMENT, 4);
-    for (const TileKey& key : keys) {
+    constexpr size_t kBatch = size_t{kScratchTiles} * kScratchTiles;
+    std::vector<float> atlas;
+    for (size_t first = 0; first < keys.size(); first += kBatch) {
+      const size_t count = std::min(kBatch, keys.size() - first);
+      glDisable(GL_SCISSOR_TEST);
       glClear(GL_DEPTH_BUFFER_BIT);
-      gl::set_uniform(**program, "u_light_clip_from_world",
-                      glm::mat4(tile_from_view(key) * views.clip_from_world[key.face]));
-      ctx.scene.draw_casters();
-      std::vector<float> depth(static_cast<size_t>(kTileSize) * kTileSize);
-      glGetTextureImage(scratch_.id(), 0, GL_DEPTH_COMPONENT, GL_FLOAT,
-                        static_cast<GLsizei>(depth.size() * sizeof(float)), depth.data());
-      tree_.insert(key, std::move(depth), frame_);
+      glEnable(GL_SCISSOR_TEST);
+      for (size_t k = 0; k < count; ++k) {
+        const int x = static_cast<int>(k % kScratchTiles) * kTileSize;
+        const int y = static_cast<int>(k / kScratchTiles) * kTileSize;
+        glViewport(x, y, kTileSize, kTileSize);
+        glScissor(x, y, kTileSize, kTileSize);
+        gl::set_uniform(**program, "u_light_clip_from_world",
+                        glm::mat4(tile_from_view(keys[first + k]) *
+                                  views.clip_from_world[keys[first + k].face]));
+        draw_tile_casters(ctx.scene, keys[first + k]);
+      }
+      glDisable(GL_SCISSOR_TEST);
+      const int rows = static_cast<int>((count + kScratchTiles - 1) / kScratchTiles) * kTileSize;
+      atlas.resize(static_cast<size_t>(kScratchTexels) * rows);
+      glGetTextureSubImage(scratch_.id(), 0, 0, 0, 0, kScratchTexels, rows, 1, GL_DEPTH_COMPONENT,
+                           GL_FLOAT, static_cast<GLsizei>(atlas.size() * sizeof(float)),
+                           atlas.data());
+      for (size_t k = 0; k < count; ++k) {
+        const size_t x = (k % kScratchTiles) * kTileSize, y = (k / kScratchTiles) * kTileSize;
+        std::vector<float> depth(static_cast<size_t>(kTileSize) * kTileSize);
+        for (size_t row = 0; row < size_t{kTileSize}; ++row) {
+          const float* from = &atlas[(y + row) * kScratchTexels + x];
+          std::copy(from, from + kTileSize, &depth[row * kTileSize]);
+        }
+        tree_.insert(keys[first + k], std::move(depth), frame_);
+      }
     }
     end_light_depth_pass();
     return {};
   }
 
-  // The tiles pixels ask for, most-asked first (ties: coarser first), to their footprints'
-  // level and, with `boundary_floor`, to asm_boundary_texels at least; marking every tile a
-  // pixel looks up as used in this frame so that the cache keeps it. Only pixels the map
-  // decides (LightSample::faces_light) ask. Past kSearchedLevel a pixel asks only where a
-  // shadow boundary runs by: in the light's image (its depth texel's neighbours compare
-  // differently) or in the eye's (a neighbouring pixel on the same surface, by the G-buffer,
-  // looks up the other result; the paper's boundary pixels). The eye's test finds the
-  // boundaries a coarse tile hides in its texels, e.g. a strip of a grazing face wrongly
-  // shadowed by the texel of the edge above it, whose texel neighbourhood agrees throughout.
+  // The caster chunks whose image rectangles reach the tile's square, in runs (measured on
+  // robots' point light at 1280x1024: drawing every caster into each of 24576 tiles took
+  // 13 s a frame with llvmpipe).
+  void draw_tile_casters(const GpuScene& scene, const TileKey& key) {
+    const double n = static_cast<double>(1 << key.level);
+    const glm::dvec4 square(key.x / n, key.y / n, (key.x + 1) / n, (key.y + 1) / n);
+    run_first_.clear();
+    run_count_.clear();
+    for (size_t c = 0; c < scene.caster_chunks.size(); ++c) {
+      const glm::dvec4& rect = chunk_rects_[key.face][c];
+      if (rect.z < square.x || rect.x > square.z || rect.w < square.y || rect.y > square.w) {
+        continue;
+      }
+      const GpuScene::CasterChunk& chunk = scene.caster_chunks[c];
+      if (!run_first_.empty() && run_first_.back() + run_count_.back() == chunk.first) {
+        run_count_.back() += chunk.count;
+      } else {
+        run_first_.push_back(chunk.first);
+        run_count_.push_back(chunk.count);
+      }
+    }
+    scene.draw_caster_runs(run_first_, run_count_);
+  }
+
+  // How far a refinement stage takes the pixels that ask (see refine()).
+  enum class Stage {
+    kFootprint,      // to their footprints' level
+    kBoundaryFloor,  // and every boundary to asm_boundary_texels at least
+    kUntilCap,       // every boundary kUntilCapLevels past that, or until the cap
+  };
+  // How much finer than their footprints boundaries get until the cap: 2 levels, 4 times
+  // asm_texels_per_pixel across a pixel (measured at 1280x1024: robots' point light differs
+  // from rt in 550 pixels at 4 texels per pixel, 283 at 8; past 16 the bias and the normal
+  // offset decide more than the texels do, and a small image would fill the cap with tiles
+  // 32768 texels wide).
+  static constexpr int kUntilCapLevels = 2;
+
+  // The tiles pixels ask for, most-asked first (ties: coarser first), to the level `stage`
+  // sets; marking every tile a pixel looks up as used in this frame so that the cache keeps
+  // it. Only pixels the map decides (LightSample::faces_light) ask. Past a searched level a
+  // pixel asks only where a shadow boundary runs by: in the
+  // light's image (its depth texel's neighbours compare differently) or in the eye's (a
+  // neighbouring pixel on the same surface, by the G-buffer, looks up the other result; the
+  // paper's boundary pixels). The eye's test finds the boundaries a coarse tile hides in its
+  // texels, e.g. a strip of a grazing face wrongly shadowed by the texel of the edge above
+  // it, whose texel neighbourhood agrees throughout.
   std::vector<TileKey> requests(const std::vector<LightSample>& samples,
-                                const SurfaceBuffer& surface, bool boundary_floor) {
+                                const SurfaceBuffer& surface, Stage stage) {
     const size_t count = samples.size();
-    std::vector<Probe> probes(count);
-    std::vector<int8_t> lit(count, -1);  // -1: the map does not decide the pixel
+    // Kept across rounds: a frame's rounds would fault in fresh pages each time.
+    std::vector<Probe>& probes = probes_;
+    std::vector<int8_t>& lit = lit_;  // -1: the map does not decide the pixel
+    probes.resize(count);
+    lit.resize(count);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, count), [&](const auto& range) {
       for (size_t i = range.begin(); i != range.end(); ++i) {
         const LightSample& s = samples[i];
+        probes[i] = Probe{};
+        lit[i] = -1;
         if (s.face < 0 || !s.faces_light) continue;
         probes[i] = probe(tree_, s);
         lit[i] = probes[i].lit() ? 1 : 0;
@@ -231,8 +331,30 @@ class AdaptiveShadowMap final : public Method {
       return false;
     };
     std::unordered_map<uint64_t, std::pair<TileKey, int>> asked;
-    const int boundary_level =
-        boundary_floor ? adaptive::level_for_texels(options_.asm_boundary_texels) : 0;
+    const int floor_level = adaptive::level_for_texels(options_.asm_boundary_texels);
+    // The level a pixel asks for at most (see Stage).
+    auto target_level = [&](const LightSample& s) {
+      switch (stage) {
+        case Stage::kFootprint:
+          return s.wanted_level;
+        case Stage::kBoundaryFloor:
+          return std::max(s.wanted_level, floor_level);
+        case Stage::kUntilCap:
+          return std::max(s.wanted_level + kUntilCapLevels, floor_level);
+      }
+      return 0;
+    };
+    // Below this level a pixel asks whether or not a boundary shows. With the floor, as deep
+    // as the pixel's footprint wants up to the floor: where the eye resolves the traditional
+    // map's texels, a gap or bar thinner than a coarser tile's texel shows no boundary
+    // (measured: the corridor's spot light at 1280x1024, 345 pixels differ from rt without,
+    // 295 with). Until the cap, boundaries alone.
+    auto searched_level = [&](const LightSample& s) {
+      const int searched = adaptive::level_for_texels(kSearchedTexels);
+      if (stage == Stage::kUntilCap) return 0;
+      if (stage == Stage::kFootprint) return searched;
+      return std::max(searched, std::min(s.wanted_level, floor_level));
+    };
     for (int y = 0; y < height; ++y) {
       for (int x = 0; x < width; ++x) {
         const size_t i = static_cast<size_t>(y) * width + x;
@@ -240,8 +362,8 @@ class AdaptiveShadowMap final : public Method {
         const LightSample& s = samples[i];
         const Probe& p = probes[i];
         const int level = p.tile->key.level;
-        if (level >= std::max(s.wanted_level, boundary_level) || level >= kMaxLevel) continue;
-        if (level >= kSearchedLevel && p.tile->uniform_around(p.u, p.v, p.depth) &&
+        if (level >= target_level(s) || level >= kMaxLevel) continue;
+        if (level >= searched_level(s) && p.tile->uniform_around(p.u, p.v, p.depth) &&
             !eye_boundary(i, x, y)) {
           continue;
         }
@@ -265,11 +387,13 @@ class AdaptiveShadowMap final : public Method {
   }
 
   // Rounds of request -> draw until no pixel asks, the cap is full of this frame's tiles, or
-  // asm_refine_steps rounds have run. Two passes, so that under the cap the eye's needs come
+  // asm_refine_steps rounds have run. In stages, so that under the cap the eye's needs come
   // first: the pixels' footprints alone (the paper's view-driven refinement), then with
   // asm_boundary_texels' floor on every boundary, detail finer than the eye's pixels
-  // (measured: the corridor's spot light, capped in one pass at level 7 with 331 level-5
-  // tiles on boundaries no pixel needed that fine, 565 pixels differ from rt; in two, 432).
+  // (measured: the corridor's spot light, capped in one stage at level 7 with 331 level-5
+  // tiles on boundaries no pixel needed that fine, 565 pixels differ from rt; in two, 432),
+  // then every boundary deeper until the memory limit (the paper's progressiveness: a
+  // boundary pixel is wrong about as often as the texel is wide against the pixel).
   geom::Result<Refinement> refine(FrameContext& ctx, const LightViews& views,
                                   const std::vector<LightSample>& samples) {
     const auto start = std::chrono::steady_clock::now();
@@ -280,13 +404,13 @@ class AdaptiveShadowMap final : public Method {
       done.tiles_rendered += tree_.faces();
     }
     const int rounds =
-        options_.asm_refine_steps > 0 ? options_.asm_refine_steps : 2 * (kMaxLevel + 1);
-    for (const bool boundary_floor : {false, true}) {
+        options_.asm_refine_steps > 0 ? options_.asm_refine_steps : 3 * (kMaxLevel + 1);
+    for (const Stage stage : {Stage::kFootprint, Stage::kBoundaryFloor, Stage::kUntilCap}) {
       if (done.capped || done.rounds >= rounds) break;
       while (done.rounds < rounds) {
-        const std::vector<TileKey> wanted = requests(samples, ctx.surface(), boundary_floor);
+        const std::vector<TileKey> wanted = requests(samples, ctx.surface(), stage);
         if (wanted.empty()) {
-          done.converged = boundary_floor;
+          done.converged = stage == Stage::kUntilCap;
           break;
         }
         ++done.rounds;
@@ -356,8 +480,9 @@ class AdaptiveShadowMap final : public Method {
   // fine red), darker where shadowed, the tiles' edges black.
   static Image tile_picture(const Lookup& lookup, int width, int height) {
     static const uint8_t kPalette[kMaxLevel + 1][3] = {
-        {40, 70, 200},  {40, 150, 220}, {40, 190, 150}, {110, 200, 60}, {220, 210, 50},
-        {240, 150, 40}, {230, 80, 40},  {200, 30, 90},  {150, 20, 150}, {90, 20, 120}};
+        {40, 70, 200},  {40, 150, 220}, {40, 190, 150}, {110, 200, 60},
+        {220, 210, 50}, {240, 150, 40}, {230, 80, 40},  {200, 30, 90},
+        {150, 20, 150}, {90, 20, 120},  {60, 10, 80}};
     Image image{.width = width, .height = height, .channels = 4};
     image.pixels.assign(static_cast<size_t>(width) * height * 4, 255);
     for (int y = 0; y < height; ++y) {
@@ -381,8 +506,14 @@ class AdaptiveShadowMap final : public Method {
   MethodOptions options_;
   adaptive::TileTree tree_;
   std::vector<glm::dmat4> views_;  // the light views the tree's tiles were drawn for
+  // Per light view, each caster chunk's image rectangle (image_rect); the runs of one tile.
+  std::vector<std::vector<glm::dvec4>> chunk_rects_;
+  std::vector<Probe> probes_;  // requests()' per pixel, kept across rounds
+  std::vector<int8_t> lit_;
+  std::vector<GLint> run_first_;
+  std::vector<GLsizei> run_count_;
   uint64_t frame_ = 0;
-  gl::Texture scratch_;  // one tile's depth, drawn then read back
+  gl::Texture scratch_;  // the atlas of tiles drawn, then read back
   gl::Framebuffer framebuffer_;
   VisibilityTexture visibility_;
 };
