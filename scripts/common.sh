@@ -4,14 +4,12 @@ set -euo pipefail
 
 SHADOWKIT_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 JOBS=${JOBS:-$(nproc)}
-# The sanitizer builds (ASan + UBSan, clang for libFuzzer). CI's: the parsing tests and the
-# fuzz harnesses share one, so that libgeom's CGAL units compile once (scripts/test.sh,
-# scripts/fuzz.sh); the renderer stays out of it, since compiling libshadow, the CLI and the
-# render tests a second time would not fit CI's half hour. scripts/sanitize-render.sh
-# builds the renderer under the sanitizers in a tree of its own.
+# The sanitizer builds (ASan + UBSan, clang for libFuzzer). CI's (scripts/test.sh): one tree
+# for the parsing tests, the renderer's chosen cases (label sanitize-render) and the fuzz
+# harnesses, so that libgeom's CGAL units compile once; scripts/sanitize-render.sh --all
+# runs the renderer's whole suite in a tree of its own.
 SANITIZE_BUILD_ARGS=(-DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14
-  -DSHADOWKIT_FUZZ=ON -DSHADOWKIT_WERROR=ON -DSHADOWKIT_BUILD_BENCHMARKS=OFF
-  -DSHADOWKIT_BUILD_RENDERER=OFF)
+  -DSHADOWKIT_FUZZ=ON -DSHADOWKIT_WERROR=ON -DSHADOWKIT_BUILD_BENCHMARKS=OFF)
 SANITIZE_RENDER_BUILD_ARGS=(-DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14
   -DSHADOWKIT_SANITIZE=ON -DSHADOWKIT_WERROR=ON -DSHADOWKIT_BUILD_BENCHMARKS=OFF)
 # Mesa (llvmpipe) keeps allocations past exit that LeakSanitizer reports: suppressed by

@@ -104,9 +104,9 @@ if(SHADOWKIT_BUILD_BENCHMARKS AND SHADOWKIT_BUILD_RENDERER)
   add_executable(bench_prep bench/prep_bench.cpp)
   target_link_libraries(bench_prep PRIVATE geom embree benchmark::benchmark shadowkit_warnings)
 endif()
-# The renderer under ASan + UBSan (label sanitize-render in the sanitizer build): per method
-# a small scene's stats and masks, the ray tracer, the context, bench and render of a
-# prepared file. The whole suite there takes too long for every CI run.
+# The renderer under ASan + UBSan (label sanitize-render in the sanitizer build, which CI
+# runs): per method a small scene's stats and masks, the ray tracer, the context, bench and
+# render of a prepared file. The whole suite there takes too long for every CI run.
 if(SHADOWKIT_BUILD_RENDERER)
   shadowkit_add_test(image_test SOURCES shadow/image_test.cpp LIBS shadow LABELS parse)
   shadowkit_add_test(ray_traced_test SOURCES shadow/ray_traced_test.cpp LIBS shadow samples geom
@@ -130,8 +130,10 @@ if(SHADOWKIT_BUILD_RENDERER)
   shadowkit_add_test(dsm_cli_test SOURCES cli/dsm_cli_test.cpp
     LIBS shadow geom test_support nlohmann_json::nlohmann_json)
   # Renderer core (issue 4): headless context, shadow maps, stencil volumes vs rt.
+  # Not the timed frames of every method (25 s here, 221 s under the sanitizers): bench's
+  # case runs the frame loop.
   shadowkit_add_test(context_test SOURCES shadow/context_test.cpp LIBS shadow samples geom
-    SANITIZE_SUBSET "Context.*:Registry.*:Renderer.*")
+    SANITIZE_SUBSET "Context.*:Registry.*:Renderer.*:-Renderer.TimedFramesLeaveEveryMethodsMaskAndStatsAlone")
   # make_frame's camera and light overrides (--camera-pos, --light-dir, ...).
   shadowkit_add_test(frame_test SOURCES shadow/frame_test.cpp LIBS shadow samples geom)
   shadowkit_add_test(stencil_volume_test SOURCES shadow/stencil_volume_test.cpp LIBS shadow samples geom
