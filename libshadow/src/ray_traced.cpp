@@ -195,6 +195,23 @@ class EmbreeScene {
     return ray.tfar < 0.0f ? 0.0f : context.transmittance;
   }
 
+  // Where p's own surface lies along its normal n: the nearest point of a triangle parallel
+  // to it that a ray from p along n or -n meets within `reach`, else p.
+  glm::vec3 on_surface(const glm::vec3& p, const glm::vec3& n, float reach) const {
+    glm::vec3 out = p;
+    float nearest = reach;
+    for (const float side : {1.0f, -1.0f}) {
+      float t = 0.0f;
+      glm::vec3 normal;
+      if (!intersect(p, side * n, 0.0f, nearest, t, normal)) continue;
+      const float length = glm::length(normal);
+      if (!(length > 0.0f) || !(std::abs(glm::dot(normal, n)) >= 0.999f * length)) continue;
+      nearest = t;
+      out = p + side * t * n;
+    }
+    return out;
+  }
+
   // The nearest hit in [near, far) that the filters keep: ray parameter and unnormalized
   // geometric normal. `layers`: where the filters record the semi-transparent hits.
   bool intersect(const glm::vec3& origin, const glm::vec3& direction, float near, float far,
@@ -269,6 +286,17 @@ class EmbreeScene {
 // none. Much more starts rays past thin blockers (a cubes view lost 56 shadowed pixels at 128).
 constexpr int kOffsetUlps = 16;
 
+// How far off its plane a G-buffer position may lie, in ULPs of its largest coordinate: on a
+// large triangle seen far off and at a slant, the interpolation strays by more than
+// kOffsetUlps (measured: OrientationTest's ground with --ground at 1280x1024, its side seen
+// as a strip 3 pixels high, shadowed by its own top in 502 pixels that sv-zfail finds lit).
+// The shadow ray starts from the plane itself (EmbreeScene::on_surface), found within this
+// or kSurfaceSearchScale of the scene's diagonal, the nearer: far from the origin, where a
+// ULP is coarse against the geometry, a wider search finds other surfaces (the knot 10,000
+// from the origin at 1024 ULPs: its tube's far side).
+constexpr float kSurfaceSearchUlps = 256.0f;
+constexpr double kSurfaceSearchScale = 1e-3;
+
 // Wachter and Binder, "A Fast and Robust Method for Avoiding Self-Intersection" (Ray Tracing
 // Gems, 2019, ch. 6): p moved along the unit geometric normal n (on the light's side), each
 // coordinate by kOffsetUlps * n[c] ULPs by stepping its integer representation, or by
@@ -301,6 +329,7 @@ struct ShadowRays {
   const rt::EmbreeScene& embree;
   const geom::Light& light;
   float offset = 0.0f;
+  float search = 0.0f;  // kSurfaceSearchScale of the scene's diagonal
   bool directional = false;
   glm::vec3 light_position{0.0f};
   glm::vec3 light_direction{0.0f};
@@ -320,7 +349,10 @@ struct ShadowRays {
       return {kMaskFacingAway, 0.0f};
     }
     // n faces the light here (the facing test above), as the offset needs.
-    const glm::vec3 origin = rt::offset_ray_origin(p, n, offset);
+    const float largest = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+    const float reach =
+        std::max(offset, std::min(search, largest * rt::kSurfaceSearchUlps * 0x1p-23f));
+    const glm::vec3 origin = rt::offset_ray_origin(embree.on_surface(p, n, reach), n, offset);
     // To the light itself for point and spot lights (computed from the moved origin).
     const float far = directional ? kInfinity : glm::length(light_position - origin);
     const glm::vec3 direction = directional ? to_light : (light_position - origin) / far;
@@ -351,6 +383,8 @@ ShadowTrace trace_shadows(const geom::Scene& scene, const geom::Light& light,
       .light = light,
       .offset =
           bounds.empty() ? 0.0f : static_cast<float>(options.offset_scale * bounds.diagonal()),
+      .search =
+          bounds.empty() ? 0.0f : static_cast<float>(rt::kSurfaceSearchScale * bounds.diagonal()),
       .directional = light.kind == geom::LightKind::kDirectional,
       .light_position = glm::vec3(light.position),
       .light_direction = glm::vec3(glm::normalize(light.direction)),

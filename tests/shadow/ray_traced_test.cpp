@@ -12,6 +12,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/matrix.hpp>
 
+#include "geom/ground.hpp"
 #include "geom/scene.hpp"
 #include "render_test_support.hpp"
 #include "samples/scenes.hpp"
@@ -337,6 +338,31 @@ TEST(RayTracedMethod, FarFromTheOriginMatchesTheOrigin) {
     EXPECT_EQ(shadow::testing::off_boundary(there, here, here).pixels, 0u);
     EXPECT_LE(shadow::testing::differing_pixels(there, here), lit / 100);
   }
+}
+
+// A box of 10.7 on the ground, framed by the default camera and point light (the bounds of
+// the corpus's OrientationTest with --ground): the ground's side toward the eye is a strip 3
+// pixels high at 1280x1024, lit at 2 degrees, and its G-buffer positions stray from its
+// plane by more than the shadow ray's offset, into the ground. 502 pixels were shadowed by
+// the ground's own top; sv-zfail, exact on the rasterized surface, finds them lit.
+TEST(RayTracedMethod, TheFarSlantedSideOfALargeTriangleIsNotShadowedByItsOwnBlocker) {
+  SHADOWKIT_REQUIRE_GL();
+  geom::Scene scene;
+  scene.meshes.push_back(box(glm::dvec3(-5.33065128, -5.33065118, -5.33065128),
+                             glm::dvec3(5.33065128, 5.33065131, 5.33065128), "box"));
+  scene.instances.push_back({"box", 0, glm::dmat4(1.0)});
+  geom::add_ground(scene);
+  auto renderer = shadow::Renderer::create(*shadow::testing::shared_context(), scene);
+  ASSERT_TRUE(renderer.ok());
+  auto frame = shadow::make_frame(scene, {.width = 1280, .height = 1024});
+  ASSERT_TRUE(frame.ok());
+  const shadow::Mask rt = shadow::testing::render_or_die(*renderer, *frame, "rt").mask;
+  const shadow::Mask zfail = shadow::testing::render_or_die(*renderer, *frame, "sv-zfail").mask;
+  shadow::testing::dump_masks("rt_slanted_side", rt, zfail);
+  ASSERT_GT(shadow::testing::count_value(zfail, shadow::kMaskShadowed), 10000u);
+  std::printf("  rt and sv-zfail differ in %zu pixels\n",
+              shadow::testing::differing_pixels(rt, zfail));
+  EXPECT_LE(shadow::testing::differing_pixels(rt, zfail), 20u);
 }
 
 }  // namespace
