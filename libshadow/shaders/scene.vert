@@ -7,6 +7,7 @@ layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec3 a_albedo;
 layout(location = 3) in vec3 a_shading_normal;
 layout(location = 4) in vec2 a_uv;
+layout(location = 5) in vec2 a_cutout;
 
 uniform mat4 u_clip_from_world;
 
@@ -16,6 +17,7 @@ flat out vec3 v_normal;
 flat out vec3 v_albedo;
 out vec3 v_shading_normal;
 out vec2 v_uv;
+flat out vec2 v_cutout;
 
 void main() {
   gl_Position = u_clip_from_world * a_position;
@@ -24,4 +26,5 @@ void main() {
   v_albedo = a_albedo;
   v_shading_normal = a_shading_normal;
   v_uv = a_uv;
+  v_cutout = a_cutout;
 }

@@ -117,7 +117,9 @@ geom::Result<const gl::Program*> FrameContext::shading_program(const ResolveInpu
       break;
   }
   if (inputs.pcf) defines.push_back("PCF");
-  if (forward && !scene.textured()) defines.push_back(kUntexturedDefine);
+  if (forward) {
+    for (std::string& define : scene.surface_defines()) defines.push_back(std::move(define));
+  }
   auto program =
       forward
           ? programs.get({{GL_VERTEX_SHADER, "scene.vert"}, {GL_FRAGMENT_SHADER, "forward.frag"}},

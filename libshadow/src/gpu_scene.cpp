@@ -83,6 +83,12 @@ void append_scene_vertices(const geom::Scene& scene, const geom::Mesh& world,
                                  ? glm::vec3(scene.materials[material].base_color_factor)
                                  : palette;
     const uint32_t texture = texture_slot(scene, material);
+    glm::vec2 cutout(1.0f, -1.0f);
+    if (material < scene.materials.size() &&
+        scene.materials[material].alpha_mode == geom::AlphaMode::kMask) {
+      cutout = glm::vec2(scene.materials[material].base_color_factor.a,
+                         scene.materials[material].alpha_cutoff);
+    }
     for (size_t k = 0; k < 3; ++k) {
       const glm::dvec3& p = world.positions[world.indices[3 * t + k]];
       const glm::vec3 shading =
@@ -95,6 +101,7 @@ void append_scene_vertices(const geom::Scene& scene, const geom::Mesh& world,
            {albedo.r, albedo.g, albedo.b},
            {shading.x, shading.y, shading.z},
            {uv.x, uv.y},
+           {cutout.x, cutout.y},
            texture});
     }
   }
@@ -299,6 +306,8 @@ geom::Result<GpuScene> GpuScene::create(const geom::PreparedScene& prepared, Cas
     return geom::Error{.code = geom::ErrorCode::kEmpty, .message = "the scene has no triangles"};
   }
   out.triangle_count = vertices.size() / 3;
+  out.cutouts_ = std::any_of(vertices.begin(), vertices.end(),
+                             [](const SceneVertex& v) { return v.cutout[1] >= 0.0f; });
   out.upload_textures(scene, vertices);
   out.vertices_ = gl::make_buffer(vertices.data(), vertices.size() * sizeof(SceneVertex));
   out.vertex_count_ = static_cast<GLsizei>(vertices.size());
@@ -306,12 +315,12 @@ geom::Result<GpuScene> GpuScene::create(const geom::PreparedScene& prepared, Cas
   const GLuint vao = out.vao_.id();
   glVertexArrayVertexBuffer(vao, 0, out.vertices_.id(), 0, sizeof(SceneVertex));
   const GLuint attribs[] = {kAttribPosition, kAttribNormal, kAttribAlbedo, kAttribShadingNormal,
-                            kAttribUv};
-  const GLint sizes[] = {4, 3, 3, 3, 2};
+                            kAttribUv, kAttribCutout};
+  const GLint sizes[] = {4, 3, 3, 3, 2, 2};
   const GLuint offsets[] = {offsetof(SceneVertex, position), offsetof(SceneVertex, normal),
                             offsetof(SceneVertex, albedo), offsetof(SceneVertex, shading_normal),
-                            offsetof(SceneVertex, uv)};
-  for (int k = 0; k < 5; ++k) {
+                            offsetof(SceneVertex, uv), offsetof(SceneVertex, cutout)};
+  for (int k = 0; k < 6; ++k) {
     glEnableVertexArrayAttrib(vao, attribs[k]);
     glVertexArrayAttribFormat(vao, attribs[k], sizes[k], GL_FLOAT, GL_FALSE, offsets[k]);
     glVertexArrayAttribBinding(vao, attribs[k], 0);
@@ -369,6 +378,13 @@ void GpuScene::upload_textures(const geom::Scene& scene, std::vector<SceneVertex
     }
     draws_.back().count += 3;
   }
+}
+
+std::vector<std::string> GpuScene::surface_defines() const {
+  std::vector<std::string> defines;
+  if (!textured()) defines.push_back(kUntexturedDefine);
+  if (has_cutouts()) defines.push_back(kCutoutsDefine);
+  return defines;
 }
 
 void GpuScene::draw_all() const {

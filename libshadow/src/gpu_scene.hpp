@@ -29,11 +29,15 @@ struct SceneVertex {
   float albedo[3];          // linear: the material's base colour factor, else a palette colour
   float shading_normal[3];  // the mesh's vertex normal, world space; zero: shade with `normal`
   float uv[2];              // TEXCOORD_0
+  float cutout[2];          // glTF MASK: alpha factor and cutoff; cutoff -1: never cut out
   uint32_t texture;         // base colour texture slot (0: none), sorts the draws; not read
 };
 
 // The surface programs' define (surface.glsl) for a scene without base colour textures.
 inline constexpr const char* kUntexturedDefine = "UNTEXTURED";
+// The surface programs' define for a scene with glTF MASK materials: the eye sees through
+// their cut-outs (surface.glsl's discard_cut_out), which only such scenes pay for.
+inline constexpr const char* kCutoutsDefine = "CUTOUTS";
 
 // Attribute locations of scene.vert.
 inline constexpr GLuint kAttribPosition = 0;
@@ -41,6 +45,7 @@ inline constexpr GLuint kAttribNormal = 1;
 inline constexpr GLuint kAttribAlbedo = 2;
 inline constexpr GLuint kAttribShadingNormal = 3;
 inline constexpr GLuint kAttribUv = 4;
+inline constexpr GLuint kAttribCutout = 5;
 
 class GpuScene {
  public:
@@ -82,6 +87,10 @@ class GpuScene {
   // Whether any draw has a base colour texture of its own (else the shading programs skip the
   // lookup of the white one: their define kUntexturedDefine).
   bool textured() const { return textures_.size() > 1; }
+  // Whether any triangle has a MASK material (kCutoutsDefine).
+  bool has_cutouts() const { return cutouts_; }
+  // The surface programs' defines for this scene: kUntexturedDefine, kCutoutsDefine.
+  std::vector<std::string> surface_defines() const;
   void draw_casters() const;
   void draw_closed_casters() const;
   void draw_soup_casters() const;
@@ -126,6 +135,7 @@ class GpuScene {
     size_t texture = 0;  // into textures_
   };
   std::vector<gl::Texture> textures_;  // 0: 1x1 white
+  bool cutouts_ = false;
   std::vector<Draw> draws_;
   gl::Buffer vertices_;
   gl::VertexArray vao_;

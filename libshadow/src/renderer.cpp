@@ -185,8 +185,7 @@ bool shades_forward(const Method* method, const RenderOptions& options) {
 // The G-buffer pass: primary visibility for every method (and the depth the stencil passes
 // test against); depth alone in the forward frame. Stencil cleared to 0.
 geom::Status draw_gbuffer(FrameContext& ctx) {
-  std::vector<std::string> defines;
-  if (!ctx.forward && !ctx.scene.textured()) defines.push_back(kUntexturedDefine);
+  const std::vector<std::string> defines = ctx.scene.surface_defines();
   auto gbuffer =
       ctx.programs.get({{GL_VERTEX_SHADER, "scene.vert"},
                         {GL_FRAGMENT_SHADER, ctx.forward ? "depth_only.frag" : "gbuffer.frag"}},

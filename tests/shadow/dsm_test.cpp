@@ -155,6 +155,60 @@ TEST(RtTransmittance, MaskCutoutsAndOpaqueMaterials) {
             (std::vector<float>(4, 0.0f)));
 }
 
+// The eye sees through a MASK material's cut-outs as rt's rays do: a sheet whose alpha is
+// under its cutoff leaves the mask of the floor alone, in the G-buffer's frame and in the
+// forward frame; above the cutoff it covers pixels. With a 2x2 alpha texture, the holes
+// show the floor under them.
+TEST(DsmEyeView, CutOutsAreSeenThrough) {
+  SHADOWKIT_REQUIRE_GL();
+  geom::Scene floor_alone =
+      sheet_over_floor(geom::LightKind::kSpot, {.alpha_mode = geom::AlphaMode::kMask});
+  floor_alone.instances.pop_back();
+  auto mask_of = [](const geom::Scene& scene, const std::string& method) {
+    auto renderer = Renderer::create(*shared_context(), scene);
+    EXPECT_TRUE(renderer.ok());
+    auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
+    EXPECT_TRUE(frame.ok());
+    return render_or_die(*renderer, *frame, method).mask;
+  };
+  const Mask floor_rt = mask_of(floor_alone, "rt");
+  for (const double alpha : {0.2, 0.8}) {
+    SCOPED_TRACE(alpha);
+    const geom::Scene scene = sheet_over_floor(
+        geom::LightKind::kSpot,
+        {.base_color_factor = {1, 1, 1, alpha}, .alpha_mode = geom::AlphaMode::kMask});
+    const Mask rt = mask_of(scene, "rt");
+    if (alpha < 0.5) {
+      EXPECT_EQ(differing_pixels(rt, floor_rt), 0u);
+      // The forward frame's depth pass cuts out the same fragments (sm casts it opaque).
+      EXPECT_EQ(mask_of(scene, "none").pixels, mask_of(floor_alone, "none").pixels);
+    } else {
+      EXPECT_GT(differing_pixels(rt, floor_rt), 1000u);
+    }
+  }
+  geom::Scene holes =
+      sheet_over_floor(geom::LightKind::kSpot,
+                       {.base_color_texture = {.image = 0}, .alpha_mode = geom::AlphaMode::kMask});
+  holes.images.push_back(
+      {.width = 2,
+       .height = 2,
+       .rgba = {255, 255, 255, 0, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 0}});
+  const Mask with_holes = mask_of(holes, "rt");
+  // Through the two holes the eye sees the floor, mostly in the shadow of the opaque texels
+  // beside them, where the solid sheet shows its lit top: about half its pixels change.
+  const Mask solid = mask_of(sheet_over_floor(geom::LightKind::kSpot, {}), "rt");
+  size_t sheet_pixels = 0, changed = 0;
+  for (size_t i = 0; i < solid.pixels.size(); ++i) {
+    if (solid.pixels[i] == floor_rt.pixels[i]) continue;
+    ++sheet_pixels;
+    changed += with_holes.pixels[i] != solid.pixels[i];
+  }
+  std::printf("  %zu of the sheet's %zu pixels changed by its holes\n", changed, sheet_pixels);
+  EXPECT_GT(sheet_pixels, 1000u);
+  EXPECT_GT(changed, sheet_pixels / 4);
+  EXPECT_LT(changed, 3 * sheet_pixels / 4);
+}
+
 MethodOptions small_dsm(int size = 128, int samples = 4) {
   return {.dsm_size = size, .dsm_samples = samples};
 }
