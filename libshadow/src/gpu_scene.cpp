@@ -314,12 +314,12 @@ geom::Result<GpuScene> GpuScene::create(const geom::PreparedScene& prepared, Cas
   out.vao_ = gl::VertexArray::create();
   const GLuint vao = out.vao_.id();
   glVertexArrayVertexBuffer(vao, 0, out.vertices_.id(), 0, sizeof(SceneVertex));
-  const GLuint attribs[] = {kAttribPosition, kAttribNormal, kAttribAlbedo, kAttribShadingNormal,
-                            kAttribUv, kAttribCutout};
+  const GLuint attribs[] = {kAttribPosition,      kAttribNormal, kAttribAlbedo,
+                            kAttribShadingNormal, kAttribUv,     kAttribCutout};
   const GLint sizes[] = {4, 3, 3, 3, 2, 2};
   const GLuint offsets[] = {offsetof(SceneVertex, position), offsetof(SceneVertex, normal),
-                            offsetof(SceneVertex, albedo), offsetof(SceneVertex, shading_normal),
-                            offsetof(SceneVertex, uv), offsetof(SceneVertex, cutout)};
+                            offsetof(SceneVertex, albedo),   offsetof(SceneVertex, shading_normal),
+                            offsetof(SceneVertex, uv),       offsetof(SceneVertex, cutout)};
   for (int k = 0; k < 6; ++k) {
     glEnableVertexArrayAttrib(vao, attribs[k]);
     glVertexArrayAttribFormat(vao, attribs[k], sizes[k], GL_FLOAT, GL_FALSE, offsets[k]);

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Adaptive shadow maps (asm) against the Embree reference: on every sample view and light
 // kind, with the memory of sm's 2048 map (16 MiB, a point light's cube 96), no more pixels
-// differ from rt than for that map, and over all views at most a quarter as many; a grazing-lit side; the
-// tile tree's LRU cap; progressive refinement over the frames of a static view; and the
+// differ from rt than for that map, and over all views at most a quarter as many; a grazing-lit
+// side; the tile tree's LRU cap; progressive refinement over the frames of a static view; and the
 // stats that `render -m asm --json` reports.
 #include <gtest/gtest.h>
 
