@@ -288,12 +288,12 @@ class AdaptiveShadowMap final : public Method {
   // The tiles pixels ask for, most-asked first (ties: coarser first), to the level `stage`
   // sets; marking every tile a pixel looks up as used in this frame so that the cache keeps
   // it. Only pixels the map decides (LightSample::faces_light) ask. Past a searched level a
-  // pixel asks only where a shadow boundary runs by: in the
-  // light's image (its depth texel's neighbours compare differently) or in the eye's (a
-  // neighbouring pixel on the same surface, by the G-buffer, looks up the other result; the
-  // paper's boundary pixels). The eye's test finds the boundaries a coarse tile hides in its
-  // texels, e.g. a strip of a grazing face wrongly shadowed by the texel of the edge above
-  // it, whose texel neighbourhood agrees throughout.
+  // pixel asks only where a shadow boundary runs by: in the light's image (its depth texel's
+  // neighbours compare differently) or in the eye's (a neighbouring pixel on the same
+  // surface, by the G-buffer, looks up the other result; the paper's boundary pixels). The
+  // eye's test finds the boundaries a coarse tile hides in its texels, e.g. a strip of a
+  // grazing face wrongly shadowed by the texel of the edge above it, whose texel
+  // neighbourhood agrees throughout.
   std::vector<TileKey> requests(const std::vector<LightSample>& samples,
                                 const SurfaceBuffer& surface, Stage stage) {
     const size_t count = samples.size();
