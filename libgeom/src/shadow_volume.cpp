@@ -82,39 +82,6 @@ void build_caps(const Mesh& mesh, const SilhouetteEdges& silhouette, uint32_t sh
   });
 }
 
-// Points moved away from the light along their rays to a light-space depth: the one rule
-// of the bounded volumes' far ends and the clamped volumes' ends.
-class DepthMover {
- public:
-  DepthMover(glm::dvec4 light_object, const LightDepth& depth)
-      : depth_(depth), directional_(light_object.w == 0.0) {
-    if (directional_) {
-      // Parallel rays p + s * d with d = -l.xyz: depth grows by dot(axis, d) per unit of s.
-      d_ = -glm::dvec3(light_object);
-      rate_ = glm::dot(depth.axis, d_);
-    } else {
-      // Rays light + t (p - light): depth is z(light) + t dz, dz = z(p) - z(light).
-      light_ = glm::dvec3(light_object) / light_object.w;
-      zl_ = depth.z(light_);
-    }
-  }
-
-  // p at depth `target`, or p itself where it lies at or beyond it (or its ray gains none).
-  glm::dvec3 to(const glm::dvec3& p, double target) const {
-    const double z = depth_.z(p);
-    if (!(z < target)) return p;
-    if (directional_) return rate_ > 0.0 ? p + d_ * ((target - z) / rate_) : p;
-    const double dz = z - zl_;
-    return dz > 0.0 ? light_ + (p - light_) * ((target - zl_) / dz) : p;
-  }
-
- private:
-  LightDepth depth_;
-  bool directional_;
-  glm::dvec3 d_{0.0}, light_{0.0};
-  double rate_ = 0.0, zl_ = 0.0;
-};
-
 }  // namespace
 
 std::optional<VolumeEnd> volume_end(const Bounds& caster, const Bounds& receivers,

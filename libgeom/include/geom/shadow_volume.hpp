@@ -8,6 +8,7 @@
 #include <optional>
 #include <vector>
 
+#include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
@@ -52,6 +53,47 @@ struct LightDepth {
 // directional light: z(p) = dot(view_axis, p) (origin at the object's origin); pass a
 // zero view_axis to use -l.xyz (the direction the light shines).
 LightDepth light_depth(glm::dvec4 light_object, glm::dvec3 view_axis);
+
+// Points moved away from the light along their rays to a light-space depth: the one rule
+// of the bounded volumes' far ends, the clamped volumes' ends and CC's interval ends, so
+// that each computes a vertex at a depth in the same floats.
+class DepthMover {
+ public:
+  DepthMover(glm::dvec4 light_object, const LightDepth& depth)
+      : depth_(depth), directional_(light_object.w == 0.0) {
+    if (directional_) {
+      // Parallel rays p + s * d with d = -l.xyz: depth grows by dot(axis, d) per unit of s.
+      d_ = -glm::dvec3(light_object);
+      rate_ = glm::dot(depth.axis, d_);
+    } else {
+      // Rays light + t (p - light): depth is z(light) + t dz, dz = z(p) - z(light).
+      light_ = glm::dvec3(light_object) / light_object.w;
+      zl_ = depth.z(light_);
+    }
+  }
+
+  // p at depth `target`, or p itself where it lies at or beyond it (or its ray gains none).
+  glm::dvec3 to(const glm::dvec3& p, double target) const { return to(p, depth_.z(p), target); }
+  // The same, with p's depth z already known.
+  glm::dvec3 to(const glm::dvec3& p, double z, double target) const {
+    if (!(z < target)) return p;
+    if (directional_) return rate_ > 0.0 ? p + d_ * ((target - z) / rate_) : p;
+    const double dz = z - zl_;
+    return dz > 0.0 ? light_ + (p - light_) * ((target - zl_) / dz) : p;
+  }
+
+  bool directional() const { return directional_; }
+  // The light ray through p as p + lambda dir(p), lambda >= 0 beyond p; its depth grows by
+  // step(z) per unit of lambda, z being p's depth.
+  glm::dvec3 dir(const glm::dvec3& p) const { return directional_ ? d_ : p - light_; }
+  double step(double z) const { return directional_ ? rate_ : z - zl_; }
+
+ private:
+  LightDepth depth_;
+  bool directional_;
+  glm::dvec3 d_{0.0}, light_{0.0};
+  double rate_ = 0.0, zl_ = 0.0;
+};
 
 // Where a volume may end instead of at infinity: at light-space depth `far`, a plane beyond
 // every surface that can receive the shadow. Capped there, the volume holds the same

@@ -28,46 +28,22 @@ constexpr double kOnPlane = std::numeric_limits<double>::max();
 // interval, caps and side pieces alike, goes through this one function, so that two
 // leaves computing the same vertex at the same depth get the same floats.
 struct LightRays {
-  bool directional = false;
-  glm::dvec3 light{0.0};  // position (point, spot)
-  double zl = 0.0;        // its depth
-  glm::dvec3 d{0.0};      // ray direction (directional)
-  double rate = 0.0;      // depth per unit along d
   geom::LightDepth depth;
+  geom::DepthMover mover;
   glm::dvec4 end_plane{0.0};  // where interval ends at kOnPlane lie
 
-  LightRays(glm::dvec4 l, const geom::LightDepth& dep) : depth(dep) {
-    directional = l.w == 0.0;
-    if (directional) {
-      d = -glm::dvec3(l);
-      rate = glm::dot(dep.axis, d);
-    } else {
-      light = glm::dvec3(l) / l.w;
-      zl = dep.z(light);
-    }
-  }
+  LightRays(glm::dvec4 l, const geom::LightDepth& dep) : depth(dep), mover(l, dep) {}
 
   // target = -inf: p itself; +inf: p extruded to infinity (w = 0), as
   // geom::build_shadow_volume computes it, so standard volumes go through here too.
   glm::vec4 at(const glm::dvec3& p, double z, double target) const {
-    if (target == kFar) {
-      return directional ? glm::vec4(glm::vec3(d), 0.0f) : glm::vec4(glm::vec3(p - light), 0.0f);
-    }
+    if (target == kFar) return glm::vec4(glm::vec3(dir(p)), 0.0f);
     if (target == kOnPlane) return glm::vec4(glm::vec3(p + crossing(end_plane, p) * dir(p)), 1.0f);
-    glm::dvec3 q = p;
-    if (directional) {
-      if (rate > 0.0 && z < target) q = p + d * ((target - z) / rate);
-    } else {
-      const double dz = z - zl;
-      if (dz > 0.0 && z < target) q = light + (p - light) * ((target - zl) / dz);
-    }
-    return glm::vec4(glm::vec3(q), 1.0f);
+    return glm::vec4(glm::vec3(mover.to(p, z, target)), 1.0f);
   }
 
-  // The light ray through p as p + lambda dir(p), lambda >= 0 beyond p; its depth grows by
-  // step(z) per unit of lambda.
-  glm::dvec3 dir(const glm::dvec3& p) const { return directional ? d : p - light; }
-  double step(double z) const { return directional ? rate : z - zl; }
+  glm::dvec3 dir(const glm::dvec3& p) const { return mover.dir(p); }
+  double step(double z) const { return mover.step(z); }
   // lambda where the ray meets `plane` (M = c (x) p - (p.c) I maps p to c (P.p) - (P.c) p:
   // on the ray, at lambda = -P.p / P.dir); callers check that it crosses ahead.
   double crossing(const glm::dvec4& plane, const glm::dvec3& p) const {
