@@ -1,8 +1,10 @@
 #version 450 core
 // Forward shading: each visible scene fragment (depth equal to depth_only.frag's) shaded as the
-// full-screen resolve would shade it from the G-buffer, with the G-buffer's storage emulated
-// (the base colour in 8 bits, the shading normal through its code): the same mask, and the same
-// image to within a rounding, without the G-buffer's three targets and its full-screen pass.
+// full-screen resolve would shade it from the G-buffer, with the base colour rounded to the
+// G-buffer's 8 bits: the same mask, and the same image to within the rounding of the
+// G-buffer's 22-bit shading normal, which this pass does not emulate (its code and decode cost
+// a software rasterizer more than the rest of the shading), without the G-buffer's three
+// targets and its full-screen pass.
 #include "common.glsl"
 #include "shadow_lookup.glsl"
 #include "shading_normal.glsl"
@@ -16,6 +18,6 @@ layout(location = 2) out float o_visibility;
 void main() {
   Surface s = visible_surface();
   vec3 albedo = round(clamp(s.albedo, 0.0, 1.0) * 255.0) / 255.0;  // as RGBA8 stores it
-  shade(s.position, s.normal, decode_shading_normal(s.shading_normal, s.normal), albedo, o_color,
+  shade(s.position, s.normal, unit_shading_normal(s.shading_normal, s.normal), albedo, o_color,
         o_mask, o_visibility);
 }

@@ -12,6 +12,6 @@ layout(location = 2) out vec4 o_albedo;
 void main() {
   Surface s = visible_surface();
   o_position = vec4(s.position, 1.0);
-  o_normal = vec4(s.normal, s.shading_normal);
+  o_normal = vec4(s.normal, encode_shading_normal(s.shading_normal));
   o_albedo = vec4(s.albedo, 1.0);
 }

@@ -60,7 +60,14 @@ float visibility(vec3 p, vec3 n) {
 #endif
 }
 
-// Blinn-Phong with ambient and the light, gamma-encoded; the mask class from the geometric
+// x^48 by squaring: a software rasterizer pays for pow's log and exp in every fragment.
+float pow48(float x) {
+  float x2 = x * x, x4 = x2 * x2, x8 = x4 * x4, x16 = x8 * x8;
+  return x16 * x16 * x16;
+}
+
+// Blinn-Phong with ambient and the light, in linear colour (the colour target is sRGB: the
+// store encodes it, cheaper than a pow per channel); the mask class from the geometric
 // normal `n` and the spot cone; the light's visibility (0 where it faces away).
 void shade(vec3 p, vec3 n, vec3 shading, vec3 albedo, out vec4 color_out, out float mask,
            out float light_visibility) {
@@ -76,8 +83,8 @@ void shade(vec3 p, vec3 n, vec3 shading, vec3 albedo, out vec4 color_out, out fl
     mask = v < 0.5 ? kMaskShadowed : kMaskLit;
     light_visibility = v;
     vec3 h = normalize(l + normalize(u_eye - p));
-    float spec = pow(max(dot(shading, h), 0.0), 48.0);
+    float spec = pow48(max(dot(shading, h), 0.0));
     color += v * cone * u_light_color * (albedo * max(dot(shading, l), 0.0) + 0.25 * spec);
   }
-  color_out = vec4(pow(clamp(color, 0.0, 1.0), vec3(1.0 / 2.2)), 1.0);
+  color_out = vec4(clamp(color, 0.0, 1.0), 1.0);
 }

@@ -10,6 +10,12 @@ float encode_shading_normal(vec3 n) {
   return float(1u + q.x + 2048u * q.y);
 }
 
+// What decode_shading_normal(encode_shading_normal(n), geometric) gives, to within the code's
+// rounding.
+vec3 unit_shading_normal(vec3 n, vec3 geometric) {
+  return abs(n.x) + abs(n.y) + abs(n.z) > 1e-20 ? normalize(n) : geometric;
+}
+
 vec3 decode_shading_normal(float w, vec3 geometric) {
   if (w < 0.5) return geometric;
   uint k = uint(w) - 1u;

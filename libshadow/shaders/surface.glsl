@@ -1,5 +1,5 @@
-// A scene fragment's visible surface as the G-buffer stores it, shared by the G-buffer and the
-// forward shading so that both see the same numbers. Needs shading_normal.glsl. UNTEXTURED:
+// A scene fragment's visible surface, shared by the G-buffer and the forward shading so that
+// both see the same numbers. Needs shading_normal.glsl. UNTEXTURED:
 // the scene has no base colour texture (every draw would sample the 1x1 white one). CUTOUTS:
 // the scene has glTF MASK materials, whose cut-outs the eye sees through.
 in vec3 v_world;
@@ -15,7 +15,7 @@ layout(binding = 0) uniform sampler2D u_base_color;  // sRGB texture, or 1x1 whi
 struct Surface {
   vec3 position;
   vec3 normal;            // geometric, turned toward the eye (what the mask's facing test reads)
-  float shading_normal;   // encode_shading_normal's code
+  vec3 shading_normal;    // interpolated (not unit), turned with `normal`; zero: none
   vec3 albedo;
 };
 
@@ -45,6 +45,5 @@ Surface visible_surface() {
 #else
   vec3 base = texture(u_base_color, v_uv).rgb;
 #endif
-  return Surface(v_world, n, encode_shading_normal(back ? -v_shading_normal : v_shading_normal),
-                 v_albedo * base);
+  return Surface(v_world, n, back ? -v_shading_normal : v_shading_normal, v_albedo * base);
 }

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "shadow/frame.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -351,6 +352,23 @@ glm::dmat4 clip_from_camera(const Frame& frame) {
 
 glm::dmat4 clip_from_world(const Frame& frame) {
   return clip_from_camera(frame) * camera_from_world(frame);
+}
+
+double near_plane_reach(const Frame& frame) {
+  const glm::dmat4 projection = clip_from_camera(frame);
+  const double znear = projection[3][2];
+  const glm::dvec3 eye(frame.camera.world_from_camera[3]);
+  double reach = 0.0;
+  for (const double x : {-1.0, 1.0}) {
+    for (const double y : {-1.0, 1.0}) {
+      // The corner's camera-space point: znear deep, through NDC (x, y).
+      const glm::dvec4 corner(x * znear / projection[0][0], y * znear / projection[1][1], -znear,
+                              1.0);
+      reach =
+          std::max(reach, glm::length(glm::dvec3(frame.camera.world_from_camera * corner) - eye));
+    }
+  }
+  return reach;
 }
 
 glm::dvec4 light_homogeneous(const geom::Light& light) {

@@ -28,7 +28,9 @@ geom::Result<FrameTargets> FrameTargets::create(int width, int height) {
                                  t.depth_stencil.id());
   const GLenum g_buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
   glNamedFramebufferDrawBuffers(g, 3, g_buffers);
-  t.color = gl::make_texture_2d(GL_RGBA8, width, height);
+  // sRGB: the shading writes linear colour and the store encodes it (GL_FRAMEBUFFER_SRGB).
+  t.color = gl::make_texture_2d(GL_SRGB8_ALPHA8, width, height);
+  t.color_bytes = gl::make_texture_view(t.color, GL_RGBA8);
   t.mask = gl::make_texture_2d(GL_R8, width, height);
   t.visibility = gl::make_texture_2d(GL_R16, width, height);
   t.empty = gl::VertexArray::create();
@@ -67,6 +69,8 @@ FrameContext::FrameContext(const GpuScene& scene_in, const Frame& frame_in,
   clip_from_world = glm::mat4(shadow::clip_from_world(frame));
   light_world = light_homogeneous(frame.light);
   eye = glm::vec3(frame.camera.world_from_camera[3]);
+  seen_from = {.position = glm::dvec3(frame.camera.world_from_camera[3]),
+               .near_reach = near_plane_reach(frame)};
 }
 
 void FrameContext::bind_gbuffer_for_stencil() const {
@@ -90,8 +94,9 @@ void FrameContext::set_light_uniforms(const gl::Program& program) const {
 
 namespace {
 
-// The image where no surface is: the resolve's u_background, the forward frame's clear.
-constexpr float kBackground[4] = {0.12f, 0.13f, 0.16f, 1.0f};
+// The image where no surface is: the resolve's u_background, the forward frame's clear. Linear
+// colour, which the sRGB target stores as (31, 33, 41).
+constexpr float kBackground[4] = {0.01370f, 0.01521f, 0.02217f, 1.0f};
 
 }  // namespace
 
@@ -195,12 +200,14 @@ geom::Status FrameContext::resolve(const ResolveInputs& requested) {
 
   glBindFramebuffer(GL_FRAMEBUFFER, targets.output.id());
   glViewport(0, 0, targets.width, targets.height);
+  // Encodes what reaches the sRGB colour target (clears too); the other targets are linear.
+  glEnable(GL_FRAMEBUFFER_SRGB);
   glUseProgram(p.id());
   const GLuint output = targets.output.id();
   glNamedFramebufferDrawBuffers(output, 3, write_mask ? kOutputAll : kOutputImageOnly);
   auto draw = [&] {
     if (forward) {
-      scene.draw_all();
+      scene.draw_all(seen_from);
     } else {
       glBindVertexArray(targets.empty.id());
       glDrawArrays(GL_TRIANGLES, 0, 3);

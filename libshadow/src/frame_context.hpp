@@ -70,7 +70,8 @@ struct FrameTargets {
   gl::Texture albedo;              // RGBA8
   gl::Renderbuffer depth_stencil;  // eye_depth::kFormat, reversed Z
   gl::Framebuffer gbuffer;         // position, normal, albedo + depth_stencil
-  gl::Texture color;               // RGBA8 shaded image
+  gl::Texture color;               // SRGB8_ALPHA8 shaded image
+  gl::Texture color_bytes;         // `color` viewed as RGBA8 (image load/store)
   gl::Texture mask;                // R8 mask value / 255
   gl::Texture visibility;          // R16 the light's visibility (0 background, facing away)
   gl::Framebuffer output;          // color, mask, visibility + depth_stencil
@@ -99,6 +100,9 @@ class FrameContext {
   glm::mat4 clip_from_world{1.0f};  // the camera's, infinite far plane
   glm::dvec4 light_world{0.0};      // homogeneous light (frame.hpp light_homogeneous)
   glm::vec3 eye{0.0f};
+  // The eye and its near plane's reach, for GpuScene::draw_all; none where the frame draws
+  // both sides of every surface (Method::counts_volumes).
+  std::optional<EyeView> seen_from;
 
   int width() const { return targets.width; }
   int height() const { return targets.height; }

@@ -68,8 +68,8 @@ uint32_t texture_slot(const geom::Scene& scene, uint32_t material) {
 // material's colour, texture coordinates and vertex normals where the mesh has them (a face
 // without a material takes `palette`).
 void append_scene_vertices(const geom::Scene& scene, const geom::Mesh& world,
-                           const glm::vec3& palette, std::vector<SceneVertex>& vertices,
-                           geom::Bounds& bounds) {
+                           const glm::vec3& palette, uint32_t closed_box,
+                           std::vector<SceneVertex>& vertices, geom::Bounds& bounds) {
   const bool attributes = geom::surface_attributes_consistent(world);
   for (size_t t = 0; t < world.face_count(); ++t) {
     const glm::dvec3& a = world.positions[world.indices[3 * t]];
@@ -102,7 +102,8 @@ void append_scene_vertices(const geom::Scene& scene, const geom::Mesh& world,
            {shading.x, shading.y, shading.z},
            {uv.x, uv.y},
            {cutout.x, cutout.y},
-           texture});
+           texture,
+           closed_box});
     }
   }
 }
@@ -299,7 +300,12 @@ geom::Result<GpuScene> GpuScene::create(const geom::PreparedScene& prepared, Cas
     if (instance.mesh >= scene.meshes.size()) continue;
     geom::Mesh world = geom::world_mesh(scene, instance);
     if (world.face_count() == 0) continue;
-    append_scene_vertices(scene, world, albedo_for(i), vertices, out.bounds);
+    uint32_t closed_box = 0;
+    if (prepared.meshes[instance.mesh].verdict.blocker) {
+      out.closed_boxes_.push_back(geom::compute_bounds(world));
+      closed_box = static_cast<uint32_t>(out.closed_boxes_.size());
+    }
+    append_scene_vertices(scene, world, albedo_for(i), closed_box, vertices, out.bounds);
     add_caster(out, prepared, instance, casters, world, warned, triangles);
   }
   if (vertices.empty()) {
@@ -373,8 +379,9 @@ void GpuScene::upload_textures(const geom::Scene& scene, std::vector<SceneVertex
     std::memcpy(vertices.data(), triangles.data(), vertices.size() * sizeof(SceneVertex));
   }
   for (size_t i = 0; i < vertices.size(); i += 3) {
-    if (draws_.empty() || draws_.back().texture != vertices[i].texture) {
-      draws_.push_back({static_cast<GLint>(i), 0, vertices[i].texture});
+    if (draws_.empty() || draws_.back().texture != vertices[i].texture ||
+        draws_.back().closed_box != vertices[i].closed_box) {
+      draws_.push_back({static_cast<GLint>(i), 0, vertices[i].texture, vertices[i].closed_box});
     }
     draws_.back().count += 3;
   }
@@ -387,12 +394,42 @@ std::vector<std::string> GpuScene::surface_defines() const {
   return defines;
 }
 
-void GpuScene::draw_all() const {
+bool GpuScene::back_faces_hidden(const Draw& draw, const std::optional<EyeView>& eye) const {
+  if (draw.closed_box == 0 || !eye) return false;
+  const geom::Bounds& box = closed_boxes_[draw.closed_box - 1];
+  // A hair wider than the reach, for the near plane's own rounding.
+  const double pad = eye->near_reach * (1.0 + 1e-6) + 1e-9 * glm::length(box.max - box.min);
+  const glm::dvec3 nearest = glm::clamp(eye->position, box.min, box.max);
+  return glm::length(eye->position - nearest) > pad;
+}
+
+void GpuScene::draw_all(const std::optional<EyeView>& eye) const {
   glBindVertexArray(vao_.id());
-  for (const Draw& draw : draws_) {
-    glBindTextureUnit(0, textures_[draw.texture].id());
-    glDrawArrays(GL_TRIANGLES, draw.first, draw.count);
+  glCullFace(GL_BACK);
+  glFrontFace(GL_CCW);  // outward faces are counter-clockwise from outside
+  size_t bound_texture = textures_.size();
+  for (size_t i = 0; i < draws_.size();) {
+    // Adjacent draws of one texture and one culling go as one.
+    const bool cull = back_faces_hidden(draws_[i], eye);
+    GLsizei count = draws_[i].count;
+    size_t next = i + 1;
+    while (next < draws_.size() && draws_[next].texture == draws_[i].texture &&
+           back_faces_hidden(draws_[next], eye) == cull) {
+      count += draws_[next++].count;
+    }
+    if (cull) {
+      glEnable(GL_CULL_FACE);
+    } else {
+      glDisable(GL_CULL_FACE);
+    }
+    if (draws_[i].texture != bound_texture) {
+      bound_texture = draws_[i].texture;
+      glBindTextureUnit(0, textures_[bound_texture].id());
+    }
+    glDrawArrays(GL_TRIANGLES, draws_[i].first, count);
+    i = next;
   }
+  glDisable(GL_CULL_FACE);
 }
 
 void GpuScene::draw_casters() const {

@@ -31,6 +31,14 @@ struct SceneVertex {
   float uv[2];              // TEXCOORD_0
   float cutout[2];          // glTF MASK: alpha factor and cutoff; cutoff -1: never cut out
   uint32_t texture;         // base colour texture slot (0: none), sorts the draws; not read
+  uint32_t closed_box;      // 1 + its valid blocker's box in GpuScene's list (0: none); not read
+};
+
+// Where the eye stands and how far from it its near plane reaches (shadow::near_plane_reach):
+// a valid blocker whose box lies farther from the eye than that shows it only front faces.
+struct EyeView {
+  glm::dvec3 position{0.0};
+  double near_reach = 0.0;
 };
 
 // The surface programs' define (surface.glsl) for a scene without base colour textures.
@@ -83,7 +91,10 @@ class GpuScene {
   // Draws every triangle (attributes 0-4, each base colour texture bound to unit 0 for its
   // triangles), or the casters' triangles (attribute 0): all, or
   // those of the closed blockers, or those of the soups.
-  void draw_all() const;
+  // With `eye`, the back faces of every valid blocker (closed, outward, not self-intersecting)
+  // whose box the eye and its near plane keep out of are culled, as its front faces hide
+  // them; every other surface is drawn on both sides.
+  void draw_all(const std::optional<EyeView>& eye) const;
   // Whether any draw has a base colour texture of its own (else the shading programs skip the
   // lookup of the white one: their define kUntexturedDefine).
   bool textured() const { return textures_.size() > 1; }
@@ -132,9 +143,13 @@ class GpuScene {
   struct Draw {
     GLint first = 0;
     GLsizei count = 0;
-    size_t texture = 0;  // into textures_
+    size_t texture = 0;       // into textures_
+    uint32_t closed_box = 0;  // SceneVertex::closed_box
   };
-  std::vector<gl::Texture> textures_;  // 0: 1x1 white
+  // Whether the draw's back faces are hidden from `eye`.
+  bool back_faces_hidden(const Draw& draw, const std::optional<EyeView>& eye) const;
+  std::vector<geom::Bounds> closed_boxes_;  // world bounds of each valid blocker instance
+  std::vector<gl::Texture> textures_;       // 0: 1x1 white
   bool cutouts_ = false;
   std::vector<Draw> draws_;
   gl::Buffer vertices_;

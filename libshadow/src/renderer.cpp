@@ -182,6 +182,13 @@ bool shades_forward(const Method* method, const RenderOptions& options) {
   return !options.keep_surface && (method == nullptr || !method->reads_surface());
 }
 
+// The frame's passes as the method needs them: forward or G-buffer shading, back faces
+// culled or drawn.
+void shape_frame(FrameContext& ctx, const Method* method, const RenderOptions& options) {
+  ctx.forward = shades_forward(method, options);
+  if (method != nullptr && method->counts_volumes()) ctx.seen_from.reset();
+}
+
 // The G-buffer pass: primary visibility for every method (and the depth the stencil passes
 // test against); depth alone in the forward frame. Stencil cleared to 0.
 geom::Status draw_gbuffer(FrameContext& ctx) {
@@ -203,7 +210,7 @@ geom::Status draw_gbuffer(FrameContext& ctx) {
   glUseProgram((*gbuffer)->id());
   gl::set_uniform(**gbuffer, "u_clip_from_world", ctx.clip_from_world);
   if (!ctx.forward) gl::set_uniform(**gbuffer, "u_eye", ctx.eye);
-  ctx.scene.draw_all();
+  ctx.scene.draw_all(ctx.seen_from);
   ctx.timer.end();
   return {};
 }
@@ -281,7 +288,7 @@ geom::Result<Stats> Renderer::draw(const Frame& frame, const RenderOptions& opti
   geom::Result<Method*> method = s.prepare(frame, options);
   if (!method) return method.error();
   FrameContext ctx(s.scene, frame, options.method_options, *s.targets, s.timer, s.programs);
-  ctx.forward = shades_forward(*method, options);
+  shape_frame(ctx, *method, options);
   ctx.write_mask = false;
   Stats stats = s.frame_stats(frame, options);
   geom::Status drawn = draw_frame(ctx, *method, stats);
@@ -315,7 +322,7 @@ geom::Result<RenderResult> Renderer::render(const Frame& frame, const RenderOpti
   if (!method) return method.error();
   const MethodOptions& mo = options.method_options;
   FrameContext ctx(s.scene, frame, mo, *s.targets, s.timer, s.programs);
-  ctx.forward = shades_forward(*method, options);
+  shape_frame(ctx, *method, options);
   Stats stats = s.frame_stats(frame, options);
   geom::Status drawn = draw_frame(ctx, *method, stats);
   if (!drawn) {

@@ -186,6 +186,37 @@ TEST(Renderer, ForwardFramesGiveTheFullGBuffersMask) {
   }
 }
 
+// The frames that cull a valid blocker's back faces (GpuScene::draw_all) still draw them where
+// the eye sees them: from inside the blocker, and where the near plane cuts it open. The
+// frames that count volumes draw both sides everywhere, so their background is the truth.
+TEST(Renderer, BackFacesAreDrawnWhereTheEyeSeesThem) {
+  SHADOWKIT_REQUIRE_GL();
+  geom::Scene scene = testing::cube_over_floor(geom::LightKind::kPoint);
+  scene.cameras.clear();
+  // Inside the cube: its walls fill the view.
+  scene.cameras.push_back(testing::look_at("inside", {0.0, 1.5, 0.0}, {1.0, 1.3, 0.2}));
+  // 0.05 off its +x face with a near plane 0.2 away: the plane cuts the cube open.
+  scene.cameras.push_back(testing::look_at("cut", {0.55, 1.5, 0.1}, {-1.0, 1.4, 0.0}, 0.2));
+  // Far outside: the back faces are culled, and the mask is the one of both sides.
+  scene.cameras.push_back(testing::look_at("outside", {4.5, 4.0, 6.0}, {0.0, 0.5, 0.0}));
+  auto renderer = Renderer::create(*testing::shared_context(), scene);
+  ASSERT_TRUE(renderer.ok());
+  for (const char* camera : {"inside", "cut", "outside"}) {
+    SCOPED_TRACE(camera);
+    auto frame = make_frame(scene, {.width = 64, .height = 48, .camera = camera});
+    ASSERT_TRUE(frame.ok());
+    const RenderResult both_sides = testing::render_or_die(*renderer, *frame, "sv-zfail");
+    for (const char* method : {"none", "sm"}) {
+      SCOPED_TRACE(method);
+      const RenderResult culled = testing::render_or_die(*renderer, *frame, method);
+      EXPECT_EQ(culled.stats.counts.background, both_sides.stats.counts.background);
+      if (std::string(camera) == "inside") {
+        EXPECT_EQ(culled.stats.counts.background, 0u);
+      }
+    }
+  }
+}
+
 TEST(Renderer, NoShadowsLightsEverySurfaceThatFacesTheLight) {
   SHADOWKIT_REQUIRE_GL();
   const geom::Scene scene = testing::cube_over_floor(geom::LightKind::kPoint);

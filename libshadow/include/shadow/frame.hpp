@@ -76,6 +76,10 @@ glm::dmat4 clip_from_camera(const Frame& frame);
 // clip_from_camera * camera_from_world.
 glm::dmat4 clip_from_world(const Frame& frame);
 
+// The farthest a point of the camera's near-plane rectangle lies from the eye, in world
+// units: what a surface must keep clear of for the near plane not to cut it open.
+double near_plane_reach(const Frame& frame);
+
 // The light as a homogeneous world-space point: (position, 1) for point and spot lights,
 // (-direction, 0) for directional lights (toward the light, as geom/silhouette.hpp wants).
 glm::dvec4 light_homogeneous(const geom::Light& light);

@@ -141,6 +141,12 @@ class Method {
   // depth and stencil. A method that does not gets the lean frame: the G-buffer pass draws
   // depth alone and resolve() shades the scene forward, with the same mask.
   virtual bool reads_surface() const { return true; }
+  // Whether render() counts shadow volumes in the stencil against the G-buffer's depth. Its
+  // frame draws every surface on both sides: at a closed blocker's silhouette the lit face
+  // and its volume's side meet at one depth (volumes/passes.hpp), and where the back face
+  // there rounds nearer, the eye sees it and the mask calls it facing away. The other frames
+  // cull the back faces that no eye outside a valid blocker sees (GpuScene::draw_all).
+  virtual bool counts_volumes() const { return false; }
 };
 
 // One row of the method table (src/methods/registry.cpp). The CLI's --method, its help,

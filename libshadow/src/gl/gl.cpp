@@ -85,6 +85,13 @@ Texture make_texture_2d(GLenum internal_format, int width, int height) {
   return texture;
 }
 
+Texture make_texture_view(const Texture& texture, GLenum internal_format) {
+  GLuint id = 0;
+  glGenTextures(1, &id);  // a view needs a name that was never bound
+  glTextureView(id, GL_TEXTURE_2D, texture.id(), internal_format, 0, 1, 0, 1);
+  return Texture(id);
+}
+
 std::string renderer_name() {
   const auto* name = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   return name != nullptr ? name : "";

@@ -84,6 +84,10 @@ Buffer make_buffer(const void* data, size_t bytes);
 
 // A 2D texture with immutable storage of `format`, nearest filtering, clamped edges.
 Texture make_texture_2d(GLenum internal_format, int width, int height);
+// A view of `texture`'s one level (make_texture_2d's) as `internal_format` of its view class:
+// the same texels read with another encoding (an sRGB target's bytes as RGBA8 for image
+// load/store, which takes no sRGB format).
+Texture make_texture_view(const Texture& texture, GLenum internal_format);
 
 // The current context's GL_RENDERER ("" when the driver gives none).
 std::string renderer_name();

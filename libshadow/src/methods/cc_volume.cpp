@@ -107,6 +107,7 @@ cc::VolumeCosts calibrate(FrameContext& ctx, const gl::Program& program,
 
 class CcVolume final : public Method {
  public:
+  bool counts_volumes() const override { return true; }
   explicit CcVolume(const MethodOptions& options) : options_(options) {}
 
   geom::Status prepare(const GpuScene& scene) override {

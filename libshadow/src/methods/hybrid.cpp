@@ -131,6 +131,7 @@ void set_ray_uniforms(const gl::Program& p, const FrameContext& ctx) {
 
 class Hybrid final : public Method {
  public:
+  bool counts_volumes() const override { return true; }
   // `clamped`: draw CC shadow volumes (cc/pipeline.hpp, culled and clamped) instead of
   // the infinite ones: `cc-hybrid`, the two papers' approaches combined.
   Hybrid(const MethodOptions& options, bool clamped) : options_(options), clamped_(clamped) {}
@@ -364,7 +365,7 @@ class Hybrid final : public Method {
     glBindImageTexture(0, targets_.classes.id(), 0, GL_FALSE, 0, GL_READ_ONLY, GL_R8UI);
     if (viz) {
       glBindImageTexture(1, ctx.targets.mask.id(), 0, GL_FALSE, 0, GL_READ_ONLY, GL_R8);
-      glBindImageTexture(2, ctx.targets.color.id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_RGBA8);
+      glBindImageTexture(2, ctx.targets.color_bytes.id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_RGBA8);
     } else {
       glBindImageTexture(1, targets_.stencil.id(), 0, GL_FALSE, 0, GL_READ_ONLY, GL_R32I);
       glBindImageTexture(2, targets_.visibility.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R8);

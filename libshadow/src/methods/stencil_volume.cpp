@@ -20,6 +20,7 @@ namespace {
 
 class StencilVolume final : public Method {
  public:
+  bool counts_volumes() const override { return true; }
   // Z-fail counts behind the surface and needs closed volumes; z-pass, in front of it, never
   // crosses a cap on the way to a visible point.
   explicit StencilVolume(bool zfail) : zfail_(zfail) {}
