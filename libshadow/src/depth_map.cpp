@@ -54,16 +54,48 @@ void DepthMap::create(int size, bool linear, Coverage coverage, Faces faces, boo
   glNamedFramebufferReadBuffer(framebuffer_.id(), GL_NONE);
 }
 
-void DepthMap::draw_casters(const GpuScene& scene, float bias_slope, float bias_units) const {
-  if (faces_ == Faces::kAll) {
-    scene.draw_casters();
-    return;
+namespace {
+
+// Whether the light lies outside every closed blocker (a directional light always does), a
+// hair outside each piece's box: then a blocker's faces turned away from the light lie behind
+// its faces turned toward it, and the nearest depth is the same without them.
+bool outside_every_blocker(const GpuScene& scene, const geom::Light& light) {
+  if (light.kind == geom::LightKind::kDirectional) return true;
+  for (const GpuScene::Blocker& blocker : scene.blockers) {
+    for (const GpuScene::Blocker::Piece& piece : blocker.pieces) {
+      const glm::dvec3 pad = 1e-6 * (piece.box.max - piece.box.min) + glm::dvec3(1e-12);
+      if (glm::all(glm::greaterThanEqual(light.position, piece.box.min - pad)) &&
+          glm::all(glm::lessThanEqual(light.position, piece.box.max + pad))) {
+        return false;
+      }
+    }
   }
+  return true;
+}
+
+}  // namespace
+
+void DepthMap::draw_casters(const GpuScene& scene, const geom::Light& light, float bias_slope,
+                            float bias_units) const {
   // The light's views keep the world's handedness (glm::lookAt and perspective/ortho), so
   // the outward faces facing the light are counter-clockwise in every one.
+  glFrontFace(GL_CCW);
+  if (faces_ == Faces::kAll) {
+    // Only the GL rule's texels: a grown back face reaches depths its grown front faces
+    // need not (shadow_map_conservative.geom extrapolates each triangle's plane).
+    if (coverage_ == Coverage::kCentres && outside_every_blocker(scene, light)) {
+      glEnable(GL_CULL_FACE);
+      glCullFace(GL_BACK);
+      scene.draw_closed_casters();
+      glDisable(GL_CULL_FACE);
+      scene.draw_soup_casters();
+    } else {
+      scene.draw_casters();
+    }
+    return;
+  }
   glEnable(GL_CULL_FACE);
   glCullFace(GL_FRONT);
-  glFrontFace(GL_CCW);
   scene.draw_closed_casters();
   glDisable(GL_CULL_FACE);
   // A soup's sheet is its own back face: where the light enters it, it leaves it. Pushed
@@ -89,7 +121,7 @@ geom::Result<ResolveInputs> DepthMap::draw(FrameContext& ctx, float bias_slope, 
   if (!program) return program.error();
   if (geometry) gl::set_uniform(**program, "u_half_texel", 1.0f / static_cast<float>(size_));
   const GpuScene& scene = ctx.scene;
-  const LightViews views = light_views(ctx.frame.light, scene.bounds, scene.blocker_bounds);
+  const LightViews views = shadow_map_views(ctx.frame.light, scene.bounds, scene.blocker_bounds);
   glUseProgram((*program)->id());
   const eye_depth::ClipDepthScope light_view = eye_depth::light_view();
   begin_light_depth_pass(framebuffer_.id(), size_, bias_slope, bias_units);
@@ -109,7 +141,7 @@ geom::Result<ResolveInputs> DepthMap::draw(FrameContext& ctx, float bias_slope, 
     }
     glClear(GL_DEPTH_BUFFER_BIT);
     gl::set_uniform(**program, "u_light_clip_from_world", glm::mat4(views.clip_from_world[face]));
-    draw_casters(scene, bias_slope, bias_units);
+    draw_casters(scene, ctx.frame.light, bias_slope, bias_units);
   }
   ctx.timer.end();
   end_light_depth_pass();

@@ -45,7 +45,8 @@ class DepthMap {
   // Slope and units of the extra polygon offset of soup triangles in a kBack map.
   static constexpr float kSoupBackSlope = 4.0f;
   static constexpr float kSoupBackUnits = 8.0f;
-  void draw_casters(const GpuScene& scene, float bias_slope, float bias_units) const;
+  void draw_casters(const GpuScene& scene, const geom::Light& light, float bias_slope,
+                    float bias_units) const;
 
   int size_ = 0;
   Coverage coverage_ = Coverage::kCentres;

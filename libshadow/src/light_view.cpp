@@ -89,4 +89,32 @@ LightViews light_views(const geom::Light& light, const geom::Bounds& scene,
   return views;
 }
 
+LightViews shadow_map_views(const geom::Light& light, const geom::Bounds& scene,
+                            const geom::Bounds& blockers) {
+  if (light.kind != geom::LightKind::kPoint || blockers.empty()) {
+    return light_views(light, scene, blockers);
+  }
+  const glm::dvec3 axis = blockers.center() - light.position;
+  if (!(glm::length(axis) > 0.0)) return light_views(light, scene, blockers);
+  const glm::dvec3 dir = glm::normalize(axis);
+  const glm::dmat4 view =
+      glm::lookAt(light.position, light.position + dir, any_perpendicular_up(dir));
+  // The widest tangent of the blockers' box corners off the axis, in x and in y.
+  double widest = 0.0;
+  for (const glm::dvec3& c : corners(blockers)) {
+    const glm::dvec3 v(view * glm::dvec4(c, 1.0));
+    // A corner beside or behind the light: no frustum of under 180 degrees holds it.
+    if (!(-v.z > 1e-9 * glm::length(v))) return light_views(light, scene, blockers);
+    widest = std::max({widest, std::abs(v.x) / -v.z, std::abs(v.y) / -v.z});
+  }
+  const double tan_half = widest * 1.01 + 1e-6;  // the box's corners well inside
+  if (!(tan_half <= 1.0)) return light_views(light, scene, blockers);
+  LightViews views;
+  // The square frustum's corner rays are the widest: tan = sqrt 2 tan(fov / 2).
+  near_far(light, scene, blockers, std::atan(std::sqrt(2.0) * tan_half), views.znear, views.zfar);
+  views.clip_from_world.push_back(
+      glm::perspective(2.0 * std::atan(tan_half), 1.0, views.znear, views.zfar) * view);
+  return views;
+}
+
 }  // namespace shadow

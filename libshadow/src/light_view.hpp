@@ -2,7 +2,8 @@
 // The light's views of the scene, shared by every method that looks from the light (shadow
 // maps, the hybrid's map, the irregular z-buffer's light grid): one perspective view over a
 // spot cone, one orthographic view fitted to the scene for a directional light, six
-// 90-degree faces of a cube for a point light.
+// 90-degree faces of a cube for a point light (or, for shadow maps, one view fitted to its
+// blockers where they allow it).
 #pragma once
 
 #include <array>
@@ -28,6 +29,13 @@ struct LightViews {
 // Views that hold every receiver (`scene`) and blocker (`blockers`) the light reaches.
 LightViews light_views(const geom::Light& light, const geom::Bounds& scene,
                        const geom::Bounds& blockers);
+
+// light_views for a shadow map: a point light whose blockers all lie within a square frustum
+// of at most 90 degrees gets that one 2D view instead of the cube (a sixth of the texels to
+// clear and draw, and at least a cube face's texels per angle wherever a blocker is; a point
+// outside the frustum sees no blocker toward the light and is lit).
+LightViews shadow_map_views(const geom::Light& light, const geom::Bounds& scene,
+                            const geom::Bounds& blockers);
 
 // The cube face GL's cube-map lookup picks for direction d from the light: the major axis
 // and its sign, in the face order of LightViews (+X, -X, +Y, -Y, +Z, -Z). Float or double.

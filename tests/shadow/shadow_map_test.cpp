@@ -49,6 +49,31 @@ TEST_P(ShadowMapLights, DifferencesFromReferencePerResolution) {
 
 INSTANTIATE_TEST_SUITE_P(AllKinds, ShadowMapLights, every_light_kind(), LightKindName());
 
+// A point light whose blockers all lie within 90 degrees of one axis gets one 2D map
+// (shadow_map_views), which must shadow as the cube did: points outside its frustum see no
+// blocker toward the light. Beside the blockers, the light keeps its cube.
+TEST(ShadowMap, APointLightOverItsBlockersUsesOneMap) {
+  SHADOWKIT_REQUIRE_GL();
+  for (const double height : {40.0, 5.0}) {
+    SCOPED_TRACE("light at height " + std::to_string(height));
+    geom::Scene scene = cube_over_floor(geom::LightKind::kPoint);
+    scene.lights[0].position.y = height;
+    auto renderer = Renderer::create(*shared_context(), scene);
+    ASSERT_TRUE(renderer.ok());
+    auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
+    ASSERT_TRUE(frame.ok());
+    const RenderResult rt = render_or_die(*renderer, *frame, "rt");
+    const RenderResult sm = render_or_die(*renderer, *frame, "sm", {.shadow_map_size = 1024});
+    EXPECT_EQ(stats_extra(sm.stats, "shadow_map_views"), height > 10.0 ? 1.0 : 6.0);
+    const double percent =
+        100.0 * static_cast<double>(differing_pixels(sm.mask, rt.mask)) / (kWidth * kHeight);
+    std::printf("  point light at height %g: sm 1024 differs from rt in %.3f%% of pixels\n", height,
+                percent);
+    EXPECT_GT(count_value(rt.mask, kMaskShadowed), 100u);
+    EXPECT_LT(percent, 0.5);
+  }
+}
+
 TEST(ShadowMap, SampleScenesReportedAgainstReference) {
   SHADOWKIT_REQUIRE_GL();
   for (const samples::SceneEntry& entry : samples::scenes()) {

@@ -4,7 +4,8 @@
 // survey in ../shared/papers/shadow-map-survey.txt, §3 (slope-scaled depth bias, percentage-
 // closer filtering after Reeves et al. 1987). Spot lights: one perspective map over the cone;
 // directional lights: one orthographic map fitted to the scene; point lights: a cube map
-// (six 90-degree faces), all from light_view.hpp. Only blockers are drawn into the map, so
+// (six 90-degree faces), or one perspective map where the blockers fit in 90 degrees, all
+// from light_view.hpp. Only blockers are drawn into the map, so
 // that the methods agree on which meshes cast shadows.
 #include <memory>
 
@@ -32,6 +33,9 @@ class ShadowMap final : public Method {
     if (!inputs) return inputs.error();
     inputs->pcf = options_.pcf;
     stats.extra.emplace_back("shadow_map_size", map_.size());
+    // 6: a point light's cube; 1: one view (a point light's too where its blockers fit one).
+    stats.extra.emplace_back("shadow_map_views",
+                             inputs->visibility == Visibility::kShadowCube ? 6 : 1);
     return ctx.resolve(*inputs);
   }
 
