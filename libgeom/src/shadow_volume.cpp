@@ -12,8 +12,10 @@
 #include "geom/shadow_volume.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -82,6 +84,84 @@ void build_caps(const Mesh& mesh, const SilhouetteEdges& silhouette, uint32_t sh
   });
 }
 
+// A plane's inside half-space {p : dot(n, p) + d >= 0}.
+struct HalfSpace {
+  glm::dvec3 n{0.0};
+  double d = 0.0;
+};
+
+// Sutherland-Hodgman: the part of the convex polygon `poly` inside `h`.
+std::vector<glm::dvec3> clip_polygon(const std::vector<glm::dvec3>& poly, const HalfSpace& h) {
+  std::vector<glm::dvec3> out;
+  for (size_t i = 0; i < poly.size(); ++i) {
+    const glm::dvec3& a = poly[i];
+    const glm::dvec3& b = poly[(i + 1) % poly.size()];
+    const double da = glm::dot(h.n, a) + h.d, db = glm::dot(h.n, b) + h.d;
+    if (da >= 0.0) out.push_back(a);
+    if ((da >= 0.0) != (db >= 0.0)) out.push_back(a + (b - a) * (da / (da - db)));
+  }
+  return out;
+}
+
+// The largest light depth of `box` within the half-spaces (a convex polyhedron's largest
+// linear value lies at a vertex, and every vertex that is not the frustum's apex lies on a
+// face of the box); -infinity when nothing of the box is inside.
+double largest_depth_within(const Bounds& box, const std::array<HalfSpace, 4>& sides,
+                            const LightDepth& depth) {
+  double largest = -std::numeric_limits<double>::infinity();
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const double w : {box.min[axis], box.max[axis]}) {
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      std::vector<glm::dvec3> face(4);
+      for (int k = 0; k < 4; ++k) {
+        face[k][axis] = w;
+        face[k][u] = (k == 1 || k == 2) ? box.max[u] : box.min[u];
+        face[k][v] = k >= 2 ? box.max[v] : box.min[v];
+      }
+      for (const HalfSpace& h : sides) face = clip_polygon(face, h);
+      for (const glm::dvec3& p : face) largest = std::max(largest, depth.z(p));
+    }
+  }
+  return largest;
+}
+
+// The four planes through the light (or along a directional light's rays) that hold the box
+// `caster` between them, in the frame (axis, e1, e2), each pushed a hair outward.
+std::array<HalfSpace, 4> caster_frustum(const Bounds& caster, glm::dvec3 l, bool directional,
+                                        const glm::dvec3& axis) {
+  const glm::dvec3 e1 = glm::normalize(
+      glm::cross(axis, std::abs(axis.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0)));
+  const glm::dvec3 e2 = glm::cross(axis, e1);
+  glm::dvec2 lo(std::numeric_limits<double>::infinity()), hi(-lo);
+  for (int corner = 0; corner < 8; ++corner) {
+    const glm::dvec3 p((corner & 1) ? caster.max.x : caster.min.x,
+                       (corner & 2) ? caster.max.y : caster.min.y,
+                       (corner & 4) ? caster.max.z : caster.min.z);
+    const glm::dvec3 q = directional ? p : p - l;
+    const double z = directional ? 1.0 : glm::dot(axis, q);  // > 0: volume_end checked it
+    const glm::dvec2 uv(glm::dot(e1, q) / z, glm::dot(e2, q) / z);
+    lo = glm::min(lo, uv);
+    hi = glm::max(hi, uv);
+  }
+  const glm::dvec2 pad = 1e-6 * (hi - lo) + 1e-9 * (glm::abs(lo) + glm::abs(hi)) + 1e-12;
+  lo -= pad;
+  hi += pad;
+  // Point light: lo.x z(p) <= dot(e1, p - l) <= hi.x z(p), z(p) = dot(axis, p - l).
+  // Directional: lo.x <= dot(e1, p) <= hi.x.
+  auto side = [&](const glm::dvec3& e, double bound, double sign) {
+    HalfSpace h;
+    if (directional) {
+      h.n = sign * e;
+      h.d = -sign * bound;
+    } else {
+      h.n = sign * (e - bound * axis);
+      h.d = -glm::dot(h.n, l);
+    }
+    return h;
+  };
+  return {side(e1, lo.x, 1.0), side(e1, hi.x, -1.0), side(e2, lo.y, 1.0), side(e2, hi.y, -1.0)};
+}
+
 }  // namespace
 
 std::optional<VolumeEnd> volume_end(const Bounds& caster, const Bounds& receivers,
@@ -109,9 +189,16 @@ std::optional<VolumeEnd> volume_end(const Bounds& caster, const Bounds& receiver
       if (box == &caster && !directional && !(z > kMinCosine * glm::length(p - l))) {
         return std::nullopt;
       }
-      largest = std::max(largest, z);
+      // The receivers count only where the volume can reach them: inside the planes through
+      // the light that hold the caster (below).
+      if (box == &caster) largest = std::max(largest, z);
       smallest = std::min(smallest, z);
     }
+  }
+  if (!receivers.empty()) {
+    largest = std::max(
+        largest,
+        largest_depth_within(receivers, caster_frustum(caster, l, directional, axis), unit.depth));
   }
   // Past the last receiver by a margin, so that no receiving surface meets the far cap.
   VolumeEnd end = unit;

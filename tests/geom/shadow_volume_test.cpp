@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "geom/shadow_volume.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -195,6 +196,45 @@ TEST(ShadowVolume, EndPlaneLiesBeyondEveryReceiver) {
   // of the light's view around the axis, keeps the volume infinite.
   EXPECT_FALSE(geom::volume_end(unit_cube_box(), receiver_box(), {0.0, 0.5, 0.0, 1.0}));
   EXPECT_FALSE(geom::volume_end(unit_cube_box(), receiver_box(), {0.0, 1.2, 0.0, 1.0}));
+}
+
+// The end plane need only pass the receivers the volume can reach: those within the planes
+// through the light that hold the caster. A cube off to the side of a point light over a wide
+// floor box ends just under the floor's part below it, not past the box's far corners; every
+// point of the volume inside the box lies before the plane; a directional light likewise.
+TEST(ShadowVolume, EndPlanePassesOnlyTheReceiversTheVolumeReaches) {
+  geom::Bounds caster;
+  caster.extend({3.0, -1.0, -1.0});
+  caster.extend({5.0, 1.0, 1.0});
+  geom::Bounds receivers;
+  receivers.extend({-40.0, -4.0, -40.0});
+  receivers.extend({40.0, 1.0, 40.0});
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const glm::dvec4 light : {glm::dvec4(0.0, 5.0, 0.0, 1.0), glm::dvec4(0.3, 1.0, 0.2, 0.0)}) {
+    SCOPED_TRACE(light.w);
+    const auto end = geom::volume_end(caster, receivers, light);
+    ASSERT_TRUE(end.has_value());
+    double box_largest = 0.0;
+    for (double x : {-40.0, 40.0}) {
+      for (double y : {-4.0, 1.0}) {
+        for (double z : {-40.0, 40.0}) {
+          box_largest = std::max(box_largest, end->depth.z({x, y, z}));
+        }
+      }
+    }
+    EXPECT_LT(end->far, 0.5 * box_largest);
+    // Rays from the light through points of the caster's box, followed to the floor's bottom.
+    for (int i = 0; i < 2000; ++i) {
+      const glm::dvec3 c =
+          caster.min + (caster.max - caster.min) * glm::dvec3(unit(rng), unit(rng), unit(rng));
+      const glm::dvec3 d = light.w == 0.0 ? -glm::dvec3(light) : c - glm::dvec3(light);
+      const double t_floor = (-4.0 - c.y) / d.y;
+      ASSERT_GT(t_floor, 0.0);
+      const glm::dvec3 p = c + d * (t_floor * unit(rng));
+      EXPECT_LT(end->depth.z(p), end->far) << i;
+    }
+  }
 }
 
 TEST(ShadowVolume, BoundedCubeVolumeIsTheFrustumToTheEndPlane) {

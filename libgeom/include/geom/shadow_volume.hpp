@@ -108,7 +108,9 @@ struct VolumeEnd {
 
 // The end plane for a caster inside the box `caster` when nothing receives outside the box
 // `receivers`: depths along the light's direction (directional) or along the axis from a
-// point or spot light to the caster's centre, `far` past the largest depth of either box.
+// point or spot light to the caster's centre, `far` past the caster's largest depth and
+// the largest depth of the part of `receivers` within the four planes through the light (or
+// along its rays) that hold the caster's box: the volume reaches no other receiver.
 // None where the caster, seen from a point or spot light, is not within 75 degrees of that
 // axis (the light among or near it): its extrusion would reach unboundedly far, so it
 // stays infinite. Boxes in the space of the light (world for world-space meshes).
