@@ -232,7 +232,7 @@ geom::Status FrameContext::resolve(const ResolveInputs& requested) {
       draw();
     }
   } else {
-    apply(forward ? at_visible_depth(kShade) : kShade);
+    apply(!forward ? kShade : depth_first ? at_visible_depth(kShade) : nearest_depth(kShade));
     draw();
   }
   glNamedFramebufferDrawBuffers(output, 3, kOutputAll);

@@ -149,6 +149,12 @@ class FrameContext {
   // alone, so resolve() shades the scene's fragments at the visible depth instead of reading
   // the surface targets in a full-screen pass.
   bool forward = false;
+  // In a forward frame: whether the G-buffer pass drew the depth first (every method's: its
+  // passes test against it, or its lookups cost more than the pass saves). Without it (the
+  // frame without shadows) the shading draws the scene with the nearer-or-equal test and
+  // writes depth itself: one pass, and the same surface wins each pixel (the last drawn of
+  // those nearest).
+  bool depth_first = true;
   // False in a frame that nobody reads back (Renderer::draw): the shading writes the image
   // alone, not the mask and visibility targets.
   bool write_mask = true;

@@ -98,6 +98,15 @@ constexpr PassState at_visible_depth(PassState pass) {
   return pass;
 }
 
+// A shading row for a forward frame without the depth pass: the nearest fragments (the last
+// drawn of equals) shaded, their depth written.
+constexpr PassState nearest_depth(PassState pass) {
+  pass.depth_test = true;
+  pass.depth_func = eye_depth::kNearerOrEqual;
+  pass.depth_write = true;
+  return pass;
+}
+
 // clang-format off
 
 // Primary visibility for every method, and the depth the volume passes test against; the
