@@ -289,6 +289,15 @@ void Pipeline::prepare(const GpuScene& scene, const Options& options) {
 void Pipeline::set_costs(double vertex_cost, double raster_cost) {
   options_.vertex_cost = vertex_cost;
   options_.raster_cost = raster_cost;
+  built_for_.reset();  // the costs choose the intervals
+}
+
+bool Pipeline::same_view(const BuiltView& built, const FrameContext& ctx) {
+  const geom::Camera& a = built.camera;
+  const geom::Camera& b = ctx.frame.camera;
+  return same_shadow_light(built.light, ctx.frame.light) &&
+         a.world_from_camera == b.world_from_camera && a.yfov == b.yfov && a.znear == b.znear &&
+         a.aspect == b.aspect && built.width == ctx.width() && built.height == ctx.height();
 }
 
 std::vector<geom::Bounds> Pipeline::grown_for_light(
@@ -376,6 +385,16 @@ struct Pipeline::BuildState {
 };
 
 geom::Result<const VolumeBuffers*> Pipeline::build(FrameContext& ctx, Stats& stats) {
+  if (built_for_ && same_view(*built_for_, ctx)) {
+    for (const char* phase :
+         {"cc_silhouettes", "cc_culling", "cc_clamping", "cc_volume_geometry"}) {
+      stats.cpu_ms.emplace_back(phase, 0.0);
+    }
+    stats.extra.insert(stats.extra.end(), built_extra_.begin(), built_extra_.end());
+    return &volumes_;
+  }
+  built_for_.reset();
+  const size_t extra_before = stats.extra.size();
   BuildState f;
   f.silhouettes = find_silhouettes(ctx.scene, casters_, ctx.light_world);
   stats.cpu_ms.emplace_back("cc_silhouettes", f.clock.lap());
@@ -392,6 +411,12 @@ geom::Result<const VolumeBuffers*> Pipeline::build(FrameContext& ctx, Stats& sta
   stats.cpu_ms.emplace_back("cc_clamping", f.clamping_ms);
   stats.cpu_ms.emplace_back("cc_volume_geometry", f.clock.lap());
   add_stats(f, stats);
+  built_extra_.assign(stats.extra.begin() + static_cast<ptrdiff_t>(extra_before),
+                      stats.extra.end());
+  built_for_ = BuiltView{.light = ctx.frame.light,
+                         .camera = ctx.frame.camera,
+                         .width = ctx.width(),
+                         .height = ctx.height()};
   return &volumes_;
 }
 

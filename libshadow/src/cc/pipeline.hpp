@@ -10,6 +10,9 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/vec4.hpp>
@@ -57,7 +60,8 @@ class Pipeline {
   void prepare(const GpuScene& scene, const Options& options);
   void set_costs(double vertex_cost, double raster_cost);
 
-  // The frame's volumes, valid until the next build. Adds cpu_ms "cc_silhouettes",
+  // The frame's volumes, valid until the next build (kept, with 0 for the CPU times, while
+  // the light and the view stay as they were). Adds cpu_ms "cc_silhouettes",
   // "cc_culling", "cc_clamping", "cc_volume_geometry", the culling passes' GPU times and
   // the extras casters, casters_culled (_light: spot cone and PSC queries, _unseen: no
   // visible receiver in the volume), casters_clamped, casters_standard, intervals,
@@ -75,6 +79,18 @@ class Pipeline {
                                       std::span<const uint8_t> psr, std::vector<CasterMode>& modes);
   std::vector<geom::Bounds> grown_for_light(const geom::LightView& view,
                                             std::span<const geom::LightSpaceBox> light_boxes) const;
+
+  // The view the volumes were last built for. They depend on the light and the eye's view
+  // alone (a Renderer's casters never move, and the G-buffer is the eye's), so a frame of
+  // the same view keeps them, as the standard volumes are kept while the light stands still.
+  struct BuiltView {
+    geom::Light light;
+    geom::Camera camera;
+    int width = 0, height = 0;
+  };
+  static bool same_view(const BuiltView& built, const FrameContext& ctx);
+  std::optional<BuiltView> built_for_;
+  std::vector<std::pair<std::string, double>> built_extra_;  // the build's stats extras
 
   // build's phases, in order, over one frame's working state (pipeline.cpp).
   struct BuildState;
