@@ -3,8 +3,11 @@
 #if defined(SHADOW_MAP_2D)
 uniform mat4 u_shadow_from_world;
 // [0,1]^3 map coordinates and window depth; outside() when the map does not cover p.
+// A point behind a perspective view's light (w <= 0: a point light's one 2D view covers less
+// than the space around it) is outside too.
 vec3 shadow_map_coord(vec3 p) {
   vec4 s = u_shadow_from_world * vec4(p, 1.0);
+  if (!(s.w > 0.0)) return vec3(-1.0);
   return s.xyz / s.w;
 }
 bool outside_shadow_map(vec3 c) {

@@ -6,6 +6,10 @@
 // directly; raw maps give the depths themselves (sampler2D/samplerCube).
 #pragma once
 
+#include <array>
+#include <optional>
+#include <vector>
+
 #include "frame_context.hpp"
 #include "gl/gl.hpp"
 #include "light_view.hpp"
@@ -35,7 +39,8 @@ class DepthMap {
               Faces faces = Faces::kAll, bool raw = false);
   int size() const { return size_; }
 
-  // Draws the map for the frame's light with slope-scaled polygon offset, timed as `pass`.
+  // Draws the map for the frame's light with slope-scaled polygon offset, timed as `pass`;
+  // keeps the last one while the light and the bias stay (a Renderer's casters never move).
   // Returns what resolve() (and any shader reading the map) needs: visibility kind, texture,
   // shadow_from_world or the cube's near/far.
   geom::Result<ResolveInputs> draw(FrameContext& ctx, float bias_slope, float bias_units,
@@ -45,12 +50,29 @@ class DepthMap {
   // Slope and units of the extra polygon offset of soup triangles in a kBack map.
   static constexpr float kSoupBackSlope = 4.0f;
   static constexpr float kSoupBackUnits = 8.0f;
-  void draw_casters(const GpuScene& scene, const geom::Light& light, float bias_slope,
-                    float bias_units) const;
+  // The caster chunks (GpuScene::caster_chunks) a view can see, closed and soup apart, as
+  // runs of adjacent vertices.
+  struct Runs {
+    std::vector<GLint> closed_first, soup_first;
+    std::vector<GLsizei> closed_count, soup_count;
+  };
+  Runs runs_in_view(const GpuScene& scene, const glm::dmat4& clip_from_world) const;
+  void draw_casters(const GpuScene& scene, const Runs& runs, const geom::Light& light,
+                    float bias_slope, float bias_units) const;
 
   int size_ = 0;
   Coverage coverage_ = Coverage::kCentres;
   Faces faces_ = Faces::kAll;
+  geom::Status draw_views(FrameContext& ctx, const LightViews& views, float bias_slope,
+                          float bias_units);
+  // What the map was last drawn for.
+  struct Drawn {
+    geom::Light light;
+    float bias_slope = 0.0f, bias_units = 0.0f;
+  };
+  std::optional<Drawn> drawn_;
+  // Per view (0: the 2D map, 1-6: the cube's faces): whether it holds the clear alone.
+  std::array<bool, 7> cleared_{};
   gl::Texture map_;
   gl::Texture cube_;
   gl::Framebuffer framebuffer_;

@@ -335,12 +335,17 @@ geom::Result<GpuScene> GpuScene::create(const geom::PreparedScene& prepared, Cas
   out.soup_vertex_count_ = static_cast<GLsizei>(triangles.soup.size());
   std::vector<glm::vec4>& all = triangles.closed;
   all.insert(all.end(), triangles.soup.begin(), triangles.soup.end());
-  for (size_t first = 0; first < all.size(); first += 3 * kCasterChunkTriangles) {
-    CasterChunk chunk{
-        .first = static_cast<GLint>(first),
-        .count = static_cast<GLsizei>(std::min(3 * kCasterChunkTriangles, all.size() - first))};
-    for (GLsizei k = 0; k < chunk.count; ++k) chunk.bounds.extend(glm::dvec3(all[first + k]));
-    out.caster_chunks.push_back(chunk);
+  const auto closed_end = static_cast<size_t>(out.closed_vertex_count_);
+  for (const auto& [begin, end] :
+       {std::pair<size_t, size_t>{0, closed_end}, {closed_end, all.size()}}) {
+    for (size_t first = begin; first < end; first += 3 * kCasterChunkTriangles) {
+      CasterChunk chunk{
+          .first = static_cast<GLint>(first),
+          .count = static_cast<GLsizei>(std::min(3 * kCasterChunkTriangles, end - first)),
+          .closed = begin == 0};
+      for (GLsizei k = 0; k < chunk.count; ++k) chunk.bounds.extend(glm::dvec3(all[first + k]));
+      out.caster_chunks.push_back(chunk);
+    }
   }
   out.blocker_vertices_ = gl::make_buffer(all.data(), all.size() * sizeof(glm::vec4));
   out.blocker_vao_ = make_position_vao(out.blocker_vertices_, nullptr);

@@ -107,12 +107,14 @@ class GpuScene {
   void draw_soup_casters() const;
 
   // The casters' triangles in drawing order, in runs of kCasterChunkTriangles (a caster's
-  // triangles lie together), each with its world bounds: what a small light view (an
-  // adaptive shadow map's tile) needs of them.
+  // triangles lie together; no run holds both closed blockers' and soups' triangles), each
+  // with its world bounds: what a small light view (an adaptive shadow map's tile, a cube
+  // map's face) needs of them.
   struct CasterChunk {
     GLint first = 0;  // vertex
     GLsizei count = 0;
     geom::Bounds bounds;
+    bool closed = false;  // a closed blocker's triangles (else a soup's)
   };
   static constexpr size_t kCasterChunkTriangles = 256;
   std::vector<CasterChunk> caster_chunks;

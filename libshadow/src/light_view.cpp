@@ -89,6 +89,11 @@ LightViews light_views(const geom::Light& light, const geom::Bounds& scene,
   return views;
 }
 
+bool same_shadow_light(const geom::Light& a, const geom::Light& b) {
+  return a.kind == b.kind && a.position == b.position && a.direction == b.direction &&
+         a.outer_cone == b.outer_cone && a.inner_cone == b.inner_cone;
+}
+
 LightViews shadow_map_views(const geom::Light& light, const geom::Bounds& scene,
                             const geom::Bounds& blockers) {
   if (light.kind != geom::LightKind::kPoint || blockers.empty()) {

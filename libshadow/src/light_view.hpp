@@ -37,6 +37,12 @@ LightViews light_views(const geom::Light& light, const geom::Bounds& scene,
 LightViews shadow_map_views(const geom::Light& light, const geom::Bounds& scene,
                             const geom::Bounds& blockers);
 
+// Whether data built for light `a` serves light `b`: every field that shapes a shadow volume
+// or a light view is equal (kind, position, direction, spot cone). A Renderer's casters never
+// move, so what a frame builds from the light alone (volumes, depth maps) stays valid while
+// the light stands still.
+bool same_shadow_light(const geom::Light& a, const geom::Light& b);
+
 // The cube face GL's cube-map lookup picks for direction d from the light: the major axis
 // and its sign, in the face order of LightViews (+X, -X, +Y, -Y, +Z, -Z). Float or double.
 template <class Vec3>

@@ -74,6 +74,72 @@ TEST(ShadowMap, APointLightOverItsBlockersUsesOneMap) {
   }
 }
 
+// Each view of the map draws only the casters it can see, and a view with none keeps the
+// clear it still holds. A receiver that casts nothing (Casters::kValid: an open sheet) can
+// lie in such a view: a spot light before the cube shadows the sheet behind it; moved
+// between the cube and the sheet, its view holds no caster, and must be clear again. Every
+// frame gives the mask a new renderer gives.
+// A cube at x = 3 and an open sheet at x = 10 facing it, a light of `kind` at the origin
+// shining along +x, a camera on both.
+geom::Scene cube_and_sheet(geom::LightKind kind) {
+  geom::Scene scene;
+  add_mesh(scene, box_mesh("cube", {2.5, -0.5, -0.5}, {3.5, 0.5, 0.5}));
+  geom::Mesh sheet;
+  sheet.name = "sheet";
+  sheet.positions = {{10, -4, -4}, {10, -4, 4}, {10, 4, 4}, {10, 4, -4}};
+  sheet.indices = {0, 1, 2, 0, 2, 3};
+  add_mesh(scene, sheet);
+  geom::Light light;
+  light.kind = kind;
+  light.direction = {1.0, 0.0, 0.0};
+  light.outer_cone = 0.6;
+  light.inner_cone = 0.5;
+  scene.lights.push_back(light);
+  scene.cameras.push_back(look_at("view", {4.0, 1.0, 6.0}, {10.0, 0.0, 0.0}));
+  return scene;
+}
+
+// A point light between the cube and a receiver that casts nothing (Casters::kValid): its
+// one map looks at the cube, away from the sheet, which lies behind the map's light and is
+// lit, as rt has it.
+TEST(ShadowMap, APointLightsOneMapLightsWhatLiesBehindIt) {
+  SHADOWKIT_REQUIRE_GL();
+  geom::Scene scene = cube_and_sheet(geom::LightKind::kPoint);
+  scene.lights[0].position = {6.0, 0.0, 0.0};
+  auto renderer = Renderer::create(*shared_context(), scene, Casters::kValid);
+  ASSERT_TRUE(renderer.ok());
+  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
+  ASSERT_TRUE(frame.ok());
+  const RenderResult sm = render_or_die(*renderer, *frame, "sm", {.shadow_map_size = 512});
+  const RenderResult rt = render_or_die(*renderer, *frame, "rt");
+  EXPECT_EQ(stats_extra(sm.stats, "shadow_map_views"), 1.0);
+  EXPECT_EQ(count_value(rt.mask, kMaskShadowed), 0u);
+  EXPECT_EQ(count_value(sm.mask, kMaskShadowed), 0u);
+  EXPECT_GT(count_value(sm.mask, kMaskLit), 1000u);
+}
+
+TEST(ShadowMap, ViewsThatSeeNoCasterAreClear) {
+  SHADOWKIT_REQUIRE_GL();
+  const geom::Scene scene = cube_and_sheet(geom::LightKind::kSpot);
+  auto renderer = Renderer::create(*shared_context(), scene, Casters::kValid);
+  ASSERT_TRUE(renderer.ok());
+  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
+  ASSERT_TRUE(frame.ok());
+  size_t shadowed[2] = {0, 0};
+  for (int step = 0; step < 4; ++step) {
+    SCOPED_TRACE(step);
+    frame->light.position = step % 2 == 0 ? glm::dvec3(0.0, 0.0, 0.0) : glm::dvec3(6.0, 0.0, 0.0);
+    const RenderResult kept = render_or_die(*renderer, *frame, "sm", {.shadow_map_size = 512});
+    auto fresh = Renderer::create(*shared_context(), scene, Casters::kValid);
+    ASSERT_TRUE(fresh.ok());
+    const RenderResult once = render_or_die(*fresh, *frame, "sm", {.shadow_map_size = 512});
+    EXPECT_EQ(differing_pixels(kept.mask, once.mask), 0u);
+    shadowed[step % 2] = count_value(kept.mask, kMaskShadowed);
+  }
+  EXPECT_GT(shadowed[0], 100u);  // the cube's shadow on the sheet
+  EXPECT_EQ(shadowed[1], 0u);    // the light between them
+}
+
 TEST(ShadowMap, SampleScenesReportedAgainstReference) {
   SHADOWKIT_REQUIRE_GL();
   for (const samples::SceneEntry& entry : samples::scenes()) {

@@ -39,11 +39,6 @@ VolumeBuffers build_volume_buffers(const GpuScene& scene, glm::dvec4 light_world
   return upload_volume_buffers(positions, std::move(sides), caps);
 }
 
-bool same_shadow_light(const geom::Light& a, const geom::Light& b) {
-  return a.kind == b.kind && a.position == b.position && a.direction == b.direction &&
-         a.outer_cone == b.outer_cone && a.inner_cone == b.inner_cone;
-}
-
 const VolumeBuffers& VolumeBufferCache::get(const FrameContext& ctx, Stats& stats) {
   const auto start = std::chrono::steady_clock::now();
   if (!light_ || !same_shadow_light(*light_, ctx.frame.light)) {

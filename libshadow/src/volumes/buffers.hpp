@@ -15,6 +15,7 @@
 #include "geom/shadow_volume.hpp"
 #include "gl/gl.hpp"
 #include "gpu_scene.hpp"
+#include "light_view.hpp"
 #include "shadow/stats.hpp"
 #include "volumes/passes.hpp"
 
@@ -56,11 +57,6 @@ std::vector<geom::VolumeGeometry> build_soup_volumes(const GpuScene& scene, glm:
 // to `caps`.
 void append_volume(const geom::VolumeGeometry& part, std::vector<glm::vec4>& positions,
                    std::vector<uint32_t>& sides, std::vector<uint32_t>& caps);
-
-// Whether data built for light `a` serves light `b`: every field that shapes a shadow volume
-// or a light view is equal (kind, position, direction, spot cone). A Renderer's casters never
-// move, so what a frame builds from the light alone stays valid while the light stands still.
-bool same_shadow_light(const geom::Light& a, const geom::Light& b);
 
 // build_volume_buffers for the frame's light, built again only when the light moves. Adds the
 // CPU time this frame spent on it ("volume_geometry", 0 when kept) to the stats.
