@@ -275,13 +275,13 @@ TEST(CcVolume, KeptVolumesServeOnlyTheirOwnView) {
   const samples::SceneEntry* entry = samples::find_scene("cubes");
   ASSERT_NE(entry, nullptr);
   const geom::Scene scene = entry->make(std::nullopt);
-  auto renderer = Renderer::create(*shared_context(), scene);
-  ASSERT_TRUE(renderer.ok());
-  auto frame = make_frame(scene, {.width = kWidth, .height = kHeight});
-  ASSERT_TRUE(frame.ok());
-  render_or_die(*renderer, *frame, "cc", cc_options());  // measures the costs where none are stored
-  const RenderResult first = render_or_die(*renderer, *frame, "cc", cc_options());
-  const RenderResult again = render_or_die(*renderer, *frame, "cc", cc_options());
+  std::optional<SceneView> view = open_view(scene);
+  ASSERT_TRUE(view);
+  Renderer& renderer = view->renderer;
+  const Frame& frame = view->frame;
+  render_or_die(renderer, frame, "cc", cc_options());  // measures the costs where none are stored
+  const RenderResult first = render_or_die(renderer, frame, "cc", cc_options());
+  const RenderResult again = render_or_die(renderer, frame, "cc", cc_options());
   EXPECT_EQ(differing_pixels(first.mask, again.mask), 0u);
   EXPECT_EQ(again.stats.extra, first.stats.extra);
   for (const auto& [phase, ms] : again.stats.cpu_ms) {
@@ -289,16 +289,16 @@ TEST(CcVolume, KeptVolumesServeOnlyTheirOwnView) {
       EXPECT_EQ(ms, 0.0) << phase;
     }
   }
-  Frame moved_camera = *frame;
+  Frame moved_camera = frame;
   moved_camera.camera.world_from_camera =
-      glm::rotate(glm::dmat4(1.0), 0.3, glm::dvec3(0, 1, 0)) * frame->camera.world_from_camera;
-  Frame moved_light = *frame;
+      glm::rotate(glm::dmat4(1.0), 0.3, glm::dvec3(0, 1, 0)) * frame.camera.world_from_camera;
+  Frame moved_light = frame;
   moved_light.light.position += glm::dvec3(1.5, 0.0, -1.0);
   for (const Frame* moved : {&moved_camera, &moved_light}) {
-    const RenderResult kept = render_or_die(*renderer, *moved, "cc", cc_options());
-    auto fresh_renderer = Renderer::create(*shared_context(), scene);
-    ASSERT_TRUE(fresh_renderer.ok());
-    const RenderResult fresh = render_or_die(*fresh_renderer, *moved, "cc", cc_options());
+    const RenderResult kept = render_or_die(renderer, *moved, "cc", cc_options());
+    std::optional<SceneView> fresh_view = open_view(scene);
+    ASSERT_TRUE(fresh_view);
+    const RenderResult fresh = render_or_die(fresh_view->renderer, *moved, "cc", cc_options());
     EXPECT_EQ(differing_pixels(kept.mask, fresh.mask), 0u);
     EXPECT_GT(differing_pixels(kept.mask, first.mask), 100u);
   }
