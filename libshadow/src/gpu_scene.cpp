@@ -450,16 +450,4 @@ void GpuScene::draw_caster_runs(const std::vector<GLint>& first,
   glMultiDrawArrays(GL_TRIANGLES, first.data(), count.data(), static_cast<GLsizei>(first.size()));
 }
 
-void GpuScene::draw_closed_casters() const {
-  if (closed_vertex_count_ == 0) return;
-  glBindVertexArray(blocker_vao_.id());
-  glDrawArrays(GL_TRIANGLES, 0, closed_vertex_count_);
-}
-
-void GpuScene::draw_soup_casters() const {
-  if (soup_vertex_count_ == 0) return;
-  glBindVertexArray(blocker_vao_.id());
-  glDrawArrays(GL_TRIANGLES, closed_vertex_count_, soup_vertex_count_);
-}
-
 }  // namespace shadow

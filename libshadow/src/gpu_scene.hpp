@@ -88,12 +88,10 @@ class GpuScene {
   static geom::Result<GpuScene> create(const geom::PreparedScene& prepared,
                                        Casters casters = Casters::kAll);
 
-  // Draws every triangle (attributes 0-4, each base colour texture bound to unit 0 for its
-  // triangles), or the casters' triangles (attribute 0): all, or
-  // those of the closed blockers, or those of the soups.
-  // With `eye`, the back faces of every valid blocker (closed, outward, not self-intersecting)
-  // whose box the eye and its near plane keep out of are culled, as its front faces hide
-  // them; every other surface is drawn on both sides.
+  // Draws every triangle (attributes 0-5, each base colour texture bound to unit 0 for its
+  // triangles). With `eye`, the back faces of every valid blocker (closed, outward, not
+  // self-intersecting) whose box the eye and its near plane keep out of are culled, as its
+  // front faces hide them; every other surface is drawn on both sides.
   void draw_all(const std::optional<EyeView>& eye) const;
   // Whether any draw has a base colour texture of its own (else the shading programs skip the
   // lookup of the white one: their define kUntexturedDefine).
@@ -102,9 +100,8 @@ class GpuScene {
   bool has_cutouts() const { return cutouts_; }
   // The surface programs' defines for this scene: kUntexturedDefine, kCutoutsDefine.
   std::vector<std::string> surface_defines() const;
+  // Draws every caster's triangles (attribute 0), both sides.
   void draw_casters() const;
-  void draw_closed_casters() const;
-  void draw_soup_casters() const;
 
   // The casters' triangles in drawing order, in runs of kCasterChunkTriangles (a caster's
   // triangles lie together; no run holds both closed blockers' and soups' triangles), each
