@@ -1,5 +1,5 @@
 // A scene fragment's visible surface, shared by the G-buffer and the forward shading so that
-// both see the same numbers. Needs shading_normal.glsl. UNTEXTURED:
+// both see the same numbers. UNTEXTURED:
 // the scene has no base colour texture (every draw would sample the 1x1 white one). CUTOUTS:
 // the scene has glTF MASK materials, whose cut-outs the eye sees through.
 in vec3 v_world;

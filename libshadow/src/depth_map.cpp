@@ -58,9 +58,6 @@ void DepthMap::create(int size, bool linear, Coverage coverage, Faces faces, boo
 
 namespace {
 
-// Whether the light lies outside every closed blocker (a directional light always does), a
-// hair outside each piece's box: then a blocker's faces turned away from the light lie behind
-// its faces turned toward it, and the nearest depth is the same without them.
 // Whether the box lies wholly outside one plane of the view's clip volume (GL's [-w, w]),
 // widened by `margin` of its half-size (a conservative map's grown triangles reach half a
 // texel beyond their own).
@@ -75,6 +72,9 @@ bool outside_view(const geom::Bounds& box, const glm::dmat4& clip_from_world, do
   return std::any_of(std::begin(outside), std::end(outside), [](int n) { return n == 8; });
 }
 
+// Whether the light lies outside every closed blocker (a directional light always does), a
+// hair outside each piece's box: then a blocker's faces turned away from the light lie behind
+// its faces turned toward it, and the nearest depth is the same without them.
 bool outside_every_blocker(const GpuScene& scene, const geom::Light& light) {
   if (light.kind == geom::LightKind::kDirectional) return true;
   for (const GpuScene::Blocker& blocker : scene.blockers) {
@@ -109,24 +109,19 @@ DepthMap::Runs DepthMap::runs_in_view(const GpuScene& scene,
   return runs;
 }
 
-void DepthMap::draw_casters(const GpuScene& scene, const Runs& runs, const geom::Light& light,
+void DepthMap::draw_casters(const GpuScene& scene, const Runs& runs, bool cull_back,
                             float bias_slope, float bias_units) const {
   // The light's views keep the world's handedness (glm::lookAt and perspective/ortho), so
   // the outward faces facing the light are counter-clockwise in every one.
   glFrontFace(GL_CCW);
   if (faces_ == Faces::kAll) {
-    // Only the GL rule's texels: a grown back face reaches depths its grown front faces
-    // need not (shadow_map_conservative.geom extrapolates each triangle's plane).
-    if (coverage_ == Coverage::kCentres && outside_every_blocker(scene, light)) {
+    if (cull_back) {
       glEnable(GL_CULL_FACE);
       glCullFace(GL_BACK);
-      scene.draw_caster_runs(runs.closed_first, runs.closed_count);
-      glDisable(GL_CULL_FACE);
-      scene.draw_caster_runs(runs.soup_first, runs.soup_count);
-    } else {
-      scene.draw_caster_runs(runs.closed_first, runs.closed_count);
-      scene.draw_caster_runs(runs.soup_first, runs.soup_count);
     }
+    scene.draw_caster_runs(runs.closed_first, runs.closed_count);
+    glDisable(GL_CULL_FACE);
+    scene.draw_caster_runs(runs.soup_first, runs.soup_count);
     return;
   }
   glEnable(GL_CULL_FACE);
@@ -163,6 +158,10 @@ geom::Status DepthMap::draw_views(FrameContext& ctx, const LightViews& views, fl
   // than clipped (shadow_map_conservative.geom).
   if (geometry) glEnable(GL_DEPTH_CLAMP);
   glClearDepth(1.0);
+  // Only the GL rule's texels: a grown back face reaches depths its grown front faces need
+  // not (shadow_map_conservative.geom extrapolates each triangle's plane).
+  const bool cull_back = faces_ == Faces::kAll && coverage_ == Coverage::kCentres &&
+                         outside_every_blocker(scene, ctx.frame.light);
   for (size_t face = 0; face < views.clip_from_world.size(); ++face) {
     if (views.cube) {
       glNamedFramebufferTextureLayer(framebuffer_.id(), GL_DEPTH_ATTACHMENT, cube_.id(), 0,
@@ -180,7 +179,7 @@ geom::Status DepthMap::draw_views(FrameContext& ctx, const LightViews& views, fl
     cleared_[slot] = empty;
     if (empty) continue;
     gl::set_uniform(**program, "u_light_clip_from_world", glm::mat4(views.clip_from_world[face]));
-    draw_casters(scene, runs, ctx.frame.light, bias_slope, bias_units);
+    draw_casters(scene, runs, cull_back, bias_slope, bias_units);
   }
   end_light_depth_pass();
   return {};
@@ -193,16 +192,12 @@ geom::Result<ResolveInputs> DepthMap::draw(FrameContext& ctx, float bias_slope, 
   // The casters never move: the map drawn for this light and bias serves again.
   const bool kept = drawn_ && same_shadow_light(drawn_->light, ctx.frame.light) &&
                     drawn_->bias_slope == bias_slope && drawn_->bias_units == bias_units;
+  if (!kept) drawn_.reset();
   ctx.timer.begin(pass);
-  if (!kept) {
-    drawn_.reset();
-    geom::Status drawn = draw_views(ctx, views, bias_slope, bias_units);
-    ctx.timer.end();
-    if (!drawn) return drawn.error();
-    drawn_ = Drawn{.light = ctx.frame.light, .bias_slope = bias_slope, .bias_units = bias_units};
-  } else {
-    ctx.timer.end();
-  }
+  const geom::Status drawn = kept ? geom::Status{} : draw_views(ctx, views, bias_slope, bias_units);
+  ctx.timer.end();
+  if (!drawn) return drawn.error();
+  drawn_ = Drawn{.light = ctx.frame.light, .bias_slope = bias_slope, .bias_units = bias_units};
   ResolveInputs inputs;
   if (views.cube) {
     inputs.visibility = Visibility::kShadowCube;

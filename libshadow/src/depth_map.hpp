@@ -57,8 +57,9 @@ class DepthMap {
     std::vector<GLsizei> closed_count, soup_count;
   };
   Runs runs_in_view(const GpuScene& scene, const glm::dmat4& clip_from_world) const;
-  void draw_casters(const GpuScene& scene, const Runs& runs, const geom::Light& light,
-                    float bias_slope, float bias_units) const;
+  // `cull_back`: a kAll map leaves out the closed blockers' faces turned from the light.
+  void draw_casters(const GpuScene& scene, const Runs& runs, bool cull_back, float bias_slope,
+                    float bias_units) const;
 
   int size_ = 0;
   Coverage coverage_ = Coverage::kCentres;

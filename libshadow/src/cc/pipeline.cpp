@@ -144,14 +144,9 @@ std::vector<uint8_t> blockers_around_light(const GpuScene& scene,
 
 // A world box around the eye that holds every point of its near plane in the frame.
 geom::Bounds eye_box(const FrameContext& ctx) {
-  const geom::Camera& camera = ctx.frame.camera;
-  const glm::dvec3 eye(camera.world_from_camera[3]);
-  const double aspect =
-      std::max(camera.aspect.value_or(0.0), static_cast<double>(ctx.width()) / ctx.height());
-  const double reach = camera.znear * (1.0 + std::tan(0.5 * camera.yfov) * (1.0 + aspect));
   geom::Bounds out;
-  out.extend(eye);
-  return padded(out, reach);
+  out.extend(glm::dvec3(ctx.frame.camera.world_from_camera[3]));
+  return padded(out, near_plane_reach(ctx.frame));
 }
 
 // Per box: 1 when the eye, and every point of the near plane with it, lies outside it.
