@@ -32,7 +32,6 @@ set(SHADOW_SHADERS
   shaders/scene.vert
   shaders/surface.glsl
   shaders/gbuffer.frag
-  shaders/depth_only.frag
   shaders/fullscreen.vert
   shaders/shade.glsl
   shaders/resolve.frag
@@ -41,7 +40,7 @@ set(SHADOW_SHADERS
   shaders/shadow_map.frag
   shaders/shadow_map_conservative.geom
   shaders/stencil_volume.frag
-  shaders/stencil_shadowed.frag
+  shaders/lit_first_shadowed.frag
   shaders/volume_overlay.frag
   shaders/shadow_lookup.glsl
   shaders/hybrid_common.glsl

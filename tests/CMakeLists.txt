@@ -134,6 +134,8 @@ if(SHADOWKIT_BUILD_RENDERER)
   # case runs the frame loop.
   shadowkit_add_test(context_test SOURCES shadow/context_test.cpp LIBS shadow samples geom
     SANITIZE_SUBSET "Context.*:Registry.*:Renderer.*:-Renderer.TimedFramesLeaveEveryMethodsMaskAndStatsAlone")
+  # DrawOrder's unit test reads GpuScene's header from libshadow/src.
+  target_include_directories(context_test PRIVATE ${PROJECT_SOURCE_DIR}/libshadow/src)
   # make_frame's camera and light overrides (--camera-pos, --light-dir, ...).
   shadowkit_add_test(frame_test SOURCES shadow/frame_test.cpp LIBS shadow samples geom)
   shadowkit_add_test(stencil_volume_test SOURCES shadow/stencil_volume_test.cpp LIBS shadow samples geom

@@ -60,6 +60,16 @@ float visibility(vec3 p, vec3 n) {
 #endif
 }
 
+// The light-free term: all that a shadowed or facing-away point receives.
+vec3 ambient(vec3 albedo) {
+  return 0.18 * albedo;
+}
+
+// The albedo target's alpha in a frame shaded lit first (forward.frag's LIT_FIRST): 1 where
+// the surface faces the light, half where it faces away, 0 where no surface is; a texel at
+// least this faces the light.
+const float kLitFirstFacing = 0.75;
+
 // x^48 by squaring: a software rasterizer pays for pow's log and exp in every fragment.
 float pow48(float x) {
   float x2 = x * x, x4 = x2 * x2, x8 = x4 * x4, x16 = x8 * x8;
@@ -74,7 +84,7 @@ void shade(vec3 p, vec3 n, vec3 shading, vec3 albedo, out vec4 color_out, out fl
   vec3 l = to_light(p);
   float n_dot_l = dot(n, l);
   float cone = cone_factor(p);
-  vec3 color = 0.18 * albedo;
+  vec3 color = ambient(albedo);
   if (n_dot_l <= 0.0 || cone <= 0.0) {
     mask = kMaskFacingAway;
     light_visibility = 0.0;

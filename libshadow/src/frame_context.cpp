@@ -42,13 +42,15 @@ geom::Result<FrameTargets> FrameTargets::create(int width, int height) {
   glNamedFramebufferRenderbuffer(o, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
                                  t.depth_stencil.id());
   glNamedFramebufferDrawBuffers(o, 3, kOutputAll);
-  t.stencil_visibility = gl::make_texture_2d(GL_R8, width, height);
-  t.stencil_visibility_fbo = gl::Framebuffer::create();
-  const GLuint sv = t.stencil_visibility_fbo.id();
-  glNamedFramebufferTexture(sv, GL_COLOR_ATTACHMENT0, t.stencil_visibility.id(), 0);
-  glNamedFramebufferRenderbuffer(sv, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+  t.lit_first = gl::Framebuffer::create();
+  const GLuint l = t.lit_first.id();
+  glNamedFramebufferTexture(l, GL_COLOR_ATTACHMENT0, t.color.id(), 0);
+  glNamedFramebufferTexture(l, GL_COLOR_ATTACHMENT1, t.mask.id(), 0);
+  glNamedFramebufferTexture(l, GL_COLOR_ATTACHMENT2, t.visibility.id(), 0);
+  glNamedFramebufferTexture(l, GL_COLOR_ATTACHMENT3, t.albedo.id(), 0);
+  glNamedFramebufferRenderbuffer(l, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
                                  t.depth_stencil.id());
-  for (GLuint fbo : {g, o, sv}) {
+  for (GLuint fbo : {g, o, l}) {
     if (glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
       return geom::Error{.code = geom::ErrorCode::kUnsupported,
                          .message = "the driver rejects the renderer's framebuffer formats"};
@@ -100,8 +102,9 @@ constexpr float kBackground[4] = {0.01370f, 0.01521f, 0.02217f, 1.0f};
 
 }  // namespace
 
-geom::Result<const gl::Program*> FrameContext::shading_program(const ResolveInputs& inputs) {
-  std::vector<std::string> defines;
+geom::Result<const gl::Program*> FrameContext::shading_program(const ResolveInputs& inputs,
+                                                               std::vector<std::string> extra) {
+  std::vector<std::string> defines = std::move(extra);
   switch (inputs.visibility) {
     case Visibility::kAllLit:
       break;
@@ -156,55 +159,47 @@ geom::Result<const gl::Program*> FrameContext::shading_program(const ResolveInpu
   return &p;
 }
 
-geom::Result<ResolveInputs> FrameContext::stencil_as_texture(const ResolveInputs& inputs) {
-  auto program = programs.get(
-      {{GL_VERTEX_SHADER, "fullscreen.vert"}, {GL_FRAGMENT_SHADER, "stencil_shadowed.frag"}});
-  if (!program) return program.error();
-  const GLuint fbo = targets.stencil_visibility_fbo.id();
+void FrameContext::bind_output(GLuint fbo, int extra, const gl::Program& program) const {
   glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-  glViewport(0, 0, targets.width, targets.height);
-  apply(inputs.stencil_shade[1]);  // its colour writes let the clear through
-  const float lit = 1.0f;
-  glClearNamedFramebufferfv(fbo, GL_COLOR, 0, &lit);
-  glUseProgram((*program)->id());
-  glBindVertexArray(targets.empty.id());
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-  ResolveInputs out = inputs;
-  out.visibility = Visibility::kTexture;
-  out.texture = targets.stencil_visibility.id();
-  return out;
-}
-
-geom::Status FrameContext::resolve(const ResolveInputs& requested) {
-  SHADOWKIT_ASSERT(!resolved_);
-  resolved_ = true;
-  timer.begin(kShade.name);
-  // Forward, each stencil class would draw the scene again: one full-screen pass turns the
-  // stencil into visibility, and the scene is drawn once.
-  std::optional<ResolveInputs> converted;
-  if (forward && requested.visibility == Visibility::kStencil) {
-    geom::Result<ResolveInputs> as_texture = stencil_as_texture(requested);
-    if (!as_texture) {
-      timer.end();
-      return as_texture.error();
-    }
-    converted = std::move(as_texture.value());
-  }
-  const ResolveInputs& inputs = converted ? *converted : requested;
-  geom::Result<const gl::Program*> program = shading_program(inputs);
-  if (!program) {
-    timer.end();
-    return program.error();
-  }
-  const gl::Program& p = **program;
-
-  glBindFramebuffer(GL_FRAMEBUFFER, targets.output.id());
   glViewport(0, 0, targets.width, targets.height);
   // Encodes what reaches the sRGB colour target (clears too); the other targets are linear.
   glEnable(GL_FRAMEBUFFER_SRGB);
-  glUseProgram(p.id());
+  glUseProgram(program.id());
+  const GLenum* written = write_mask ? kOutputAll : kOutputImageOnly;
+  std::vector<GLenum> buffers(written, written + 3);
+  for (int k = 0; k < extra; ++k) buffers.push_back(GL_COLOR_ATTACHMENT3 + k);
+  glNamedFramebufferDrawBuffers(fbo, static_cast<GLsizei>(buffers.size()), buffers.data());
+}
+
+void FrameContext::clear_output(GLuint fbo, int extra) const {
+  apply(kShade);  // its colour writes let the clears through
+  glClearNamedFramebufferfv(fbo, GL_COLOR, 0, kBackground);
+  if (write_mask) {
+    const float background_mask = static_cast<float>(kMaskBackground) / 255.0f;
+    const float no_light = 0.0f;
+    glClearNamedFramebufferfv(fbo, GL_COLOR, 1, &background_mask);
+    glClearNamedFramebufferfv(fbo, GL_COLOR, 2, &no_light);
+  }
+  const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+  for (int k = 0; k < extra; ++k) glClearNamedFramebufferfv(fbo, GL_COLOR, 3 + k, zero);
+}
+
+geom::Status FrameContext::resolve(const ResolveInputs& inputs) {
+  SHADOWKIT_ASSERT(!resolved_);
+  resolved_ = true;
+  timer.begin(kShade.name);
+  geom::Status shaded = lit_first ? shade_shadowed(inputs) : shade(inputs);
+  timer.end();
+  return shaded;
+}
+
+geom::Status FrameContext::shade(const ResolveInputs& inputs) {
+  geom::Result<const gl::Program*> program = shading_program(inputs);
+  if (!program) return program.error();
+  const gl::Program& p = **program;
   const GLuint output = targets.output.id();
-  glNamedFramebufferDrawBuffers(output, 3, write_mask ? kOutputAll : kOutputImageOnly);
+  bind_output(output, 0, p);
+  if (forward) clear_output(output, 0);
   auto draw = [&] {
     if (forward) {
       scene.draw_all(seen_from);
@@ -213,30 +208,45 @@ geom::Status FrameContext::resolve(const ResolveInputs& requested) {
       glDrawArrays(GL_TRIANGLES, 0, 3);
     }
   };
-  // The full-screen pass writes every pixel; the scene's fragments leave the background, so
-  // the forward frame clears it first.
-  if (forward) {
-    apply(kShade);  // its colour writes let the clears through
-    const float background_mask = static_cast<float>(kMaskBackground) / 255.0f;
-    glClearNamedFramebufferfv(output, GL_COLOR, 0, kBackground);
-    if (write_mask) {
-      const float no_light = 0.0f;
-      glClearNamedFramebufferfv(output, GL_COLOR, 1, &background_mask);
-      glClearNamedFramebufferfv(output, GL_COLOR, 2, &no_light);
-    }
-  }
   if (inputs.visibility == Visibility::kStencil) {
+    // The full-screen pass of a G-buffer frame, once per stencil class.
     for (int shadowed = 0; shadowed < 2; ++shadowed) {
       apply(inputs.stencil_shade[shadowed]);
       gl::set_uniform(p, "u_shadowed", static_cast<float>(shadowed));
       draw();
     }
   } else {
-    apply(!forward ? kShade : depth_first ? at_visible_depth(kShade) : nearest_depth(kShade));
+    apply(forward ? nearest_depth(kShade) : kShade);
     draw();
   }
   glNamedFramebufferDrawBuffers(output, 3, kOutputAll);
-  timer.end();
+  return {};
+}
+
+geom::Status FrameContext::shade_lit_first() {
+  geom::Result<const gl::Program*> program = shading_program({}, {"LIT_FIRST"});
+  if (!program) return program.error();
+  const GLuint fbo = targets.lit_first.id();
+  bind_output(fbo, 1, **program);
+  clear_output(fbo, 1);
+  apply(nearest_depth(kShade));
+  scene.draw_all(seen_from);
+  return {};
+}
+
+geom::Status FrameContext::shade_shadowed(const ResolveInputs& inputs) {
+  if (inputs.visibility == Visibility::kAllLit) return {};      // as shaded
+  SHADOWKIT_ASSERT(inputs.visibility == Visibility::kStencil);  // what counts volumes
+  auto program = programs.get(
+      {{GL_VERTEX_SHADER, "fullscreen.vert"}, {GL_FRAGMENT_SHADER, "lit_first_shadowed.frag"}});
+  if (!program) return program.error();
+  const GLuint output = targets.output.id();
+  bind_output(output, 0, **program);
+  apply(inputs.stencil_shade[1]);
+  glBindTextureUnit(0, targets.albedo.id());
+  glBindVertexArray(targets.empty.id());
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glNamedFramebufferDrawBuffers(output, 3, kOutputAll);
   return {};
 }
 

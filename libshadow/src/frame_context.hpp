@@ -75,10 +75,9 @@ struct FrameTargets {
   gl::Texture mask;                // R8 mask value / 255
   gl::Texture visibility;          // R16 the light's visibility (0 background, facing away)
   gl::Framebuffer output;          // color, mask, visibility + depth_stencil
-  // The forward frame's stencil classes as visibility (1 lit, 0 shadowed), for its one
-  // shading draw: R8 + depth_stencil.
-  gl::Texture stencil_visibility;
-  gl::Framebuffer stencil_visibility_fbo;
+  // The frame shaded lit first (FrameContext::lit_first): color, mask, visibility, albedo
+  // (its alpha the facing, shade.glsl's kLitFirstFacing) + depth_stencil.
+  gl::Framebuffer lit_first;
   gl::Texture counts;     // R32UI per-pixel counters for counting passes (lazy)
   gl::VertexArray empty;  // full-screen passes draw without attributes (core needs a VAO)
 
@@ -100,9 +99,8 @@ class FrameContext {
   glm::mat4 clip_from_world{1.0f};  // the camera's, infinite far plane
   glm::dvec4 light_world{0.0};      // homogeneous light (frame.hpp light_homogeneous)
   glm::vec3 eye{0.0f};
-  // The eye and its near plane's reach, for GpuScene::draw_all; none where the frame draws
-  // both sides of every surface (Method::counts_volumes).
-  std::optional<EyeView> seen_from;
+  // The eye and its near plane's reach, for GpuScene::draw_all.
+  EyeView seen_from;
 
   int width() const { return targets.width; }
   int height() const { return targets.height; }
@@ -114,8 +112,15 @@ class FrameContext {
 
   // The shared shading pass (timed as "shade"): Blinn-Phong with ambient and the light, the
   // mask classes from the G-buffer's geometric normal and the spot cone, shadowed where
-  // `inputs` says (shade.glsl). Call exactly once per frame.
+  // `inputs` says (shade.glsl). Call exactly once per frame. In a frame shaded lit first, it
+  // shades in shadow the pixels the stencil's shadowed row passes (kStencil; kAllLit leaves the
+  // lit frame).
   geom::Status resolve(const ResolveInputs& inputs);
+
+  // The frame shaded lit first (lit_first), from the G-buffer pass: the scene drawn once with
+  // the nearer-or-equal test, its depth written and every surface shaded lit, as resolve()
+  // would shade it with kAllLit; the albedo and the facing kept for resolve().
+  geom::Status shade_lit_first();
 
   // The light, spot cone and eye uniforms of common.glsl (u_light, u_light_dir, u_cos_outer,
   // u_cos_inner, u_light_color, u_eye).
@@ -149,22 +154,29 @@ class FrameContext {
   // alone, so resolve() shades the scene's fragments at the visible depth instead of reading
   // the surface targets in a full-screen pass.
   bool forward = false;
-  // In a forward frame: whether the G-buffer pass drew the depth first (every method's: its
-  // passes test against it, or its lookups cost more than the pass saves). Without it (the
-  // frame without shadows) the shading draws the scene with the nearer-or-equal test and
-  // writes depth itself: one pass, and the same surface wins each pixel (the last drawn of
-  // those nearest).
-  bool depth_first = true;
+  // Forward, the shading draws the scene with the nearer-or-equal test and writes depth itself:
+  // one pass, and the same surface wins each pixel (the last drawn of those nearest). Where the
+  // method counts volumes against that depth (Method::counts_volumes), the frame is shaded lit
+  // first, in the G-buffer pass (shade_lit_first), and resolve() shades only the pixels in
+  // shadow again: the shading pass after the volumes is a full-screen one of the stencil.
+  bool lit_first = false;
   // False in a frame that nobody reads back (Renderer::draw): the shading writes the image
   // alone, not the mask and visibility targets.
   bool write_mask = true;
 
  private:
-  // resolve()'s program for `inputs`, its uniforms set.
-  geom::Result<const gl::Program*> shading_program(const ResolveInputs& inputs);
-  // The forward frame's kStencil inputs as kTexture ones: the stencil's classes (per
-  // `inputs.stencil_shade`) drawn into targets.stencil_visibility in one full-screen pass.
-  geom::Result<ResolveInputs> stencil_as_texture(const ResolveInputs& inputs);
+  // resolve()'s program for `inputs`, its uniforms set; `extra`: more defines.
+  geom::Result<const gl::Program*> shading_program(const ResolveInputs& inputs,
+                                                   std::vector<std::string> extra = {});
+  // resolve()'s work: in a frame that shades in resolve(), and in one shaded lit first.
+  geom::Status shade(const ResolveInputs& inputs);
+  geom::Status shade_shadowed(const ResolveInputs& inputs);
+  // Binds the output framebuffer `fbo` (the image, mask and visibility, then `extra` more
+  // targets) for a pass that draws `program`: the frame's viewport, the draw buffers (without
+  // the mask and visibility where nobody reads them) and the sRGB encoding of the image.
+  void bind_output(GLuint fbo, int extra, const gl::Program& program) const;
+  // What a forward frame's fragments leave as background: cleared, `extra` targets to 0.
+  void clear_output(GLuint fbo, int extra) const;
 
   std::optional<SurfaceBuffer> surface_;
   bool resolved_ = false;

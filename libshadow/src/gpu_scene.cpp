@@ -375,6 +375,7 @@ void GpuScene::upload_textures(const geom::Scene& scene, std::vector<SceneVertex
   }
   for (SceneVertex& v : vertices) v.texture = static_cast<uint32_t>(texture_of_slot[v.texture]);
   draws_.clear();
+  draw_bounds_.clear();
   if (textures_.size() > 1) {
     // Whole triangles move together: a triangle's corners share their texture.
     std::vector<std::array<SceneVertex, 3>> triangles(vertices.size() / 3);
@@ -387,8 +388,13 @@ void GpuScene::upload_textures(const geom::Scene& scene, std::vector<SceneVertex
     if (draws_.empty() || draws_.back().texture != vertices[i].texture ||
         draws_.back().closed_box != vertices[i].closed_box) {
       draws_.push_back({static_cast<GLint>(i), 0, vertices[i].texture, vertices[i].closed_box});
+      draw_bounds_.emplace_back();
     }
     draws_.back().count += 3;
+    for (size_t k = i; k < i + 3; ++k) {
+      const float* p = vertices[k].position;
+      draw_bounds_.back().extend(glm::dvec3(p[0], p[1], p[2]));
+    }
   }
 }
 
@@ -399,42 +405,85 @@ std::vector<std::string> GpuScene::surface_defines() const {
   return defines;
 }
 
-bool GpuScene::back_faces_hidden(const Draw& draw, const std::optional<EyeView>& eye) const {
-  if (draw.closed_box == 0 || !eye) return false;
+bool GpuScene::back_faces_hidden(const Draw& draw, const EyeView& eye) const {
+  if (draw.closed_box == 0 || !eye.culls_back_faces) return false;
   const geom::Bounds& box = closed_boxes_[draw.closed_box - 1];
   // A hair wider than the reach, for the near plane's own rounding.
-  const double pad = eye->near_reach * (1.0 + 1e-6) + 1e-9 * glm::length(box.max - box.min);
-  const glm::dvec3 nearest = glm::clamp(eye->position, box.min, box.max);
-  return glm::length(eye->position - nearest) > pad;
+  const double pad = eye.near_reach * (1.0 + 1e-6) + 1e-9 * glm::length(box.max - box.min);
+  const glm::dvec3 nearest = glm::clamp(eye.position, box.min, box.max);
+  return glm::length(eye.position - nearest) > pad;
 }
 
-void GpuScene::draw_all(const std::optional<EyeView>& eye) const {
+std::vector<size_t> nearest_first(std::span<const geom::Bounds> boxes, const glm::dvec3& eye) {
+  std::vector<std::pair<double, size_t>> keyed(boxes.size());
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    const glm::dvec3 far = glm::max(glm::abs(eye - boxes[i].min), glm::abs(eye - boxes[i].max));
+    keyed[i] = {glm::dot(far, far), i};
+  }
+  std::stable_sort(keyed.begin(), keyed.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<size_t> order(keyed.size());
+  for (size_t i = 0; i < keyed.size(); ++i) order[i] = keyed[i].second;
+  return order;
+}
+
+void GpuScene::draw_all(const EyeView& eye) const {
   glBindVertexArray(vao_.id());
-  glCullFace(GL_BACK);
   glFrontFace(GL_CCW);  // outward faces are counter-clockwise from outside
+  // Each draw with the faces it culls (GL_NONE: none). A valid blocker whose back faces show
+  // draws them last, after every front face, where the depth test hides most of them before
+  // they are shaded.
+  struct Part {
+    const Draw* draw;
+    GLenum culled;
+  };
+  std::vector<Part> parts;
+  std::vector<Part> back_parts;
+  for (size_t index : nearest_first(draw_bounds_, eye.position)) {
+    const Draw& d = draws_[index];
+    if (d.closed_box == 0) {
+      parts.push_back({&d, GL_NONE});
+      continue;
+    }
+    parts.push_back({&d, GL_BACK});
+    if (!back_faces_hidden(d, eye)) back_parts.push_back({&d, GL_FRONT});
+  }
+  parts.insert(parts.end(), back_parts.begin(), back_parts.end());
   size_t bound_texture = textures_.size();
-  for (size_t i = 0; i < draws_.size();) {
-    // Adjacent draws of one texture and one culling go as one.
-    const bool cull = back_faces_hidden(draws_[i], eye);
-    GLsizei count = draws_[i].count;
+  std::vector<GLint> first;
+  std::vector<GLsizei> count;
+  for (size_t i = 0; i < parts.size();) {
+    // Consecutive parts of one texture and one culling go as one call, ranges that meet in
+    // the buffer as one range.
+    const Part& head = parts[i];
+    first.assign(1, head.draw->first);
+    count.assign(1, head.draw->count);
     size_t next = i + 1;
-    while (next < draws_.size() && draws_[next].texture == draws_[i].texture &&
-           back_faces_hidden(draws_[next], eye) == cull) {
-      count += draws_[next++].count;
+    for (; next < parts.size(); ++next) {
+      const Part& part = parts[next];
+      if (part.draw->texture != head.draw->texture || part.culled != head.culled) break;
+      if (part.draw->first == first.back() + count.back()) {
+        count.back() += part.draw->count;
+      } else {
+        first.push_back(part.draw->first);
+        count.push_back(part.draw->count);
+      }
     }
-    if (cull) {
-      glEnable(GL_CULL_FACE);
-    } else {
+    if (head.culled == GL_NONE) {
       glDisable(GL_CULL_FACE);
+    } else {
+      glEnable(GL_CULL_FACE);
+      glCullFace(head.culled);
     }
-    if (draws_[i].texture != bound_texture) {
-      bound_texture = draws_[i].texture;
+    if (head.draw->texture != bound_texture) {
+      bound_texture = head.draw->texture;
       glBindTextureUnit(0, textures_[bound_texture].id());
     }
-    glDrawArrays(GL_TRIANGLES, draws_[i].first, count);
+    glMultiDrawArrays(GL_TRIANGLES, first.data(), count.data(), static_cast<GLsizei>(first.size()));
     i = next;
   }
   glDisable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
 }
 
 void GpuScene::draw_casters() const {

@@ -39,6 +39,8 @@ struct SceneVertex {
 struct EyeView {
   glm::dvec3 position{0.0};
   double near_reach = 0.0;
+  // False where the frame draws both sides of every surface (Method::counts_volumes).
+  bool culls_back_faces = true;
 };
 
 // The surface programs' define (surface.glsl) for a scene without base colour textures.
@@ -89,10 +91,11 @@ class GpuScene {
                                        Casters casters = Casters::kAll);
 
   // Draws every triangle (attributes 0-5, each base colour texture bound to unit 0 for its
-  // triangles). With `eye`, the back faces of every valid blocker (closed, outward, not
-  // self-intersecting) whose box the eye and its near plane keep out of are culled, as its
-  // front faces hide them; every other surface is drawn on both sides.
-  void draw_all(const std::optional<EyeView>& eye) const;
+  // triangles), nearest first seen from `eye` (draw_order). Where `eye` culls back faces,
+  // those of every valid blocker (closed, outward, not self-intersecting) whose box the eye
+  // and its near plane keep out of are culled, as its front faces hide them; every other
+  // surface is drawn on both sides.
+  void draw_all(const EyeView& eye) const;
   // Whether any draw has a base colour texture of its own (else the shading programs skip the
   // lookup of the white one: their define kUntexturedDefine).
   bool textured() const { return textures_.size() > 1; }
@@ -146,11 +149,13 @@ class GpuScene {
     uint32_t closed_box = 0;  // SceneVertex::closed_box
   };
   // Whether the draw's back faces are hidden from `eye`.
-  bool back_faces_hidden(const Draw& draw, const std::optional<EyeView>& eye) const;
+  bool back_faces_hidden(const Draw& draw, const EyeView& eye) const;
+
   std::vector<geom::Bounds> closed_boxes_;  // world bounds of each valid blocker instance
   std::vector<gl::Texture> textures_;       // 0: 1x1 white
   bool cutouts_ = false;
   std::vector<Draw> draws_;
+  std::vector<geom::Bounds> draw_bounds_;  // of each draw's triangles
   gl::Buffer vertices_;
   gl::VertexArray vao_;
   GLsizei vertex_count_ = 0;
@@ -159,6 +164,12 @@ class GpuScene {
   GLsizei closed_vertex_count_ = 0;
   GLsizei soup_vertex_count_ = 0;
 };
+
+// The order to draw boxes in, nearest first seen from `eye`: by the distance to each box's
+// farthest corner. What stands near the eye then hides what lies behind it before that is
+// shaded (the rasterizer tests depth first), and a large receiver such as a floor, reaching
+// far, goes after what stands on it.
+std::vector<size_t> nearest_first(std::span<const geom::Bounds> boxes, const glm::dvec3& eye);
 
 // A VAO reading vec4 positions at location 0 from `buffer` (tightly packed).
 gl::VertexArray make_position_vao(const gl::Buffer& buffer, const gl::Buffer* indices);

@@ -186,36 +186,45 @@ bool shades_forward(const Method* method, const RenderOptions& options) {
 // culled or drawn.
 void shape_frame(FrameContext& ctx, const Method* method, const RenderOptions& options) {
   ctx.forward = shades_forward(method, options);
-  if (method != nullptr && method->counts_volumes()) ctx.seen_from.reset();
-  // Only the frame without shadows shades in one pass: a shadow lookup costs more than the
-  // depth pass saves where surfaces overlap (sm on cubes: 32 ms with it, 35 without).
-  ctx.depth_first = !ctx.forward || method != nullptr;
+  if (method != nullptr && method->counts_volumes()) ctx.seen_from.culls_back_faces = false;
+  // The forward frame shades in one pass, its draws nearest first (GpuScene::nearest_first):
+  // sm on cubes at 1024x768 took 9.0 ms so, 12.5 with a depth pass first. Where volumes are
+  // counted against the eye's depth, that pass comes first and shades the frame lit.
+  ctx.lit_first = ctx.forward && method != nullptr && method->counts_volumes();
 }
 
 // The G-buffer pass: primary visibility for every method (and the depth the stencil passes
-// test against); depth alone in the forward frame. Stencil cleared to 0.
+// test against), stencil cleared to 0. A forward frame only clears here and shades in
+// resolve(), but where it is shaded lit first (FrameContext::lit_first).
 geom::Status draw_gbuffer(FrameContext& ctx) {
-  const std::vector<std::string> defines = ctx.scene.surface_defines();
-  auto gbuffer =
-      ctx.programs.get({{GL_VERTEX_SHADER, "scene.vert"},
-                        {GL_FRAGMENT_SHADER, ctx.forward ? "depth_only.frag" : "gbuffer.frag"}},
-                       defines);
-  if (!gbuffer) return gbuffer.error();
+  const gl::Program* gbuffer = nullptr;
+  if (!ctx.forward) {
+    auto program =
+        ctx.programs.get({{GL_VERTEX_SHADER, "scene.vert"}, {GL_FRAGMENT_SHADER, "gbuffer.frag"}},
+                         ctx.scene.surface_defines());
+    if (!program) return program.error();
+    gbuffer = *program;
+  }
   ctx.timer.begin(kGBuffer.name);
   glBindFramebuffer(GL_FRAMEBUFFER, ctx.targets.gbuffer.id());
   glViewport(0, 0, ctx.width(), ctx.height());
   // Its write masks also let the clear reach every buffer it draws.
-  apply(ctx.forward ? kGBufferDepthOnly : kGBuffer);
+  apply(ctx.forward ? kForwardClear : kGBuffer);
   glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
   glClearDepth(eye_depth::kClear);
   glClearStencil(0);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-  glUseProgram((*gbuffer)->id());
-  gl::set_uniform(**gbuffer, "u_clip_from_world", ctx.clip_from_world);
-  if (!ctx.forward) gl::set_uniform(**gbuffer, "u_eye", ctx.eye);
-  if (ctx.depth_first) ctx.scene.draw_all(ctx.seen_from);
+  geom::Status drawn;
+  if (gbuffer != nullptr) {
+    glUseProgram(gbuffer->id());
+    gl::set_uniform(*gbuffer, "u_clip_from_world", ctx.clip_from_world);
+    gl::set_uniform(*gbuffer, "u_eye", ctx.eye);
+    ctx.scene.draw_all(ctx.seen_from);
+  } else if (ctx.lit_first) {
+    drawn = ctx.shade_lit_first();
+  }
   ctx.timer.end();
-  return {};
+  return drawn;
 }
 
 // --viz volumes: the method's volumes blended over the image, hidden by the scene.

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "gpu_scene.hpp"
 #include "render_test_support.hpp"
 #include "shadow/frame.hpp"
 #include "shadow/frame_times.hpp"
@@ -215,6 +216,20 @@ TEST(Renderer, BackFacesAreDrawnWhereTheEyeSeesThem) {
       }
     }
   }
+}
+
+// The one-pass frames draw nearest first, so that what the eye sees hides what lies behind it
+// before that is shaded: the nearer of two cubes first, the floor they stand on last, though
+// the eye is nearer the floor than either cube.
+TEST(DrawOrder, NearestFirstAndTheFloorAfterWhatStandsOnIt) {
+  const std::vector<geom::Bounds> boxes{
+      {.min = {-10.0, -0.1, -10.0}, .max = {10.0, 0.0, 10.0}},  // floor
+      {.min = {5.0, 0.0, 5.0}, .max = {6.0, 1.0, 6.0}},         // far cube
+      {.min = {0.0, 0.0, 0.0}, .max = {1.0, 1.0, 1.0}},         // near cube
+  };
+  EXPECT_EQ(nearest_first(boxes, {0.0, 5.0, -8.0}), (std::vector<size_t>{2, 1, 0}));
+  // Seen from the far side, the cubes swap; the floor stays last.
+  EXPECT_EQ(nearest_first(boxes, {8.0, 5.0, 8.0}), (std::vector<size_t>{1, 2, 0}));
 }
 
 TEST(Renderer, NoShadowsLightsEverySurfaceThatFacesTheLight) {

@@ -90,16 +90,8 @@ constexpr PassState reading_stencil(PassState pass, GLuint read_mask) {
   pass.stencil_read_mask = read_mask;
   return pass;
 }
-// A shading row for the forward frame: only the fragments at the depth the G-buffer pass
-// stored (its visible surface) are shaded.
-constexpr PassState at_visible_depth(PassState pass) {
-  pass.depth_test = true;
-  pass.depth_func = GL_EQUAL;
-  return pass;
-}
-
-// A shading row for a forward frame without the depth pass: the nearest fragments (the last
-// drawn of equals) shaded, their depth written.
+// The shading row of a forward frame: the nearest fragments (the last drawn of equals)
+// shaded, their depth written.
 constexpr PassState nearest_depth(PassState pass) {
   pass.depth_test = true;
   pass.depth_func = eye_depth::kNearerOrEqual;
@@ -114,8 +106,9 @@ constexpr PassState nearest_depth(PassState pass) {
 inline constexpr PassState kGBuffer = {
     .name = "gbuffer", .color_write = true, .depth_test = true,
     .depth_func = eye_depth::kNearer, .depth_write = true};
-// The same for a frame that shades forward (Method::reads_surface false): depth alone.
-inline constexpr PassState kGBufferDepthOnly = {
+// A frame that shades forward (Method::reads_surface false) only clears depth and stencil
+// there: its shading writes the depth.
+inline constexpr PassState kForwardClear = {
     .name = "gbuffer", .depth_test = true, .depth_func = eye_depth::kNearer,
     .depth_write = true};
 
@@ -216,8 +209,8 @@ inline constexpr PassState kMaskedStencilShade[2] = {
     reading_stencil(kStencilShade[0], 0xFF & ~kMapDecidedBit),
     reading_stencil(kStencilShade[1], 0xFF & ~kMapDecidedBit)};
 // The forward frame's shading draws the scene, not a full-screen triangle: kShade at the
-// visible depth (resolve() derives it with at_visible_depth), once: the stencil's classes
-// become a visibility texture first (stencil_shadowed.frag).
+// nearest depth (nearest_depth). Where volumes are counted, it is shaded lit first and the
+// stencil's shadowed row is shaded again full-screen (lit_first_shadowed.frag).
 
 // --viz volumes: the volumes blended over the image, hidden by the scene.
 inline constexpr PassState kVolumeOverlay = {
