@@ -12,10 +12,11 @@ const float kMaskLit = 1.0;
 
 vec3 to_light(vec3 p) { return normalize(u_light.xyz - u_light.w * p); }
 
-// 0 outside the cone (or facing away), 1 inside the inner cone.
-float cone_factor(vec3 p) {
+// 0 outside the cone (or facing away), 1 inside the inner cone; `l` = to_light(p), which the
+// callers have at hand.
+float cone_factor(vec3 l) {
   if (u_cos_outer < -1.5) return 1.0;
-  float c = dot(-to_light(p), u_light_dir);
+  float c = dot(-l, u_light_dir);
   if (c <= u_cos_outer) return 0.0;
   return smoothstep(u_cos_outer, max(u_cos_inner, u_cos_outer + 1e-4), c);
 }

@@ -86,7 +86,8 @@ uint classify(ivec2 pixel) {
   vec3 p = position.xyz;
   vec3 n = texelFetch(u_normal, pixel, 0).xyz;
   // Facing away from the light (or outside the cone): in shadow, never a silhouette pixel.
-  if (dot(n, to_light(p)) <= 0.0 || cone_factor(p) <= 0.0) return kClassOther;
+  vec3 l = to_light(p);
+  if (dot(n, l) <= 0.0 || cone_factor(l) <= 0.0) return kClassOther;
   vec2 lit = lit_counts(p);
   return lit.y >= 4.0 ? kClassLit : (lit.x <= 0.0 ? kClassShadowed : kClassSilhouette);
 }

@@ -83,7 +83,7 @@ void shade(vec3 p, vec3 n, vec3 shading, vec3 albedo, out vec4 color_out, out fl
            out float light_visibility) {
   vec3 l = to_light(p);
   float n_dot_l = dot(n, l);
-  float cone = cone_factor(p);
+  float cone = cone_factor(l);
   vec3 color = ambient(albedo);
   if (n_dot_l <= 0.0 || cone <= 0.0) {
     mask = kMaskFacingAway;

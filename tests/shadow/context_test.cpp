@@ -153,9 +153,10 @@ TEST(Renderer, TimedFramesLeaveEveryMethodsMaskAndStatsAlone) {
   }
 }
 
-// The lean frame (depth-only G-buffer, forward shading) of the methods that read no surface
-// target gives the mask of the full G-buffer and its full-screen shading, which a frame that
-// returns the surface still draws; the image to within a rounding.
+// The lean frame of the methods that read no surface target (shaded forward in one pass, or lit
+// first and then in shadow where volumes are counted) gives the mask of the full G-buffer and
+// its full-screen shading, which a frame that returns the surface still draws; the image to
+// within a rounding.
 TEST(Renderer, ForwardFramesGiveTheFullGBuffersMask) {
   SHADOWKIT_REQUIRE_GL();
   for (const geom::LightKind kind :

@@ -138,8 +138,8 @@ class Method {
   // counters to `stats`.
   virtual geom::Status render(FrameContext& ctx, Stats& stats) = 0;
   // Whether render() reads the G-buffer's surface (position, normal, albedo), not only its
-  // depth and stencil. A method that does not gets the lean frame: the G-buffer pass draws
-  // depth alone and resolve() shades the scene forward, with the same mask.
+  // depth and stencil. A method that does not gets the lean frame, the scene shaded forward
+  // with the same mask (FrameContext::forward, lit_first).
   virtual bool reads_surface() const { return true; }
   // Whether render() counts shadow volumes in the stencil against the G-buffer's depth. Its
   // frame draws every surface on both sides: at a closed blocker's silhouette the lit face
