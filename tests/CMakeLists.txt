@@ -132,9 +132,9 @@ if(SHADOWKIT_BUILD_RENDERER)
   # Renderer core (issue 4): headless context, shadow maps, stencil volumes vs rt.
   # Not the timed frames of every method (25 s here, 221 s under the sanitizers): bench's
   # case runs the frame loop.
-  shadowkit_add_test(context_test SOURCES shadow/context_test.cpp LIBS shadow samples geom
+  shadowkit_add_test(context_test SOURCES shadow/context_test.cpp LIBS shadow samples geom test_meshes
     SANITIZE_SUBSET "Context.*:Registry.*:Renderer.*:-Renderer.TimedFramesLeaveEveryMethodsMaskAndStatsAlone")
-  # DrawOrder's unit test reads GpuScene's header from libshadow/src.
+  # DrawOrder's and SilhouetteBackFaces' unit tests read GpuScene's header from libshadow/src.
   target_include_directories(context_test PRIVATE ${PROJECT_SOURCE_DIR}/libshadow/src)
   # make_frame's camera and light overrides (--camera-pos, --light-dir, ...).
   shadowkit_add_test(frame_test SOURCES shadow/frame_test.cpp LIBS shadow samples geom)

@@ -396,6 +396,39 @@ void GpuScene::upload_textures(const geom::Scene& scene, std::vector<SceneVertex
       draw_bounds_.back().extend(glm::dvec3(p[0], p[1], p[2]));
     }
   }
+  weld_facing(vertices);
+}
+
+void GpuScene::weld_facing(const std::vector<SceneVertex>& vertices) {
+  facing_.clear();
+  std::vector<uint32_t> order;
+  auto position = [&](uint32_t vertex) {
+    const float* p = vertices[vertex].position;
+    return std::array<float, 3>{p[0], p[1], p[2]};
+  };
+  for (Draw& d : draws_) {
+    if (d.closed_box == 0) continue;
+    d.facing_first = static_cast<uint32_t>(facing_.size());
+    const auto first = static_cast<uint32_t>(d.first);
+    for (GLsizei k = 0; k < d.count; k += 3) {
+      const SceneVertex& v = vertices[first + static_cast<uint32_t>(k)];
+      facing_.push_back({.normal = glm::vec3(v.normal[0], v.normal[1], v.normal[2]),
+                         .corner = glm::vec3(v.position[0], v.position[1], v.position[2]),
+                         .corners = {}});
+    }
+    // Corners welded by position (-0.0 == +0.0): sorted, equal runs one corner.
+    order.resize(static_cast<size_t>(d.count));
+    std::iota(order.begin(), order.end(), first);
+    std::sort(order.begin(), order.end(),
+              [&](uint32_t a, uint32_t b) { return position(a) < position(b); });
+    uint32_t corner = 0;
+    for (size_t k = 0; k < order.size(); ++k) {
+      if (k > 0 && position(order[k]) != position(order[k - 1])) ++corner;
+      const uint32_t local = order[k] - first;
+      facing_[d.facing_first + local / 3].corners[local % 3] = corner;
+    }
+    d.corner_count = order.empty() ? 0 : corner + 1;
+  }
 }
 
 std::vector<std::string> GpuScene::surface_defines() const {
@@ -405,8 +438,8 @@ std::vector<std::string> GpuScene::surface_defines() const {
   return defines;
 }
 
-bool GpuScene::back_faces_hidden(const Draw& draw, const EyeView& eye) const {
-  if (draw.closed_box == 0 || !eye.culls_back_faces) return false;
+bool GpuScene::box_hides_back_faces(const Draw& draw, const EyeView& eye) const {
+  if (draw.closed_box == 0) return false;
   const geom::Bounds& box = closed_boxes_[draw.closed_box - 1];
   // A hair wider than the reach, for the near plane's own rounding.
   const double pad = eye.near_reach * (1.0 + 1e-6) + 1e-9 * glm::length(box.max - box.min);
@@ -427,46 +460,108 @@ std::vector<size_t> nearest_first(std::span<const geom::Bounds> boxes, const glm
   return order;
 }
 
+std::vector<uint32_t> silhouette_back_faces(std::span<const FacingTriangle> triangles,
+                                            uint32_t corner_count, const glm::dvec3& eye) {
+  // The cosine between the normal and the direction to the eye: at most this from 0 counts as
+  // edge-on (its corners mark the silhouette, and it is drawn as a back face too).
+  constexpr double kEdgeOn = 1e-4;
+  std::vector<uint8_t> beside_front(corner_count, 0);
+  std::vector<double> side(triangles.size());
+  for (size_t t = 0; t < triangles.size(); ++t) {
+    const glm::dvec3 to_eye = eye - glm::dvec3(triangles[t].corner);
+    side[t] = glm::dot(glm::dvec3(triangles[t].normal), to_eye) / (glm::length(to_eye) + 1e-300);
+    if (side[t] >= -kEdgeOn) {
+      for (uint32_t c : triangles[t].corners) beside_front[c] = 1;
+    }
+  }
+  std::vector<uint32_t> out;
+  for (size_t t = 0; t < triangles.size(); ++t) {
+    const std::array<uint32_t, 3>& c = triangles[t].corners;
+    if (side[t] <= kEdgeOn && (beside_front[c[0]] | beside_front[c[1]] | beside_front[c[2]])) {
+      out.push_back(static_cast<uint32_t>(t));
+    }
+  }
+  return out;
+}
+
+void GpuScene::update_rim(const glm::dvec3& eye) const {
+  if (rim_eye_ && *rim_eye_ == eye) return;
+  rim_eye_ = eye;
+  std::vector<uint32_t> indices;
+  rim_ranges_.assign(draws_.size(), {});
+  for (size_t i = 0; i < draws_.size(); ++i) {
+    const Draw& d = draws_[i];
+    if (d.closed_box == 0) continue;
+    const std::span<const FacingTriangle> triangles(&facing_[d.facing_first],
+                                                    static_cast<size_t>(d.count / 3));
+    rim_ranges_[i].first = static_cast<GLsizei>(indices.size());
+    for (uint32_t t : silhouette_back_faces(triangles, d.corner_count, eye)) {
+      const uint32_t vertex = static_cast<uint32_t>(d.first) + 3 * t;
+      indices.insert(indices.end(), {vertex, vertex + 1, vertex + 2});
+    }
+    rim_ranges_[i].count = static_cast<GLsizei>(indices.size()) - rim_ranges_[i].first;
+  }
+  if (indices.empty()) return;
+  rim_indices_ = gl::make_buffer(indices.data(), indices.size() * sizeof(uint32_t));
+  glVertexArrayElementBuffer(vao_.id(), rim_indices_.id());
+}
+
 void GpuScene::draw_all(const EyeView& eye) const {
   glBindVertexArray(vao_.id());
   glFrontFace(GL_CCW);  // outward faces are counter-clockwise from outside
-  // Each draw with the faces it culls (GL_NONE: none). A valid blocker whose back faces show
-  // draws them last, after every front face, where the depth test hides most of them before
-  // they are shaded.
+  // Each draw with the faces it culls (GL_NONE: none), or a valid blocker's back faces at the
+  // eye's silhouette (`rim`). A valid blocker draws its back faces last, after every front
+  // face, where the depth test hides most of them before they are shaded.
   struct Part {
     const Draw* draw;
     GLenum culled;
+    const RimRange* rim;
   };
+  if (!eye.culls_back_faces) update_rim(eye.position);
   std::vector<Part> parts;
   std::vector<Part> back_parts;
   for (size_t index : nearest_first(draw_bounds_, eye.position)) {
     const Draw& d = draws_[index];
     if (d.closed_box == 0) {
-      parts.push_back({&d, GL_NONE});
+      parts.push_back({&d, GL_NONE, nullptr});
       continue;
     }
-    parts.push_back({&d, GL_BACK});
-    if (!back_faces_hidden(d, eye)) back_parts.push_back({&d, GL_FRONT});
+    parts.push_back({&d, GL_BACK, nullptr});
+    if (!box_hides_back_faces(d, eye)) {
+      back_parts.push_back({&d, GL_FRONT, nullptr});
+    } else if (!eye.culls_back_faces && rim_ranges_[index].count > 0) {
+      back_parts.push_back({&d, GL_FRONT, &rim_ranges_[index]});
+    }
   }
   parts.insert(parts.end(), back_parts.begin(), back_parts.end());
   size_t bound_texture = textures_.size();
   std::vector<GLint> first;
   std::vector<GLsizei> count;
+  std::vector<const void*> offsets;
   for (size_t i = 0; i < parts.size();) {
-    // Consecutive parts of one texture and one culling go as one call, ranges that meet in
-    // the buffer as one range.
+    // Consecutive parts of one texture, one culling and one kind go as one call, ranges that
+    // meet in their buffer as one range.
     const Part& head = parts[i];
-    first.assign(1, head.draw->first);
-    count.assign(1, head.draw->count);
+    const bool indexed = head.rim != nullptr;
+    auto range = [&](const Part& part) {
+      return indexed ? std::pair<GLint, GLsizei>{part.rim->first, part.rim->count}
+                     : std::pair<GLint, GLsizei>{part.draw->first, part.draw->count};
+    };
+    first.assign(1, range(head).first);
+    count.assign(1, range(head).second);
     size_t next = i + 1;
     for (; next < parts.size(); ++next) {
       const Part& part = parts[next];
-      if (part.draw->texture != head.draw->texture || part.culled != head.culled) break;
-      if (part.draw->first == first.back() + count.back()) {
-        count.back() += part.draw->count;
+      if (part.draw->texture != head.draw->texture || part.culled != head.culled ||
+          (part.rim != nullptr) != indexed) {
+        break;
+      }
+      const auto [part_first, part_count] = range(part);
+      if (part_first == first.back() + count.back()) {
+        count.back() += part_count;
       } else {
-        first.push_back(part.draw->first);
-        count.push_back(part.draw->count);
+        first.push_back(part_first);
+        count.push_back(part_count);
       }
     }
     if (head.culled == GL_NONE) {
@@ -479,7 +574,17 @@ void GpuScene::draw_all(const EyeView& eye) const {
       bound_texture = head.draw->texture;
       glBindTextureUnit(0, textures_[bound_texture].id());
     }
-    glMultiDrawArrays(GL_TRIANGLES, first.data(), count.data(), static_cast<GLsizei>(first.size()));
+    const auto ranges = static_cast<GLsizei>(first.size());
+    if (indexed) {
+      offsets.clear();
+      for (GLint f : first) {
+        offsets.push_back(
+            reinterpret_cast<const void*>(static_cast<uintptr_t>(f) * sizeof(uint32_t)));
+      }
+      glMultiDrawElements(GL_TRIANGLES, count.data(), GL_UNSIGNED_INT, offsets.data(), ranges);
+    } else {
+      glMultiDrawArrays(GL_TRIANGLES, first.data(), count.data(), ranges);
+    }
     i = next;
   }
   glDisable(GL_CULL_FACE);

@@ -3,6 +3,7 @@
 // (welded world meshes with edge adjacency) that shadow volumes and shadow maps use.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -39,8 +40,18 @@ struct SceneVertex {
 struct EyeView {
   glm::dvec3 position{0.0};
   double near_reach = 0.0;
-  // False where the frame draws both sides of every surface (Method::counts_volumes).
+  // False where the frame draws both sides of every surface (Method::counts_volumes): of a
+  // valid blocker whose box keeps the eye out, it still draws only the back faces at the eye's
+  // silhouette, the only ones that could round nearer than the front faces (GpuScene::draw_all).
   bool culls_back_faces = true;
+};
+
+// A closed surface's triangle as the eye's facing test needs it: its outward unit normal, one
+// corner's position, and its corners' ids (welded by position).
+struct FacingTriangle {
+  glm::vec3 normal;
+  glm::vec3 corner;
+  std::array<uint32_t, 3> corners;
 };
 
 // The surface programs' define (surface.glsl) for a scene without base colour textures.
@@ -91,10 +102,11 @@ class GpuScene {
                                        Casters casters = Casters::kAll);
 
   // Draws every triangle (attributes 0-5, each base colour texture bound to unit 0 for its
-  // triangles), nearest first seen from `eye` (draw_order). Where `eye` culls back faces,
+  // triangles), nearest first seen from `eye` (nearest_first). Where `eye` culls back faces,
   // those of every valid blocker (closed, outward, not self-intersecting) whose box the eye
-  // and its near plane keep out of are culled, as its front faces hide them; every other
-  // surface is drawn on both sides.
+  // and its near plane keep out of are culled, as its front faces hide them; where it does not,
+  // only those at the eye's silhouette are drawn (a corner shared with a front face). Every
+  // other surface is drawn on both sides, a valid blocker's back faces after every front face.
   void draw_all(const EyeView& eye) const;
   // Whether any draw has a base colour texture of its own (else the shading programs skip the
   // lookup of the white one: their define kUntexturedDefine).
@@ -147,9 +159,25 @@ class GpuScene {
     GLsizei count = 0;
     size_t texture = 0;       // into textures_
     uint32_t closed_box = 0;  // SceneVertex::closed_box
+    // A valid blocker's: its first triangle in facing_, its corners' count once welded.
+    uint32_t facing_first = 0;
+    uint32_t corner_count = 0;
   };
-  // Whether the draw's back faces are hidden from `eye`.
-  bool back_faces_hidden(const Draw& draw, const EyeView& eye) const;
+  // Whether the box of the draw's valid blocker keeps the eye and its near plane out (its
+  // front faces hide its back faces).
+  bool box_hides_back_faces(const Draw& draw, const EyeView& eye) const;
+  void weld_facing(const std::vector<SceneVertex>& vertices);
+  // The back faces at the eye's silhouette of every valid blocker, seen from `eye`, into
+  // rim_indices_ (kept while the eye stands still), each draw's range in rim_ranges_.
+  void update_rim(const glm::dvec3& eye) const;
+  struct RimRange {
+    GLsizei first = 0;  // index
+    GLsizei count = 0;
+  };
+  std::vector<FacingTriangle> facing_;
+  mutable std::optional<glm::dvec3> rim_eye_;
+  mutable gl::Buffer rim_indices_;
+  mutable std::vector<RimRange> rim_ranges_;
 
   std::vector<geom::Bounds> closed_boxes_;  // world bounds of each valid blocker instance
   std::vector<gl::Texture> textures_;       // 0: 1x1 white
@@ -164,6 +192,13 @@ class GpuScene {
   GLsizei closed_vertex_count_ = 0;
   GLsizei soup_vertex_count_ = 0;
 };
+
+// The triangles of a closed, outward surface that the eye at `eye` (outside it) sees from
+// behind and that share a corner with one it sees from the front: its back faces at the eye's
+// silhouette, the only ones that could round nearer than its front faces. Triangles nearly
+// edge-on count both ways. `corner_count`: one past the largest corner id.
+std::vector<uint32_t> silhouette_back_faces(std::span<const FacingTriangle> triangles,
+                                            uint32_t corner_count, const glm::dvec3& eye);
 
 // The order to draw boxes in, nearest first seen from `eye`: by the distance to each box's
 // farthest corner. What stands near the eye then hides what lies behind it before that is

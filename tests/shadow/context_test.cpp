@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The headless context and the shared frame machinery.
+#include <algorithm>
 #include <cstdlib>
 #include <string>
 
@@ -10,6 +11,7 @@
 #include "shadow/frame.hpp"
 #include "shadow/frame_times.hpp"
 #include "shadow/method.hpp"
+#include "test_meshes.hpp"
 
 namespace shadow {
 namespace {
@@ -231,6 +233,60 @@ TEST(DrawOrder, NearestFirstAndTheFloorAfterWhatStandsOnIt) {
   EXPECT_EQ(nearest_first(boxes, {0.0, 5.0, -8.0}), (std::vector<size_t>{2, 1, 0}));
   // Seen from the far side, the cubes swap; the floor stays last.
   EXPECT_EQ(nearest_first(boxes, {8.0, 5.0, 8.0}), (std::vector<size_t>{1, 2, 0}));
+}
+
+std::vector<FacingTriangle> facing_triangles(const geom::Mesh& mesh) {
+  std::vector<FacingTriangle> out;
+  for (size_t f = 0; f < mesh.face_count(); ++f) {
+    const uint32_t* v = &mesh.indices[3 * f];
+    const glm::dvec3 a = mesh.positions[v[0]], b = mesh.positions[v[1]], c = mesh.positions[v[2]];
+    out.push_back({.normal = glm::vec3(glm::normalize(glm::cross(b - a, c - a))),
+                   .corner = glm::vec3(a),
+                   .corners = {v[0], v[1], v[2]}});
+  }
+  return out;
+}
+
+// The frames that count volumes draw a valid blocker's back faces only at the eye's
+// silhouette: every back face that shares a corner with a front face (those that could round
+// nearer than it), and no other.
+TEST(SilhouetteBackFaces, TheBackFacesBesideTheFrontOnesAndNoOthers) {
+  for (const glm::dvec3 eye : {glm::dvec3(6.0, 2.0, 1.0), glm::dvec3(-0.5, 7.0, -3.0)}) {
+    const geom::Mesh torus = geom::test::make_torus(48, 24);
+    const std::vector<FacingTriangle> triangles = facing_triangles(torus);
+    const std::vector<uint32_t> rim =
+        silhouette_back_faces(triangles, static_cast<uint32_t>(torus.vertex_count()), eye);
+    auto front = [&](size_t t) {
+      return glm::dot(glm::dvec3(triangles[t].normal), eye - glm::dvec3(triangles[t].corner)) > 0.0;
+    };
+    std::vector<uint8_t> beside_front(torus.vertex_count(), 0);
+    size_t back_faces = 0;
+    for (size_t t = 0; t < triangles.size(); ++t) {
+      if (!front(t)) ++back_faces;
+      if (front(t)) {
+        for (uint32_t c : triangles[t].corners) beside_front[c] = 1;
+      }
+    }
+    std::vector<uint32_t> expected;
+    for (size_t t = 0; t < triangles.size(); ++t) {
+      const auto& c = triangles[t].corners;
+      if (!front(t) && (beside_front[c[0]] || beside_front[c[1]] || beside_front[c[2]])) {
+        expected.push_back(static_cast<uint32_t>(t));
+      }
+    }
+    // The tolerance for edge-on faces may add a few; it drops none.
+    for (uint32_t t : expected) {
+      EXPECT_NE(std::find(rim.begin(), rim.end(), t), rim.end()) << "back face " << t;
+    }
+    EXPECT_LE(rim.size(), expected.size() + expected.size() / 10);
+    EXPECT_GT(rim.size(), 0u);
+    EXPECT_LT(rim.size(), back_faces / 3);  // most back faces are not at the silhouette
+  }
+  // A cube: each back face touches a front one.
+  const geom::Mesh cube = geom::test::make_cube();
+  const std::vector<uint32_t> rim = silhouette_back_faces(
+      facing_triangles(cube), static_cast<uint32_t>(cube.vertex_count()), {3.0, 2.5, 4.0});
+  EXPECT_EQ(rim.size(), 6u);
 }
 
 TEST(Renderer, NoShadowsLightsEverySurfaceThatFacesTheLight) {
