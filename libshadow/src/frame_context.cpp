@@ -209,7 +209,9 @@ geom::Status FrameContext::shade(const ResolveInputs& inputs) {
     }
   };
   if (inputs.visibility == Visibility::kStencil) {
-    // The full-screen pass of a G-buffer frame, once per stencil class.
+    // The full-screen pass of a G-buffer frame, once per stencil class (a forward frame that
+    // counts volumes is shaded lit first).
+    SHADOWKIT_ASSERT(!forward);
     for (int shadowed = 0; shadowed < 2; ++shadowed) {
       apply(inputs.stencil_shade[shadowed]);
       gl::set_uniform(p, "u_shadowed", static_cast<float>(shadowed));
