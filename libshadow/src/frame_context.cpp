@@ -72,7 +72,8 @@ FrameContext::FrameContext(const GpuScene& scene_in, const Frame& frame_in,
   light_world = light_homogeneous(frame.light);
   eye = glm::vec3(frame.camera.world_from_camera[3]);
   seen_from = {.position = glm::dvec3(frame.camera.world_from_camera[3]),
-               .near_reach = near_plane_reach(frame)};
+               .near_reach = near_plane_reach(frame),
+               .sides = view_sides(shadow::clip_from_world(frame))};
 }
 
 void FrameContext::bind_gbuffer_for_stencil() const {

@@ -11,6 +11,8 @@
 #include <string>
 
 #include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
+#include <glm/vector_relational.hpp>
 
 #include "geom/closed_parts.hpp"
 #include "geom/weld.hpp"
@@ -64,13 +66,19 @@ uint32_t texture_slot(const geom::Scene& scene, uint32_t material) {
   return image < scene.images.size() && !scene.images[image].rgba.empty() ? material + 1 : 0;
 }
 
+// An open surface's triangles per draw group: enough that each draw costs little, few enough
+// that GpuScene::draw_all can order a large surface's parts nearest first. (A valid blocker is
+// one group: its back faces at the eye's silhouette are found within one draw.)
+constexpr size_t kOpenGroupTriangles = 4096;
+
 // Appends a world mesh's triangles as G-buffer vertices: flat geometric normals, and the
 // material's colour, texture coordinates and vertex normals where the mesh has them (a face
-// without a material takes `palette`).
-void append_scene_vertices(const geom::Scene& scene, const geom::Mesh& world,
-                           const glm::vec3& palette, uint32_t closed_box,
-                           std::vector<SceneVertex>& vertices, geom::Bounds& bounds) {
+// without a material takes `palette`). Its draw groups start at `group`; returns the next.
+uint32_t append_scene_vertices(const geom::Scene& scene, const geom::Mesh& world,
+                               const glm::vec3& palette, uint32_t closed_box, uint32_t group,
+                               std::vector<SceneVertex>& vertices, geom::Bounds& bounds) {
   const bool attributes = geom::surface_attributes_consistent(world);
+  const size_t per_group = closed_box != 0 ? world.face_count() + 1 : kOpenGroupTriangles;
   for (size_t t = 0; t < world.face_count(); ++t) {
     const glm::dvec3& a = world.positions[world.indices[3 * t]];
     const glm::dvec3& b = world.positions[world.indices[3 * t + 1]];
@@ -103,9 +111,11 @@ void append_scene_vertices(const geom::Scene& scene, const geom::Mesh& world,
            {uv.x, uv.y},
            {cutout.x, cutout.y},
            texture,
-           closed_box});
+           closed_box,
+           group + static_cast<uint32_t>(t / per_group)});
     }
   }
+  return group + static_cast<uint32_t>((world.face_count() + per_group - 1) / per_group);
 }
 
 // glTF sampler values are GL enums; anything else is the glTF default.
@@ -295,6 +305,7 @@ geom::Result<GpuScene> GpuScene::create(const geom::PreparedScene& prepared, Cas
   std::vector<SceneVertex> vertices;
   CasterTriangles triangles;
   std::vector<uint8_t> warned(scene.meshes.size(), 0);
+  uint32_t group = 0;
   for (size_t i = 0; i < scene.instances.size(); ++i) {
     const geom::Instance& instance = scene.instances[i];
     if (instance.mesh >= scene.meshes.size()) continue;
@@ -305,7 +316,8 @@ geom::Result<GpuScene> GpuScene::create(const geom::PreparedScene& prepared, Cas
       out.closed_boxes_.push_back(geom::compute_bounds(world));
       closed_box = static_cast<uint32_t>(out.closed_boxes_.size());
     }
-    append_scene_vertices(scene, world, albedo_for(i), closed_box, vertices, out.bounds);
+    group =
+        append_scene_vertices(scene, world, albedo_for(i), closed_box, group, vertices, out.bounds);
     add_caster(out, prepared, instance, casters, world, warned, triangles);
   }
   if (vertices.empty()) {
@@ -386,7 +398,8 @@ void GpuScene::upload_textures(const geom::Scene& scene, std::vector<SceneVertex
   }
   for (size_t i = 0; i < vertices.size(); i += 3) {
     if (draws_.empty() || draws_.back().texture != vertices[i].texture ||
-        draws_.back().closed_box != vertices[i].closed_box) {
+        draws_.back().closed_box != vertices[i].closed_box ||
+        vertices[i - 1].group != vertices[i].group) {
       draws_.push_back({static_cast<GLint>(i), 0, vertices[i].texture, vertices[i].closed_box});
       draw_bounds_.emplace_back();
     }
@@ -460,6 +473,30 @@ std::vector<size_t> nearest_first(std::span<const geom::Bounds> boxes, const glm
   return order;
 }
 
+std::array<glm::dvec4, 4> view_sides(const glm::dmat4& clip_from_world) {
+  // A point is inside where -w <= x <= w and -w <= y <= w: rows 3 +- 0 and 3 +- 1 (Gribb and
+  // Hartmann's plane extraction).
+  const glm::dmat4 m = glm::transpose(clip_from_world);
+  return {m[3] + m[0], m[3] - m[0], m[3] + m[1], m[3] - m[1]};
+}
+
+bool outside_view(const geom::Bounds& box, const std::array<glm::dvec4, 4>& sides) {
+  if (box.empty()) return true;
+  const double size = glm::length(box.max - box.min);
+  for (const glm::dvec4& plane : sides) {
+    const glm::dvec3 n(plane);
+    const double scale = glm::length(n);
+    if (!(scale > 0.0)) continue;
+    // The box's corner farthest along the plane's normal.
+    const glm::dvec3 far =
+        glm::mix(box.min, box.max, glm::dvec3(glm::greaterThan(n, glm::dvec3(0.0))));
+    const double reach = glm::dot(n, far) + plane.w;
+    const double margin = 1e-6 * scale * (size + glm::length(far));
+    if (reach < -margin) return true;
+  }
+  return false;
+}
+
 std::vector<uint32_t> silhouette_back_faces(std::span<const FacingTriangle> triangles,
                                             uint32_t corner_count, const glm::dvec3& eye) {
   // The cosine between the normal and the direction to the eye: at most this from 0 counts as
@@ -520,8 +557,13 @@ void GpuScene::draw_all(const EyeView& eye) const {
   if (!eye.culls_back_faces) update_rim(eye.position);
   std::vector<Part> parts;
   std::vector<Part> back_parts;
-  for (size_t index : nearest_first(draw_bounds_, eye.position)) {
+  if (order_eye_ != eye.position) {
+    order_ = nearest_first(draw_bounds_, eye.position);
+    order_eye_ = eye.position;
+  }
+  for (size_t index : order_) {
     const Draw& d = draws_[index];
+    if (outside_view(draw_bounds_[index], eye.sides)) continue;
     if (d.closed_box == 0) {
       parts.push_back({&d, GL_NONE, nullptr});
       continue;

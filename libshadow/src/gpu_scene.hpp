@@ -33,6 +33,8 @@ struct SceneVertex {
   float cutout[2];          // glTF MASK: alpha factor and cutoff; cutoff -1: never cut out
   uint32_t texture;         // base colour texture slot (0: none), sorts the draws; not read
   uint32_t closed_box;      // 1 + its valid blocker's box in GpuScene's list (0: none); not read
+  uint32_t group;           // its instance, or run of an open instance's triangles: the draws
+                            // split where it changes (GpuScene::draw_all); not read
 };
 
 // Where the eye stands and how far from it its near plane reaches (shadow::near_plane_reach):
@@ -40,6 +42,9 @@ struct SceneVertex {
 struct EyeView {
   glm::dvec3 position{0.0};
   double near_reach = 0.0;
+  // The view's four side planes (world space, a x + b y + c z + d >= 0 inside), through the
+  // eye: a draw whose box lies wholly outside one is not drawn. All zero: none culled.
+  std::array<glm::dvec4, 4> sides{};
   // False where the frame draws both sides of every surface (Method::counts_volumes): of a
   // valid blocker whose box keeps the eye out, it still draws only the back faces at the eye's
   // silhouette, the only ones that could round nearer than the front faces (GpuScene::draw_all).
@@ -184,6 +189,9 @@ class GpuScene {
   bool cutouts_ = false;
   std::vector<Draw> draws_;
   std::vector<geom::Bounds> draw_bounds_;  // of each draw's triangles
+  // nearest_first of the draws from order_eye_, kept while the eye stands still.
+  mutable std::optional<glm::dvec3> order_eye_;
+  mutable std::vector<size_t> order_;
   gl::Buffer vertices_;
   gl::VertexArray vao_;
   GLsizei vertex_count_ = 0;
@@ -199,6 +207,12 @@ class GpuScene {
 // edge-on count both ways. `corner_count`: one past the largest corner id.
 std::vector<uint32_t> silhouette_back_faces(std::span<const FacingTriangle> triangles,
                                             uint32_t corner_count, const glm::dvec3& eye);
+
+// The side planes of the view `clip_from_world` (EyeView::sides).
+std::array<glm::dvec4, 4> view_sides(const glm::dmat4& clip_from_world);
+
+// Whether `box` lies wholly outside one of `sides` (by more than a rounding of its size).
+bool outside_view(const geom::Bounds& box, const std::array<glm::dvec4, 4>& sides);
 
 // The order to draw boxes in, nearest first seen from `eye`: by the distance to each box's
 // farthest corner. What stands near the eye then hides what lies behind it before that is

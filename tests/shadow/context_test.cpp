@@ -235,6 +235,24 @@ TEST(DrawOrder, NearestFirstAndTheFloorAfterWhatStandsOnIt) {
   EXPECT_EQ(nearest_first(boxes, {8.0, 5.0, 8.0}), (std::vector<size_t>{1, 2, 0}));
 }
 
+// The eye passes skip a draw whose box lies wholly outside one of the view's side planes:
+// behind the eye, or off to one side; a box across the view, or partly in it, is drawn.
+TEST(ViewCulling, OnlyBoxesWhollyOutsideTheViewAreSkipped) {
+  geom::Scene scene = testing::cube_over_floor(geom::LightKind::kPoint);
+  scene.cameras = {testing::look_at("ahead", {0.0, 1.0, 5.0}, {0.0, 1.0, 0.0})};
+  auto frame = make_frame(scene, {.width = 64, .height = 48});
+  ASSERT_TRUE(frame.ok());
+  const std::array<glm::dvec4, 4> sides = view_sides(clip_from_world(*frame));
+  auto box = [](glm::dvec3 min, glm::dvec3 max) { return geom::Bounds{.min = min, .max = max}; };
+  EXPECT_FALSE(outside_view(box({-0.5, 0.5, -0.5}, {0.5, 1.5, 0.5}), sides));    // ahead
+  EXPECT_TRUE(outside_view(box({-0.5, 0.5, 6.0}, {0.5, 1.5, 7.0}), sides));      // behind
+  EXPECT_TRUE(outside_view(box({50.0, 0.5, -1.0}, {51.0, 1.5, 0.0}), sides));    // right
+  EXPECT_TRUE(outside_view(box({-0.5, 40.0, -1.0}, {0.5, 41.0, 0.0}), sides));   // above
+  EXPECT_FALSE(outside_view(box({-50.0, 0.5, -1.0}, {50.0, 1.5, 0.0}), sides));  // across
+  EXPECT_FALSE(outside_view(box({-0.5, -0.5, 4.0}, {0.5, 2.5, 6.0}), sides));    // holds the eye
+  EXPECT_FALSE(outside_view(box({2.0, 0.5, -1.0}, {50.0, 1.5, 0.0}), sides));    // partly in
+}
+
 std::vector<FacingTriangle> facing_triangles(const geom::Mesh& mesh) {
   std::vector<FacingTriangle> out;
   for (size_t f = 0; f < mesh.face_count(); ++f) {
