@@ -543,24 +543,16 @@ void GpuScene::update_rim(const glm::dvec3& eye) const {
   glVertexArrayElementBuffer(vao_.id(), rim_indices_.id());
 }
 
-void GpuScene::draw_all(const EyeView& eye) const {
-  glBindVertexArray(vao_.id());
-  glFrontFace(GL_CCW);  // outward faces are counter-clockwise from outside
-  // Each draw with the faces it culls (GL_NONE: none), or a valid blocker's back faces at the
-  // eye's silhouette (`rim`). A valid blocker draws its back faces last, after every front
-  // face, where the depth test hides most of them before they are shaded.
-  struct Part {
-    const Draw* draw;
-    GLenum culled;
-    const RimRange* rim;
-  };
+std::vector<GpuScene::Part> GpuScene::parts_seen_from(const EyeView& eye) const {
   if (!eye.culls_back_faces) update_rim(eye.position);
-  std::vector<Part> parts;
-  std::vector<Part> back_parts;
   if (order_eye_ != eye.position) {
     order_ = nearest_first(draw_bounds_, eye.position);
     order_eye_ = eye.position;
   }
+  // A valid blocker draws its back faces last, after every front face, where the depth test
+  // hides most of them before they are shaded.
+  std::vector<Part> parts;
+  std::vector<Part> back_parts;
   for (size_t index : order_) {
     const Draw& d = draws_[index];
     if (outside_view(draw_bounds_[index], eye.sides)) continue;
@@ -576,13 +568,16 @@ void GpuScene::draw_all(const EyeView& eye) const {
     }
   }
   parts.insert(parts.end(), back_parts.begin(), back_parts.end());
+  return parts;
+}
+
+void GpuScene::submit(std::span<const Part> parts) const {
   size_t bound_texture = textures_.size();
   std::vector<GLint> first;
   std::vector<GLsizei> count;
   std::vector<const void*> offsets;
   for (size_t i = 0; i < parts.size();) {
-    // Consecutive parts of one texture, one culling and one kind go as one call, ranges that
-    // meet in their buffer as one range.
+    // Ranges that meet in their buffer go as one range.
     const Part& head = parts[i];
     const bool indexed = head.rim != nullptr;
     auto range = [&](const Part& part) {
@@ -629,6 +624,12 @@ void GpuScene::draw_all(const EyeView& eye) const {
     }
     i = next;
   }
+}
+
+void GpuScene::draw_all(const EyeView& eye) const {
+  glBindVertexArray(vao_.id());
+  glFrontFace(GL_CCW);  // outward faces are counter-clockwise from outside
+  submit(parts_seen_from(eye));
   glDisable(GL_CULL_FACE);
   glCullFace(GL_BACK);
 }

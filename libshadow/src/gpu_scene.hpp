@@ -179,6 +179,17 @@ class GpuScene {
     GLsizei first = 0;  // index
     GLsizei count = 0;
   };
+  // One call's worth of a draw_all: a draw with the faces it culls (GL_NONE: none), or (`rim`)
+  // a valid blocker's back faces at the eye's silhouette.
+  struct Part {
+    const Draw* draw;
+    GLenum culled;
+    const RimRange* rim;
+  };
+  // The parts of draw_all from `eye`: every draw in view nearest first, then the back faces.
+  std::vector<Part> parts_seen_from(const EyeView& eye) const;
+  // Draws `parts` in order, consecutive ones of one texture, culling and kind as one call.
+  void submit(std::span<const Part> parts) const;
   std::vector<FacingTriangle> facing_;
   mutable std::optional<glm::dvec3> rim_eye_;
   mutable gl::Buffer rim_indices_;
