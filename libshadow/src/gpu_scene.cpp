@@ -11,10 +11,10 @@
 #include <string>
 
 #include <glm/geometric.hpp>
-#include <glm/matrix.hpp>
 #include <glm/vector_relational.hpp>
 
 #include "geom/closed_parts.hpp"
+#include "geom/hierarchy.hpp"
 #include "geom/weld.hpp"
 
 namespace shadow {
@@ -474,10 +474,9 @@ std::vector<size_t> nearest_first(std::span<const geom::Bounds> boxes, const glm
 }
 
 std::array<glm::dvec4, 4> view_sides(const glm::dmat4& clip_from_world) {
-  // A point is inside where -w <= x <= w and -w <= y <= w: rows 3 +- 0 and 3 +- 1 (Gribb and
-  // Hartmann's plane extraction).
-  const glm::dmat4 m = glm::transpose(clip_from_world);
-  return {m[3] + m[0], m[3] - m[0], m[3] + m[1], m[3] - m[1]};
+  // The x and y planes of geom::frustum_planes: -w <= x, y <= w (depth is this renderer's own).
+  const std::vector<glm::dvec4> planes = geom::frustum_planes(clip_from_world);
+  return {planes[0], planes[1], planes[2], planes[3]};
 }
 
 bool outside_view(const geom::Bounds& box, const std::array<glm::dvec4, 4>& sides) {
